@@ -1,0 +1,66 @@
+"""Type Theory with Records: record types, records, judgement and the type algebra.
+
+Standalone: this package imports nothing else of dsttr.
+"""
+
+from ttr.errors import TTRError, TTRSyntaxError
+from ttr.judgement import Judge, Model
+from ttr.types import (
+    BOTTOM,
+    CN,
+    ES,
+    TOP,
+    Apply,
+    BasicType,
+    Bottom,
+    Const,
+    E,
+    Field,
+    FunctionType,
+    JoinType,
+    Lambda,
+    ListType,
+    MeetType,
+    MergeType,
+    Path,
+    PType,
+    RecordType,
+    Singleton,
+    T,
+    Term,
+    Top,
+    Type,
+    Var,
+)
+
+__all__ = [
+    "TTRError",
+    "TTRSyntaxError",
+    "Judge",
+    "Model",
+    "Apply",
+    "BasicType",
+    "Bottom",
+    "BOTTOM",
+    "CN",
+    "Const",
+    "E",
+    "ES",
+    "Field",
+    "FunctionType",
+    "JoinType",
+    "Lambda",
+    "ListType",
+    "MeetType",
+    "MergeType",
+    "Path",
+    "PType",
+    "RecordType",
+    "Singleton",
+    "T",
+    "Term",
+    "Top",
+    "TOP",
+    "Type",
+    "Var",
+]

@@ -1,0 +1,351 @@
+"""The closed set of TTR types, terms and fields.
+
+Every value here is immutable (attrs ``frozen``) with structural equality and hashing. A
+record type's equality is by meaning: two record types with the same fields in another order
+are equal (order is kept only because dependent fields read earlier labels).
+
+Terms (what a manifest field or a ptype argument holds):
+
+- :class:`Const` - an individual constant (``john``, ``o1``, ``eq``);
+- :class:`Path` - a reference to a field by labels (``x``, ``R.head``, ``r.l1.l2``);
+- :class:`Apply` - a functor applied to terms (``shape(x11)`` in ``pred1==shape(x11) : cn``).
+
+Types (the closed set every operation dispatches over, see :data:`Type`):
+
+- :class:`BasicType` (``e``, ``t``, ``es``, ``cn``, ``Ind``), :class:`PType` (``red(x)``),
+  :class:`Singleton` (a manifest field's type, DyLan ``x==john : e``),
+- :class:`RecordType` of :class:`Field` s, :class:`FunctionType`, :class:`Lambda` abstracts
+  over record types with :class:`Var` s for their bound record, unevaluated :class:`MergeType`
+  (DyLan ``R ++ [...]``), :class:`ListType`, :class:`MeetType`, :class:`JoinType`
+  (DyLan ``(A||B)``), :class:`Top` and :class:`Bottom`.
+
+>>> rt = RecordType.of(("x", Singleton(BasicType("e"), Const("john"))),
+...                    ("p", PType("man", (Path.of("x"),))))
+>>> rt.labels
+('x', 'p')
+>>> rt.get("p")
+PType(pred='man', args=(Path(labels=('x',)),))
+>>> str(rt)
+'[x==john : e|p==man(x) : t]'
+>>> rt == RecordType.of(("p", PType("man", (Path.of("x"),))),
+...                     ("x", Singleton(BasicType("e"), Const("john"))))
+True
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator, Mapping
+from typing import ClassVar, TypeAlias
+
+import attrs
+
+from ttr.errors import TTRError
+
+__all__ = [
+    "Const",
+    "Path",
+    "Apply",
+    "Term",
+    "BasicType",
+    "PType",
+    "Singleton",
+    "Field",
+    "RecordType",
+    "FunctionType",
+    "Lambda",
+    "Var",
+    "MergeType",
+    "ListType",
+    "MeetType",
+    "JoinType",
+    "Top",
+    "Bottom",
+    "Type",
+    "TYPE_CLASSES",
+    "TOP",
+    "BOTTOM",
+    "E",
+    "T",
+    "ES",
+    "CN",
+]
+
+
+def _str(self: object) -> str:
+    from ttr.printing import to_dylan
+
+    return to_dylan(self)  # type: ignore[arg-type]
+
+
+# ---------------------------------------------------------------------------------- terms
+
+
+@attrs.frozen
+class Const:
+    """An individual constant: ``john``, ``o1``, ``eq``."""
+
+    name: str
+    __str__ = _str
+
+
+@attrs.frozen
+class Path:
+    """A path to a field: ``x`` is ``Path(("x",))``, ``R.head`` is ``Path(("R", "head"))``.
+
+    The first label names a field of an enclosing record type (the nearest one that has it)
+    or the variable of an enclosing :class:`Lambda`.
+    """
+
+    labels: tuple[str, ...]
+    __str__ = _str
+
+    @classmethod
+    def of(cls, dotted: str) -> Path:
+        """``Path.of("r.l1.l2") == Path(("r", "l1", "l2"))``."""
+        return cls(tuple(dotted.split(".")))
+
+    @property
+    def head(self) -> str:
+        return self.labels[0]
+
+
+@attrs.frozen
+class Apply:
+    """A functor applied to terms, as a manifest value: ``shape(x11)``."""
+
+    functor: str
+    args: tuple[Term, ...]
+    __str__ = _str
+
+
+Term: TypeAlias = Const | Path | Apply
+
+# ---------------------------------------------------------------------------------- types
+
+
+@attrs.frozen
+class BasicType:
+    """A declared basic type: ``e`` (entities), ``t`` (propositions), ``es`` (events)..."""
+
+    name: str
+    __str__ = _str
+
+
+@attrs.frozen
+class PType:
+    """A predicate type ``pred(a1, ..., an)``; its arguments are terms, usually paths.
+
+    DyLan writes a ptype field as ``p==red(x) : t``; in TTR it is the field ``p : red(x)``.
+    """
+
+    pred: str
+    args: tuple[Term, ...]
+    __str__ = _str
+
+
+@attrs.frozen
+class Singleton:
+    """The singleton type ``base_value``: only ``value`` (of type ``base``) witnesses it.
+
+    A manifest field ``x==john : e`` is the field ``x : Singleton(e, john)``; with a path as
+    its value (``head==x : e``) it is a dependent manifest field.
+    """
+
+    base: Type
+    value: Term
+    __str__ = _str
+
+
+@attrs.frozen
+class Field:
+    """One field ``label : type`` of a record type."""
+
+    label: str
+    type: Type
+    __str__ = _str
+
+
+def _index(fields: tuple[Field, ...]) -> Mapping[str, Type]:
+    index: dict[str, Type] = {}
+    for f in fields:
+        if f.label in index:
+            raise TTRError(f"duplicate label {f.label!r} in record type")
+        index[f.label] = f.type
+    return index
+
+
+@attrs.frozen
+class RecordType:
+    """A record type: fields with distinct labels, kept in order, equal by meaning.
+
+    >>> RecordType.EMPTY
+    RecordType(fields=())
+    >>> str(RecordType.EMPTY)
+    '[]'
+    """
+
+    fields: tuple[Field, ...] = attrs.field(eq=frozenset)
+    _by_label: Mapping[str, Type] = attrs.field(init=False, eq=False, repr=False)
+
+    EMPTY: ClassVar[RecordType]
+
+    def __attrs_post_init__(self) -> None:
+        object.__setattr__(self, "_by_label", _index(self.fields))
+
+    __str__ = _str
+
+    @classmethod
+    def of(cls, *pairs: tuple[str, Type]) -> RecordType:
+        """Build from ``(label, type)`` pairs in order."""
+        return cls(tuple(Field(label, type_) for label, type_ in pairs))
+
+    @classmethod
+    def from_fields(cls, fields: Iterable[Field]) -> RecordType:
+        return cls(tuple(fields))
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        return tuple(f.label for f in self.fields)
+
+    @property
+    def index(self) -> Mapping[str, Type]:
+        """Label -> type, for O(1) lookups."""
+        return self._by_label
+
+    def get(self, label: str) -> Type | None:
+        return self._by_label.get(label)
+
+    def __contains__(self, label: object) -> bool:
+        return label in self._by_label
+
+    def __iter__(self) -> Iterator[Field]:
+        return iter(self.fields)
+
+    def __len__(self) -> int:
+        return len(self.fields)
+
+    def extend(self, *fields: Field) -> RecordType:
+        """A new record type with ``fields`` appended (labels must be new)."""
+        return RecordType(self.fields + fields)
+
+
+@attrs.frozen
+class FunctionType:
+    """``(domain -> codomain)``: contravariant in the domain, covariant in the codomain."""
+
+    domain: Type
+    codomain: Type
+    __str__ = _str
+
+
+@attrs.frozen
+class Var:
+    """A variable over record types, bound by a :class:`Lambda` (DyLan's ``R``, ``R1``)."""
+
+    name: str
+    __str__ = _str
+
+
+@attrs.frozen
+class Lambda:
+    """A lambda abstract over record types: DyLan ``R^(R ++ [p==red(R.head):t])``.
+
+    ``domain`` is the type the bound record must have (``None``: unrestricted, as DyLan
+    writes it). Inside ``body`` the variable occurs as :class:`Var` (a whole record type) or
+    as the first label of a :class:`Path` (``R.head``).
+    """
+
+    var: str
+    domain: Type | None
+    body: Type
+    __str__ = _str
+
+
+@attrs.frozen
+class MergeType:
+    """The asymmetric merge ``left ++ right`` left unevaluated (a side is still a variable)."""
+
+    left: Type
+    right: Type
+    __str__ = _str
+
+
+@attrs.frozen
+class ListType:
+    """``list(element)``: lists all of whose members are of type ``element``."""
+
+    element: Type
+    __str__ = _str
+
+
+@attrs.frozen
+class MeetType:
+    """``(left && right)``: witnessed by what witnesses both (type conjunction)."""
+
+    left: Type
+    right: Type
+    __str__ = _str
+
+
+@attrs.frozen
+class JoinType:
+    """``(left || right)``: witnessed by what witnesses either (DyLan's disjunction)."""
+
+    left: Type
+    right: Type
+    __str__ = _str
+
+
+@attrs.frozen
+class Top:
+    """The type everything witnesses; every type is a subtype of it."""
+
+    __str__ = _str
+
+
+@attrs.frozen
+class Bottom:
+    """The inconsistent type: nothing witnesses it; it is a subtype of every type."""
+
+    __str__ = _str
+
+
+Type: TypeAlias = (
+    BasicType
+    | PType
+    | Singleton
+    | RecordType
+    | FunctionType
+    | Lambda
+    | Var
+    | MergeType
+    | ListType
+    | MeetType
+    | JoinType
+    | Top
+    | Bottom
+)
+
+TYPE_CLASSES: tuple[type, ...] = (
+    BasicType,
+    PType,
+    Singleton,
+    RecordType,
+    FunctionType,
+    Lambda,
+    Var,
+    MergeType,
+    ListType,
+    MeetType,
+    JoinType,
+    Top,
+    Bottom,
+)
+
+TOP = Top()
+BOTTOM = Bottom()
+E = BasicType("e")
+T = BasicType("t")
+ES = BasicType("es")
+CN = BasicType("cn")
+RecordType.EMPTY = RecordType(())
