@@ -1,0 +1,51 @@
+"""The ``dsttr`` command: one thin CLI module per layer, dispatched from here.
+
+Each layer's ``cli`` module has ``register(subparsers)``, adding its sub-commands with a
+``func`` default that takes the parsed arguments and returns the exit code: 0 done, 1 the
+input was rejected (message on stderr), 2 usage. No logic lives in the CLI modules.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+# Layer CLI modules, imported in this order; a layer whose module is absent is skipped.
+_LAYERS = ("ttr.cli", "ds_grammar.cli", "grounding.cli", "tutoring.experiment_cli")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="dsttr",
+        description="DS-TTR toolkit: TTR algebra, Dynamic Syntax parsing/generation, grounding",
+    )
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in _LAYERS:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name != name:
+                raise
+            continue
+        module.register(subparsers)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help(sys.stderr)
+        return 2
+    try:
+        return int(args.func(args))
+    except KeyboardInterrupt:
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
