@@ -53,7 +53,7 @@ __all__ = [
 ]
 
 # Bump when the drawing changes, so cached renders of the built-in set are redrawn.
-RENDER_VERSION = 1
+RENDER_VERSION = 3
 
 COLOURS: tuple[str, ...] = ("black", "blue", "green", "orange", "purple", "red")
 SHAPES: tuple[str, ...] = ("circle", "square", "triangle")
@@ -62,6 +62,19 @@ SHAPES: tuple[str, ...] = ("circle", "square", "triangle")
 DICTIONARY_SEED_OFFSET = 1_000_003
 
 # (hue centre, hue sd) on OpenCV's 0-180 scale; (sat lo, hi); (val lo, hi) on 0-255.
+# How far the hand-cut shapes stray from the ideal ones (the shape group's difficulty).
+# Corner rounding is a fraction of the object's radius, drawn per image from a skewed range
+# so that some squares are nearly discs and some triangles nearly rounded blobs.
+_SHAPE: dict[str, float] = {
+    "circle_wobble": 0.04,  # low-frequency radial wobble of circles
+    "circle_facet_p": 0.2,  # share of circles cut with a few straight strokes
+    "edge_wobble": 0.025,  # wobble along the sides of squares and triangles
+    "corner_jitter": 0.06,  # displacement of each corner
+    "aspect_sd": 0.14,  # log-sd of the aspect ratio (ellipses, rectangles)
+    "round_max": 0.45,  # largest corner radius, as a fraction of the object radius
+    "round_power": 2.0,  # rounding = round_max * U**power (mostly mild, sometimes strong)
+}
+
 _PALETTE: dict[str, tuple[float, float, tuple[float, float], tuple[float, float]]] = {
     "red": (176.0, 5.0, (140, 245), (110, 225)),
     "orange": (12.0, 4.0, (150, 255), (150, 250)),
@@ -103,48 +116,65 @@ def _wobble(n: int, rng: np.random.Generator, amp: float) -> np.ndarray:
 
 
 def _outline(shape: str, rng: np.random.Generator) -> np.ndarray:
-    """Unit-scale outline (about radius 1) as an (n, 2) float array."""
+    """Unit-scale outline (about radius 1) as an (n, 2) float array.
+
+    Hand-cut circles are often a little faceted (a few straight scissor strokes), squares
+    and triangles have slightly uneven sides; corners are rounded later, on the mask.
+    """
     if shape == "circle":
         n = 96
         t = np.linspace(0, 2 * np.pi, n, endpoint=False)
-        r = 1.0 + _wobble(n, rng, 0.035)
-        return np.stack([r * np.cos(t), r * np.sin(t)], 1)
+        r = 1.0 + _wobble(n, rng, _SHAPE["circle_wobble"])
+        pts = np.stack([r * np.cos(t), r * np.sin(t)], 1)
+        if rng.random() < _SHAPE["circle_facet_p"]:  # cut with a few straight strokes
+            k = int(rng.integers(7, 11))
+            a0 = rng.uniform(0, 2 * np.pi)
+            ang = a0 + np.linspace(0, 2 * np.pi, k, endpoint=False) + rng.normal(0, 0.12, k)
+            facets = np.stack([np.cos(ang), np.sin(ang)], 1) * 1.04
+            pts = _subdivide(facets, 12)
+        return pts
     if shape == "square":
         corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], float) * 0.85
     elif shape == "triangle":
-        apex = rng.normal(0.0, 0.25)
+        apex = rng.normal(0.0, 0.3)
         corners = np.array([[-1.0, 0.75], [1.0, 0.75], [apex, -1.05]])
     else:
         raise GroundingError(f"unknown shape {shape!r}; expected one of {', '.join(SHAPES)}")
-    corners = corners + rng.normal(0, 0.05, corners.shape)
-    # Subdivide the edges, jitter them (cut edges), then round the corners (Chaikin).
-    pts = []
-    k = len(corners)
-    for i in range(k):
-        a, b = corners[i], corners[(i + 1) % k]
-        for u in np.linspace(0, 1, 16, endpoint=False):
-            pts.append(a + (b - a) * u)
-    poly = np.array(pts)
-    normal_jitter = _wobble(len(poly), rng, 0.022)
+    corners = corners + rng.normal(0, _SHAPE["corner_jitter"], corners.shape)
+    poly = _subdivide(corners, 16)
+    normal_jitter = _wobble(len(poly), rng, _SHAPE["edge_wobble"])
     centre = poly.mean(0)
-    d = poly - centre
-    poly = centre + d * (1 + normal_jitter[:, None])
-    for _ in range(int(rng.integers(1, 4))):  # rounder corners with more passes
-        q = 0.25
-        nxt = np.roll(poly, -1, 0)
-        poly = np.concatenate([(1 - q) * poly + q * nxt, q * poly + (1 - q) * nxt], 1).reshape(-1, 2)
-    return poly
+    return centre + (poly - centre) * (1 + normal_jitter[:, None])
 
 
-def _place(poly: np.ndarray, rng: np.random.Generator, size: int) -> np.ndarray:
-    aspect = math.exp(rng.normal(0, 0.12))
+def _subdivide(corners: np.ndarray, per_edge: int) -> np.ndarray:
+    k = len(corners)
+    pts = [
+        corners[i] + (corners[(i + 1) % k] - corners[i]) * u
+        for i in range(k)
+        for u in np.linspace(0, 1, per_edge, endpoint=False)
+    ]
+    return np.array(pts)
+
+
+def _round_corners(mask: np.ndarray, radius: float) -> np.ndarray:
+    """Round convex corners to ``radius`` px: a morphological opening with a disc."""
+    r = int(round(radius))
+    if r < 1:
+        return mask
+    disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
+    return cv2.morphologyEx(mask, cv2.MORPH_OPEN, disc)
+
+
+def _place(poly: np.ndarray, rng: np.random.Generator, size: int) -> tuple[np.ndarray, float]:
+    aspect = math.exp(rng.normal(0, _SHAPE["aspect_sd"]))
     poly = poly * np.array([aspect, 1 / aspect])
     a = rng.uniform(0, 2 * np.pi)
     rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
     poly = poly @ rot.T
     radius = rng.uniform(0.22, 0.36) * size
     offset = rng.uniform(-0.08, 0.08, 2) * size
-    return poly * radius + size / 2 + offset
+    return poly * radius + size / 2 + offset, radius
 
 
 def _smooth_noise(rng: np.random.Generator, size: int, cells: int) -> np.ndarray:
@@ -178,9 +208,12 @@ def render_object(colour: str, shape: str, seed: int | Sequence[int], size: int 
     img[:] = table
     img += (2.5 * _smooth_noise(rng, big, 40))[..., None]
 
-    poly = _place(_outline(shape, rng), rng, big)
+    poly, radius = _place(_outline(shape, rng), rng, big)
     mask = np.zeros((big, big), np.uint8)
     cv2.fillPoly(mask, [np.round(poly * 8).astype(np.int32)], 255, cv2.LINE_AA, shift=3)
+    rounding = _SHAPE["round_max"] * rng.random() ** _SHAPE["round_power"]
+    if shape != "circle":
+        mask = _round_corners(mask, rounding * radius)
     m = mask.astype(np.float32) / 255.0
 
     # Soft shadow: offset, blurred silhouette darkening the table.

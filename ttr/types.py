@@ -55,6 +55,7 @@ __all__ = [
     "Lambda",
     "Var",
     "MergeType",
+    "Application",
     "ListType",
     "MeetType",
     "JoinType",
@@ -271,6 +272,16 @@ class MergeType:
 
 
 @attrs.frozen
+class Application:
+    """``functor`` applied to ``argument`` at the type level, left unevaluated: a
+    :class:`Lambda` applied to a record type (``ttr.substitute.beta_reduce`` reduces it)."""
+
+    functor: Type
+    argument: Type
+    __str__ = _str
+
+
+@attrs.frozen
 class ListType:
     """``list(element)``: lists all of whose members are of type ``element``."""
 
@@ -319,6 +330,7 @@ Type: TypeAlias = (
     | Lambda
     | Var
     | MergeType
+    | Application
     | ListType
     | MeetType
     | JoinType
@@ -335,6 +347,7 @@ TYPE_CLASSES: tuple[type, ...] = (
     Lambda,
     Var,
     MergeType,
+    Application,
     ListType,
     MeetType,
     JoinType,

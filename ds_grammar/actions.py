@@ -1,0 +1,870 @@
+"""DyLan's action language: ``IF ... THEN ... ELSE ...`` over atomic actions, and its interpreter.
+
+An :class:`Action` is a named :class:`IfThenElse` (or a bare sequence of effects). Atomic
+effects: :class:`Make`, :class:`Go`, :class:`Put`, :class:`Delete`, :class:`TTRPut`,
+:class:`BetaReduce`, :class:`Conjoin`, :class:`Merge`, :class:`Abort`, :class:`DoNothing`,
+:class:`AddAxiom`, :class:`Unreduce` and the no-op dialogue effects (``ground``,
+``complete`` as an effect).
+
+Executing an action is a function ``Tree -> Tree | None`` (``None``: the action aborted).
+The conditions of an ``IF`` are checked in order; each check yields every way of binding
+the metavariables it mentions (``X``, ``Y``...), and when an effect sequence aborts under
+one binding the next binding is tried (DyLan's backtracker). When a condition fails the
+``ELSE`` branch runs.
+
+>>> from ds_grammar.tree import Tree
+>>> from ds_grammar.labels import parse_label
+>>> intro = parse_action(["IF ?ty(t)", "THEN make(\\\\/0)", "go(\\\\/0)", "put(?ty(e))", "ELSE abort"])
+>>> t = execute(intro, Tree.axiom(parse_label("?ty(t)")), Env())
+>>> t.pointer, sorted(str(l) for l in t.pointed.labels)
+('00', ['?ty(e)'])
+>>> execute(intro, t, Env()) is None
+True
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from typing import Any, TypeAlias
+
+import attrs
+
+from ds_grammar import labels as L
+from ds_grammar.modality import Modality, Op, go as modal_go, path_to, reach
+from ds_grammar.tree import Node, Tree
+from ds_grammar.ttr_ops import beta_reduce, conjoin, freshen, parse_formula
+from ttr.types import Lambda, Type
+
+__all__ = [
+    "Make",
+    "Go",
+    "Put",
+    "Delete",
+    "TTRPut",
+    "BetaReduce",
+    "Conjoin",
+    "Merge",
+    "Abort",
+    "DoNothing",
+    "AddAxiom",
+    "Unreduce",
+    "NoOp",
+    "IfThenElse",
+    "Effect",
+    "Env",
+    "ActionSyntaxError",
+    "parse_effect",
+    "parse_action",
+    "execute",
+    "check",
+]
+
+
+class ActionSyntaxError(ValueError):
+    """An action line DyLan's action language cannot read."""
+
+
+Bindings: TypeAlias = Mapping[str, Any]
+
+
+@attrs.frozen
+class Make:
+    op: str  # one of 0 1 L * U
+
+    def __str__(self) -> str:
+        return f"make(\\/{self.op})"
+
+
+@attrs.frozen
+class Go:
+    target: Modality | L.Meta
+
+    def __str__(self) -> str:
+        return f"go({self.target})"
+
+
+@attrs.frozen
+class Put:
+    label: L.Label
+
+    def __str__(self) -> str:
+        return f"put({self.label})"
+
+
+@attrs.frozen
+class Delete:
+    label: L.Label
+
+    def __str__(self) -> str:
+        return f"delete({self.label})"
+
+
+@attrs.frozen
+class TTRPut:
+    formula: Type
+
+    def __str__(self) -> str:
+        return f"ttrput({self.formula})"
+
+
+@attrs.frozen
+class BetaReduce:
+    def __str__(self) -> str:
+        return "beta-reduce"
+
+
+@attrs.frozen
+class Conjoin:
+    formula: Type | L.Meta
+
+    def __str__(self) -> str:
+        return f"conjoin({self.formula})"
+
+
+@attrs.frozen
+class Merge:
+    target: Modality | L.Meta
+
+    def __str__(self) -> str:
+        return f"merge({self.target})"
+
+
+@attrs.frozen
+class Abort:
+    def __str__(self) -> str:
+        return "abort"
+
+
+@attrs.frozen
+class DoNothing:
+    def __str__(self) -> str:
+        return "do_nothing"
+
+
+@attrs.frozen
+class AddAxiom:
+    """Start a new clause: the tree is put into context and a fresh axiom replaces it."""
+
+    def __str__(self) -> str:
+        return "addaxiom"
+
+
+@attrs.frozen
+class Unreduce:
+    """Turn the types above the pointer back into requirements, dropping their formulas."""
+
+    def __str__(self) -> str:
+        return "unreduce"
+
+
+@attrs.frozen
+class NoOp:
+    """Dialogue bookkeeping effects with no effect on the tree (``ground``, ``complete``)."""
+
+    name: str
+
+    def __str__(self) -> str:
+        return self.name
+
+
+@attrs.frozen
+class IfThenElse:
+    conditions: tuple[L.Label, ...]
+    then: tuple[Effect, ...]
+    else_: tuple[Effect, ...]
+
+    def __str__(self) -> str:
+        return (
+            "IF " + ", ".join(map(str, self.conditions))
+            + " THEN " + "; ".join(map(str, self.then))
+            + " ELSE " + "; ".join(map(str, self.else_))
+        )
+
+
+Effect: TypeAlias = (
+    Make | Go | Put | Delete | TTRPut | BetaReduce | Conjoin | Merge | Abort | DoNothing
+    | AddAxiom | Unreduce | NoOp | IfThenElse
+)
+
+
+# ------------------------------------------------------------------ parsing
+
+_CALL = re.compile(r"^([A-Za-z_][A-Za-z0-9_\-]*)\s*(?:\((.*)\))?$", re.S)
+
+
+def _target(arg: str) -> Modality | L.Meta:
+    a = arg.strip()
+    if L.is_meta_name(a):
+        return L.Meta(a)
+    if a.startswith("<") and a.endswith(">") and L.is_meta_name(a[1:-1]):
+        return L.Meta(a[1:-1])
+    try:
+        return Modality.parse(a)
+    except ValueError as e:
+        raise ActionSyntaxError(f"bad modality {arg!r}") from e
+
+
+def parse_effect(text: str) -> Effect:
+    """Read one atomic action: ``make(\\/1)``, ``put(?ty(e))``, ``ttrput([x:e])``...
+
+    >>> parse_effect("go(/\\\\1)")
+    Go(target=Modality(ops=(Op(up=True, path='1'),)))
+    """
+    s = text.strip()
+    m = _CALL.match(s)
+    if m is None:
+        raise ActionSyntaxError(f"unrecognised action {text!r}")
+    name, arg = m.group(1), m.group(2)
+    low = name.lower()
+    try:
+        if arg is None:
+            match low:
+                case "abort":
+                    return Abort()
+                case "do_nothing" | "do-nothing":
+                    return DoNothing()
+                case "beta-reduce" | "beta_reduce" | "betareduce":
+                    return BetaReduce()
+                case "addaxiom":
+                    return AddAxiom()
+                case "unreduce":
+                    return Unreduce()
+                case "ground" | "complete" | "groundtoroot" | "openfloor" | "unassert" | "infer-sa":
+                    return NoOp(low)
+            raise ActionSyntaxError(f"unknown action {text!r}")
+        match low:
+            case "make":
+                mod = Modality.parse(arg)
+                if len(mod.ops) != 1 or mod.ops[0].up:
+                    raise ActionSyntaxError(f"make needs one downward step: {text!r}")
+                return Make(mod.ops[0].path)
+            case "go":
+                return Go(_target(arg))
+            case "merge":
+                return Merge(_target(arg))
+            case "put":
+                return Put(L.parse_label(arg))
+            case "delete":
+                return Delete(L.parse_label(arg))
+            case "ttrput" | "freshput":
+                return TTRPut(parse_formula(arg))
+            case "conjoin":
+                a = arg.strip()
+                return Conjoin(L.Meta(a) if L.is_meta_name(a) else parse_formula(a))
+    except (L.LabelSyntaxError, ValueError) as e:
+        if isinstance(e, ActionSyntaxError):
+            raise
+        raise ActionSyntaxError(f"{e} in action {text!r}") from e
+    raise ActionSyntaxError(f"unknown action {text!r}")
+
+
+_KEYWORD = re.compile(r"^(IF|THEN|ELSE)\b\s*(.*)$", re.S)
+
+
+def _split(line: str) -> tuple[str | None, str]:
+    m = _KEYWORD.match(line.strip())
+    if m:
+        return m.group(1), m.group(2).strip()
+    return None, line.strip()
+
+
+def _end_of_embedded(lines: Sequence[str], start: int) -> int:
+    """DyLan's rule: an embedded IF runs until the ELSE that closes its parent."""
+    level = 1
+    j = start + 1
+    while j < len(lines):
+        kw, _ = _split(lines[j])
+        if kw == "ELSE":
+            level -= 1
+        if level < 0:
+            break
+        if kw == "IF" or (kw in ("THEN", "ELSE") and _split(lines[j])[1].startswith("IF")):
+            level += 1
+        j += 1
+    return j
+
+
+def _parse_ite(lines: Sequence[str], effect: Callable[[str], Effect], top: bool = False
+               ) -> tuple[IfThenElse, int]:
+    """Read one IF/THEN/ELSE from ``lines``; return it and how many lines it used.
+
+    At the top level a lone ``IF`` line after the ELSE branch has begun starts the next
+    action of a sequence (DyLan runs them in order; any abort aborts the whole).
+    """
+    conds: list[L.Label] = []
+    then: list[Effect] = []
+    else_: list[Effect] = []
+    state = "IF"
+    i = 0
+    else_nested = False
+    while i < len(lines):
+        kw, rest = _split(lines[i])
+        if top and kw == "IF" and state == "ELSE" and not else_nested:
+            break
+        if kw == "THEN" and state == "IF":
+            state = "THEN"
+        elif kw == "ELSE" and state == "THEN":
+            state = "ELSE"
+        elif kw == "IF" and i == 0:
+            pass
+        elif kw is not None and not (kw == "IF" and state in ("THEN", "ELSE")):
+            raise ActionSyntaxError(f"unexpected {kw} in {lines[i].strip()!r}")
+        if not rest:
+            i += 1
+            continue
+        if state == "IF":
+            if kw == "IF" and i > 0:
+                raise ActionSyntaxError(f"unexpected IF in conditions: {lines[i].strip()!r}")
+            try:
+                conds.append(L.parse_label(rest))
+            except L.LabelSyntaxError as e:
+                raise ActionSyntaxError(str(e)) from e
+            i += 1
+            continue
+        target = then if state == "THEN" else else_
+        nested = "IF " + rest if kw == "IF" else (rest if _split(rest)[0] == "IF" else None)
+        if nested is not None:
+            j = _end_of_embedded(lines, i)
+            sub = [nested] + list(lines[i + 1 : j])
+            target.append(_parse_ite(sub, effect)[0])
+            if state == "ELSE":
+                else_nested = True
+            i = j
+            continue
+        target.append(effect(rest))
+        i += 1
+    if state != "ELSE" and state != "THEN":
+        raise ActionSyntaxError("IF without THEN")
+    return IfThenElse(tuple(conds), tuple(then), tuple(else_)), i
+
+
+def parse_action(
+    lines: Sequence[str], effect: Callable[[str], Effect] = parse_effect
+) -> IfThenElse:
+    """Read an action body (lines, comments already removed).
+
+    A body that does not start with ``IF`` is a plain effect sequence (a macro body),
+    read as ``IF THEN effects``. ``effect`` reads one effect line (the loader passes one
+    that also expands macros).
+    """
+    ls = [ln for ln in lines if ln.strip()]
+    if not ls:
+        raise ActionSyntaxError("empty action")
+    if _split(ls[0])[0] != "IF":
+        return IfThenElse((), tuple(effect(x) for x in ls), ())
+    seq: list[IfThenElse] = []
+    while ls:
+        ite, used = _parse_ite(ls, effect, top=True)
+        seq.append(ite)
+        ls = ls[used:]
+    if len(seq) == 1:
+        return seq[0]
+    return IfThenElse((), tuple(seq), ())
+
+
+# ------------------------------------------------------------------ environment
+
+
+@attrs.frozen
+class Env:
+    """What actions may read beyond the tree: the dialogue context.
+
+    ``context`` holds earlier trees (for ``</\\C>``); speakers are names or None.
+    """
+
+    speaker: str | None = "usr"
+    prev_speaker: str | None = None
+    addressee: str | None = None
+    context: tuple[Tree, ...] = ()
+
+
+# ------------------------------------------------------------------ checking
+
+
+def _match_type(pattern: L.DSType, value: L.DSType, b: Bindings) -> Bindings | None:
+    if isinstance(pattern, L.Meta):
+        bound = b.get(pattern.name)
+        if bound is None:
+            nb = dict(b)
+            nb[pattern.name] = value
+            return nb
+        return b if bound == value else None
+    if isinstance(pattern, L.Fn):
+        if not isinstance(value, L.Fn):
+            return None
+        b2 = _match_type(pattern.arg, value.arg, b)
+        if b2 is None:
+            return None
+        return _match_type(pattern.res, value.res, b2)
+    return b if pattern == value else None
+
+
+def _instantiate(label: L.Label, b: Bindings) -> L.Label:
+    """The label with its bound metavariables replaced by their values."""
+    match label:
+        case L.Ty(t):
+            return L.Ty(_inst_type(t, b))
+        case L.Fo(f):
+            if isinstance(f, L.Meta) and f.name in b:
+                v = b[f.name]
+                return L.Fo(v) if not isinstance(v, L.Meta) else label
+            return label
+        case L.Req(inner):
+            return L.Req(_instantiate(inner, b))
+        case L.Not(inner):
+            return L.Not(_instantiate(inner, b))
+        case L.Pred(f, args):
+            return L.Pred(f, tuple(b.get(a.name, a) if isinstance(a, L.Meta) else a for a in args))
+        case L.Meta(name):
+            v = b.get(name)
+            return v if v is not None and not isinstance(v, (str, Modality)) else label
+        case _:
+            return label
+
+
+def _inst_type(t: L.DSType, b: Bindings) -> L.DSType:
+    if isinstance(t, L.Meta):
+        v = b.get(t.name)
+        return v if v is not None else t
+    if isinstance(t, L.Fn):
+        return L.Fn(_inst_type(t.arg, b), _inst_type(t.res, b))
+    return t
+
+
+def _match_node_label(pattern: L.Label, have: Any, b: Bindings) -> Bindings | None:
+    """Does the decoration ``have`` match ``pattern`` (binding metavariables)?"""
+    match pattern:
+        case L.Ty(t):
+            return _match_type(t, have.type, b) if isinstance(have, L.Ty) else None
+        case L.Fo(f):
+            if not isinstance(have, L.Fo):
+                return None
+            if isinstance(f, L.Meta):
+                bound = b.get(f.name)
+                if bound is None:
+                    nb = dict(b)
+                    nb[f.name] = have.formula
+                    return nb
+                return b if bound == have.formula else None
+            return b if f == have.formula else None
+        case L.Req(inner):
+            if not isinstance(have, L.Req):
+                return None
+            if isinstance(inner, L.Meta):
+                bound = b.get(inner.name)
+                if bound is None:
+                    nb = dict(b)
+                    nb[inner.name] = have.label
+                    return nb
+                return b if bound == have.label else None
+            return _match_node_label(inner, have.label, b)
+        case L.Feature(_):
+            return b if have == pattern else None
+        case L.Exists(_):
+            return b if have == pattern else None
+        case L.Pred(f, args):
+            if not isinstance(have, L.Pred) or have.functor != f or len(have.args) != len(args):
+                return None
+            nb: dict[str, Any] | None = None
+            for pa, ha in zip(args, have.args):
+                if isinstance(pa, L.Meta):
+                    bound = (nb or b).get(pa.name)
+                    if bound is None:
+                        nb = dict(nb or b)
+                        nb[pa.name] = ha
+                    elif bound != ha:
+                        return None
+                elif pa != ha:
+                    return None
+            return nb if nb is not None else b
+        case L.Meta(name):
+            bound = b.get(name)
+            if bound is None:
+                nb2 = dict(b)
+                nb2[name] = have
+                return nb2
+            return b if bound == have else None
+        case _:
+            return None
+
+
+def _is_fixed(address: str) -> bool:
+    return "*" not in address and "U" not in address
+
+
+def _check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> Iterator[Bindings]:
+    node = tree.get(addr)
+    match label:
+        case L.Not(inner):
+            for _ in _check_at(inner, tree, addr, b, env):
+                return
+            yield b
+            return
+        case L.Modal(mod, inner):
+            if mod.is_context:
+                yield from _check_context(mod, inner, tree, addr, b, env)
+                return
+            for a in reach(tree, addr, mod):
+                yield from _check_at(inner, tree, a, b, env)
+            return
+        case L.MetaModal(meta, inner):
+            bound = b.get(meta.name)
+            if bound is not None:
+                target = modal_go(tree, addr, bound) if isinstance(bound, Modality) else None
+                if target is not None and target in tree:
+                    yield from _check_at(inner, tree, target, b, env)
+                return
+            for a in tree.addresses:
+                nb = dict(b)
+                nb[meta.name] = path_to(addr, a)
+                yield from _check_at(inner, tree, a, nb, env)
+            return
+        case L.Or(options):
+            for o in options:
+                yield from _check_at(o, tree, addr, b, env)
+            return
+        case L.And(parts):
+            yield from _check_all(parts, tree, addr, b, env)
+            return
+        case L.Complete():
+            if tree.is_complete(_is_requirement):
+                yield b
+            return
+        case L.Equals(left, right):
+            lv, rv = b.get(left.name), b.get(right.name)
+            if lv is not None and lv == rv:
+                yield b
+            return
+        case L.Subsumes(meta):
+            y = b.get(meta.name)
+            if isinstance(y, Modality):
+                ya = modal_go(tree, addr, y)
+                if ya is not None and _address_subsumes(ya, addr):
+                    yield b
+            return
+        case L.Pred(f, args) if f in ("Speaker", "PrevSpeaker", "Addressee"):
+            who = {"Speaker": env.speaker, "PrevSpeaker": env.prev_speaker,
+                   "Addressee": env.addressee}[f]
+            if who is None or len(args) != 1:
+                return
+            a = args[0]
+            if isinstance(a, L.Meta):
+                bound = b.get(a.name)
+                if bound is None:
+                    nb = dict(b)
+                    nb[a.name] = who
+                    yield nb
+                elif bound == who:
+                    yield b
+            elif a == who:
+                yield b
+            return
+        case L.Pred("tn", args):
+            if node is None or len(args) != 1:
+                return
+            a = args[0]
+            if isinstance(a, L.Meta):
+                nb = dict(b)
+                nb[a.name] = addr
+                yield nb
+            elif a == addr:
+                yield b
+            return
+        case _:
+            pass
+    if node is None:
+        return
+    match label:
+        case L.Exists("x"):
+            yield b
+            return
+        case L.Exists("fo"):
+            if any(isinstance(x, L.Fo) for x in node.labels):
+                yield b
+            return
+        case L.Exists("tn"):
+            if _is_fixed(addr):
+                yield b
+            return
+        case L.Exists("?"):
+            if any(isinstance(x, L.Req) for x in node.labels):
+                yield b
+            return
+        case L.Ty(t) if not isinstance(t, L.Meta) and not isinstance(t, L.Fn):
+            if label in node.labels:
+                yield b
+            return
+        case L.Feature(_):
+            if label in node.labels:
+                yield b
+            return
+        case _:
+            pass
+    # generic: match against each decoration (deterministic order)
+    seen: list[Bindings] = []
+    for have in _ordered(node):
+        nb = _match_node_label(label, have, b)
+        if nb is not None and nb not in seen:
+            seen.append(nb)
+            yield nb
+
+
+def _ordered(node: Node) -> list[Any]:
+    return sorted(node.labels, key=str)
+
+
+def _address_subsumes(unfixed: str, fixed: str) -> bool:
+    """Can the unfixed address ``unfixed`` (``0*``, ``01U``) be resolved to ``fixed``?"""
+    if unfixed.endswith("*"):
+        base = unfixed[:-1]
+        rest = fixed[len(base):]
+        return fixed.startswith(base) and len(rest) >= 1 and "L" not in rest and _is_fixed(fixed)
+    if unfixed.endswith("U"):
+        base = unfixed[:-1]
+        rest = fixed[len(base):]
+        return fixed.startswith(base) and len(rest) >= 1 and set(rest[:-1]) <= {"1"} and rest[-1] == "0"
+    return unfixed == fixed
+
+
+def _check_context(mod: Modality, inner: L.Label, tree: Tree, addr: str, b: Bindings,
+                   env: Env) -> Iterator[Bindings]:
+    """``</\\C>L``: L holds at some node of a context tree (earlier clauses/turns)."""
+    for ctx_tree in reversed(env.context):
+        for a in ctx_tree.addresses:
+            yield from _check_at(inner, ctx_tree, a, b, env)
+
+
+def _check_all(labels: Sequence[L.Label], tree: Tree, addr: str, b: Bindings,
+               env: Env) -> Iterator[Bindings]:
+    if not labels:
+        yield b
+        return
+    first, rest = labels[0], labels[1:]
+    for nb in _check_at(first, tree, addr, b, env):
+        yield from _check_all(rest, tree, addr, nb, env)
+
+
+def check(label: L.Label, tree: Tree, env: Env, bindings: Bindings | None = None) -> Iterator[Bindings]:
+    """Every binding under which ``label`` holds at the pointed node of ``tree``."""
+    return _check_at(label, tree, tree.pointer, bindings or {}, env)
+
+
+def _is_requirement(label: Any) -> bool:
+    return isinstance(label, L.Req)
+
+
+# ------------------------------------------------------------------ effects
+
+_Result: TypeAlias = Tree | None
+
+
+def _fresh_fn(counter: dict[str, int]) -> Callable[[str], str]:
+    def fresh(root: str) -> str:
+        n = counter.get(root, 0) + 1
+        counter[root] = n
+        return f"{root}{n}"
+
+    return fresh
+
+
+def _formula_of(node: Node) -> Any:
+    for x in node.labels:
+        if isinstance(x, L.Fo):
+            return x.formula
+    return None
+
+
+def _type_of(node: Node) -> L.DSType | None:
+    for x in node.labels:
+        if isinstance(x, L.Ty):
+            return x.type
+    return None
+
+
+def _effect(e: Effect, tree: Tree, b: Bindings, env: Env) -> _Result:
+    match e:
+        case Make(op):
+            return tree.make(op)
+        case Go(target):
+            if isinstance(target, L.Meta):
+                mod = b.get(target.name)
+                if not isinstance(mod, Modality):
+                    return None
+            else:
+                mod = target
+            a = modal_go(tree, tree.pointer, mod)
+            if a is None or a not in tree:
+                return None
+            return tree.go_to(a)
+        case Put(label):
+            lab = _instantiate(label, b)
+            if _has_meta(lab):
+                return None
+            return tree.put(lab)
+        case Delete(label):
+            lab = _instantiate(label, b)
+            return tree.delete(lab)
+        case TTRPut(formula):
+            if _formula_of(tree.pointed) is not None:
+                return tree
+            counter = dict(tree.counters)
+            fresh = freshen(formula, _fresh_fn(counter))
+            t2 = tree.put(L.Fo(fresh))
+            return t2.with_counters(tuple(sorted(counter.items())))
+        case BetaReduce():
+            return _beta(tree)
+        case Conjoin(formula):
+            x = b.get(formula.name) if isinstance(formula, L.Meta) else formula
+            if x is None:
+                return None
+            node = tree.pointed
+            old = _formula_of(node)
+            if old is None:
+                return tree.put(L.Fo(x))
+            t2 = tree.delete(L.Fo(old))
+            return t2.put(L.Fo(conjoin(old, x)))
+        case Merge(target):
+            if isinstance(target, L.Meta):
+                mod = b.get(target.name)
+                if not isinstance(mod, Modality):
+                    return None
+            else:
+                mod = target
+            a = modal_go(tree, tree.pointer, mod)
+            if a is None or a not in tree or a == tree.pointer:
+                return None
+            if tree.pointer.startswith(a):
+                return None
+            return tree.merge_node(a)
+        case Abort():
+            return None
+        case DoNothing() | NoOp(_):
+            return tree
+        case AddAxiom():
+            return _AXIOM_MARK.mark(tree)
+        case Unreduce():
+            return _unreduce(tree)
+        case IfThenElse():
+            return _ite(e, tree, b, env)
+        case _:
+            raise TypeError(f"not an effect: {e!r}")
+
+
+def _has_meta(label: Any) -> bool:
+    match label:
+        case L.Meta():
+            return True
+        case L.Ty(t):
+            return _type_has_meta(t)
+        case L.Fo(f):
+            return isinstance(f, L.Meta)
+        case L.Req(inner) | L.Not(inner):
+            return _has_meta(inner)
+        case L.Pred(_, args):
+            return any(isinstance(a, L.Meta) for a in args)
+        case _:
+            return False
+
+
+def _type_has_meta(t: L.DSType) -> bool:
+    if isinstance(t, L.Meta):
+        return True
+    if isinstance(t, L.Fn):
+        return _type_has_meta(t.arg) or _type_has_meta(t.res)
+    return False
+
+
+def _beta(tree: Tree) -> _Result:
+    p = tree.pointer
+    fn = tree.get(p + "1")
+    arg = tree.get(p + "0")
+    if fn is None or arg is None:
+        return None
+    f, a = _formula_of(fn), _formula_of(arg)
+    ft = _type_of(fn)
+    if f is None or a is None or not isinstance(ft, L.Fn):
+        return None
+    try:
+        r = beta_reduce(f, a)
+    except TypeError:
+        return None
+    return tree.put(L.Ty(ft.res)).put(L.Fo(r))
+
+
+def _unreduce(tree: Tree) -> _Result:
+    cur = tree.pointer
+    t = tree
+    while cur != "0" and len(cur) > 1:
+        cur = cur[:-1]
+        node = t.get(cur)
+        if node is None:
+            return t
+        ty = _type_of(node)
+        if ty is None:
+            return t
+        labels = set(node.labels)
+        labels = {x for x in labels if not isinstance(x, (L.Ty, L.Fo)) and x != L.BOTTOM_LABEL}
+        labels.add(L.Req(L.Ty(ty)))
+        t = t.replace_node(Node(cur, frozenset(labels)))
+    return t
+
+
+class _AxiomMark:
+    """``addaxiom`` is carried out by the parser (it owns the context): mark the tree."""
+
+    label = L.Feature("+__addaxiom__")
+
+    def mark(self, tree: Tree) -> Tree:
+        return tree.with_counters(tree.counters + (("__addaxiom__", 1),))
+
+
+_AXIOM_MARK = _AxiomMark()
+
+
+def wants_new_clause(tree: Tree) -> bool:
+    return any(k == "__addaxiom__" for k, _ in tree.counters)
+
+
+def _seq(effects: Sequence[Effect], tree: Tree, b: Bindings, env: Env) -> _Result:
+    t: Tree | None = tree
+    for e in effects:
+        assert t is not None
+        t = _effect(e, t, b, env)
+        if t is None:
+            return None
+    return t
+
+
+def _leaves(conds: Sequence[L.Label], tree: Tree, b: Bindings, env: Env) -> Iterator[tuple[bool, Bindings]]:
+    """DyLan's search order: every binding path; a failing condition yields (False, b)."""
+    if not conds:
+        yield True, b
+        return
+    first, rest = conds[0], conds[1:]
+    any_ok = False
+    for nb in _check_at(first, tree, tree.pointer, b, env):
+        any_ok = True
+        yield from _leaves(rest, tree, nb, env)
+    if not any_ok:
+        yield False, b
+
+
+def _ite(ite: IfThenElse, tree: Tree, b: Bindings, env: Env) -> _Result:
+    tried_else = False
+    for ok, nb in _leaves(ite.conditions, tree, b, env):
+        if ok:
+            r = _seq(ite.then, tree, nb, env)
+        else:
+            if tried_else:
+                continue
+            tried_else = True
+            r = _seq(ite.else_, tree, b, env)
+        if r is not None:
+            return r
+    return None
+
+
+def execute(action: IfThenElse, tree: Tree, env: Env) -> Tree | None:
+    """Run an action on a tree: the new tree, or None when it aborts."""
+    return _ite(action, tree, {}, env)

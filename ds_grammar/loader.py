@@ -1,0 +1,1196 @@
+r"""Reading a DyLan grammar folder into a :class:`~ds_grammar.syntax.Grammar`.
+
+A folder holds ``lexicon.txt`` (``word template arg...``), ``lexical-actions.txt``
+(templates ``name(PLACEHOLDER,...)`` followed by IF/THEN/ELSE lines), ``lexical-macros.txt``,
+``computational-actions.txt`` and optionally ``speech-act-inference-grammar.txt``.
+
+The files are read the way DyLan reads them, quirks included:
+
+- comments: ``//`` to the end of the line, ``//* ... *//`` across lines (a line that is
+  only comment is skipped and does not end a block; an empty line ends a block);
+- a template is instantiated per lexicon line by plain text substitution of its
+  placeholders, in order, and only as many as the line has arguments (fewer arguments than
+  placeholders is allowed: the rest stay as literal text);
+- a template whose name starts with ``*`` is an action without left adjustment (no
+  computational actions before it); the lexicon names it without the ``*``;
+- a lexical action is split into several IF/THEN/ELSE actions at every line that starts
+  with ``IF``; a nested IF is written after ``THEN``/``ELSE`` and runs to its own ELSE
+  branch's end (DyLan's ``findEndIndexOfEmbeddedITE``), so nothing follows a nested IF in
+  the same branch;
+- a macro without placeholders is called by its whole head (``event_restrictor(past)``),
+  one with placeholders (``v_tran_content(PRED)``) by name with arguments substituted;
+- computational action names may carry the ``*`` (non-optional) and ``+`` (exhaustive)
+  prefixes.
+
+Where DyLan silently drops something (a lexicon line naming no template, a macro call it
+cannot expand) or crashes (more arguments than placeholders), we raise
+:class:`~ds_grammar.errors.GrammarError` with ``file:line:col``, the line and a caret.
+:func:`load_grammar` collects every problem and raises them together
+(:class:`~ds_grammar.errors.GrammarErrors`); :func:`read_grammar` returns them instead.
+
+>>> a = parse_actions("IF ?ty(e)\nTHEN put(ty(e))\n     delete(?ty(e))\nELSE abort")
+>>> print(a[0])
+IF      ?ty(e)
+THEN    put(ty(e))
+        delete(?ty(e))
+ELSE    abort
+>>> parse_label("¬<\\/1>Ex.x")
+NegatedLabel(label=ModalLabel(modality=Modality(ops=(Op(up=False, path='1'),)), label=ExistentialLabel(variable='x', label=BoundVariable(name='x')), universal=False))
+>>> parse_label("tyy(e)")
+Traceback (most recent call last):
+...
+ds_grammar.errors.GrammarSyntaxError: <string>:1:1: unknown label 'tyy'
+    tyy(e)
+    ^
+hint: labels are ty(..), fo(..), tn(..), +FEATURE, !, person/class/tense(..), Speaker(..), complete, subsumes(..), ?L, ¬L, Ex.L, <M>L, (A & B), (A || B)
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from collections.abc import Iterator
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import attrs
+import lark
+from lark import Lark, Token, Transformer, v_args
+
+from ds_grammar.errors import GrammarError, GrammarErrors, GrammarSyntaxError
+from ds_grammar.modality import Modality
+from ds_grammar.syntax import (
+    Abort,
+    Action,
+    AddAxiom,
+    AddresseeLabel,
+    AssertionLabel,
+    BasicDSType,
+    BetaReduce,
+    BottomLabel,
+    BoundVariable,
+    CompleteTreeLabel,
+    ComputationalAction,
+    Conjoin,
+    Const,
+    CopyContent,
+    Delete,
+    DoNothing,
+    ExistentialLabel,
+    FeatureLabel,
+    FormulaEqualityLabel,
+    FormulaLabel,
+    FreshPut,
+    FunctionDSType,
+    Go,
+    GoFirst,
+    Grammar,
+    GroundToRoot,
+    IfThenElse,
+    InferSpeechAct,
+    Label,
+    LabelConjunction,
+    LabelDisjunction,
+    LexicalAction,
+    LexicalMacro,
+    LexicalTemplate,
+    LexiconEntry,
+    Location,
+    MacroCall,
+    Make,
+    Merge,
+    MetaVariable,
+    ModalLabel,
+    NegatedLabel,
+    PredicateLabel,
+    PrevSpeakerLabel,
+    Put,
+    Requirement,
+    SpeakerLabel,
+    SubsumesLabel,
+    SubtypeLabel,
+    TreeNodeLabel,
+    TTRFormula,
+    TTRPut,
+    TypeLabel,
+    Unreduce,
+    walk_actions,
+    walk_labels,
+)
+
+__all__ = [
+    "LEXICON_FILE",
+    "LEXICAL_ACTIONS_FILE",
+    "LEXICAL_MACROS_FILE",
+    "COMPUTATIONAL_ACTIONS_FILE",
+    "SPEECH_ACT_FILE",
+    "BASIC_DS_TYPES",
+    "load_grammar",
+    "read_grammar",
+    "parse_actions",
+    "parse_label",
+    "parse_action",
+]
+
+LEXICON_FILE = "lexicon.txt"
+LEXICAL_ACTIONS_FILE = "lexical-actions.txt"
+LEXICAL_MACROS_FILE = "lexical-macros.txt"
+COMPUTATIONAL_ACTIONS_FILE = "computational-actions.txt"
+SPEECH_ACT_FILE = "speech-act-inference-grammar.txt"
+
+#: DS basic types DyLan knows (``cnev``: event-restrictor nominals of the 2017 grammars).
+BASIC_DS_TYPES = frozenset({"e", "t", "es", "cn", "cnev"})
+
+_LABEL_HINT = (
+    "labels are ty(..), fo(..), tn(..), +FEATURE, !, person/class/tense(..), Speaker(..), "
+    "complete, subsumes(..), ?L, ¬L, Ex.L, <M>L, (A & B), (A || B)"
+)
+_ACTION_HINT = (
+    "actions are make/go/put/delete/freshput/ttrput/conjoin/merge/copy_content/gofirst(..), "
+    "abort, do_nothing, beta-reduce, addaxiom, unreduce, ground, infer-sa, or a macro call"
+)
+
+# --------------------------------------------------------------------------- Lark parser
+
+_LARK: Lark | None = None
+
+
+def _lark() -> Lark:
+    """The line parser, built once per process from the packaged ``grammar_files.lark``."""
+    global _LARK
+    if _LARK is None:
+        text = resources.files("ds_grammar").joinpath("grammar_files.lark").read_text("utf-8")
+        _LARK = Lark(
+            text,
+            parser="lalr",
+            lexer="contextual",
+            start=["label", "action"],
+            propagate_positions=True,
+            maybe_placeholders=True,
+        )
+    return _LARK
+
+
+@attrs.frozen
+class _MacroRef:
+    """A macro call as parsed, before expansion (never leaves this module)."""
+
+    name: str
+    args: str | None
+    text: str
+
+
+@v_args(inline=True)
+class _Build(Transformer[Token, Any]):
+    """Parse tree of one line -> syntax values (one small method per rule)."""
+
+    def __init__(self, text: str, where: Location) -> None:
+        super().__init__()
+        self.text = text
+        self.where = where
+
+    # labels
+    def negated(self, _neg: Token, label: Label) -> Label:
+        return NegatedLabel(label)
+
+    def requirement(self, label: Label) -> Label:
+        return Requirement(label)
+
+    def existential(self, tok: Token, label: Label) -> Label:
+        return ExistentialLabel(str(tok)[1], label)
+
+    def modal(self, modality: Modality, label: Label) -> Label:
+        return ModalLabel(modality, label)
+
+    def modal_var(self, var: Token, label: Label) -> Label:
+        return ModalLabel(MetaVariable(str(var)), label)
+
+    def modal_universal(self, modality: Modality, label: Label) -> Label:
+        return ModalLabel(modality, label, universal=True)
+
+    def conjunction(self, *labels: Label) -> Label:
+        return LabelConjunction(tuple(labels))
+
+    def disjunction(self, *labels: Label) -> Label:
+        return LabelDisjunction(tuple(labels))
+
+    def type_label(self, _ty: Token, t: Any) -> Label:
+        return TypeLabel(t)
+
+    def formula_label(self, _fo: Token, f: Any) -> Label:
+        return FormulaLabel(f)
+
+    def tree_node_label(self, _tn: Token, a: Any) -> Label:
+        return TreeNodeLabel(a)
+
+    def feature_label(self, name: Token) -> Label:
+        return FeatureLabel(str(name))
+
+    def bottom_label(self) -> Label:
+        return BottomLabel()
+
+    def predicate_label(self, functor: Token, arg: Token) -> Label:
+        f = str(functor)
+        name = f[0].upper() + f[1:]
+        a = str(arg)
+        value: Any
+        if re.fullmatch(r"[V-Z]", a):
+            value = MetaVariable(a)
+        elif re.fullmatch(r"[x-z]", a):
+            value = BoundVariable(a)
+        else:
+            value = Const(a)
+        return PredicateLabel(name, value)  # type: ignore[arg-type]
+
+    def participant_label(self, who: Token, f: Any) -> Label:
+        cls = {
+            "Speaker": SpeakerLabel,
+            "PrevSpeaker": PrevSpeakerLabel,
+            "Addressee": AddresseeLabel,
+            "Assert": AssertionLabel,
+        }[str(who)]
+        return cls(f)  # type: ignore[no-any-return]
+
+    def complete_label(self) -> Label:
+        return CompleteTreeLabel()
+
+    def subsumes_label(self, target: Any) -> Label:
+        return SubsumesLabel(target)
+
+    def equality_label(self, a: Token, b: Token) -> Label:
+        return FormulaEqualityLabel(MetaVariable(str(a)), MetaVariable(str(b)))
+
+    def subtype_label(self, a: Token, f: Any) -> Label:
+        return SubtypeLabel(MetaVariable(str(a)), f)
+
+    def meta_label(self, a: Token) -> Label:
+        return MetaVariable(str(a))
+
+    def bound_label(self, a: Token) -> Label:
+        return BoundVariable(str(a))
+
+    # DS types
+    def function_type(self, a: Any, b: Any) -> Any:
+        return FunctionDSType(a, b)
+
+    def basic_type(self, tok: Token) -> Any:
+        name = str(tok)
+        if re.fullmatch(r"[x-z]", name):
+            return BoundVariable(name)
+        if name not in BASIC_DS_TYPES:
+            raise _LineProblem(
+                f"unknown DS type '{name}'",
+                tok.column or 1,
+                hint="DS basic types are " + ", ".join(sorted(BASIC_DS_TYPES)),
+            )
+        return BasicDSType(name)
+
+    def type_var(self, tok: Token) -> Any:
+        return MetaVariable(str(tok))
+
+    def address_const(self, tok: Token) -> Any:
+        return str(tok)
+
+    def address_var(self, tok: Token) -> Any:
+        return MetaVariable(str(tok))
+
+    def address_bound(self, tok: Token) -> Any:
+        return BoundVariable(str(tok))
+
+    @v_args(meta=True)
+    def formula(self, meta: Any, _children: list[Any]) -> Any:
+        text = self.text[meta.start_pos : meta.end_pos]
+        if re.fullmatch(r"[A-Z]", text):
+            return MetaVariable(text)
+        if re.fullmatch(r"[x-z]", text):
+            return BoundVariable(text)
+        w = self.where
+        return TTRFormula(
+            text,
+            location=Location(w.file, w.line, w.column + meta.start_pos, w.text),
+        )
+
+    # modalities
+    def modality_ops(self, *ops: Token) -> Modality:
+        return Modality.parse("".join(str(o) for o in ops))
+
+    def modality_var(self, tok: Token) -> MetaVariable:
+        return MetaVariable(str(tok))
+
+    # actions
+    def make(self, m: Modality) -> Action:
+        return Make(m)
+
+    def go(self, m: Any) -> Action:
+        return Go(m)
+
+    def gofirst(self, label: Label) -> Action:
+        return GoFirst(label)
+
+    def put(self, label: Label) -> Action:
+        return Put(label)
+
+    def delete(self, label: Label) -> Action:
+        return Delete(label)
+
+    def freshput(self, label: Label) -> Action:
+        return FreshPut(label)
+
+    def ttrput(self, f: Any) -> Action:
+        return TTRPut(f)
+
+    def conjoin(self, f: Any) -> Action:
+        return Conjoin(f)
+
+    def merge(self, m: Any) -> Action:
+        return Merge(m)
+
+    def copy_content(self, m: Any) -> Action:
+        return CopyContent(m)
+
+    def abort(self) -> Action:
+        return Abort()
+
+    def do_nothing(self) -> Action:
+        return DoNothing()
+
+    def beta_reduce(self) -> Action:
+        return BetaReduce()
+
+    def addaxiom(self) -> Action:
+        return AddAxiom()
+
+    def unreduce(self) -> Action:
+        return Unreduce()
+
+    def ground(self) -> Action:
+        return GroundToRoot()
+
+    def infer_sa(self) -> Action:
+        return InferSpeechAct()
+
+    def macro_call(self, name: Token, args: Token | None) -> Any:
+        return _MacroRef(str(name), None if args is None else str(args), self.text.strip())
+
+    def macro_call_bare(self, name: Token) -> Any:
+        return _MacroRef(str(name), None, self.text.strip())
+
+
+class _LineProblem(Exception):
+    """A problem found while building one line (column relative to the parsed text)."""
+
+    def __init__(self, message: str, column: int, hint: str | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.column = column
+        self.hint = hint
+
+
+_IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*")
+
+
+def _explain(exc: lark.exceptions.UnexpectedInput, text: str, start: str) -> tuple[str, int, str]:
+    """Message, column (1-based, in ``text``) and hint for a Lark error."""
+    col = getattr(exc, "column", None)
+    if not isinstance(col, int) or col < 1:
+        col = len(text) + 1
+    if isinstance(exc, lark.exceptions.UnexpectedEOF) or (
+        isinstance(exc, lark.exceptions.UnexpectedToken) and exc.token.type == "$END"
+    ):
+        opened = text.count("(") - text.count(")"), text.count("[") - text.count("]")
+        if opened[0] > 0 or opened[1] > 0:
+            return "unexpected end of line: unclosed bracket", len(text.rstrip()) + 1, (
+                "every ( and [ needs its closing ) or ]"
+            )
+        return "unexpected end of line", len(text.rstrip()) + 1, (
+            _LABEL_HINT if start == "label" else _ACTION_HINT
+        )
+    m = _IDENT.match(text, col - 1)
+    if m and (col == 1 or not (text[col - 2].isalnum() or text[col - 2] == "_")):
+        word = m.group(0)
+        if start == "label":
+            return f"unknown label '{word}'", col, _LABEL_HINT
+        return f"unknown action '{word}'", col, _ACTION_HINT
+    bad = text[col - 1] if col - 1 < len(text) else "end of line"
+    expected: set[str] = set(getattr(exc, "expected", None) or getattr(exc, "allowed", None) or ())
+    shown = ", ".join(sorted(_nice(e) for e in expected)[:8])
+    return f"unexpected {bad!r}", col, (f"expected one of: {shown}" if shown else "")
+
+
+_NICE = {
+    "LPAR": "'('",
+    "RPAR": "')'",
+    "LSQB": "'['",
+    "RSQB": "']'",
+    "LESSTHAN": "'<'",
+    "MORETHAN": "'>'",
+    "COMMA": "','",
+    "QMARK": "'?'",
+    "PLUS": "'+'",
+    "BANG": "'!'",
+}
+
+
+def _nice(name: str) -> str:
+    return _NICE.get(name, name.lower())
+
+
+def _parse_text(text: str, start: str, where: Location) -> Any:
+    """Parse one line's content; raise GrammarSyntaxError located at ``where``."""
+    try:
+        tree = _lark().parse(text, start=start)
+        return _Build(text, where).transform(tree)
+    except lark.exceptions.UnexpectedInput as exc:
+        message, col, hint = _explain(exc, text, start)
+    except lark.exceptions.VisitError as exc:
+        inner = exc.orig_exc
+        if not isinstance(inner, _LineProblem):
+            raise
+        message, col, hint = inner.message, inner.column, inner.hint or ""
+    raise GrammarSyntaxError(
+        message,
+        file=where.file,
+        line=where.line,
+        column=where.column + col - 1,
+        text=where.text,
+        hint=hint or None,
+    )
+
+
+def parse_label(text: str) -> Label:
+    """One label in DyLan notation (``?ty(e)``, ``<\\/0>Ex.x``, ``(ty(t) || ty(e>t))``)."""
+    return _parse_text(text, "label", Location("<string>", 1, 1, text))  # type: ignore[no-any-return]
+
+
+def parse_action(text: str) -> Action:
+    """One atomic action (``put(ty(e))``, ``go(/\\1)``); macro calls are not allowed."""
+    value = _parse_text(text, "action", Location("<string>", 1, 1, text))
+    if isinstance(value, _MacroRef):
+        raise GrammarError(
+            f"unknown action '{value.name}'", file="<string>", line=1, column=1, text=text,
+            hint=_ACTION_HINT,
+        )
+    return value  # type: ignore[no-any-return]
+
+
+def parse_actions(text: str, file: str = "<string>") -> tuple[Action, ...]:
+    """An action text (one or more IF/THEN/ELSE blocks, as in a lexical action body).
+
+    No macros are known here; a macro call is an error.
+    """
+    reader = _Reader(Path("."), file_prefix="")
+    lines = [
+        _Line(i, len(raw) - len(raw.lstrip()) + 1, raw.strip(), raw)
+        for i, raw in enumerate(text.splitlines(), start=1)
+        if raw.strip()
+    ]
+    actions = reader.lexical_body(lines, file, None)
+    if reader.errors:
+        if len(reader.errors) == 1:
+            raise reader.errors[0]
+        raise GrammarErrors(reader.errors)
+    return actions
+
+
+# --------------------------------------------------------------------------- file reading
+
+
+@attrs.frozen
+class _Line:
+    """One non-comment line: number, 1-based column of ``text`` in ``raw``, text, raw line."""
+
+    number: int
+    column: int
+    text: str
+    raw: str
+
+    def at(self, file: str, offset: int = 0) -> Location:
+        return Location(file, self.number, self.column + offset, self.raw)
+
+    def with_text(self, text: str, offset: int) -> _Line:
+        return _Line(self.number, self.column + offset, text, self.raw)
+
+
+_BEGIN, _END, _LINE = "//*", "*//", "//"
+_INLINE_BLOCK = re.compile(re.escape(_BEGIN) + ".*?" + re.escape(_END))
+
+
+def _blank(s: str) -> str:
+    return " " * len(s)
+
+
+def _read_lines(
+    path: Path, errors: list[GrammarError], comments: list[str] | None = None
+) -> list[_Line | None]:
+    """DyLan's line reading: None for an empty line (ends a block), comment lines dropped.
+
+    Comment text is blanked with spaces (columns stay right); the text is stripped. The
+    comment text itself is appended to ``comments`` when given.
+    """
+    keep = comments if comments is not None else []
+    out: list[_Line | None] = []
+    try:
+        content = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        errors.append(GrammarError(f"not UTF-8 text: {exc.reason}", file=str(path)))
+        return out
+    commented = False
+    opened_at: tuple[int, int, str] | None = None
+    for number, raw in enumerate(content.splitlines(), start=1):
+        raw = raw.rstrip("\r")
+        if not raw.strip():
+            if not commented:
+                out.append(None)
+            continue
+        line = _INLINE_BLOCK.sub(lambda m: _blank(m.group(0)), raw)
+        if commented:
+            end = line.find(_END)
+            if end < 0:
+                keep.append(raw)
+                continue
+            keep.append(line[:end])
+            commented = False
+            opened_at = None
+            line = _blank(line[: end + len(_END)]) + line[end + len(_END) :]
+        begin = line.find(_BEGIN)
+        if begin >= 0:
+            commented = True
+            opened_at = (number, begin + 1, raw)
+            keep.append(line[begin + len(_BEGIN) :])
+            line = line[:begin]
+        cut = line.find(_LINE)
+        if cut >= 0:
+            keep.append(line[cut + len(_LINE) :])
+            line = line[:cut]
+        if not line.strip():
+            continue  # a comment-only line: skipped, does not end a block
+        col = len(line) - len(line.lstrip()) + 1
+        out.append(_Line(number, col, line.strip(), raw))
+    if commented and opened_at is not None:
+        n, c, raw = opened_at
+        errors.append(
+            GrammarSyntaxError(
+                "block comment '//*' is never closed with '*//'",
+                file=str(path),
+                line=n,
+                column=c,
+                text=raw,
+            )
+        )
+    return out
+
+
+def _blocks(lines: list[_Line | None]) -> Iterator[list[_Line]]:
+    """Blocks of lines separated by empty lines (DyLan: an empty line ends an entry)."""
+    block: list[_Line] = []
+    for ln in lines:
+        if ln is None:
+            if block:
+                yield block
+                block = []
+        else:
+            block.append(ln)
+    if block:
+        yield block
+
+
+_KEYWORD = re.compile(r"(IF|THEN|ELSE)(?![A-Za-z0-9_\-])\s*")
+_TEMPLATE_HEAD = re.compile(r"(.+?)\((.+)\)")
+
+
+def _keyword(text: str) -> tuple[str | None, str, int]:
+    """Leading IF/THEN/ELSE keyword, the rest, and the rest's offset in ``text``."""
+    m = _KEYWORD.match(text)
+    if not m:
+        return None, text, 0
+    return m.group(1), text[m.end() :], m.end()
+
+
+def _starts_if(text: str) -> bool:
+    return _keyword(text)[0] == "IF"
+
+
+def _has_else(text: str) -> bool:
+    return _keyword(text)[0] == "ELSE"
+
+
+def _has_if(text: str) -> bool:
+    kw, rest, _ = _keyword(text)
+    return kw == "IF" or (kw is not None and _keyword(rest)[0] == "IF")
+
+
+class _Reader:
+    """State while reading one folder: macros, a parse cache, and every problem found."""
+
+    def __init__(self, folder: Path, file_prefix: str | None = None) -> None:
+        self.folder = folder
+        self.errors: list[GrammarError] = []
+        self._seen: set[tuple[str, int, int, str]] = set()
+        self.macros: dict[str, LexicalMacro] = {}
+        self._cache: dict[tuple[str, str], Any] = {}
+        self._expanding: list[str] = []
+        self.prefix = file_prefix
+        self.disabled: set[str] = set()
+        self.warnings: list[GrammarError] = []
+
+    def file(self, name: str) -> str:
+        return str(self.folder / name) if self.prefix is None else name
+
+    def problem(self, err: GrammarError) -> None:
+        key = (err.file, err.line, err.column, err.message)
+        if key not in self._seen:
+            self._seen.add(key)
+            self.errors.append(err)
+
+    def warn(self, message: str, ln: _Line, file: str, offset: int = 0,
+             note: str | None = None) -> None:
+        self.warnings.append(
+            GrammarError(
+                message, file=file, line=ln.number, column=ln.column + offset, text=ln.raw,
+                note=note, severity="warning",
+            )
+        )
+
+    def error(
+        self, message: str, ln: _Line, file: str, offset: int = 0, hint: str | None = None,
+        note: str | None = None,
+    ) -> None:
+        self.problem(
+            GrammarError(
+                message, file=file, line=ln.number, column=ln.column + offset, text=ln.raw,
+                hint=hint, note=note,
+            )
+        )
+
+    # ---- one line
+
+    def parse(self, start: str, ln: _Line, file: str, note: str | None) -> Any:
+        key = (start, ln.text)
+        if key in self._cache:
+            return self._cache[key]
+        try:
+            value = _parse_text(ln.text, start, ln.at(file))
+        except GrammarError as err:
+            if note:
+                err = GrammarSyntaxError(
+                    err.message, file=err.file, line=err.line, column=err.column,
+                    text=err.text, hint=err.hint, note=note,
+                )
+            self.problem(err)
+            value = None
+        self._cache[key] = value
+        return value
+
+    def action(self, ln: _Line, file: str, note: str | None) -> Action | None:
+        value = self.parse("action", ln, file, note)
+        if isinstance(value, _MacroRef):
+            return self.expand(value, ln, file, note)
+        return value  # type: ignore[no-any-return]
+
+    def label(self, ln: _Line, file: str, note: str | None) -> Label | None:
+        return self.parse("label", ln, file, note)  # type: ignore[no-any-return]
+
+    # ---- macros
+
+    def expand(self, ref: _MacroRef, ln: _Line, file: str, note: str | None) -> Action | None:
+        text = ln.text.strip()
+        macro = self.macros.get(text)
+        args: tuple[str, ...] = ()
+        if macro is None or macro.parameters:
+            macro = self.macros.get(ref.name)
+            if macro is None or not macro.parameters:
+                self.error(
+                    f"unknown action or macro '{text}'", ln, file,
+                    hint=_ACTION_HINT, note=note,
+                )
+                return None
+            args = tuple((ref.args or "").split(","))
+            if ref.args is None or len(args) < len(macro.parameters):
+                self.error(
+                    f"macro '{macro.name}' takes {len(macro.parameters)} argument(s) "
+                    f"({','.join(macro.parameters)}), given {0 if ref.args is None else len(args)}",
+                    ln, file, note=note,
+                )
+                return None
+            if len(args) > len(macro.parameters):
+                self.error(
+                    f"macro '{macro.name}' takes {len(macro.parameters)} argument(s) "
+                    f"({','.join(macro.parameters)}), given {len(args)}",
+                    ln, file, note=note,
+                )
+                return None
+        if macro.name in self._expanding:
+            self.error(f"macro '{macro.name}' calls itself", ln, file, note=note)
+            return None
+        self._expanding.append(macro.name)
+        try:
+            mfile = self.file(LEXICAL_MACROS_FILE)
+            where = f"in macro '{macro.name}' called at {file}:{ln.number}"
+            body: list[Action] = []
+            ok = True
+            for mln in _instantiate(macro.lines, macro.parameters, args):
+                if _keyword(mln.text)[0] is not None:
+                    self.error(
+                        "IF/THEN/ELSE cannot be used in a macro (each macro line is one action)",
+                        mln, mfile, note=where,
+                    )
+                    ok = False
+                    continue
+                a = self.action(mln, mfile, where)
+                if a is None:
+                    ok = False
+                else:
+                    body.append(a)
+        finally:
+            self._expanding.pop()
+        if not ok:
+            return None
+        return MacroCall(
+            macro.name if macro.parameters else macro.name.split("(")[0],
+            args if macro.parameters else _call_args(macro.name),
+            tuple(body),
+            location=ln.at(file),
+        )
+
+    def read_macros(self) -> tuple[LexicalMacro, ...]:
+        path = self.folder / LEXICAL_MACROS_FILE
+        if not path.exists():
+            return ()
+        file = self.file(LEXICAL_MACROS_FILE)
+        out: list[LexicalMacro] = []
+        for block in _blocks(_read_lines(path, self.errors)):
+            head, body = block[0], block[1:]
+            m = re.fullmatch(r"([^()]+?)(\((.*)\))?", head.text)
+            if not m:
+                self.error(f"bad macro head '{head.text}'", head, file,
+                           hint="a macro starts with name or name(PARAM,...)")
+                continue
+            params: tuple[str, ...] = ()
+            if m.group(3):
+                parts = m.group(3).split(",")
+                metas = [p for p in parts if re.fullmatch(r"[A-Z]+", p)]
+                if metas and len(metas) != len(parts):
+                    self.error(
+                        "cannot mix placeholders and values in a macro head", head, file,
+                        hint="DyLan allows name(A,B) (placeholders) or name(value) (a fixed call)",
+                    )
+                    continue
+                if metas:
+                    params = tuple(parts)
+            name = m.group(1).strip() if params else head.text.strip()
+            if not body:
+                self.error(f"macro '{name}' has no body", head, file)
+                continue
+            if name in self.macros:
+                self.error(f"macro '{name}' is defined twice", head, file,
+                           note=f"first defined at {self.macros[name].location}")
+                continue
+            lines = tuple((ln.at(file), ln.text) for ln in body)
+            macro = LexicalMacro(name, params, lines, location=head.at(file))
+            self.macros[name] = macro
+            out.append(macro)
+        return tuple(out)
+
+    # ---- IF/THEN/ELSE structure (DyLan's line algorithm)
+
+    def ite(self, lines: list[_Line], file: str, note: str | None) -> IfThenElse | None:
+        conds: list[Label] = []
+        then: list[Action] = []
+        orelse: list[Action] = []
+        mode = "IF"
+        ok = True
+        i = 0
+        first = lines[0]
+        while i < len(lines):
+            ln = lines[i]
+            kw, rest, off = _keyword(ln.text)
+            if kw == "THEN":
+                if mode == "IF":
+                    mode = "THEN"
+                elif mode == "ELSE":
+                    self.error("THEN after ELSE", ln, file, note=note,
+                               hint="a nested IF goes after THEN or ELSE on the same line")
+                    ok = False
+            elif kw == "ELSE":
+                if mode == "THEN":
+                    mode = "ELSE"
+                elif mode == "IF":
+                    self.error("ELSE before THEN", ln, file, note=note)
+                    ok = False
+            elif kw == "IF" and mode == "IF" and i > 0:
+                self.error("IF inside the conditions of an IF", ln, file, note=note)
+                ok = False
+            body_text, body_off = (ln.text, 0) if kw == "IF" else (rest, off)
+            if kw is not None and not body_text.strip():
+                self.error(f"nothing after {kw}", ln, file, offset=len(ln.text), note=note,
+                           hint=f"write the first {'condition' if kw == 'IF' else 'action'} "
+                           f"on the {kw} line")
+                ok = False
+                i += 1
+                continue
+            if mode == "IF":
+                if kw == "IF":
+                    body_text, body_off = rest, off
+                label = self.label(ln.with_text(body_text, body_off), file, note)
+                if label is None:
+                    ok = False
+                else:
+                    conds.append(label)
+                i += 1
+                continue
+            target = then if mode == "THEN" else orelse
+            if _starts_if(body_text):
+                j = _end_of_nested(lines, i)
+                sub = [ln.with_text(body_text, body_off)] + lines[i + 1 : j]
+                nested = self.ite(sub, file, note)
+                if nested is None:
+                    ok = False
+                else:
+                    target.append(nested)
+                i = j
+                continue
+            a = self.action(ln.with_text(body_text, body_off), file, note)
+            if a is None:
+                ok = False
+            else:
+                target.append(a)
+            i += 1
+        if mode == "IF":
+            self.error("IF without THEN", first, file, note=note)
+            return None
+        if not ok:
+            return None
+        return IfThenElse(tuple(conds), tuple(then), tuple(orelse), location=first.at(file))
+
+    def lexical_body(
+        self, lines: list[_Line], file: str, note: str | None
+    ) -> tuple[Action, ...]:
+        """A lexical action: one IF/THEN/ELSE per line starting with IF (DyLan)."""
+        if not lines:
+            return ()
+        starts = [i for i, ln in enumerate(lines) if _starts_if(ln.text)]
+        if not starts or starts[0] != 0:
+            self.error("a lexical action must start with IF", lines[0], file, note=note)
+            return ()
+        out: list[Action] = []
+        bounds = starts + [len(lines)]
+        for a, b in zip(bounds, bounds[1:]):
+            ite = self.ite(lines[a:b], file, note)
+            if ite is not None:
+                out.append(ite)
+        return tuple(out)
+
+    def computational_body(
+        self, lines: list[_Line], file: str, note: str | None
+    ) -> tuple[Action, ...]:
+        """A computational action: one atomic action, or one IF/THEN/ELSE over all lines."""
+        if len(lines) == 1 and not _starts_if(lines[0].text):
+            a = self.action(lines[0], file, note)
+            return () if a is None else (a,)
+        if not _starts_if(lines[0].text):
+            self.error("a computational action must start with IF", lines[0], file, note=note)
+            return ()
+        ite = self.ite(lines, file, note)
+        return () if ite is None else (ite,)
+
+    # ---- files
+
+    def read_templates(self) -> dict[str, LexicalTemplate]:
+        file = self.file(LEXICAL_ACTIONS_FILE)
+        path = self.folder / LEXICAL_ACTIONS_FILE
+        out: dict[str, LexicalTemplate] = {}
+        if not path.exists():
+            self.problem(GrammarError(f"missing file {LEXICAL_ACTIONS_FILE}", file=file))
+            return out
+        comments: list[str] = []
+        lines = _read_lines(path, self.errors, comments)
+        for c in comments:
+            m = re.match(r"[\s/*]*([A-Za-z_][\w\-]*)\(", c)
+            if m:
+                self.disabled.add(m.group(1))
+        for block in _blocks(lines):
+            head, body = block[0], block[1:]
+            m = _TEMPLATE_HEAD.fullmatch(head.text.rstrip())
+            if not m:
+                self.error(f"bad lexical action head '{head.text}'", head, file,
+                           hint="a lexical action starts with name(PLACEHOLDER,...)")
+                continue
+            name = m.group(1)
+            star = name.startswith("*")
+            if star:
+                name = name[1:]
+            params = tuple(m.group(2).split(","))
+            if not body:
+                self.error(f"lexical action '{name}' has no body", head, file)
+                continue
+            if name in out:
+                self.error(f"lexical action '{name}' is defined twice", head, file,
+                           note=f"first defined at {out[name].location}")
+                continue
+            lines = tuple((ln.at(file), ln.text) for ln in body)
+            out[name] = LexicalTemplate(
+                name, params, lines, left_adjustment=not star, location=head.at(file)
+            )
+        return out
+
+    def read_lexicon(
+        self, templates: dict[str, LexicalTemplate]
+    ) -> tuple[tuple[LexiconEntry, ...], tuple[LexicalAction, ...]]:
+        file = self.file(LEXICON_FILE)
+        path = self.folder / LEXICON_FILE
+        entries: list[LexiconEntry] = []
+        actions: list[LexicalAction] = []
+        if not path.exists():
+            self.problem(GrammarError(f"missing file {LEXICON_FILE}", file=file))
+            return (), ()
+        afile = self.file(LEXICAL_ACTIONS_FILE)
+        seen: dict[tuple[str, str, tuple[str, ...]], LexiconEntry] = {}
+        for ln in _read_lines(path, self.errors):
+            if ln is None:
+                continue
+            fields = ln.text.split()
+            if len(fields) < 2:
+                self.error("a lexicon line is 'word action-name argument...'", ln, file,
+                           offset=len(ln.text))
+                continue
+            word, template_name, args = fields[0], fields[1], tuple(fields[2:])
+            tcol = ln.text.index(template_name, len(word))
+            entry = LexiconEntry(word, template_name, args, location=ln.at(file))
+            template = templates.get(template_name)
+            if template is None and template_name in self.disabled:
+                self.warn(
+                    f"'{word}' left out: lexical action '{template_name}' is commented out "
+                    f"in {LEXICAL_ACTIONS_FILE}", ln, file, offset=tcol,
+                )
+                continue
+            if template is None:
+                close = [n for n in templates if n.lower() == template_name.lower()]
+                self.warn(
+                    f"'{word}' left out: no lexical action '{template_name}' in "
+                    f"{LEXICAL_ACTIONS_FILE} (DyLan skips such lines)", ln, file, offset=tcol,
+                    note=f"did you mean '{close[0]}'?" if close else None,
+                )
+                continue
+            if len(args) > len(template.parameters):
+                self.error(
+                    f"'{template_name}' takes {len(template.parameters)} argument(s) "
+                    f"({','.join(template.parameters)}), given {len(args)}",
+                    ln, file, offset=tcol,
+                )
+                continue
+            key = (word, template_name, args)
+            if key in seen:
+                self.warn(f"duplicate lexicon line for '{word}' (read once)", ln, file,
+                          note=f"first at {seen[key].location}")
+                continue
+            seen[key] = entry
+            entries.append(entry)
+            note = f"instantiated for '{word}' ({file}:{ln.number})"
+            body_lines = _instantiate(template.lines, template.parameters, args)
+            n_errors = len(self.errors)
+            body = self.lexical_body(body_lines, afile, note)
+            if len(self.errors) > n_errors or not body:
+                continue
+            actions.append(
+                LexicalAction(
+                    word, template_name, args, body,
+                    left_adjustment=template.left_adjustment,
+                    location=template.location, entry_location=ln.at(file),
+                )
+            )
+        return tuple(entries), tuple(actions)
+
+    def read_computational(self, name: str, required: bool) -> tuple[ComputationalAction, ...]:
+        file = self.file(name)
+        path = self.folder / name
+        if not path.exists():
+            if required:
+                self.problem(GrammarError(f"missing file {name}", file=file))
+            return ()
+        out: list[ComputationalAction] = []
+        names: dict[str, ComputationalAction] = {}
+        for block in _blocks(_read_lines(path, self.errors)):
+            head, body = block[0], block[1:]
+            text = head.text
+            optional = not text.startswith("*")
+            text = text if optional else text[1:]
+            exhaustive = text.startswith("+")
+            text = text[1:] if exhaustive else text
+            if not re.fullmatch(r"[A-Za-z0-9_\-*]+", text):
+                self.error(f"bad computational action name '{head.text}'", head, file,
+                           hint="a computational action starts with its name, optionally "
+                           "prefixed by * (non-optional) and/or + (exhaustive)")
+                continue
+            if not body:
+                self.error(f"computational action '{text}' has no body", head, file)
+                continue
+            if text in names:
+                self.error(f"computational action '{text}' is defined twice", head, file,
+                           note=f"first defined at {names[text].location}")
+                continue
+            n_errors = len(self.errors)
+            actions = self.computational_body(body, file, None)
+            if len(self.errors) > n_errors or not actions:
+                continue
+            ca = ComputationalAction(text, actions, optional, exhaustive, location=head.at(file))
+            names[text] = ca
+            out.append(ca)
+        return tuple(out)
+
+
+def _end_of_nested(lines: list[_Line], i: int) -> int:
+    """Index after the nested IF starting at line ``i`` (DyLan's ELSE/IF counting)."""
+    level = 1
+    j = i + 1
+    while j < len(lines):
+        text = lines[j].text
+        if _has_else(text):
+            level -= 1
+        if level < 0:
+            break
+        if _has_if(text):
+            level += 1
+        j += 1
+    return j
+
+
+def _instantiate(
+    lines: tuple[tuple[Location, str], ...], params: tuple[str, ...], args: tuple[str, ...]
+) -> list[_Line]:
+    """DyLan's placeholder substitution (in order, only for the arguments given) as lines."""
+    pairs = [(p, a) for p, a in zip(params, args) if p]
+    out = []
+    for where, orig in lines:
+        text = orig
+        for p, a in pairs:
+            text = text.replace(p, a)
+        raw = where.text if text == orig else _resubstituted(where.text, orig, text)
+        out.append(_Line(where.line, where.column, text, raw))
+    return out
+
+
+def _resubstituted(raw: str, orig: str, new: str) -> str:
+    """The raw line with its content replaced by the substituted content (for carets)."""
+    at = raw.find(orig)
+    return raw if at < 0 else raw[:at] + new + raw[at + len(orig) :]
+
+
+def _call_args(key: str) -> tuple[str, ...]:
+    m = re.fullmatch(r"[^()]+\((.*)\)", key)
+    return tuple(m.group(1).split(",")) if m else ()
+
+
+def _check_formulas(grammar: Grammar, reader: _Reader) -> None:
+    """Parse every TTR formula once with ``ttr.parse`` (when it exists)."""
+    try:
+        import ttr.parse  # noqa: F401
+    except ImportError:
+        return
+    done: set[str] = set()
+
+    def visit(actions: tuple[Action, ...]) -> None:
+        for a in walk_actions(actions):
+            for f in _formulas_of(a):
+                if f.text in done:
+                    continue
+                done.add(f.text)
+                try:
+                    f.value()
+                except GrammarError as err:
+                    reader.problem(err)
+
+    for la in grammar.lexical_actions:
+        visit(la.body)
+    for ca in grammar.computational_actions + grammar.speech_act_rules:
+        visit(ca.body)
+
+
+def _formulas_of(a: Action) -> Iterator[TTRFormula]:
+    labels: list[Label] = []
+    match a:
+        case IfThenElse(conditions=conds):
+            labels.extend(conds)
+        case Put(label) | Delete(label) | FreshPut(label) | GoFirst(label):
+            labels.append(label)
+        case TTRPut(f) | Conjoin(f):
+            if isinstance(f, TTRFormula):
+                yield f
+        case _:
+            pass
+    for label in labels:
+        for sub in walk_labels(label):
+            for f in _label_formulas(sub):
+                if isinstance(f, TTRFormula):
+                    yield f
+
+
+def _label_formulas(label: Label) -> Iterator[Any]:
+    match label:
+        case FormulaLabel(f):
+            yield f
+        case SpeakerLabel(f) | PrevSpeakerLabel(f) | AddresseeLabel(f) | AssertionLabel(f):
+            yield f
+        case SubtypeLabel(left, right) | FormulaEqualityLabel(left, right):
+            yield left
+            yield right
+        case _:
+            pass
+
+
+# --------------------------------------------------------------------------- entry points
+
+
+def read_grammar(
+    folder: str | Path, *, check_formulas: bool = True
+) -> tuple[Grammar, list[GrammarError]]:
+    """Read a grammar folder; return the grammar and every problem found (maybe none).
+
+    Entries with problems are left out of the returned grammar; the list says which.
+    """
+    root = Path(folder)
+    reader = _Reader(root)
+    if not root.is_dir():
+        err = GrammarError(f"not a grammar folder: {root}", file=str(root))
+        return Grammar(root.name, (), ()), [err]
+    macros = reader.read_macros()
+    templates = reader.read_templates()
+    entries, lexical = reader.read_lexicon(templates)
+    computational = reader.read_computational(COMPUTATIONAL_ACTIONS_FILE, required=True)
+    speech_acts = reader.read_computational(SPEECH_ACT_FILE, required=False)
+    grammar = Grammar(
+        root.name,
+        lexical,
+        computational,
+        templates=tuple(templates.values()),
+        macros=macros,
+        entries=entries,
+        speech_act_rules=speech_acts,
+    )
+    if check_formulas:
+        _check_formulas(grammar, reader)
+    grammar = attrs.evolve(grammar, warnings=tuple(reader.warnings))
+    return grammar, reader.errors
+
+
+def load_grammar(folder: str | Path, *, check_formulas: bool = True) -> Grammar:
+    """Read a DyLan grammar folder; raise :class:`GrammarErrors` listing every problem.
+
+    >>> import os
+    >>> g = load_grammar(os.devnull)
+    Traceback (most recent call last):
+    ...
+    ds_grammar.errors.GrammarErrors: /dev/null: not a grammar folder: /dev/null
+    """
+    grammar, errors = read_grammar(folder, check_formulas=check_formulas)
+    if errors:
+        raise GrammarErrors(errors)
+    return grammar
+
+
+def timed_load(folder: str | Path) -> tuple[Grammar, float]:
+    """``load_grammar`` and the wall time it took, in milliseconds."""
+    t0 = time.perf_counter()
+    g = load_grammar(folder)
+    return g, (time.perf_counter() - t0) * 1000.0
+

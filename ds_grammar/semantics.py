@@ -1,0 +1,168 @@
+"""The maximal semantics of a (partial) DS tree, as DyLan reports it after every word.
+
+Following DyLan's ``Tree.getMaximalSemantics``:
+
+1. unfixed nodes (``*``) are merged, where possible, with the first fixed node without
+   daughters whose type they match;
+2. every daughterless node with a type or type requirement but no formula gets an
+   underspecified formula for its type (``e``: ``[x:e|head==x:e]``, ``e>t``: an event with
+   its subject, ``t``: ``[e1:es|head==e1:es]``...), with fresh labels;
+3. bottom-up: a node with both daughters is the functor beta-reduced with the argument,
+   conjoined with its unfixed daughters (minus their heads) and its LINKed tree; a ``+Q``
+   node adds ``question(head)``, a ``+neg`` node ``not(head)``.
+
+>>> from ds_grammar.tree import Tree
+>>> from ds_grammar.labels import parse_label
+>>> print(maximal_semantics(Tree.axiom(parse_label("?ty(t)"))))
+[e1 : es|head==e1 : es]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from ds_grammar import labels as L
+from ds_grammar.tree import Node, Tree
+from ds_grammar.ttr_ops import beta_reduce, conjoin, freshen, parse_formula, remove_head
+from ttr.types import JoinType, Lambda, RecordType, Type
+
+__all__ = ["maximal_semantics", "UNDERSPECIFIED"]
+
+_P = parse_formula
+
+UNDERSPECIFIED: dict[str, Type] = {
+    "e": _P("[x:e|head==x:e]"),
+    "es": _P("[e1:es|head==e1:es]"),
+    "cn": _P("[x:e|head==x:e]"),
+    "t": _P("[e1:es|head==e1:es]"),
+    "e>(es>cn)": _P("R2^R1^(R1 ++ (R2 ++ [head==R1.head:es]))"),
+    "es>cn": _P("R1^(R1 ++ [head==R1.head:es])"),
+    "e>cn": _P("R1^(R1 ++ [head==R1.head:e])"),
+    "e>t": _P("R1^(R1 ++ [e1:es|head==e1:es|p==subj(e1, R1.head):t])"),
+    "e>(e>t)": _P("R2^R1^(R1 ++ (R2 ++ [head:es]))"),
+    "es>(e>(e>t))": _P("R3^R2^R1^(R1 ++ (R2 ++ (R3 ++ [head:es])))"),
+    "e>(e>(e>t))": _P("R3^R2^R1^(R1 ++ (R2 ++ (R3 ++ [head:es])))"),
+    "cn>e": _P("R1^[r:R1|x:e|head==x:e]"),
+    "cn>es": _P("R1^[r:R1|e1:es|head==e1:es]"),
+}
+
+_QUESTION = _P("[p==question(head):t]")
+_NEGATED = _P("[p==not(head):t]")
+_IMAGINARY_E = _P("[x:e|head==x:e]")
+_Q = L.Feature("+Q")
+_NEG = L.Feature("+neg")
+
+
+def _formula(node: Node) -> Any:
+    for x in node.labels:
+        if isinstance(x, L.Fo):
+            return x.formula
+    return None
+
+
+def _type(node: Node) -> L.DSType | None:
+    req = None
+    ty = None
+    for x in node.labels:
+        if isinstance(x, L.Req) and isinstance(x.label, L.Ty):
+            req = x.label.type
+        elif isinstance(x, L.Ty):
+            ty = x.type
+    return req if req is not None else ty
+
+
+def _fixed_daughters(nodes: dict[str, Node], addr: str) -> int:
+    return (addr + "0" in nodes) + (addr + "1" in nodes)
+
+
+def _unifiable(point: Node, unfixed: Node) -> bool:
+    a, b = _type(point), _type(unfixed)
+    if a is None or b is None:
+        return False
+    return a == b
+
+
+def _merge_unfixed(nodes: dict[str, Node]) -> dict[str, Node]:
+    for u in sorted(a for a in nodes if a.endswith("*")):
+        if u not in nodes:
+            continue
+        un = nodes[u]
+        for a in sorted(nodes):
+            if a.startswith(u) or "*" in a[-1:] or a.endswith("U"):
+                continue
+            if not (a.endswith("*") or a.endswith("U")) and _fixed_daughters(nodes, a) == 0 and _unifiable(nodes[a], un):
+                point = nodes[a]
+                pf, uf = _formula(point), _formula(un)
+                labels = set(point.labels) | set(un.labels)
+                if pf is not None and uf is not None:
+                    labels.discard(L.Fo(pf))
+                nodes[a] = Node(a, frozenset(labels))
+                del nodes[u]
+                for d in sorted(x for x in list(nodes) if x.startswith(u) and x != u):
+                    n = nodes.pop(d)
+                    new = a + d[len(u):]
+                    nodes[new] = Node(new, n.labels)
+                break
+    return nodes
+
+
+def _add_underspecified(nodes: dict[str, Node], fresh: Callable[[str], str]) -> None:
+    for a in sorted(nodes):
+        n = nodes[a]
+        if _fixed_daughters(nodes, a):
+            continue
+        t = _type(n)
+        if t is None or _formula(n) is not None:
+            continue
+        f = UNDERSPECIFIED.get(str(t))
+        if f is None:
+            continue
+        nodes[a] = Node(a, n.labels | {L.Fo(freshen(f, fresh))})
+
+
+def _sem(nodes: dict[str, Node], addr: str, fresh: Callable[[str], str]) -> Any:
+    root = nodes[addr]
+    nfixed = _fixed_daughters(nodes, addr)
+    if nfixed == 1:
+        raise ValueError(f"node {addr} has only one fixed daughter")
+    unfixed = None
+    for suffix in ("*", "U"):
+        if addr + suffix in nodes:
+            u = _sem(nodes, addr + suffix, fresh)
+            if isinstance(u, Lambda):
+                u = beta_reduce(u, freshen(_IMAGINARY_E, fresh))
+            unfixed = u if unfixed is None else conjoin(unfixed, remove_head(u))
+    f = _formula(root)
+    result: Any = f if f is not None else RecordType(())
+    if nfixed == 2:
+        arg = _sem(nodes, addr + "0", fresh)
+        fn = _sem(nodes, addr + "1", fresh)
+        result = beta_reduce(fn, arg) if isinstance(fn, (Lambda, JoinType)) else conjoin(arg, fn)
+        if unfixed is not None:
+            result = conjoin(result, remove_head(unfixed))
+    elif unfixed is not None:
+        result = conjoin(result, remove_head(unfixed))
+    if addr + "L" in nodes:
+        result = conjoin(result, _sem(nodes, addr + "L", fresh))
+    if _Q in root.labels:
+        result = conjoin(freshen(_QUESTION, fresh), result)
+    if _NEG in root.labels:
+        result = conjoin(freshen(_NEGATED, fresh), result)
+    return result
+
+
+def maximal_semantics(tree: Tree, root: str = "0") -> Type:
+    """The record type (or disjunction of record types) a partial tree stands for."""
+    counter = dict(tree.counters)
+
+    def fresh(r: str) -> str:
+        n = counter.get(r, 0) + 1
+        counter[r] = n
+        return f"{r}{n}"
+
+    nodes = dict(tree.by_address)
+    nodes = _merge_unfixed(nodes)
+    _add_underspecified(nodes, fresh)
+    out = _sem(nodes, root, fresh)
+    return out

@@ -1,0 +1,235 @@
+"""Laws and examples of ``ttr.subtype``: one Hypothesis test per law, named after it."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+from hypothesis import event, given
+from hypothesis import strategies as st
+
+from tests.ttr.strategies import (
+    equivalents_of,
+    record_types,
+    related_pairs,
+    relabellings,
+    relabelled,
+    rename_top_labels,
+    subtypes_of,
+    supertypes_of,
+)
+from ttr.subtype import (
+    RelabellingBudgetExceeded,
+    find_relabelling,
+    is_equivalent,
+    is_subtype,
+    normalise,
+)
+from ttr.types import (
+    BOTTOM,
+    CN,
+    TOP,
+    BasicType,
+    Const,
+    E,
+    FunctionType,
+    JoinType,
+    ListType,
+    MeetType,
+    Path,
+    PType,
+    RecordType,
+    Singleton,
+    T,
+)
+
+R = RecordType.of
+
+
+def man(*args: str) -> PType:
+    return PType("man", tuple(Path.of(a) for a in args))
+
+
+def ptype(pred: str, *args: str) -> PType:
+    return PType(pred, tuple(Path.of(a) for a in args))
+
+
+# ------------------------------------------------------------------------------ laws
+
+
+@given(record_types(max_depth=2))
+def test_reflexivity(a: RecordType) -> None:
+    assert is_subtype(a, a)
+    assert is_subtype(a, a, relabel=True)
+
+
+@given(st.data())
+def test_transitivity(data: st.DataObject) -> None:
+    c = data.draw(record_types())
+    b = data.draw(subtypes_of(c))
+    a = data.draw(st.one_of(subtypes_of(b), equivalents_of(b)))
+    # the antecedent holds by construction; check it, then the law
+    assert is_subtype(a, b) and is_subtype(b, c)
+    assert is_subtype(a, c)
+
+
+@given(related_pairs())
+def test_transitivity_random_middle(pair: tuple[RecordType, RecordType]) -> None:
+    a, b = pair
+    for c in (RecordType.EMPTY, b):
+        if is_subtype(a, b) and is_subtype(b, c):
+            event("antecedent true")
+            assert is_subtype(a, c)
+
+
+@given(st.data())
+def test_antisymmetry(data: st.DataObject) -> None:
+    a = data.draw(record_types(max_depth=2))
+    b = data.draw(st.one_of(equivalents_of(a), supertypes_of(a), subtypes_of(a)))
+    if is_subtype(a, b) and is_subtype(b, a):
+        event("mutual subtypes")
+        assert normalise(a) == normalise(b)
+    else:
+        event("not mutual")
+        assert normalise(a) != normalise(b)
+
+
+@given(record_types())
+def test_antisymmetry_equivalents_are_mutual_subtypes(a: RecordType) -> None:
+    # the equivalence strategy really produces mutual subtypes (so the law above is exercised)
+    assert is_equivalent(a, normalise(a))
+
+
+@given(record_types(max_depth=2))
+def test_bottom_and_top(a: RecordType) -> None:
+    assert is_subtype(BOTTOM, a)
+    assert is_subtype(a, TOP)
+    assert is_subtype(a, RecordType.EMPTY)
+    assert not is_subtype(TOP, a)
+
+
+@given(st.data())
+def test_subtypes_of_are_subtypes(data: st.DataObject) -> None:
+    a = data.draw(record_types(max_depth=2))
+    assert is_subtype(data.draw(subtypes_of(a)), a)
+    assert is_subtype(a, data.draw(supertypes_of(a)))
+
+
+@given(st.data())
+def test_subtyping_modulo_relabelling_invariant_under_relabelling(data: st.DataObject) -> None:
+    a, b = data.draw(related_pairs())
+    b2, mapping = data.draw(relabellings(b))
+    plain = is_subtype(a, b)
+    r1 = is_subtype(a, b, relabel=True)
+    r2 = is_subtype(a, b2, relabel=True)
+    event(f"relabel answer {r1}")
+    assert r1 == r2
+    if plain:
+        assert r1
+    # a found relabelling is a witness: renaming right by it gives a plain subtype
+    sigma = find_relabelling(a, b2)
+    if sigma is not None:
+        assert is_subtype(a, rename_top_labels(b2, sigma))
+
+
+@given(st.data())
+def test_relabelled_supertype_is_found(data: st.DataObject) -> None:
+    a = data.draw(record_types())
+    b = data.draw(relabelled(data.draw(supertypes_of(a))))
+    assert is_subtype(a, b, relabel=True)
+
+
+@given(st.data())
+def test_independent_of_field_order(data: st.DataObject) -> None:
+    a, b = data.draw(related_pairs())
+    b2 = RecordType(tuple(data.draw(st.permutations(b.fields))))
+    a2 = RecordType(tuple(data.draw(st.permutations(a.fields))))
+    assert is_subtype(a, b) == is_subtype(a2, b2)
+
+
+# -------------------------------------------------------------------------- examples
+
+
+def test_fig2_examples() -> None:
+    t1, t2, t3 = BasicType("T1"), BasicType("T2"), BasicType("T3")
+    r1 = R(("l1", t1), ("l2", Singleton(t2, Const("a"))), ("l3", ptype("p", "l2")))
+    r2 = R(("l1", t1), ("l2", t2))
+    r3 = RecordType.EMPTY
+    assert is_subtype(r1, r2) and not is_subtype(r2, r1)
+    assert is_subtype(r1, r3) and is_subtype(r2, r3)
+    assert not is_subtype(r3, r2)
+    _ = t3
+
+
+def test_manifest_chain_resolution() -> None:
+    left = R(
+        ("x", Singleton(E, Const("john"))),
+        ("head", Singleton(E, Path.of("x"))),
+        ("p", man("head")),
+    )
+    assert is_subtype(left, R(("x", E), ("p", man("x"))))
+    assert is_subtype(left, R(("head", E), ("p", PType("man", (Const("john"),)))))
+    assert is_subtype(left, R(("head", Singleton(E, Const("john")))))
+    assert not is_subtype(left, R(("head", Singleton(E, Const("mary")))))
+    # dependent manifest without a constant
+    assert is_subtype(R(("x", E), ("y", Singleton(E, Path.of("x")))), R(("x", Singleton(E, Path.of("y"))), ("y", E)))
+    assert not is_subtype(R(("x", E), ("y", E)), R(("x", Singleton(E, Path.of("y"))), ("y", E)))
+
+
+def test_nested_record_types_and_paths() -> None:
+    inner = R(("x", Singleton(E, Const("o1"))), ("p", ptype("red", "x")))
+    left = R(("r", inner), ("q", ptype("square", "r.x")))
+    assert is_subtype(left, R(("r", R(("x", E))), ("q", ptype("square", "r.x"))))
+    assert is_subtype(left, R(("q", PType("square", (Const("o1"),)))))
+    assert not is_subtype(left, R(("r", R(("y", E)))))
+    # a nested path to an outer label is not captured by a nested label of the other side
+    outer = R(("x", E), ("n", R(("p", ptype("red", "x")))))
+    shadow = R(("x", E), ("n", R(("x", E), ("p", ptype("red", "x")))))
+    assert not is_subtype(shadow, outer)
+
+
+def test_function_list_meet_join() -> None:
+    small, big = R(("x", E), ("y", E)), R(("x", E))
+    assert is_subtype(FunctionType(big, T), FunctionType(small, T))
+    assert not is_subtype(FunctionType(small, T), FunctionType(big, T))
+    assert is_subtype(ListType(small), ListType(big))
+    assert is_subtype(small, MeetType(big, R(("y", E))))
+    assert is_subtype(MeetType(big, R(("y", E))), small)
+    assert is_subtype(JoinType(small, R(("x", E), ("z", CN))), big)
+    assert is_subtype(big, JoinType(E, big))
+    assert not is_subtype(JoinType(E, big), big)
+    assert is_subtype(R(("x", BOTTOM)), R(("z", E)))
+
+
+def test_relabel_fixed_head() -> None:
+    left = R(("head", E), ("x", E), ("p", ptype("red", "x")))
+    right = R(("head", E), ("c", ptype("red", "head")))
+    assert find_relabelling(left, right) is not None
+    assert find_relabelling(left, right, fixed={"head"}) is None
+
+
+def _pigeonhole(n: int) -> tuple[RecordType, RecordType]:
+    """n entities on the right, all red; on the left only n - 1 red entities."""
+    left = [(f"x{i}", E) for i in range(n)]
+    left += [(f"p{i}", ptype("red", f"x{min(i, n - 2)}")) for i in range(n)]
+    right = [(f"y{i}", E) for i in range(n)] + [(f"q{i}", ptype("red", f"y{i}")) for i in range(n)]
+    return R(*left), R(*right)
+
+
+def test_relabel_false_case_is_fast() -> None:
+    left, right = _pigeonhole(8)  # 16 fields on each side
+    start = time.perf_counter()
+    assert not is_subtype(left, right, relabel=True)
+    assert time.perf_counter() - start < 1.0
+
+
+def test_relabel_budget() -> None:
+    # a symmetric problem: solvable, but only after branching
+    n = 6
+    left = R(*[(f"x{i}", E) for i in range(n)], *[(f"p{i}", ptype("red", f"x{i}")) for i in range(n)])
+    right = R(*[(f"y{i}", E) for i in range(n)], *[(f"q{i}", ptype("red", f"y{i}")) for i in range(n)])
+    with pytest.raises(RelabellingBudgetExceeded):
+        find_relabelling(left, right, budget=1)
+    assert find_relabelling(left, right, budget=1, on_budget="none") is None
+    sigma = find_relabelling(left, right)
+    assert sigma is not None and is_subtype(left, rename_top_labels(right, sigma))

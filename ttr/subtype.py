@@ -1,0 +1,933 @@
+"""The TTR subtype relation ``left <= right``, plain and modulo relabelling.
+
+The paper's Fig. 2: ``R1 <= R2`` iff every field ``l : T2`` of ``R2`` has a field
+``l : T1`` in ``R1`` with ``T1 <= T2``; a manifest field is a subtype of its unrestricted
+type, and every record type is a subtype of the empty record type ``R3 = []``.
+
+>>> from ttr.types import *
+>>> T1, T2, T3 = BasicType("T1"), BasicType("T2"), BasicType("T3")
+>>> R1 = RecordType.of(("l1", T1), ("l2", Singleton(T2, Const("a"))),
+...                    ("l3", PType("p", (Path.of("l2"),))))
+>>> R2 = RecordType.of(("l1", T1), ("l2", T2))
+>>> R3 = RecordType.EMPTY
+>>> is_subtype(R1, R2), is_subtype(R2, R1)
+(True, False)
+>>> is_subtype(R1, R3), is_subtype(R2, R3), is_subtype(R3, R3)
+(True, True, True)
+
+With ``T2 <= T2'`` failing (here ``T2'`` is another basic type) ``R1 <= R2'`` fails:
+
+>>> is_subtype(R1, RecordType.of(("l1", T1), ("l2", BasicType("T2'"))))
+False
+
+Dependent fields are compared through manifest chains in the left type's context: with
+``x==john`` and ``head==x`` a record's ``head`` *is* ``john``.
+
+>>> left = RecordType.of(("x", Singleton(E, Const("john"))), ("head", Singleton(E, Path.of("x"))),
+...                      ("p", PType("man", (Path.of("head"),))))
+>>> is_subtype(left, RecordType.of(("x", E), ("p", PType("man", (Path.of("x"),)))))
+True
+>>> is_subtype(left, RecordType.of(("head", Singleton(E, Const("john")))))
+True
+
+Modulo relabelling (``relabel=True``) the labels of ``right`` may be renamed one-to-one:
+
+>>> q = RecordType.of(("y", E), ("c", PType("man", (Path.of("y"),))))
+>>> is_subtype(left, q), is_subtype(left, q, relabel=True)
+(False, True)
+>>> sorted(find_relabelling(left, q).items())
+[('c', 'p'), ('y', 'head')]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from typing import TypeAlias, assert_never
+
+from ttr.errors import TTRError
+from ttr.types import (
+    BOTTOM,
+    Application,
+    Apply,
+    BasicType,
+    Bottom,
+    Const,
+    Field,
+    FunctionType,
+    JoinType,
+    Lambda,
+    ListType,
+    MeetType,
+    MergeType,
+    Path,
+    PType,
+    RecordType,
+    Singleton,
+    Term,
+    Top,
+    Type,
+    Var,
+)
+
+__all__ = [
+    "is_subtype",
+    "is_equivalent",
+    "find_relabelling",
+    "RelabellingBudgetExceeded",
+    "DEFAULT_BUDGET",
+    "normalise",
+]
+
+DEFAULT_BUDGET = 20_000
+"""Search nodes :func:`find_relabelling` may visit before it gives up."""
+
+
+class RelabellingBudgetExceeded(TTRError):
+    """The relabelling search visited more nodes than its budget allowed."""
+
+
+# A canonical term: ("c", name) a constant, ("p", key) a field of the left type at position
+# ``key`` that is not manifest, ("f", labels) a free path, ("a", functor, args) an
+# application, ("x", term, labels) a projection out of a non-path value.
+CTerm: TypeAlias = tuple[object, ...]
+Key: TypeAlias = tuple[str, ...]
+
+_MAX_CHAIN = 64
+
+
+class _Side:
+    """One side's record types by position, and (for the left side) canonical terms.
+
+    A *position* is a tuple of labels from the root; structural steps that are not field
+    access (list element, meet component...) add a marker starting with ``#``, so record
+    types there are opaque scopes. A term at a position is resolved in the innermost
+    enclosing record type that has its first label (lexical scoping).
+    """
+
+    __slots__ = ("records", "cache")
+
+    def __init__(self) -> None:
+        self.records: dict[Key, RecordType] = {}
+        self.cache: dict[tuple[Key, tuple[str, ...]], CTerm] = {}
+
+    def scope_of(self, pos: Key, head: str) -> Key | None:
+        records = self.records
+        for j in range(len(pos), -1, -1):
+            p = pos[:j]
+            r = records.get(p)
+            if r is not None and head in r.index:
+                return p
+        return None
+
+    def canon_path(self, pos: Key, labels: tuple[str, ...], depth: int = 0) -> CTerm:
+        scope = self.scope_of(pos, labels[0])
+        if scope is None:
+            return ("f", labels)
+        return self.walk(scope, labels, depth)
+
+    def walk(self, scope: Key, labels: tuple[str, ...], depth: int = 0) -> CTerm:
+        """Canonical value of ``labels`` read in the record type at ``scope``."""
+        ck = (scope, labels)
+        hit = self.cache.get(ck)
+        if hit is not None:
+            return hit
+        out = self._walk(scope, labels, depth)
+        self.cache[ck] = out
+        return out
+
+    def _walk(self, scope: Key, labels: tuple[str, ...], depth: int) -> CTerm:
+        rt = self.records[scope]
+        head, rest = labels[0], labels[1:]
+        full = scope + (head,)
+        t = rt.index.get(head)
+        if t is None or depth > _MAX_CHAIN:
+            return ("p", scope + labels)
+        if isinstance(t, Singleton):
+            value = self.canon_term(scope, t.value, depth + 1)
+            if not rest:
+                return value
+            if value[0] == "p":
+                target: Key = value[1]  # type: ignore[assignment]
+                return self.follow(target, rest, depth + 1)
+            return ("x", value, rest)
+        if not rest:
+            return ("p", full)
+        if isinstance(t, RecordType):
+            self.records.setdefault(full, t)
+            return self.walk(full, rest, depth + 1)
+        return ("p", scope + labels)
+
+    def follow(self, target: Key, rest: tuple[str, ...], depth: int) -> CTerm:
+        """Canonical value of ``target.rest`` where ``target`` is a field position."""
+        parent = target[:-1]
+        if parent in self.records:
+            t = self.records[parent].index.get(target[-1])
+            if isinstance(t, RecordType):
+                self.records.setdefault(target, t)
+                return self.walk(target, rest, depth)
+        return ("p", target + rest)
+
+    def canon_term(self, pos: Key, term: Term, depth: int = 0) -> CTerm:
+        match term:
+            case Const(name):
+                return ("c", name)
+            case Path(labels):
+                return self.canon_path(pos, labels, depth)
+            case Apply(functor, args):
+                return ("a", functor, tuple(self.canon_term(pos, a, depth) for a in args))
+            case _:
+                assert_never(term)
+
+
+class _Checker:
+    """State of one subtype problem: the two sides, the pairing of right record positions
+    with left ones, the top-level relabelling and the lambda-variable pairing."""
+
+    __slots__ = ("left", "right", "r2l", "sigma", "vars")
+
+    def __init__(self, left: Type, right: Type) -> None:
+        self.left = _Side()
+        self.right = _Side()
+        self.r2l: dict[Key, Key] = {}
+        self.sigma: Mapping[str, str] | None = None
+        self.vars: dict[str, str] = {}
+
+    # ------------------------------------------------------------------------ terms
+
+    def left_term(self, pos: Key, term: Term) -> CTerm:
+        return self.left.canon_term(pos, term)
+
+    def right_term(self, pos: Key, term: Term) -> CTerm:
+        """Translate a right term to the left side and canonicalise it there."""
+        match term:
+            case Const(name):
+                return ("c", name)
+            case Path(labels):
+                scope = self.right.scope_of(pos, labels[0])
+                if scope is None:
+                    return ("f", (self.vars.get(labels[0], labels[0]),) + labels[1:])
+                lscope = self.r2l.get(scope)
+                if lscope is None:
+                    return ("f", labels)
+                if not scope and self.sigma is not None:
+                    labels = (self.sigma.get(labels[0], labels[0]),) + labels[1:]
+                if labels[0] not in self.left.records[lscope].index:
+                    return ("p", lscope + labels)
+                return self.left.walk(lscope, labels)
+            case Apply(functor, args):
+                return ("a", functor, tuple(self.right_term(pos, a) for a in args))
+            case _:
+                assert_never(term)
+
+    # ------------------------------------------------------------------------ types
+
+    def sub(self, t1: Type, p1: Key, t2: Type, p2: Key) -> bool:
+        """``t1 <= t2`` where ``t1`` sits at left position ``p1`` and ``t2`` at ``p2``."""
+        # The easy and symmetric cases first (order matters for completeness: split the
+        # universally quantified sides before the existential ones).
+        if isinstance(t2, Top) or isinstance(t1, Bottom):
+            return True
+        if isinstance(t1, JoinType):
+            return self.sub(t1.left, p1 + ("#l",), t2, p2) and self.sub(
+                t1.right, p1 + ("#r",), t2, p2
+            )
+        if isinstance(t2, MeetType):
+            return self.sub(t1, p1, t2.left, p2 + ("#l",)) and self.sub(
+                t1, p1, t2.right, p2 + ("#r",)
+            )
+        if isinstance(t2, JoinType):
+            if self.sub(t1, p1, t2.left, p2 + ("#l",)) or self.sub(
+                t1, p1, t2.right, p2 + ("#r",)
+            ):
+                return True
+        if isinstance(t1, MeetType):
+            if self.sub(t1.left, p1 + ("#l",), t2, p2) or self.sub(
+                t1.right, p1 + ("#r",), t2, p2
+            ):
+                return True
+            from ttr.meet import meet
+
+            m = meet(t1.left, t1.right)
+            return not isinstance(m, MeetType) and self.sub(m, p1 + ("#m",), t2, p2)
+        if isinstance(t2, JoinType):
+            return False
+        if isinstance(t1, (MergeType, Application)) or isinstance(t2, (MergeType, Application)):
+            e1, e2 = _evaluate(t1), _evaluate(t2)
+            if isinstance(e1, (MergeType, Application)) or isinstance(
+                e2, (MergeType, Application)
+            ):
+                return e1 == e2
+            return self.sub(e1, p1 + ("#e",), e2, p2 + ("#e",))
+        match t2:
+            case BasicType(name):
+                match t1:
+                    case BasicType(name1):
+                        return name1 == name
+                    case Singleton(base, _):
+                        return self.sub(base, p1, t2, p2)
+                    case _:
+                        return False
+            case PType(pred, args):
+                if isinstance(t1, Singleton):
+                    return self.sub(t1.base, p1, t2, p2)
+                if not isinstance(t1, PType) or t1.pred != pred or len(t1.args) != len(args):
+                    return False
+                return all(
+                    self.left_term(p1, a1) == self.right_term(p2, a2)
+                    for a1, a2 in zip(t1.args, args)
+                )
+            case Singleton(base, value):
+                if not isinstance(t1, Singleton):
+                    return False
+                return self.left_term(p1, t1.value) == self.right_term(
+                    p2, value
+                ) and self.sub(t1.base, p1, base, p2)
+            case RecordType():
+                if isinstance(t1, Singleton):
+                    return self.sub(t1.base, p1, t2, p2)
+                if not isinstance(t1, RecordType):
+                    return False
+                return self.records(t1, p1, t2, p2)
+            case FunctionType(dom2, cod2):
+                if isinstance(t1, Singleton):
+                    return self.sub(t1.base, p1, t2, p2)
+                if not isinstance(t1, FunctionType):
+                    return False
+                # contravariant domain: checked as a closed problem the other way round
+                return is_subtype(dom2, t1.domain) and self.sub(
+                    t1.codomain, p1 + ("#c",), cod2, p2 + ("#c",)
+                )
+            case Lambda(var2, dom2, body2):
+                if not isinstance(t1, Lambda):
+                    return False
+                if dom2 is not None and not (t1.domain is None or is_subtype(dom2, t1.domain)):
+                    return False
+                if dom2 is None and t1.domain is not None and not isinstance(t1.domain, Top):
+                    return False
+                saved = self.vars.get(var2)
+                self.vars[var2] = t1.var
+                try:
+                    return self.sub(t1.body, p1 + ("#b",), body2, p2 + ("#b",))
+                finally:
+                    if saved is None:
+                        del self.vars[var2]
+                    else:
+                        self.vars[var2] = saved
+            case Var(name):
+                return isinstance(t1, Var) and t1.name == self.vars.get(name, name)
+            case ListType(elem2):
+                if isinstance(t1, Singleton):
+                    return self.sub(t1.base, p1, t2, p2)
+                return isinstance(t1, ListType) and self.sub(
+                    t1.element, p1 + ("#e",), elem2, p2 + ("#e",)
+                )
+            case Bottom():
+                return _uninhabited(t1)
+            case Top() | MeetType() | JoinType() | MergeType() | Application():  # above
+                raise AssertionError("unreachable")
+            case _:
+                assert_never(t2)
+
+    def records(self, r1: RecordType, p1: Key, r2: RecordType, p2: Key) -> bool:
+        """Fig. 2, label-indexed: every field of ``r2`` has a field in ``r1`` below it."""
+        if len(r2.fields) > len(r1.fields) and not _has_bottom_field(r1):
+            return False
+        self.left.records[p1] = r1
+        self.right.records[p2] = r2
+        self.r2l[p2] = p1
+        if _has_bottom_field(r1):
+            return True
+        index1 = r1.index
+        sigma = self.sigma if not p2 else None
+        for f2 in r2.fields:
+            l1 = f2.label if sigma is None else sigma.get(f2.label, f2.label)
+            t1 = index1.get(l1)
+            if t1 is None or not self.field(p1, l1, t1, p2, f2.label, f2.type):
+                return False
+        return True
+
+    def field(self, p1: Key, l1: str, t1: Type, p2: Key, l2: str, t2: Type) -> bool:
+        """Field ``l1 : t1`` of the left record at ``p1`` below field ``l2 : t2`` at ``p2``.
+
+        A manifest right field ``l2 == v : B`` is met when the left field's canonical value
+        is ``v``'s (through manifest chains: ``[x : e | y==x : e] <= [x==y : e | y : e]``).
+        """
+        if t1 is t2 and not p2 and self.sigma is None and isinstance(t1, BasicType):
+            return True
+        if isinstance(t2, Singleton) and not isinstance(t1, Bottom):
+            base1 = t1.base if isinstance(t1, Singleton) else t1
+            return self.left.walk(p1, (l1,)) == self.right_term(p2, t2.value) and self.sub(
+                base1, p1 + (l1,), t2.base, p2 + (l2,)
+            )
+        return self.sub(t1, p1 + (l1,), t2, p2 + (l2,))
+
+
+def _evaluate(t: Type) -> Type:
+    """Reduce merges (and, when ``ttr.substitute`` is available, beta-redexes)."""
+    from ttr.merge import evaluate_merges
+
+    return evaluate_merges(t)
+
+
+def _has_bottom_field(r: RecordType) -> bool:
+    return any(isinstance(f.type, Bottom) for f in r.fields)
+
+
+def _uninhabited(t: Type) -> bool:
+    """Bottom, or a record type with a field of type Bottom."""
+    return isinstance(t, Bottom) or (isinstance(t, RecordType) and _has_bottom_field(t))
+
+
+def is_subtype(left: Type, right: Type, relabel: bool = False) -> bool:
+    """Is ``left`` a subtype of ``right`` (every witness of ``left`` witnesses ``right``)?
+
+    Record types follow the paper's Fig. 2 (width and depth subtyping, label-indexed, so
+    linear in the number of fields up to manifest chains); a manifest field ``l==a : T`` is
+    below ``l : T``; every record type is below ``[]``. Paths (ptype arguments, manifest
+    values) of both sides are resolved in the *left* type's context and compared by their
+    canonical value: a path is followed through manifest fields (``head==x``, ``x==john``)
+    to a constant or to the first unrestricted field of its chain. A record type with a
+    field of type Bottom is uninhabited and below everything. Function types are
+    contravariant in the domain, lists covariant; lambda abstracts compare bodies up to the
+    renaming of their variable (domains contravariantly); ``MergeType`` nodes are evaluated
+    first (:func:`ttr.merge.evaluate_merges`). A join on the left and a meet on the right
+    are split (both parts must hold), then a join on the right or a meet on the left (one
+    part must hold, or, on the left, the computed meet).
+
+    With ``relabel=True`` and two record types, ``right``'s top-level labels may be renamed
+    one-to-one into ``left``'s (see :func:`find_relabelling`); in any other case
+    ``relabel`` changes nothing.
+
+    Complete for: record types (nested to any depth) whose fields are basic types, ptypes,
+    singletons over those, record types, lists and functions of these, with manifest
+    values that are constants, paths or functor applications compared syntactically after
+    canonicalisation; ``Top``/``Bottom``; joins on the left and meets on the right. It is
+    sound but not complete for a meet on the left whose parts are not record types, and
+    for a join on the right that only distributive reasoning would prove (e.g.
+    ``[a : (A||B)] <= ([a : A] || [a : B])``). Basic types form a flat order (no declared
+    basic subtypes). Dependent function domains are compared as closed types.
+
+    Laws (each with a Hypothesis test of the same name in ``tests/ttr/test_subtype.py``):
+
+    - reflexivity: ``is_subtype(a, a)``;
+    - transitivity: ``a <= b`` and ``b <= c`` imply ``a <= c``;
+    - antisymmetry up to equivalence: ``a <= b`` and ``b <= a`` imply
+      ``normalise(a) == normalise(b)``;
+    - bottom and top: ``Bottom <= a <= Top``, and every record type ``<= []``;
+    - relabel invariance: ``is_subtype(a, b, relabel=True)`` equals
+      ``is_subtype(a, rho(b), relabel=True)`` for any one-to-one relabelling ``rho``, and
+      ``a <= b`` implies ``is_subtype(a, b, relabel=True)``.
+
+    >>> from ttr.types import *
+    >>> is_subtype(RecordType.of(("x", Singleton(E, Const("john")))), RecordType.of(("x", E)))
+    True
+    >>> is_subtype(FunctionType(RecordType.EMPTY, E), FunctionType(RecordType.of(("x", E)), E))
+    True
+    >>> is_subtype(RecordType.of(("x", E)), JoinType(RecordType.of(("x", E)), BOTTOM))
+    True
+    """
+    if relabel and isinstance(left, RecordType) and isinstance(right, RecordType):
+        return find_relabelling(left, right) is not None
+    return _Checker(left, right).sub(left, (), right, ())
+
+
+def is_equivalent(a: Type, b: Type) -> bool:
+    """Mutual subtyping: ``a <= b`` and ``b <= a``.
+
+    >>> from ttr.types import *
+    >>> is_equivalent(RecordType.of(("x", E), ("y", Singleton(E, Path.of("x")))),
+    ...               RecordType.of(("x", Singleton(E, Path.of("y"))), ("y", E)))
+    True
+    """
+    return is_subtype(a, b) and is_subtype(b, a)
+
+
+# ------------------------------------------------------------------------- normal form
+
+
+def normalise(t: Type) -> Type:
+    """A normal form for record types: every manifest value and ptype argument is replaced
+    by its canonical value, and chains of manifest paths point at one representative.
+
+    Within one record type, labels whose canonical values coincide form a class. A class
+    with a constant keeps it as every member's manifest value; otherwise its first member
+    in field order stays unrestricted and the others become ``==`` that member. A record
+    type with a Bottom field normalises to Bottom. Other types are returned with their
+    record-type parts normalised.
+
+    >>> from ttr.types import *
+    >>> print(normalise(RecordType.of(("x", Singleton(E, Const("john"))),
+    ...                               ("y", Singleton(E, Path.of("x"))),
+    ...                               ("p", PType("man", (Path.of("y"),))))))
+    [x==john : e|y==john : e|p==man(john) : t]
+    >>> print(normalise(RecordType.of(("x", Singleton(E, Path.of("y"))), ("y", E))))
+    [x : e|y==x : e]
+    """
+    return _normalise(t, _Side(), (), {})
+
+
+def _term_of(c: CTerm, at: Key, rep: Mapping[Key, Key]) -> Term:
+    tag = c[0]
+    if tag == "c":
+        return Const(c[1])  # type: ignore[arg-type]
+    if tag == "a":
+        return Apply(c[1], tuple(_term_of(a, at, rep) for a in c[2]))  # type: ignore[arg-type, attr-defined]
+    if tag == "f":
+        return Path(c[1])  # type: ignore[arg-type]
+    if tag == "p":
+        key: Key = rep.get(c[1], c[1])  # type: ignore[arg-type, call-overload]
+        # a path relative to the record type at ``at``: drop the common prefix if any
+        for j in range(len(at), -1, -1):
+            if key[:j] == at[:j] and len(key) > j:
+                return Path(key[j:])
+        return Path(key)
+    if tag == "x":
+        base = _term_of(c[1], at, rep)  # type: ignore[arg-type]
+        if isinstance(base, Path):
+            return Path(base.labels + c[2])  # type: ignore[operator]
+        return base
+    raise AssertionError(tag)
+
+
+def _normalise(t: Type, side: _Side, pos: Key, reps: dict[Key, Key]) -> Type:
+    def term(c: CTerm, at: Key) -> Term:
+        return _term_of(c, at, reps)
+
+    match t:
+        case RecordType():
+            if _has_bottom_field(t):
+                return BOTTOM
+            side.records[pos] = t
+            canon = {f.label: side.walk(pos, (f.label,)) for f in t.fields}
+            # representative of each unrestricted class: its least label at this level
+            for label in sorted(canon):
+                c = canon[label]
+                if c[0] == "p" and c[1] not in reps:
+                    reps[c[1]] = pos + (label,)  # type: ignore[index]
+            fields = []
+            for f in t.fields:
+                c = canon[f.label]
+                base = f.type.base if isinstance(f.type, Singleton) else f.type
+                own = pos + (f.label,)
+                nbase = _normalise(base, side, own, reps)
+                if c[0] == "p" and reps.get(c[1]) == own:  # type: ignore[call-overload]
+                    fields.append(Field(f.label, nbase))
+                else:
+                    fields.append(Field(f.label, Singleton(nbase, term(c, pos))))
+            return RecordType(tuple(fields))
+        case PType(pred, args):
+            return PType(pred, tuple(term(side.canon_term(pos, a), pos[:-1]) for a in args))
+        case Singleton(base, value):
+            return Singleton(
+                _normalise(base, side, pos, reps), term(side.canon_term(pos, value), pos[:-1])
+            )
+        case ListType(element):
+            return ListType(_normalise(element, side, pos + ("#e",), reps))
+        case FunctionType(domain, codomain):
+            return FunctionType(normalise(domain), _normalise(codomain, side, pos + ("#c",), reps))
+        case MeetType(left, right):
+            return MeetType(
+                _normalise(left, side, pos + ("#l",), reps),
+                _normalise(right, side, pos + ("#r",), reps),
+            )
+        case JoinType(left, right):
+            return JoinType(
+                _normalise(left, side, pos + ("#l",), reps),
+                _normalise(right, side, pos + ("#r",), reps),
+            )
+        case BasicType() | Lambda() | Var() | MergeType() | Application() | Top() | Bottom():
+            return t
+        case _:
+            assert_never(t)
+
+
+# ------------------------------------------------------------------ relabelling search
+
+
+def find_relabelling(
+    left: RecordType,
+    right: RecordType,
+    *,
+    fixed: Iterable[str] = (),
+    budget: int | None = DEFAULT_BUDGET,
+    on_budget: str = "raise",
+) -> Mapping[str, str] | None:
+    """A one-to-one map ``sigma`` of ``right``'s top-level labels into ``left``'s such that
+    ``left <= sigma(right)``, or ``None`` if there is none.
+
+    Only top-level labels are renamed (labels inside nested record types are attribute
+    names and stay fixed); every path to a renamed label follows it. By default no label is
+    fixed, as in DyLan (``head`` may map to any label); pass ``fixed={"head"}`` to keep
+    some labels as they are. Deterministic: the same inputs give the same mapping; the
+    identity is tried first.
+
+    The search is a constraint-satisfaction search over ``right``'s labels: each gets a
+    domain of ``left`` labels whose field has a compatible signature (constructor, basic
+    type name, predicate and arity, manifest constant); a field with no dependencies is
+    checked outright. A ptype or manifest field implies bindings for the labels it reads
+    (if ``p==red(x)`` goes to ``p'==red(y)`` then ``x`` goes to a label equivalent to
+    ``y``); these are propagated to a fixpoint (arc consistency), injectivity is enforced
+    by a bipartite-matching check (all-different), and the variable with the smallest
+    domain is branched on first. Every complete assignment is verified with the plain
+    checker, so the result is exact whenever the search finishes.
+
+    Complexity: preprocessing is ``O(|left| + |right| * c)`` for ``c`` candidates per
+    field, each propagation round ``O(sum of domain sizes * arity)`` and each matching
+    check ``O(|right| * edges)``. The number of search nodes is exponential in the worst
+    case (the problem contains subgraph isomorphism), so it is capped by ``budget`` nodes:
+    beyond it a :class:`RelabellingBudgetExceeded` is raised (``on_budget="raise"``), or
+    ``None`` is returned (``on_budget="none"``). ``budget=None`` searches without a cap.
+
+    Law (``test_subtyping_modulo_relabelling_invariant_under_relabelling``): the answer
+    does not change when ``right`` is relabelled one-to-one.
+
+    >>> from ttr.types import *
+    >>> scene = RecordType.of(("x1", Singleton(E, Const("o1"))), ("p1", PType("red", (Path.of("x1"),))),
+    ...                       ("x2", Singleton(E, Const("o2"))), ("p2", PType("square", (Path.of("x2"),))))
+    >>> q = RecordType.of(("y", E), ("c", PType("square", (Path.of("y"),))))
+    >>> sorted(find_relabelling(scene, q).items())
+    [('c', 'p2'), ('y', 'x2')]
+    >>> find_relabelling(scene, RecordType.of(("y", E), ("c", PType("blue", (Path.of("y"),))))) is None
+    True
+    """
+    if on_budget not in ("raise", "none"):
+        raise TTRError(f"on_budget must be 'raise' or 'none', not {on_budget!r}")
+    search = _Search(left, right, frozenset(fixed), budget)
+    try:
+        return search.run()
+    except RelabellingBudgetExceeded:
+        if on_budget == "none":
+            return None
+        raise
+
+
+_WILD = ("*",)
+
+
+def _signature(t: Type) -> tuple[object, ...]:
+    """What a field type must share with its counterpart (a necessary condition)."""
+    match t:
+        case BasicType(name):
+            return ("b", name)
+        case PType(pred, args):
+            return ("p", pred, len(args))
+        case Singleton(base, _):
+            return _signature(base)
+        case RecordType():
+            return ("r",)
+        case FunctionType():
+            return ("fn",)
+        case ListType():
+            return ("l",)
+        case Lambda():
+            return ("lam",)
+        case Var(name):
+            return ("v", name)
+        case MeetType() | JoinType() | MergeType() | Application() | Top() | Bottom():
+            return _WILD
+        case _:
+            assert_never(t)
+
+
+def _heads(t: Type | Term, bound: frozenset[str], out: set[str]) -> None:
+    """First labels of paths in ``t`` that are not captured by a nested record type."""
+    match t:
+        case Path(labels):
+            if labels[0] not in bound:
+                out.add(labels[0])
+        case Apply(_, args) | PType(_, args):
+            for a in args:
+                _heads(a, bound, out)
+        case Const() | BasicType() | Var() | Top() | Bottom():
+            pass
+        case Singleton(base, value):
+            _heads(base, bound, out)
+            _heads(value, bound, out)
+        case RecordType():
+            inner = bound | frozenset(t.labels)
+            for f in t.fields:
+                _heads(f.type, inner, out)
+        case (
+            FunctionType(a, b) | MeetType(a, b) | JoinType(a, b) | MergeType(a, b)
+            | Application(a, b)
+        ):
+            _heads(a, bound, out)
+            _heads(b, bound, out)
+        case ListType(a):
+            _heads(a, bound, out)
+        case Lambda(var, domain, body):
+            if domain is not None:
+                _heads(domain, bound, out)
+            _heads(body, bound | {var}, out)
+        case _:
+            assert_never(t)
+
+
+class _Search:
+    """The pruned, bounded search behind :func:`find_relabelling`."""
+
+    def __init__(
+        self, left: RecordType, right: RecordType, fixed: frozenset[str], budget: int | None
+    ) -> None:
+        self.left, self.right = left, right
+        self.budget = budget
+        self.nodes = 0
+        self.checker = _Checker(left, right)
+        self.checker.left.records[()] = left
+        self.checker.right.records[()] = right
+        self.checker.r2l[()] = ()
+        self.fixed = fixed
+        lside = self.checker.left
+        self.canon: dict[str, CTerm] = {f.label: lside.walk((), (f.label,)) for f in left.fields}
+        self.cls: dict[CTerm, frozenset[str]] = {}
+        groups: dict[CTerm, set[str]] = {}
+        for label, c in self.canon.items():
+            groups.setdefault(c, set()).add(label)
+        self.cls = {c: frozenset(s) for c, s in groups.items()}
+        self.rlabels = right.labels
+        self.deps: dict[str, frozenset[str]] = {}
+        rl = frozenset(self.rlabels)
+        for f in right.fields:
+            heads: set[str] = set()
+            _heads(f.type, frozenset(), heads)
+            self.deps[f.label] = frozenset(h for h in heads if h in rl)
+        # fields that read label x (to requeue when x's domain changes)
+        self.readers: dict[str, list[str]] = {x: [] for x in self.rlabels}
+        for f, ds in self.deps.items():
+            for x in ds:
+                self.readers[x].append(f)
+        self.implied: dict[tuple[str, str], dict[str, CTerm] | None] = {}
+        self.verified: dict[tuple[object, ...], bool] = {}
+
+    # --------------------------------------------------------------- field constraints
+
+    def _implications(self, f2: str, l1: str) -> dict[str, CTerm] | None:
+        """Bindings ``x -> canonical left term`` that mapping ``f2`` to ``l1`` forces, or
+        ``None`` if the two fields cannot match whatever the other labels map to."""
+        key = (f2, l1)
+        if key in self.implied:
+            return self.implied[key]
+        t2 = self.right.index[f2]
+        t1 = self.left.index[l1]
+        out: dict[str, CTerm] | None = {}
+        if isinstance(t2, Singleton):
+            out = self._bind_term(t2.value, self.canon[l1], {})
+        elif isinstance(t2, PType):
+            base1 = t1.base if isinstance(t1, Singleton) else t1
+            if isinstance(base1, PType):
+                if base1.pred != t2.pred or len(base1.args) != len(t2.args):
+                    out = None
+                else:
+                    for a1, a2 in zip(base1.args, t2.args):
+                        out = self._bind_term(
+                            a2, self.checker.left.canon_term((l1,), a1), out
+                        )
+                        if out is None:
+                            break
+        self.implied[key] = out
+        return out
+
+    def _bind_term(
+        self, a2: Term, c1: CTerm, out: dict[str, CTerm] | None
+    ) -> dict[str, CTerm] | None:
+        if out is None:
+            return None
+        match a2:
+            case Const(name):
+                return out if c1 == ("c", name) else None
+            case Path(labels):
+                if len(labels) == 1 and labels[0] in self.right.index:
+                    x = labels[0]
+                    if x in out and out[x] != c1:
+                        return None
+                    if c1 not in self.cls:
+                        return None
+                    out[x] = c1
+                return out
+            case Apply(functor, args):
+                if c1[0] == "a":
+                    if c1[1] != functor or len(c1[2]) != len(args):  # type: ignore[arg-type]
+                        return None
+                    for s, c in zip(args, c1[2]):  # type: ignore[call-overload]
+                        out = self._bind_term(s, c, out)
+                        if out is None:
+                            return None
+                    return out
+                return out if c1[0] != "c" else None
+            case _:
+                assert_never(a2)
+
+    def _verify(self, sigma: Mapping[str, str], f2: str) -> bool:
+        """The plain check of right field ``f2`` under the (partial) relabelling."""
+        ds = self.deps[f2]
+        key = (f2,) + tuple(sorted((x, sigma[x]) for x in ds | {f2}))
+        hit = self.verified.get(key)
+        if hit is not None:
+            return hit
+        ch = self.checker
+        ch.sigma = sigma
+        l1 = sigma[f2]
+        ok = ch.field((), l1, self.left.index[l1], (), f2, self.right.index[f2])
+        self.verified[key] = ok
+        return ok
+
+    # ------------------------------------------------------------------------- search
+
+    def run(self) -> Mapping[str, str] | None:
+        left, right = self.left, self.right
+        if len(right.fields) > len(left.fields):
+            return None
+        # identity first: the common, cheap case
+        if all(label in left.index for label in right.labels):
+            self.checker.sigma = None
+            if self.checker.records(left, (), right, ()):
+                return {label: label for label in right.labels}
+        by_sig: dict[tuple[object, ...], list[str]] = {}
+        wild: list[str] = []
+        for f in left.fields:
+            s = _signature(f.type)
+            if s == _WILD:
+                wild.append(f.label)
+            else:
+                by_sig.setdefault(s, []).append(f.label)
+        domains: dict[str, set[str]] = {}
+        for f in right.fields:
+            if f.label in self.fixed:
+                dom = {f.label} if f.label in left.index else set()
+            else:
+                s = _signature(f.type)
+                if s == _WILD:
+                    dom = set(left.labels)
+                else:
+                    dom = set(by_sig.get(s, ())) | set(wild)
+            dom = {l1 for l1 in dom if self._implications(f.label, l1) is not None}
+            if not self.deps[f.label] or self.deps[f.label] == {f.label}:
+                dom = {l1 for l1 in dom if self._verify({f.label: l1}, f.label)}
+            if not dom:
+                return None
+            domains[f.label] = dom
+        return self._search(domains, list(self.rlabels))
+
+    def _tick(self) -> None:
+        self.nodes += 1
+        if self.budget is not None and self.nodes > self.budget:
+            raise RelabellingBudgetExceeded(
+                f"relabelling search exceeded its budget of {self.budget} nodes "
+                f"({len(self.right.fields)} fields against {len(self.left.fields)})"
+            )
+
+    def _propagate(self, domains: dict[str, set[str]], queue: list[str]) -> bool:
+        """Arc consistency between fields and the labels they read, and injectivity of
+        decided labels. False when some domain empties."""
+        pending = set(queue)
+        while queue:
+            f = queue.pop()
+            pending.discard(f)
+            dom = domains[f]
+            if len(dom) == 1:
+                (l1,) = dom
+                for u in self.rlabels:
+                    if u != f and l1 in domains[u]:
+                        domains[u].discard(l1)
+                        if not domains[u]:
+                            return False
+                        if u not in pending:
+                            pending.add(u)
+                            queue.append(u)
+            ds = self.deps[f]
+            if not ds:
+                continue
+            # prune candidates of f that lack support in the domains of what f reads
+            keep = set()
+            support: dict[str, set[str]] = {}
+            unconstrained: set[str] = set()
+            for l1 in dom:
+                imp = self.implied.get((f, l1))
+                if imp is None:
+                    imp = self._implications(f, l1)
+                if imp is None:
+                    continue
+                ok = True
+                for x, c in imp.items():
+                    if not (self.cls[c] & domains[x]):
+                        ok = False
+                        break
+                if not ok:
+                    continue
+                keep.add(l1)
+                for x in ds:
+                    c2 = imp.get(x)
+                    if c2 is None:
+                        unconstrained.add(x)
+                    else:
+                        support.setdefault(x, set()).update(self.cls[c2])
+            if not keep:
+                return False
+            if len(keep) < len(dom):
+                domains[f] = keep
+                for g in [f] + self.readers[f]:
+                    if g not in pending:
+                        pending.add(g)
+                        queue.append(g)
+            for x in ds:
+                if x in unconstrained or x == f:
+                    continue
+                new = domains[x] & support.get(x, set())
+                if len(new) < len(domains[x]):
+                    if not new:
+                        return False
+                    domains[x] = new
+                    for g in [x] + self.readers[x]:
+                        if g not in pending:
+                            pending.add(g)
+                            queue.append(g)
+            # verify fields whose own label and dependencies are all decided
+            if len(domains[f]) == 1 and all(len(domains[x]) == 1 for x in ds):
+                sigma = {x: next(iter(domains[x])) for x in ds | {f}}
+                if not self._verify(sigma, f):
+                    return False
+        return True
+
+    def _matching_ok(self, domains: dict[str, set[str]]) -> bool:
+        """All-different: can every right label get a distinct left label from its domain?"""
+        match: dict[str, str] = {}
+        order = sorted(self.rlabels, key=lambda u: len(domains[u]))
+
+        def augment(u: str, seen: set[str]) -> bool:
+            for v in domains[u]:
+                if v in seen:
+                    continue
+                seen.add(v)
+                w = match.get(v)
+                if w is None or augment(w, seen):
+                    match[v] = u
+                    return True
+            return False
+
+        for u in order:
+            if not augment(u, set()):
+                return False
+        return True
+
+    def _search(self, domains: dict[str, set[str]], queue: list[str]) -> Mapping[str, str] | None:
+        self._tick()
+        if not self._propagate(domains, queue):
+            return None
+        if len(self.rlabels) <= 200 or self.nodes == 1:
+            if not self._matching_ok(domains):
+                return None
+        undecided = [u for u in self.rlabels if len(domains[u]) > 1]
+        if not undecided:
+            sigma = {u: next(iter(domains[u])) for u in self.rlabels}
+            self.checker.sigma = sigma
+            if self.checker.records(self.left, (), self.right, ()):
+                return sigma
+            return None
+        var = min(undecided, key=lambda u: (len(domains[u]), -len(self.readers[u]), u))
+        for v in sorted(domains[var], key=lambda v: (v != var, v)):
+            trial = {u: set(d) for u, d in domains.items()}
+            trial[var] = {v}
+            found = self._search(trial, [var] + self.readers[var])
+            if found is not None:
+                return found
+        return None
