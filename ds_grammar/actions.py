@@ -560,6 +560,9 @@ def _check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> I
             elif a == who:
                 yield b
             return
+        case L.Meta(name) if name in b and not isinstance(b[name], (str, Modality)):
+            yield from _check_at(b[name], tree, addr, b, env)
+            return
         case L.Pred("tn", args):
             if node is None or len(args) != 1:
                 return

@@ -17,7 +17,7 @@ True
 
 from __future__ import annotations
 
-__all__ = ["GrammarError", "GrammarSyntaxError", "GrammarErrors"]
+__all__ = ["GrammarError", "GrammarErrors", "GrammarSyntaxError"]
 
 
 class GrammarError(Exception):

@@ -42,11 +42,12 @@ Traceback (most recent call last):
 ds_grammar.errors.GrammarSyntaxError: <string>:1:1: unknown label 'tyy'
     tyy(e)
     ^
-hint: labels are ty(..), fo(..), tn(..), +FEATURE, !, person/class/tense(..), Speaker(..), complete, subsumes(..), ?L, ¬L, Ex.L, <M>L, (A & B), (A || B)
+hint: labels are ty(..), fo(..), tn(..), +FEATURE, !, person/class/tense(..), Speaker(..), sa:ACT(..), complete, subsumes(..), ?L, ¬L, Ex.L, <M>L, (A & B), (A || B)
 """
 
 from __future__ import annotations
 
+import itertools
 import re
 import time
 from collections.abc import Iterator
@@ -108,6 +109,7 @@ from ds_grammar.syntax import (
     Put,
     Requirement,
     SpeakerLabel,
+    SpeechActLabel,
     SubsumesLabel,
     SubtypeLabel,
     TreeNodeLabel,
@@ -120,17 +122,17 @@ from ds_grammar.syntax import (
 )
 
 __all__ = [
-    "LEXICON_FILE",
+    "BASIC_DS_TYPES",
+    "COMPUTATIONAL_ACTIONS_FILE",
     "LEXICAL_ACTIONS_FILE",
     "LEXICAL_MACROS_FILE",
-    "COMPUTATIONAL_ACTIONS_FILE",
+    "LEXICON_FILE",
     "SPEECH_ACT_FILE",
-    "BASIC_DS_TYPES",
     "load_grammar",
-    "read_grammar",
+    "parse_action",
     "parse_actions",
     "parse_label",
-    "parse_action",
+    "read_grammar",
 ]
 
 LEXICON_FILE = "lexicon.txt"
@@ -144,7 +146,7 @@ BASIC_DS_TYPES = frozenset({"e", "t", "es", "cn", "cnev"})
 
 _LABEL_HINT = (
     "labels are ty(..), fo(..), tn(..), +FEATURE, !, person/class/tense(..), Speaker(..), "
-    "complete, subsumes(..), ?L, ¬L, Ex.L, <M>L, (A & B), (A || B)"
+    "sa:ACT(..), complete, subsumes(..), ?L, ¬L, Ex.L, <M>L, (A & B), (A || B)"
 )
 _ACTION_HINT = (
     "actions are make/go/put/delete/freshput/ttrput/conjoin/merge/copy_content/gofirst(..), "
@@ -233,24 +235,27 @@ class _Build(Transformer[Token, Any]):
     def predicate_label(self, functor: Token, arg: Token) -> Label:
         f = str(functor)
         name = f[0].upper() + f[1:]
-        a = str(arg)
-        value: Any
-        if re.fullmatch(r"[V-Z]", a):
-            value = MetaVariable(a)
-        elif re.fullmatch(r"[x-z]", a):
-            value = BoundVariable(a)
-        else:
-            value = Const(a)
-        return PredicateLabel(name, value)  # type: ignore[arg-type]
+        return PredicateLabel(name, _argument(str(arg)))  # type: ignore[arg-type]
 
     def participant_label(self, who: Token, f: Any) -> Label:
-        cls = {
-            "Speaker": SpeakerLabel,
-            "PrevSpeaker": PrevSpeakerLabel,
-            "Addressee": AddresseeLabel,
-            "Assert": AssertionLabel,
-        }[str(who)]
-        return cls(f)  # type: ignore[no-any-return]
+        match str(who):
+            case "Speaker":
+                return SpeakerLabel(f)
+            case "PrevSpeaker":
+                return PrevSpeakerLabel(f)
+            case "Addressee":
+                return AddresseeLabel(f)
+            case _:
+                return AssertionLabel(f)
+
+    def speech_act_label(self, name: Token, *args: Any) -> Label:
+        return SpeechActLabel(str(name), tuple(a for a in args if a is not None))
+
+    def sa_value(self, value: Token) -> Any:
+        return (None, _argument(str(value)))
+
+    def sa_slot(self, slot: Token, value: Token) -> Any:
+        return (str(slot), _argument(str(value)))
 
     def complete_label(self) -> Label:
         return CompleteTreeLabel()
@@ -377,6 +382,15 @@ class _Build(Transformer[Token, Any]):
         return _MacroRef(str(name), None, self.text.strip())
 
 
+def _argument(a: str) -> Any:
+    """A predicate argument: metavariable ``V``..``Z``, bound ``x``..``z``, else a constant."""
+    if re.fullmatch(r"[V-Z]", a):
+        return MetaVariable(a)
+    if re.fullmatch(r"[x-z]", a):
+        return BoundVariable(a)
+    return Const(a)
+
+
 class _LineProblem(Exception):
     """A problem found while building one line (column relative to the parsed text)."""
 
@@ -388,33 +402,74 @@ class _LineProblem(Exception):
 
 
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*")
+_LABEL_WORDS = frozenset(
+    ["ty", "Ty", "fo", "Fo", "tn", "Tn", "person", "Person", "class", "Class", "tense", "Tense", "accept", "Accept", "Speaker", "PrevSpeaker", "Addressee", "Assert", "complete", "subsumes", "sa"]
+)
+_ACTION_WORDS = frozenset(
+    ["make", "go", "gofirst", "put", "delete", "freshput", "ttrput", "conjoin", "merge", "copy_content", "abort", "do_nothing", "beta-reduce", "addaxiom", "unreduce", "ground", "infer-sa"]
+)
+_KNOWN_WORDS = _LABEL_WORDS | _ACTION_WORDS
+
+
+def _bracket_problem(text: str) -> tuple[str, int] | None:
+    """The first unbalanced or mismatched bracket: message and 1-based column."""
+    pairs = {")": "(", "]": "["}
+    stack: list[tuple[str, int]] = []
+    for i, ch in enumerate(text):
+        if ch in "([":
+            stack.append((ch, i))
+        elif ch in ")]":
+            if not stack:
+                return f"'{ch}' without an opening '{pairs[ch]}'", i + 1
+            opener, at = stack.pop()
+            if opener != pairs[ch]:
+                return f"'{ch}' closes the '{opener}' opened at column {at + 1}", i + 1
+    if stack:
+        opener, at = stack[-1]
+        return f"'{opener}' is never closed", at + 1
+    return None
+
+
+_LABEL_STARTS = frozenset({"TY", "FO", "TN", "PREDICATE", "COMPLETE", "SUBSUMES"})
+_ACTION_STARTS = frozenset({"PUT", "MAKE", "GO", "ACTION_NAME"})
 
 
 def _explain(exc: lark.exceptions.UnexpectedInput, text: str, start: str) -> tuple[str, int, str]:
     """Message, column (1-based, in ``text``) and hint for a Lark error."""
+    bracket = _bracket_problem(text)
+    if bracket is not None:
+        return f"unbalanced brackets: {bracket[0]}", bracket[1], (
+            "every ( and [ needs its own closing ) or ]"
+        )
     col = getattr(exc, "column", None)
     if not isinstance(col, int) or col < 1:
-        col = len(text) + 1
+        col = len(text.rstrip()) + 1
+    expected: set[str] = set(getattr(exc, "expected", None) or getattr(exc, "allowed", None) or ())
     if isinstance(exc, lark.exceptions.UnexpectedEOF) or (
         isinstance(exc, lark.exceptions.UnexpectedToken) and exc.token.type == "$END"
     ):
-        opened = text.count("(") - text.count(")"), text.count("[") - text.count("]")
-        if opened[0] > 0 or opened[1] > 0:
-            return "unexpected end of line: unclosed bracket", len(text.rstrip()) + 1, (
-                "every ( and [ needs its closing ) or ]"
-            )
         return "unexpected end of line", len(text.rstrip()) + 1, (
             _LABEL_HINT if start == "label" else _ACTION_HINT
         )
-    m = _IDENT.match(text, col - 1)
-    if m and (col == 1 or not (text[col - 2].isalnum() or text[col - 2] == "_")):
+    begin = col - 1
+    while begin > 0 and (text[begin - 1].isalnum() or text[begin - 1] in "_-"):
+        begin -= 1
+    m = _IDENT.match(text, begin)
+    if m and m.end() >= col - 1 and m.group(0) not in _KNOWN_WORDS:
         word = m.group(0)
-        if start == "label":
-            return f"unknown label '{word}'", col, _LABEL_HINT
-        return f"unknown action '{word}'", col, _ACTION_HINT
+        prefix = text[begin : col - 1]
+        if prefix in _LABEL_WORDS or (not prefix and expected & _LABEL_STARTS):
+            return f"unknown label '{word}'", begin + 1, _LABEL_HINT
+        if prefix in _ACTION_WORDS or (not prefix and expected & _ACTION_STARTS):
+            return f"unknown action '{word}'", begin + 1, _ACTION_HINT
+    if start == "action":
+        m = _IDENT.match(text)
+        if m and m.group(0) not in _KNOWN_WORDS and text[m.end() : m.end() + 1] == "(":
+            return f"unknown action '{m.group(0)}'", 1, (
+                _ACTION_HINT + " (macro arguments cannot contain brackets)"
+            )
     bad = text[col - 1] if col - 1 < len(text) else "end of line"
-    expected: set[str] = set(getattr(exc, "expected", None) or getattr(exc, "allowed", None) or ())
-    shown = ", ".join(sorted(_nice(e) for e in expected)[:8])
+    shown = ", ".join(sorted({_nice(e) for e in expected})[:8])
     return f"unexpected {bad!r}", col, (f"expected one of: {shown}" if shown else "")
 
 
@@ -436,8 +491,32 @@ def _nice(name: str) -> str:
     return _NICE.get(name, name.lower())
 
 
+_LINE_CACHE: dict[tuple[str, str, str, int, int, str], Any] = {}
+_LINE_CACHE_SIZE = 50_000
+
+
 def _parse_text(text: str, start: str, where: Location) -> Any:
-    """Parse one line's content; raise GrammarSyntaxError located at ``where``."""
+    """Parse one line's content; raise GrammarSyntaxError located at ``where``.
+
+    Results (and errors) are cached per text and place, so reading the same folder again
+    (lint, then parse; the mutation tests) only parses the lines that changed.
+    """
+    key = (start, text, where.file, where.line, where.column, where.text)
+    hit = _LINE_CACHE.get(key)
+    if hit is None:
+        try:
+            hit = (True, _parse_uncached(text, start, where))
+        except GrammarSyntaxError as err:
+            hit = (False, err)
+        if len(_LINE_CACHE) >= _LINE_CACHE_SIZE:
+            _LINE_CACHE.clear()
+        _LINE_CACHE[key] = hit
+    if hit[0]:
+        return hit[1]
+    raise hit[1]
+
+
+def _parse_uncached(text: str, start: str, where: Location) -> Any:
     try:
         tree = _lark().parse(text, start=start)
         return _Build(text, where).transform(tree)
@@ -456,6 +535,14 @@ def _parse_text(text: str, start: str, where: Location) -> Any:
         text=where.text,
         hint=hint or None,
     )
+
+
+def _parses(start: str, text: str) -> bool:
+    try:
+        _parse_text(text, start, Location("<string>", 1, 1, text))
+    except GrammarError:
+        return False
+    return True
 
 
 def parse_label(text: str) -> Label:
@@ -632,6 +719,8 @@ class _Reader:
         self._expanding: list[str] = []
         self.prefix = file_prefix
         self.disabled: set[str] = set()
+        self.called: set[str] = set()
+        self.lenient = False
         self.warnings: list[GrammarError] = []
 
     def file(self, name: str) -> str:
@@ -695,6 +784,13 @@ class _Reader:
 
     def expand(self, ref: _MacroRef, ln: _Line, file: str, note: str | None) -> Action | None:
         text = ln.text.strip()
+        if self.lenient and (
+            text in self.macros
+            or ref.name in self.macros
+            or any(k.startswith(ref.name + "(") for k in self.macros)
+        ):
+            # an unused template: placeholders are not filled, so only the name is checked
+            return MacroCall(ref.name, (), (), location=ln.at(file))
         macro = self.macros.get(text)
         args: tuple[str, ...] = ()
         if macro is None or macro.parameters:
@@ -724,6 +820,7 @@ class _Reader:
             self.error(f"macro '{macro.name}' calls itself", ln, file, note=note)
             return None
         self._expanding.append(macro.name)
+        self.called.add(macro.name)
         try:
             mfile = self.file(LEXICAL_MACROS_FILE)
             where = f"in macro '{macro.name}' called at {file}:{ln.number}"
@@ -832,8 +929,16 @@ class _Reader:
             if mode == "IF":
                 if kw == "IF":
                     body_text, body_off = rest, off
-                label = self.label(ln.with_text(body_text, body_off), file, note)
+                cond = ln.with_text(body_text, body_off)
+                label = self.label(cond, file, note) if _parses("label", cond.text) else None
                 if label is None:
+                    if _parses("action", cond.text):
+                        self.error(
+                            f"action '{cond.text}' among the conditions of an IF", cond, file,
+                            note=note, hint="THEN goes before the first action",
+                        )
+                    else:
+                        self.label(cond, file, note)
                     ok = False
                 else:
                     conds.append(label)
@@ -875,7 +980,7 @@ class _Reader:
             return ()
         out: list[Action] = []
         bounds = starts + [len(lines)]
-        for a, b in zip(bounds, bounds[1:]):
+        for a, b in itertools.pairwise(bounds):
             ite = self.ite(lines[a:b], file, note)
             if ite is not None:
                 out.append(ite)
@@ -928,9 +1033,12 @@ class _Reader:
                 self.error(f"lexical action '{name}' is defined twice", head, file,
                            note=f"first defined at {out[name].location}")
                 continue
-            lines = tuple((ln.at(file), ln.text) for ln in body)
             out[name] = LexicalTemplate(
-                name, params, lines, left_adjustment=not star, location=head.at(file)
+                name,
+                params,
+                tuple((ln.at(file), ln.text) for ln in body),
+                left_adjustment=not star,
+                location=head.at(file),
             )
         return out
 
@@ -1000,6 +1108,45 @@ class _Reader:
                 )
             )
         return tuple(entries), tuple(actions)
+
+    def check_unused(
+        self, templates: dict[str, LexicalTemplate], entries: tuple[LexiconEntry, ...]
+    ) -> None:
+        """Parse templates no lexicon line uses, and macros nothing calls, as written.
+
+        DyLan only reads them when used; we check them anyway so that no error hides in
+        an unused entry (placeholders stay literal, as with a lexicon line giving no
+        arguments).
+        """
+        used = {e.template for e in entries}
+        afile = self.file(LEXICAL_ACTIONS_FILE)
+        kept, self.errors = self.errors, []
+        self.lenient = True
+        try:
+            for name, template in templates.items():
+                if name not in used:
+                    note = f"in '{name}', which no lexicon line uses (DyLan never reads it)"
+                    self.lexical_body(_instantiate(template.lines, (), ()), afile, note)
+        finally:
+            self.lenient = False
+            for err in self.errors:
+                err.severity = "warning"
+                err.args = (err._render(),)
+                self.warnings.append(err)
+            self.errors = kept
+        mfile = self.file(LEXICAL_MACROS_FILE)
+        for macro in self.macros.values():
+            if macro.name in self.called:
+                continue
+            note = f"in macro '{macro.name}', which nothing calls"
+            for mln in _instantiate(macro.lines, (), ()):
+                if _keyword(mln.text)[0] is not None:
+                    self.error(
+                        "IF/THEN/ELSE cannot be used in a macro (each macro line is one action)",
+                        mln, mfile, note=note,
+                    )
+                    continue
+                self.action(mln, mfile, note)
 
     def read_computational(self, name: str, required: bool) -> tuple[ComputationalAction, ...]:
         file = self.file(name)
@@ -1156,6 +1303,7 @@ def read_grammar(
     macros = reader.read_macros()
     templates = reader.read_templates()
     entries, lexical = reader.read_lexicon(templates)
+    reader.check_unused(templates, entries)
     computational = reader.read_computational(COMPUTATIONAL_ACTIONS_FILE, required=True)
     speech_acts = reader.read_computational(SPEECH_ACT_FILE, required=False)
     grammar = Grammar(

@@ -84,6 +84,7 @@ class LexAction:
     word: str
     name: str
     action: IfThenElse
+    left_adjust: bool = True
 
 
 @attrs.frozen(eq=False)
@@ -200,12 +201,16 @@ def read_folder(folder: str) -> EngineGrammar:
         return [line]
 
     templates: dict[str, tuple[list[str], list[str]]] = {}
+    no_left: set[str] = set()
     for head, body in _blocks(_strip_comments(read("lexical-actions.txt"))):
         m = _SPEC.match(head)
-        if m:
-            templates[m.group(1)] = (m.group(2).split(","), body)
+        tname, params = (m.group(1), m.group(2).split(",")) if m else (head, [])
+        if tname.startswith("*"):  # applied without computational actions before it
+            tname = tname[1:]
+            no_left.add(tname)
         else:
-            templates[head] = ([], body)
+            no_left.discard(tname)
+        templates[tname] = (params, body)
 
     lexicon: dict[str, list[LexAction]] = {}
     skipped: list[str] = []
@@ -228,7 +233,7 @@ def read_folder(folder: str) -> EngineGrammar:
         except ValueError as e:  # DyLan skips an entry it cannot instantiate
             skipped.append(f"lexicon.txt: {word} {tname}: {e}")
             continue
-        lexicon.setdefault(word, []).append(LexAction(word, tname, action))
+        lexicon.setdefault(word, []).append(LexAction(word, tname, action, tname not in no_left))
 
     comp: dict[str, CompAction] = {}
     order: list[str] = []
@@ -251,7 +256,7 @@ def read_folder(folder: str) -> EngineGrammar:
         order.append(name)
     ordered = java_hashmap_order(order)
     return EngineGrammar(
-        {w: tuple(v) for w, v in lexicon.items()},
+        {w: tuple(reversed(v)) if os.environ.get("DSTTR_REV") else tuple(v) for w, v in lexicon.items()},
         tuple(comp[n] for n in ordered if comp[n].optional),
         tuple(comp[n] for n in ordered if not comp[n].optional),
         name=os.path.basename(os.path.normpath(folder)),
@@ -401,6 +406,7 @@ class Parser:
         seen: set[Hypothesis] = set()
         for hyp in state.hypotheses:
             env = Env(speaker=speaker, prev_speaker=state.prev_speaker, context=hyp.context)
+            children: list[Hypothesis] = []
 
             def run(ca: CompAction, h: Hypothesis, env: Env = env) -> Hypothesis | None:
                 r = execute(ca.action, h.tree, env)
@@ -417,21 +423,36 @@ class Parser:
                 t = adjust(h.tree, g.nonoptional, env)
                 return h if t is h.tree else Hypothesis(t, h.context)
 
-            for h in closure(hyp, g.optional, run, adj):
+            for k, h in enumerate(closure(hyp, g.optional, run, adj)):
                 henv = attrs.evolve(env, context=h.context)
                 for la in actions:
+                    if not la.left_adjust:
+                        if k:
+                            continue
+                        h = hyp
                     r = execute(la.action, h.tree, henv)
                     if r is None:
                         continue
                     nh = Hypothesis(r, h.context)
                     if nh not in seen:
                         seen.add(nh)
-                        out.append(nh)
+                        children.append(nh)
+            if SORT_BY_COMPLETENESS:
+                children.sort(key=_open_requirements)
+            out.extend(children)
             if len(out) >= MAX_HYPOTHESES:
                 break
         if not out:
             return attrs.evolve(state, words=state.words + (word,), last_ok=False)
         return ParseState(self, tuple(out), state.words + (word,), speaker, True)
+
+
+SORT_BY_COMPLETENESS = bool(os.environ.get("DSTTR_SORT", "1") == "1")
+
+
+def _open_requirements(h: Hypothesis) -> int:
+    """How many requirements are outstanding (DyLan orders a tuple's edges by it)."""
+    return sum(isinstance(x, L.Req) for _, n in h.tree.nodes for x in n.labels)
 
 
 _CACHE: dict[str, EngineGrammar] = {}

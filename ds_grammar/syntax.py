@@ -11,7 +11,8 @@ Labels (what a node carries, and what ``IF`` lines check) form the closed union
   :class:`TreeNodeLabel` ``tn(0)``, :class:`FeatureLabel` ``+Q``, :class:`BottomLabel` ``!``,
   :class:`PredicateLabel` ``person(s3)`` ``class(obj)`` ``tense(pres)``,
   :class:`SpeakerLabel`, :class:`PrevSpeakerLabel`, :class:`AddresseeLabel`,
-  :class:`AssertionLabel`, :class:`CompleteTreeLabel` ``complete``;
+  :class:`AssertionLabel`, :class:`SpeechActLabel` ``sa:info(colour:X)``,
+  :class:`CompleteTreeLabel` ``complete``;
 - relational: :class:`FormulaEqualityLabel` ``X=Y``, :class:`SubsumesLabel` ``subsumes(Y)``,
   :class:`SubtypeLabel` ``W << [x:e]``;
 - compound: :class:`Requirement` ``?L``, :class:`ExistentialLabel` ``Ex.fo(x)``,
@@ -55,63 +56,64 @@ from ds_grammar.errors import GrammarError
 from ds_grammar.modality import Modality
 
 __all__ = [
-    "Location",
-    "MetaVariable",
-    "BoundVariable",
-    "Const",
-    "BasicDSType",
-    "FunctionDSType",
-    "DSType",
-    "TTRFormula",
-    "Formula",
-    "TypeLabel",
-    "FormulaLabel",
-    "TreeNodeLabel",
-    "FeatureLabel",
-    "BottomLabel",
-    "PredicateLabel",
-    "SpeakerLabel",
-    "PrevSpeakerLabel",
+    "Abort",
+    "Action",
+    "AddAxiom",
     "AddresseeLabel",
     "AssertionLabel",
+    "BasicDSType",
+    "BetaReduce",
+    "BottomLabel",
+    "BoundVariable",
     "CompleteTreeLabel",
-    "FormulaEqualityLabel",
-    "SubsumesLabel",
-    "SubtypeLabel",
-    "Requirement",
+    "ComputationalAction",
+    "Conjoin",
+    "Const",
+    "CopyContent",
+    "DSType",
+    "Delete",
+    "DoNothing",
     "ExistentialLabel",
-    "ModalLabel",
-    "NegatedLabel",
-    "LabelConjunction",
-    "LabelDisjunction",
-    "Label",
-    "ModalityTerm",
-    "IfThenElse",
-    "Make",
+    "FeatureLabel",
+    "Formula",
+    "FormulaEqualityLabel",
+    "FormulaLabel",
+    "FreshPut",
+    "FunctionDSType",
     "Go",
     "GoFirst",
-    "Put",
-    "Delete",
-    "FreshPut",
-    "TTRPut",
-    "Abort",
-    "DoNothing",
-    "BetaReduce",
-    "Conjoin",
-    "Merge",
-    "CopyContent",
-    "AddAxiom",
-    "Unreduce",
-    "GroundToRoot",
-    "InferSpeechAct",
-    "MacroCall",
-    "Action",
-    "LexicalTemplate",
-    "LexicalAction",
-    "ComputationalAction",
-    "LexicalMacro",
-    "LexiconEntry",
     "Grammar",
+    "GroundToRoot",
+    "IfThenElse",
+    "InferSpeechAct",
+    "Label",
+    "LabelConjunction",
+    "LabelDisjunction",
+    "LexicalAction",
+    "LexicalMacro",
+    "LexicalTemplate",
+    "LexiconEntry",
+    "Location",
+    "MacroCall",
+    "Make",
+    "Merge",
+    "MetaVariable",
+    "ModalLabel",
+    "ModalityTerm",
+    "NegatedLabel",
+    "PredicateLabel",
+    "PrevSpeakerLabel",
+    "Put",
+    "Requirement",
+    "SpeakerLabel",
+    "SpeechActLabel",
+    "SubsumesLabel",
+    "SubtypeLabel",
+    "TTRFormula",
+    "TTRPut",
+    "TreeNodeLabel",
+    "TypeLabel",
+    "Unreduce",
     "walk_actions",
     "walk_labels",
 ]
@@ -133,9 +135,7 @@ class Location:
         return f"{self.file}:{self.line}:{self.column}"
 
 
-def _loc() -> Any:
-    """A location field: optional, never part of equality, hashing or repr."""
-    return attrs.field(default=None, eq=False, repr=False, kw_only=True)
+# Every ``location`` field: optional, keyword-only, never part of equality, hash or repr.
 
 
 # --------------------------------------------------------------------------- variables
@@ -230,7 +230,7 @@ class TTRFormula:
     """
 
     text: str
-    location: Location | None = _loc()
+    location: Location | None = attrs.field(default=None, eq=False, repr=False, kw_only=True)
 
     def value(self) -> Any:
         """The parsed ``ttr`` value (record type, lambda abstract, merge, ...)."""
@@ -363,6 +363,26 @@ class AssertionLabel:
 
 
 @attrs.frozen
+class SpeechActLabel:
+    """``sa:NAME`` or ``sa:NAME(arg, slot:arg, ...)``: a speech act (DyLan's speech-act
+    inference grammar puts these on the root).
+
+    ``arguments`` pairs an optional slot name with a value (``Const`` or ``MetaVariable``):
+    ``sa:info(colour:X,shape:Y)`` has ``(("colour", X), ("shape", Y))``; ``sa:ask(colour)``
+    has ``((None, Const("colour")),)``.
+    """
+
+    act: str
+    arguments: tuple[tuple[str | None, Argument], ...] = ()
+
+    def __str__(self) -> str:
+        if not self.arguments:
+            return f"sa:{self.act}"
+        parts = [f"{k}:{v}" if k is not None else str(v) for k, v in self.arguments]
+        return f"sa:{self.act}({','.join(parts)})"
+
+
+@attrs.frozen
 class CompleteTreeLabel:
     """``complete``: the whole tree is complete (no outstanding requirements)."""
 
@@ -388,7 +408,8 @@ class SubsumesLabel:
     target: ModalityTerm
 
     def __str__(self) -> str:
-        return f"subsumes({_modality_text(self.target)})"
+        t = self.target
+        return f"subsumes({t if isinstance(t, MetaVariable) else _modality_text(t)})"
 
 
 @attrs.frozen
@@ -487,7 +508,8 @@ class LabelDisjunction:
 
 Label: TypeAlias = (
     "TypeLabel | FormulaLabel | TreeNodeLabel | FeatureLabel | BottomLabel | PredicateLabel"
-    " | SpeakerLabel | PrevSpeakerLabel | AddresseeLabel | AssertionLabel | CompleteTreeLabel"
+    " | SpeakerLabel | PrevSpeakerLabel | AddresseeLabel | AssertionLabel | SpeechActLabel"
+    " | CompleteTreeLabel"
     " | FormulaEqualityLabel | SubsumesLabel | SubtypeLabel | Requirement | ExistentialLabel"
     " | ModalLabel | NegatedLabel | LabelConjunction | LabelDisjunction"
     " | MetaVariable | BoundVariable"
@@ -518,7 +540,7 @@ class IfThenElse:
     conditions: tuple[Label, ...]
     then: tuple[Action, ...]
     orelse: tuple[Action, ...] = ()
-    location: Location | None = _loc()
+    location: Location | None = attrs.field(default=None, eq=False, repr=False, kw_only=True)
 
     def __str__(self) -> str:
         pad = " " * 8
@@ -697,7 +719,7 @@ class MacroCall:
     name: str
     arguments: tuple[str, ...]
     body: tuple[Action, ...]
-    location: Location | None = _loc()
+    location: Location | None = attrs.field(default=None, eq=False, repr=False, kw_only=True)
 
     def __str__(self) -> str:
         return f"{self.name}({','.join(self.arguments)})" if self.arguments else self.name
@@ -728,7 +750,7 @@ class LexicalTemplate:
     parameters: tuple[str, ...]
     lines: tuple[tuple[Location, str], ...]
     left_adjustment: bool = True
-    location: Location | None = _loc()
+    location: Location | None = attrs.field(default=None, eq=False, repr=False, kw_only=True)
 
     def instantiate(self, arguments: tuple[str, ...]) -> tuple[tuple[Location, str], ...]:
         """The body lines with the first ``len(arguments)`` placeholders substituted.
@@ -760,8 +782,8 @@ class LexicalAction:
     arguments: tuple[str, ...]
     body: tuple[Action, ...]
     left_adjustment: bool = True
-    location: Location | None = _loc()
-    entry_location: Location | None = _loc()
+    location: Location | None = attrs.field(default=None, eq=False, repr=False, kw_only=True)
+    entry_location: Location | None = attrs.field(default=None, eq=False, repr=False, kw_only=True)
 
     def __str__(self) -> str:
         return f"{self.word}: {self.name}({','.join(self.arguments)})"
@@ -780,7 +802,7 @@ class ComputationalAction:
     body: tuple[Action, ...]
     optional: bool = True
     exhaustive: bool = False
-    location: Location | None = _loc()
+    location: Location | None = attrs.field(default=None, eq=False, repr=False, kw_only=True)
 
     @property
     def prefix(self) -> str:
@@ -802,7 +824,7 @@ class LexicalMacro:
     name: str
     parameters: tuple[str, ...]
     lines: tuple[tuple[Location, str], ...]
-    location: Location | None = _loc()
+    location: Location | None = attrs.field(default=None, eq=False, repr=False, kw_only=True)
 
 
 @attrs.frozen
@@ -812,7 +834,7 @@ class LexiconEntry:
     word: str
     template: str
     arguments: tuple[str, ...]
-    location: Location | None = _loc()
+    location: Location | None = attrs.field(default=None, eq=False, repr=False, kw_only=True)
 
 
 def _index_lexicon(actions: tuple[LexicalAction, ...]) -> Mapping[str, tuple[LexicalAction, ...]]:

@@ -50,8 +50,20 @@ _WORD = re.compile(r"^[A-Za-z][A-Za-z0-9_\-]*$")
 
 
 def default_cache_dir() -> Path:
-    """``$DSTTR_CACHE`` if set, else ``.dsttr-cache`` in the working directory."""
-    return Path(os.environ.get("DSTTR_CACHE") or ".dsttr-cache")
+    """Where features, dictionaries and rendered sets are cached.
+
+    ``$DSTTR_CACHE`` if set; else ``.dsttr-cache/`` at the root of the source checkout this
+    package runs from (git-ignored); else (an installed package) the user cache
+    ``$XDG_CACHE_HOME/dsttr`` or ``~/.cache/dsttr``.
+    """
+    env = os.environ.get("DSTTR_CACHE")
+    if env:
+        return Path(env)
+    root = Path(__file__).resolve().parent.parent
+    if (root / "pyproject.toml").is_file() and (root / "grounding").is_dir():
+        return root / ".dsttr-cache"
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "dsttr"
 
 
 def read_image(path: Path | str) -> np.ndarray:

@@ -108,10 +108,13 @@ def supervised_accuracy(
     train: Sequence[int],
     test: Sequence[int],
     settings: ClassifierSettings | None = None,
+    epochs: int = 1,
 ) -> dict[str, float]:
-    """Train a fresh classifier set on ``train`` and return accuracy per group on ``test``."""
+    """Train a fresh classifier set on ``train`` (``epochs`` passes, each in the given
+    order) and return accuracy per group on ``test``."""
     cs = ClassifierSet(settings)
-    train_supervised(cs, X, labels, groups, train)
+    for _ in range(epochs):
+        train_supervised(cs, X, labels, groups, train)
     return group_accuracy(cs, X, labels, groups, test)
 
 

@@ -41,7 +41,7 @@ from grounding.errors import GroundingError
 from grounding.segment import bounding_box
 from grounding.sift import dense_sift
 
-__all__ = ["FeatureSettings", "FeatureExtractor", "normalise", "raw_features", "ExtractionStats"]
+__all__ = ["DEFAULT_SETTINGS", "FeatureSettings", "FeatureExtractor", "normalise", "raw_features", "ExtractionStats"]
 
 Normalisation = Literal["sqrt-l2", "l2", "none"]
 
@@ -76,6 +76,10 @@ class FeatureSettings:
     def feature_key(self) -> str:
         """The raw vector depends on all settings but the normalisation."""
         return self.dictionary_key()
+
+
+DEFAULT_SETTINGS = FeatureSettings()
+"""The settings a :class:`FeatureExtractor` uses when given none (the paper's)."""
 
 
 @attrs.define
@@ -147,8 +151,10 @@ def _raw_from_paths(paths: Sequence[str], settings: FeatureSettings, centres: np
 
 
 def _chunks(items: Sequence[object], n: int) -> list[list[object]]:
+    """``n`` contiguous chunks (so results concatenate back in the original order)."""
     n = max(1, min(n, len(items)))
-    return [list(items[i::n]) for i in range(n)]
+    bounds = np.linspace(0, len(items), n + 1).round().astype(int)
+    return [list(items[a:b]) for a, b in zip(bounds[:-1], bounds[1:], strict=True) if b > a]
 
 
 class FeatureExtractor:
@@ -164,7 +170,7 @@ class FeatureExtractor:
         cache_dir: Path | str | None = None,
         n_jobs: int = -1,
     ) -> None:
-        self.settings = settings or FeatureSettings()
+        self.settings = settings or DEFAULT_SETTINGS
         self.cache_dir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
         self.n_jobs = n_jobs
         self.stats = ExtractionStats()

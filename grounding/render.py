@@ -53,7 +53,7 @@ __all__ = [
 ]
 
 # Bump when the drawing changes, so cached renders of the built-in set are redrawn.
-RENDER_VERSION = 3
+RENDER_VERSION = 4
 
 COLOURS: tuple[str, ...] = ("black", "blue", "green", "orange", "purple", "red")
 SHAPES: tuple[str, ...] = ("circle", "square", "triangle")
@@ -67,11 +67,11 @@ DICTIONARY_SEED_OFFSET = 1_000_003
 # so that some squares are nearly discs and some triangles nearly rounded blobs.
 _SHAPE: dict[str, float] = {
     "circle_wobble": 0.04,  # low-frequency radial wobble of circles
-    "circle_facet_p": 0.2,  # share of circles cut with a few straight strokes
+    "circle_facet_p": 0.15,  # share of circles cut with a few straight strokes
     "edge_wobble": 0.025,  # wobble along the sides of squares and triangles
     "corner_jitter": 0.06,  # displacement of each corner
     "aspect_sd": 0.14,  # log-sd of the aspect ratio (ellipses, rectangles)
-    "round_max": 0.45,  # largest corner radius, as a fraction of the object radius
+    "round_max": 0.4,  # largest corner radius, as a fraction of the object radius
     "round_power": 2.0,  # rounding = round_max * U**power (mostly mild, sometimes strong)
 }
 

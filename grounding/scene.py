@@ -13,7 +13,7 @@ into the record type that maximally characterises it with the atomic types judge
 
 :func:`answer` answers a question's record type against a scene's: the deictic ``this`` is
 bound to the object in focus, the grammar's bookkeeping fields (``question(...)``,
-``class(...)``) are set aside, and the rest is unified with the scene, i.e. a relabelling
+``class(...)``) and alias fields (``head==x5 : e``) are set aside, and the rest is unified with the scene, i.e. a relabelling
 ``sigma`` of the question's labels is searched for such that ``scene <= sigma(question)``
 (``ttr.subtype.find_relabelling``, the TTR subtype check modulo relabelling). The answer to
 a wh-question is what the scene's record type says at the questioned label; a polar
@@ -202,6 +202,43 @@ def _subst(ty: Type, consts: Mapping[str, str]) -> Type:
             return ty
 
 
+def _rename_term(t: Term, alias: Mapping[str, str]) -> Term:
+    match t:
+        case Path(labels) if labels[0] in alias:
+            return Path((alias[labels[0]],) + labels[1:])
+        case Apply(functor, args):
+            return Apply(functor, tuple(_rename_term(a, alias) for a in args))
+        case _:
+            return t
+
+
+def _drop_aliases(rt: RecordType) -> RecordType:
+    """Remove alias fields ``head==x5 : e`` (a manifest path to another top-level label),
+    pointing their readers at the aliased label: the scene need not repeat them."""
+    alias: dict[str, str] = {}
+    for f in rt.fields:
+        if isinstance(f.type, Singleton) and isinstance(f.type.value, Path):
+            target = f.type.value.labels
+            if len(target) == 1 and target[0] in rt and target[0] != f.label:
+                alias[f.label] = target[0]
+    for k in list(alias):  # follow chains
+        seen = {k}
+        while alias[k] in alias and alias[alias[k]] not in seen:
+            seen.add(alias[k])
+            alias[k] = alias[alias[k]]
+
+    def fix(ty: Type) -> Type:
+        match ty:
+            case Singleton(base, value):
+                return Singleton(base, _rename_term(value, alias))
+            case PType(pred, args):
+                return PType(pred, tuple(_rename_term(a, alias) for a in args))
+            case _:
+                return ty
+
+    return RecordType(tuple(Field(f.label, fix(f.type)) for f in rt.fields if f.label not in alias))
+
+
 def _scene_value(scene: RecordType, label: str) -> str | None:
     ty = scene.get(label)
     seen = 0
@@ -235,9 +272,9 @@ def answer(
         for a in f.type.args
         if isinstance(a, Path)
     ]
-    core = RecordType(
+    core = _drop_aliases(RecordType(
         tuple(f for f in q.fields if not (isinstance(f.type, PType) and f.type.pred in BOOKKEEPING))
-    )
+    ))
     sigma = find_relabelling(scene, core, on_budget="none")
     if sigma is None:
         return Answer(False, {}, None, {})

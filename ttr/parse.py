@@ -82,7 +82,7 @@ from typing import Any
 
 import lark
 from lark import Token
-from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
+from lark.exceptions import LarkError, UnexpectedEOF, UnexpectedToken
 
 from ttr.errors import TTRError, TTRSyntaxError
 from ttr.types import (
@@ -161,59 +161,93 @@ class _Located(Exception):
         self.hint = hint
 
 
-def _opener(value: str) -> str | None:
-    if value in _OPENERS:
-        return value
-    if value.startswith("list"):
-        return "list("
-    return None
+class _BadCharacter(Exception):
+    def __init__(self, pos: int, line: int, column: int) -> None:
+        super().__init__(f"unexpected character at {line}:{column}")
+        self.pos, self.line, self.column = pos, line, column
 
 
-class _FieldSeparators:
-    """Turns ``|`` and line breaks between the fields of a record type into ``SEP``.
+class _Scanner:
+    """The lexer: one regular expression made from the grammar's own terminals.
 
-    A separator counts only where ``[`` is the innermost open bracket; a run of separators
-    (``|`` and line breaks, with comments) is one ``SEP`` holding at most one ``|``;
-    separators right after ``[`` or right before ``]`` are dropped (line breaks) or
-    rejected (``|``). Line breaks anywhere else are dropped. It also records which names
-    are field labels and which are lambda variables (see :mod:`ttr.parse`, "Names").
+    Besides cutting the text into tokens it turns ``|`` and line breaks between the fields
+    of a record type into ``SEP``: a separator counts only where ``[`` is the innermost open
+    bracket; a run of separators (``|`` and line breaks, with comments) is one ``SEP``
+    holding at most one ``|``; separators right after ``[`` or right before ``]`` are
+    dropped (line breaks) or rejected (``|``); line breaks anywhere else are dropped. (A
+    hand-rolled scanner over Lark's terminal definitions is about twice as fast as Lark's
+    own lexer, and lexing was half the parsing time.)
     """
 
-    always_accept = ("BAR", "NL")
+    def __init__(self, parser: lark.Lark) -> None:
+        ordered = sorted(
+            (t for t in parser.terminals if t.name != "SEP"),
+            key=lambda t: (-t.priority, -t.pattern.max_width, -len(t.pattern.value), t.name),
+        )
+        self.regex = re.compile("|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})"
+                                         for t in ordered))
+        self.ignore = frozenset(parser.lexer_conf.ignore)
 
-    def process(self, stream: Iterator[Token]) -> Iterator[Token]:
+    def tokens(self, text: str) -> list[Token]:
         out: list[Token] = []
         pending: list[Token] = []
         stack: list[str] = []
-        for tok in stream:
-            if tok.type == "BAR" or tok.type == "NL":
+        match, ignore = self.regex.match, self.ignore
+        pos, line, line_start, n = 0, 1, 0, len(text)
+        while pos < n:
+            m = match(text, pos)
+            if m is None or m.end() == pos:
+                raise _BadCharacter(pos, line, pos - line_start + 1)
+            kind, end = m.lastgroup, m.end()
+            assert kind is not None
+            if kind in ignore:
+                pos = end
+                continue
+            value = m.group()
+            tok = Token(kind, value, pos, line, pos - line_start + 1)
+            pos = end
+            if kind == "BAR" or kind == "NL":
+                if kind == "NL":
+                    line, line_start = line + 1, end
                 if stack and stack[-1] == "[":
                     pending.append(tok)
-                elif tok.type == "BAR":
+                elif kind == "BAR":
                     out.append(tok)
                 continue
             if pending:
-                bars = [t for t in pending if t.type == "BAR"]
-                edge = (out and out[-1].value == "[") or tok.value == "]"
-                if edge:
-                    if bars:
-                        where = "after the last" if tok.value == "]" else "before the first"
-                        raise _StraySeparator(bars[0], f"stray '|' {where} field")
-                elif len(bars) > 1:
-                    raise _StraySeparator(bars[1], "stray '|': two separators in a row")
-                else:
-                    first = bars[0] if bars else pending[0]
-                    out.append(Token.new_borrow_pos("SEP", first.value, first))
+                self._separator(out, pending, tok)
                 pending = []
-            value = tok.value
-            opener = _opener(value) if tok.type != "NAME" and tok.type != "STRING" else None
-            if opener is not None:
-                stack.append("[" if opener == "[" else opener)
-            elif value in _CLOSERS and tok.type not in ("NAME", "STRING") and stack:
+            if kind == "NAME" or kind == "STRING":
+                pass
+            elif value in _OPENERS or kind == "LIST_OPEN":
+                stack.append(value)
+            elif value in _CLOSERS and stack:
                 stack.pop()
             out.append(tok)
-        _scope.labels, _scope.binders = _names(out)
-        yield from out
+        return out
+
+    @staticmethod
+    def _separator(out: list[Token], pending: list[Token], tok: Token) -> None:
+        bars = [t for t in pending if t.type == "BAR"]
+        if (out and out[-1].value == "[") or tok.value == "]":
+            if bars:
+                where = "after the last" if tok.value == "]" else "before the first"
+                raise _StraySeparator(bars[0], f"stray '|' {where} field")
+        elif len(bars) > 1:
+            raise _StraySeparator(bars[1], "stray '|': two separators in a row")
+        else:
+            first = bars[0] if bars else pending[0]
+            out.append(Token.new_borrow_pos("SEP", first.value, first))
+
+
+class _GivenTokens(lark.lexer.Lexer):
+    """Lark's side of :class:`_Scanner`: the parser is handed the token list."""
+
+    def __init__(self, lexer_conf: Any) -> None:
+        pass
+
+    def lex(self, lexer_state: Any, parser_state: Any) -> Iterator[Token]:
+        return iter(lexer_state)
 
 
 def _names(tokens: Sequence[Token]) -> tuple[frozenset[str], frozenset[str]]:
@@ -224,6 +258,8 @@ def _names(tokens: Sequence[Token]) -> tuple[frozenset[str], frozenset[str]]:
             continue
         nxt = tokens[i + 1]
         prev = tokens[i - 1] if i else None
+        if prev is not None and prev.type in ("AT", "DOT"):
+            continue
         if nxt.value == "^":
             if not (prev is not None and prev.value == ":" and _lambda_head(tokens, i - 2)):
                 binders.add(tok.value)  # (else it is the domain of `R:dom^body`)
@@ -342,7 +378,7 @@ class _Build(lark.Transformer[Token, Any]):
         return BasicType(_unquote(c[0]))
 
     def var_type(self, c: list[Any]) -> Var:
-        return Var(str(c[0]))
+        return Var(str(c[-1]))
 
     def ptype(self, c: list[Any]) -> PType:
         return PType(c[0], _args(c, 1))
@@ -373,7 +409,7 @@ class _Build(lark.Transformer[Token, Any]):
         return Const(_unquote(c[0]))
 
     def at_path(self, c: list[Any]) -> Path:
-        return Path((str(c[0]),))
+        return Path((str(c[-1]),))
 
     def apply(self, c: list[Any]) -> Apply:
         return Apply(c[0], _args(c, 1))
@@ -402,13 +438,16 @@ def _parser() -> lark.Lark:
     return lark.Lark(
         grammar,
         parser="lalr",
-        lexer="basic",
-        postlex=_FieldSeparators(),
+        lexer=_GivenTokens,
         transformer=_Build(),
         start=["start", "term_start", "field_start"],
-        propagate_positions=False,
         maybe_placeholders=True,
     )
+
+
+@functools.cache
+def _scanner() -> _Scanner:
+    return _Scanner(_parser())
 
 
 # ------------------------------------------------------------------------- entry points
@@ -465,7 +504,11 @@ def _parse(text: str, source: str, start: str) -> Any:
         raise TypeError(f"parse() needs a str, not {type(text).__name__}")
     body = text.rstrip()
     try:
-        return _parser().parse(body, start=start)
+        tokens = _scanner().tokens(body)
+        _scope.labels, _scope.binders = _names(tokens)
+        return _parser().parse(tokens, start=start)  # type: ignore[arg-type]
+    except _BadCharacter as exc:
+        raise _bad_character(text, body, source, exc) from None
     except _StraySeparator as exc:
         raise _error(text, source, exc.token.line, exc.token.column, exc.message,
                      _HINT_BAR) from None
@@ -485,7 +528,7 @@ def _parse(text: str, source: str, start: str) -> Any:
         _scope.binders = frozenset()
 
 
-UnexpectedInput_ = (UnexpectedCharacters, UnexpectedToken, UnexpectedEOF)
+UnexpectedInput_ = (UnexpectedToken, UnexpectedEOF)
 
 # ------------------------------------------------------------------------------ errors
 
@@ -570,27 +613,34 @@ def _bracket_problem(text: str) -> tuple[int, int, str] | None:
     return None
 
 
+def _bad_character(text: str, body: str, source: str, exc: _BadCharacter) -> TTRSyntaxError:
+    problem = _bracket_problem(body)
+    if problem is not None:
+        return _unbalanced(text, source, *problem)
+    ch = body[exc.pos]
+    hint = None
+    if ch in "<>-":
+        hint = "'->' is the function type arrow; DS types such as e>t are not TTR types"
+    elif ch in "{":
+        hint = "a singleton type is written T_{a}; braces appear only there"
+    elif ch in "&+":
+        hint = "the operators are '&&' (meet), '++' (merge) and '||' (join)"
+    elif ch == '"':
+        hint = 'a quoted name ends on the same line: "name"'
+    return _error(text, source, exc.line, exc.column, f"unexpected character {ch!r}", hint)
+
+
+def _unbalanced(text: str, source: str, line: int, column: int, message: str) -> TTRSyntaxError:
+    square = "[" in message or "]" in message
+    hint = ("unbalanced brackets: every '[' needs a matching ']'" if square else
+            "unbalanced brackets: every '(' needs a matching ')' and every '_{' a '}'")
+    return _error(text, source, line, column, message, hint)
+
+
 def _explain(text: str, body: str, source: str, exc: Exception) -> TTRSyntaxError:
     problem = _bracket_problem(body)
     if problem is not None:
-        line, column, message = problem
-        square = "[" in message or "]" in message
-        hint = ("unbalanced brackets: every '[' needs a matching ']'" if square else
-                "unbalanced brackets: every '(' needs a matching ')' and every '_{' a '}'")
-        return _error(text, source, line, column, message, hint)
-    if isinstance(exc, UnexpectedCharacters):
-        ch = body[exc.pos_in_stream] if exc.pos_in_stream < len(body) else ""
-        hint = None
-        if ch in "<>" or ch == "-":
-            hint = "'->' is the function type arrow; DS types such as e>t are not TTR types"
-        elif ch == "|":
-            hint = _HINT_BAR
-        elif ch in "{}":
-            hint = "a singleton type is written T_{a}; braces appear only there"
-        elif ch in "&+":
-            hint = "the operators are '&&' (meet), '++' (merge) and '||' (join)"
-        return _error(text, source, exc.line, exc.column,
-                      f"unexpected character {ch!r}", hint)
+        return _unbalanced(text, source, *problem)
     if isinstance(exc, UnexpectedToken) and exc.token.type != "$END":
         tok = exc.token
         expected = set(exc.expected)

@@ -146,10 +146,14 @@ def _field(f: Field, names: _Names) -> str:
             return f"{f.label} : {_type(f.type, names)}"
 
 
+def _operand_needs_parens(t: Type) -> bool:
+    """A lambda's body extends as far as it can, so a lambda operand needs parentheses."""
+    return isinstance(t, Lambda)
+
+
 def _operand(t: Type, names: _Names) -> str:
-    """``t`` where a lambda would swallow what follows it: parenthesised if a lambda."""
     text = _type(t, names)
-    return f"({text})" if isinstance(t, Lambda) else text
+    return f"({text})" if _operand_needs_parens(t) else text
 
 
 def _type(t: Type, names: _Names) -> str:
@@ -188,6 +192,9 @@ def _type(t: Type, names: _Names) -> str:
             return "Bot"
         case _:
             assert_never(t)
+
+
+_type_leaf = _type  # (ttr.pretty and ttr.latex print basic types, ptypes and variables so)
 
 
 def to_dylan(value: Type | Term | Field) -> str:

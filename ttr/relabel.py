@@ -449,10 +449,15 @@ class _Compiled:
         self.field_ir: dict[int, _IR] = {}
         self.parent: dict[int, int | None] = {}
         self.readers: dict[int, list[int]] = {}
+        self.root_scope: dict[int, int] = {}
+        self.root_scopes = 0
         self.root: _IR = ()
 
     def register(self, rt: RecordType, parent: int | None, pre: dict[int, dict[str, int]]) -> dict[str, int]:
         ids: dict[str, int] = {}
+        scope = self.root_scopes
+        if parent is None:
+            self.root_scopes += 1
         for f in rt.fields:
             i = self.next_id
             self.next_id += 1
@@ -460,6 +465,8 @@ class _Compiled:
             self.label[i] = f.label
             self.parent[i] = parent
             self.readers[i] = []
+            if parent is None:
+                self.root_scope[i] = scope
             if isinstance(f.type, RecordType):
                 pre[i] = self.register(f.type, i, pre)
         return ids
@@ -600,14 +607,16 @@ def _shape(ir: object, colour: Mapping[int, int]) -> object:
 
 
 def _refine(
-    a: _Compiled, b: _Compiled, colour: dict[int, int], table: dict[object, int]
+    comp: Mapping[int, _IR],
+    parent: Mapping[int, int | None],
+    readers: Mapping[int, list[int]],
+    binders: list[int],
+    colour: dict[int, int],
+    table: dict[object, int],
 ) -> dict[int, int]:
-    """Refine ``colour`` (over the binders of both sides) until the partition is stable."""
-    binders = list(a.label) + list(b.label)
-    comp = {**a.field_ir, **b.field_ir}
-    parent = {**a.parent, **b.parent}
-    readers = {**a.readers, **b.readers}
-    count = len(set(colour.values()))
+    """Refine ``colour`` on ``binders`` (a set closed under the edges) until stable."""
+    colour = dict(colour)
+    count = len({colour[u] for u in binders})
     while True:
         new: dict[int, int] = {}
         for u in binders:
@@ -619,21 +628,15 @@ def _refine(
                 tuple(sorted(colour[r] for r in readers[u])),
             )
             new[u] = table.setdefault(sig, len(table))
+        colour.update(new)
         new_count = len(set(new.values()))
-        colour = new
         if new_count == count:
             return colour
         count = new_count
 
 
-def _histogram(c: _Compiled, colour: Mapping[int, int]) -> dict[int, int]:
-    h: dict[int, int] = {}
-    for u in c.label:
-        h[colour[u]] = h.get(colour[u], 0) + 1
-    return h
-
-
 def _canon_full(ir: object, c: _Compiled, rename: Mapping[int, int] | None) -> object:
+    """A comparable form of ``ir``: binders renamed, record types as frozensets of fields."""
     if not isinstance(ir, tuple) or not ir:
         return ir
     tag = ir[0]
@@ -648,6 +651,92 @@ def _canon_full(ir: object, c: _Compiled, rename: Mapping[int, int] | None) -> o
     return tuple(_canon_full(x, c, rename) for x in ir)
 
 
+def _local(ir: object, rename: Mapping[int, int] | None) -> object:
+    """``ir`` with binders renamed and record types as frozensets of binders (shallow)."""
+    if not isinstance(ir, tuple) or not ir:
+        return ir
+    tag = ir[0]
+    if tag == "b":
+        b = ir[1]
+        return ("b", b if rename is None else rename[b])  # type: ignore[index]
+    if tag == "R":
+        bs: tuple[int, ...] = ir[1]  # type: ignore[assignment]
+        return ("R", frozenset(bs if rename is None else (rename[b] for b in bs)))
+    return tuple(_local(x, rename) for x in ir)
+
+
+def _components(c: _Compiled) -> list[list[int]]:
+    """Connected components of binders (edges: parent-child and reader-read)."""
+    up: dict[int, int] = {u: u for u in c.label}
+
+    def find(u: int) -> int:
+        while up[u] != u:
+            up[u] = up[up[u]]
+            u = up[u]
+        return u
+
+    for u in c.label:
+        p = c.parent[u]
+        if p is not None:
+            up[find(u)] = find(p)
+        for r in c.readers[u]:
+            up[find(u)] = find(r)
+    groups: dict[int, list[int]] = {}
+    for u in c.label:
+        groups.setdefault(find(u), []).append(u)
+    return list(groups.values())
+
+
+class _Matcher:
+    def __init__(self, ca: _Compiled, cb: _Compiled, table: dict[object, int]) -> None:
+        self.ca, self.cb, self.table = ca, cb, table
+        self.comp = {**ca.field_ir, **cb.field_ir}
+        self.parent = {**ca.parent, **cb.parent}
+        self.readers = {**ca.readers, **cb.readers}
+
+    def refine(self, binders: list[int], colour: dict[int, int]) -> dict[int, int]:
+        return _refine(self.comp, self.parent, self.readers, binders, colour, self.table)
+
+    def match(
+        self, us: list[int], vs: list[int], colour: dict[int, int], level: int = 0
+    ) -> dict[int, int] | None:
+        """A colour-respecting isomorphism from component ``us`` onto ``vs``, or None."""
+        colour = self.refine(us + vs, colour)
+        cells: dict[int, tuple[list[int], list[int]]] = {}
+        for u in us:
+            cells.setdefault(colour[u], ([], []))[0].append(u)
+        for v in vs:
+            if colour[v] not in cells:
+                return None
+            cells[colour[v]][1].append(v)
+        if any(len(x) != len(y) for x, y in cells.values()):
+            return None
+        ambiguous = [cell for cell in cells.values() if len(cell[0]) > 1]
+        if not ambiguous:
+            rename = {x[0]: y[0] for x, y in cells.values()}
+            return rename if self.verify(us, rename) else None
+        xs, ys = min(ambiguous, key=lambda cell: len(cell[0]))
+        marker = self.table.setdefault(("individualised", level, len(self.table)), len(self.table))
+        for v in ys:
+            trial = dict(colour)
+            trial[xs[0]] = marker
+            trial[v] = marker
+            found = self.match(us, vs, trial, level + 1)
+            if found is not None:
+                return found
+        return None
+
+    def verify(self, us: list[int], rename: Mapping[int, int]) -> bool:
+        for u in us:
+            v = rename[u]
+            pu, pv = self.parent[u], self.parent[v]
+            if (pu is None) != (pv is None) or (pu is not None and rename.get(pu) != pv):
+                return False
+            if _local(self.comp[u], rename) != _local(self.comp[v], None):
+                return False
+        return True
+
+
 def alpha_equivalent(a: Type, b: Type, fixed: frozenset[str] = DEFAULT_FIXED) -> bool:
     """Are ``a`` and ``b`` equal up to a consistent one-to-one renaming of labels?
 
@@ -657,14 +746,20 @@ def alpha_equivalent(a: Type, b: Type, fixed: frozenset[str] = DEFAULT_FIXED) ->
     and basic types, predicates and constants are compared as they are. Field order does
     not matter, as for ``==``.
 
-    Cost: colour refinement is O(r * n log n) for n fields and r refinement rounds (r is at
-    most the length of the longest dependency chain plus one in practice); only record types
-    with non-trivial symmetries that refinement cannot split need the individualisation
-    search, and its first branch succeeds whenever the ambiguity is a true symmetry.
+    Method: both types are compiled so that labels are binder ids and lambda variables de
+    Bruijn indices; the binders of both are coloured by colour refinement (a binder's
+    colour summarises its field type with the colours of what it reads, its parent record
+    and its readers). Differing colour histograms prove non-equivalence. Otherwise the
+    connected components of the dependency graph are paired greedily by colour (isomorphic
+    components are interchangeable, so greedy pairing is exact), each pair by
+    individualisation-refinement restricted to it, and the whole bijection is verified.
+    Cost: O(r * n log n) refinement for n fields and r rounds (r is about the longest
+    dependency chain), plus, per component of size c, O(c) refinements only when the
+    component has symmetries refinement cannot split.
 
     Laws: ``alpha_equivalent_is_reflexive``, ``alpha_equivalent_is_symmetric``,
-    ``alpha_equivalent_is_transitive`` (an equivalence relation), and it refines ``==``:
-    ``a == b`` implies ``alpha_equivalent(a, b)`` (``alpha_equivalent_contains_equality``).
+    ``alpha_equivalent_is_transitive`` (an equivalence relation), and it contains ``==``
+    (``alpha_equivalent_contains_equality``).
 
     >>> from ttr.types import *
     >>> a = RecordType.of(("x", E), ("y", E), ("p", PType("red", (Path.of("x"),))), ("q", PType("blue", (Path.of("y"),))))
@@ -683,38 +778,36 @@ def alpha_equivalent(a: Type, b: Type, fixed: frozenset[str] = DEFAULT_FIXED) ->
     if len(ca.label) != len(cb.label):
         return False
     table: dict[object, int] = {}
-    colour0: dict[int, int] = {}
+    colour: dict[int, int] = {}
     for c in (ca, cb):
         for u, label in c.label.items():
-            key = ("init", label if label in fixed else None)
-            colour0[u] = table.setdefault(key, len(table))
-    return _search(ca, cb, colour0, table, 0)
-
-
-def _search(
-    ca: _Compiled, cb: _Compiled, colour: dict[int, int], table: dict[object, int], level: int
-) -> bool:
-    colour = _refine(ca, cb, colour, table)
+            key = ("init", label if label in fixed else None, c.root_scope.get(u))
+            colour[u] = table.setdefault(key, len(table))
+    m = _Matcher(ca, cb, table)
+    colour = m.refine(list(ca.label) + list(cb.label), colour)
     if _histogram(ca, colour) != _histogram(cb, colour):
         return False
     if _shape(ca.root, colour) != _shape(cb.root, colour):
         return False
-    cells: dict[int, tuple[list[int], list[int]]] = {}
-    for u in ca.label:
-        cells.setdefault(colour[u], ([], []))[0].append(u)
-    for v in cb.label:
-        cells[colour[v]][1].append(v)
-    ambiguous = [cell for cell in cells.values() if len(cell[0]) > 1]
-    if not ambiguous:
-        rename = {cell[0][0]: cell[1][0] for cell in cells.values()}
-        return _canon_full(ca.root, ca, rename) == _canon_full(cb.root, cb, None)
-    us, vs = min(ambiguous, key=lambda cell: len(cell[0]))
-    u = us[0]
-    marker = table.setdefault(("individualised", level, len(table)), len(table))
-    for v in vs:
-        trial = dict(colour)
-        trial[u] = marker
-        trial[v] = marker
-        if _search(ca, cb, trial, table, level + 1):
-            return True
-    return False
+    groups: dict[tuple[int, ...], list[list[int]]] = {}
+    for comp in _components(cb):
+        groups.setdefault(tuple(sorted(colour[v] for v in comp)), []).append(comp)
+    rename: dict[int, int] = {}
+    for comp in _components(ca):
+        candidates = groups.get(tuple(sorted(colour[u] for u in comp)), [])
+        for k, vs in enumerate(candidates):
+            found = m.match(comp, vs, colour)
+            if found is not None:
+                rename.update(found)
+                del candidates[k]
+                break
+        else:
+            return False
+    return _canon_full(ca.root, ca, rename) == _canon_full(cb.root, cb, None)
+
+
+def _histogram(c: _Compiled, colour: Mapping[int, int]) -> dict[int, int]:
+    h: dict[int, int] = {}
+    for u in c.label:
+        h[colour[u]] = h.get(colour[u], 0) + 1
+    return h

@@ -240,6 +240,13 @@ class _Checker:
                 t1, p1, t2.right, p2 + ("#r",)
             ):
                 return True
+        if isinstance(t1, MeetType) and isinstance(t2, Singleton):
+            # a conjunction is a singleton of v if one conjunct is, and is below the base
+            want = self.right_term(p2, t2.value)
+            return any(
+                self.left_term(p1, leaf.value) == want for leaf in _conjuncts(t1)
+                if isinstance(leaf, Singleton)
+            ) and self.sub(t1, p1, t2.base, p2)
         if isinstance(t1, MeetType):
             if self.sub(t1.left, p1 + ("#l",), t2, p2) or self.sub(
                 t1.right, p1 + ("#r",), t2, p2
@@ -354,12 +361,18 @@ class _Checker:
         """
         if t1 is t2 and not p2 and self.sigma is None and isinstance(t1, BasicType):
             return True
-        if isinstance(t2, Singleton) and not isinstance(t1, Bottom):
+        if isinstance(t2, Singleton) and not isinstance(t1, (Bottom, MeetType, JoinType)):
             base1 = t1.base if isinstance(t1, Singleton) else t1
             return self.left.walk(p1, (l1,)) == self.right_term(p2, t2.value) and self.sub(
                 base1, p1 + (l1,), t2.base, p2 + (l2,)
             )
         return self.sub(t1, p1 + (l1,), t2, p2 + (l2,))
+
+
+def _conjuncts(t: Type) -> list[Type]:
+    if isinstance(t, MeetType):
+        return _conjuncts(t.left) + _conjuncts(t.right)
+    return [t]
 
 
 def _evaluate(t: Type) -> Type:
@@ -466,32 +479,42 @@ def normalise(t: Type) -> Type:
     return _normalise(t, _Side(), (), {})
 
 
-def _term_of(c: CTerm, at: Key, rep: Mapping[Key, Key]) -> Term:
+def _term_of(c: CTerm, at: Key, reps: Mapping[Key, Key], side: _Side) -> Term:
+    """A canonical term written back as a term read from the record type at ``at``."""
     tag = c[0]
     if tag == "c":
-        return Const(c[1])  # type: ignore[arg-type]
+        return Const(str(c[1]))
     if tag == "a":
-        return Apply(c[1], tuple(_term_of(a, at, rep) for a in c[2]))  # type: ignore[arg-type, attr-defined]
+        args: tuple[CTerm, ...] = c[2]  # type: ignore[assignment]
+        return Apply(str(c[1]), tuple(_term_of(a, at, reps, side) for a in args))
     if tag == "f":
         return Path(c[1])  # type: ignore[arg-type]
     if tag == "p":
-        key: Key = rep.get(c[1], c[1])  # type: ignore[arg-type, call-overload]
-        # a path relative to the record type at ``at``: drop the common prefix if any
-        for j in range(len(at), -1, -1):
-            if key[:j] == at[:j] and len(key) > j:
-                return Path(key[j:])
-        return Path(key)
+        target: Key = c[1]  # type: ignore[assignment]
+        for key in (reps.get(target, target), target):
+            rel = _relative(key, at)
+            if side.scope_of(at, rel[0]) == key[: len(key) - len(rel)]:
+                return Path(rel)
+        return Path(_relative(target, at))
     if tag == "x":
-        base = _term_of(c[1], at, rep)  # type: ignore[arg-type]
+        base = _term_of(c[1], at, reps, side)  # type: ignore[arg-type]
         if isinstance(base, Path):
             return Path(base.labels + c[2])  # type: ignore[operator]
         return base
     raise AssertionError(tag)
 
 
+def _relative(key: Key, at: Key) -> tuple[str, ...]:
+    """``key`` as a path read at ``at``: drop the longest common prefix."""
+    for j in range(min(len(at), len(key) - 1), -1, -1):
+        if key[:j] == at[:j]:
+            return key[j:]
+    return key
+
+
 def _normalise(t: Type, side: _Side, pos: Key, reps: dict[Key, Key]) -> Type:
     def term(c: CTerm, at: Key) -> Term:
-        return _term_of(c, at, reps)
+        return _term_of(c, at, reps, side)
 
     match t:
         case RecordType():
@@ -602,6 +625,7 @@ def find_relabelling(
 
 
 _WILD = ("*",)
+_MATCH_EVERY_NODE = 64  # up to this many right labels, check all-different at every node
 
 
 def _signature(t: Type) -> tuple[object, ...]:
@@ -693,11 +717,12 @@ class _Search:
             self.deps[f.label] = frozenset(h for h in heads if h in rl)
         # fields that read label x (to requeue when x's domain changes)
         self.readers: dict[str, list[str]] = {x: [] for x in self.rlabels}
-        for f, ds in self.deps.items():
+        for label, ds in self.deps.items():
             for x in ds:
-                self.readers[x].append(f)
+                self.readers[x].append(label)
         self.implied: dict[tuple[str, str], dict[str, CTerm] | None] = {}
         self.verified: dict[tuple[object, ...], bool] = {}
+        self.holders: dict[str, list[str]] = {}
 
     # --------------------------------------------------------------- field constraints
 
@@ -708,6 +733,9 @@ class _Search:
         if key in self.implied:
             return self.implied[key]
         t2 = self.right.index[f2]
+        if not isinstance(t2, (Singleton, PType)):
+            self.implied[key] = {}
+            return self.implied[key]
         t1 = self.left.index[l1]
         out: dict[str, CTerm] | None = {}
         if isinstance(t2, Singleton):
@@ -757,6 +785,20 @@ class _Search:
             case _:
                 assert_never(a2)
 
+    def _verify_closed(self, f2: str, l1: str) -> bool:
+        """The plain check of a right field that reads no other right label, shared by
+        all left fields of the same type (and, for a manifest field, canonical value)."""
+        t2 = self.right.index[f2]
+        t1 = self.left.index[l1]
+        if isinstance(t2, BasicType) and _signature(t1) == ("b", t2.name):
+            return True  # a basic type, or a singleton over it
+        key = ("closed", t2, t1, self.canon[l1] if isinstance(t2, Singleton) else None)
+        hit = self.verified.get(key)
+        if hit is None:
+            hit = self._verify({f2: l1}, f2)
+            self.verified[key] = hit
+        return hit
+
     def _verify(self, sigma: Mapping[str, str], f2: str) -> bool:
         """The plain check of right field ``f2`` under the (partial) relabelling."""
         ds = self.deps[f2]
@@ -802,7 +844,7 @@ class _Search:
                     dom = set(by_sig.get(s, ())) | set(wild)
             dom = {l1 for l1 in dom if self._implications(f.label, l1) is not None}
             if not self.deps[f.label] or self.deps[f.label] == {f.label}:
-                dom = {l1 for l1 in dom if self._verify({f.label: l1}, f.label)}
+                dom = {l1 for l1 in dom if self._verify_closed(f.label, l1)}
             if not dom:
                 return None
             domains[f.label] = dom
@@ -826,9 +868,10 @@ class _Search:
             dom = domains[f]
             if len(dom) == 1:
                 (l1,) = dom
-                for u in self.rlabels:
+                for u in self.holders.get(l1, self.rlabels):
                     if u != f and l1 in domains[u]:
-                        domains[u].discard(l1)
+                        # copy-on-write: a domain set may be shared with the parent node
+                        domains[u] = domains[u] - {l1}
                         if not domains[u]:
                             return False
                         if u not in pending:
@@ -913,9 +956,16 @@ class _Search:
         self._tick()
         if not self._propagate(domains, queue):
             return None
-        if len(self.rlabels) <= 200 or self.nodes == 1:
+        if self.nodes == 1 or len(self.rlabels) <= _MATCH_EVERY_NODE:
             if not self._matching_ok(domains):
                 return None
+        if self.nodes == 1:
+            # right labels that may still take each left label (for injectivity below)
+            holders: dict[str, list[str]] = {}
+            for u in self.rlabels:
+                for v in domains[u]:
+                    holders.setdefault(v, []).append(u)
+            self.holders = holders
         undecided = [u for u in self.rlabels if len(domains[u]) > 1]
         if not undecided:
             sigma = {u: next(iter(domains[u])) for u in self.rlabels}
@@ -925,7 +975,7 @@ class _Search:
             return None
         var = min(undecided, key=lambda u: (len(domains[u]), -len(self.readers[u]), u))
         for v in sorted(domains[var], key=lambda v: (v != var, v)):
-            trial = {u: set(d) for u, d in domains.items()}
+            trial = dict(domains)  # sets are replaced, never mutated (copy-on-write)
             trial[var] = {v}
             found = self._search(trial, [var] + self.readers[var])
             if found is not None:

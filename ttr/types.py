@@ -362,3 +362,22 @@ T = BasicType("t")
 ES = BasicType("es")
 CN = BasicType("cn")
 RecordType.EMPTY = RecordType(())
+
+
+# IPython / Jupyter display (ttr.pretty and ttr.latex, imported when first used).
+def _repr_latex_(self: object) -> str:
+    from ttr.latex import to_latex
+
+    return "$" + to_latex(self, macros=False) + "$"  # type: ignore[arg-type]
+
+
+def _repr_pretty_(self: object, p: object, cycle: bool) -> None:
+    from ttr.pretty import to_pretty
+
+    p.text(to_pretty(self))  # type: ignore[arg-type, attr-defined]
+
+
+for _cls in TYPE_CLASSES:
+    _cls._repr_latex_ = _repr_latex_  # type: ignore[attr-defined]
+    _cls._repr_pretty_ = _repr_pretty_  # type: ignore[attr-defined]
+del _cls

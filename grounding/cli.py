@@ -1,0 +1,72 @@
+"""``dsttr dataset render`` and ``dsttr grounding eval``: argument parsing and printing only.
+
+Exit codes: 0 done; 1 the input was rejected (a :class:`GroundingError`, message on
+stderr); 2 usage (argparse).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``dataset`` and ``grounding`` commands to the ``dsttr`` parser."""
+    dataset = subparsers.add_parser("dataset", help="the built-in image set")
+    dsub = dataset.add_subparsers(dest="dataset_command", metavar="ACTION")
+    render = dsub.add_parser("render", help="render the built-in images and labels.csv into a folder")
+    render.add_argument("--out", required=True, help="output folder")
+    render.add_argument("--n", type=int, default=600, help="number of images (default 600)")
+    render.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    render.add_argument("--size", type=int, default=128, help="image side in px (default 128)")
+    render.set_defaults(func=_render)
+
+    grounding = subparsers.add_parser("grounding", help="visual features and classifiers")
+    gsub = grounding.add_subparsers(dest="grounding_command", metavar="ACTION")
+    ev = gsub.add_parser(
+        "eval", help="fully supervised upper bound: accuracy per attribute group on a split"
+    )
+    ev.add_argument("--images", default=None, help="folder with images and labels.csv "
+                    "(default: the built-in rendered set)")
+    ev.add_argument("--train", type=int, default=500, help="training images (default 500)")
+    ev.add_argument("--seed", type=int, default=0, help="split seed (default 0)")
+    ev.add_argument("--json", action="store_true", help="print one JSON object")
+    ev.add_argument("--cache", default=None, help="cache folder (default: see grounding.dataset)")
+    ev.set_defaults(func=_eval)
+
+
+def _fail(exc: Exception) -> int:
+    print(f"error: {exc}", file=sys.stderr)
+    return 1
+
+
+def _render(args: argparse.Namespace) -> int:
+    from grounding.errors import GroundingError
+    from grounding.render import render_dataset
+
+    try:
+        labels = render_dataset(args.out, n=args.n, seed=args.seed, size=args.size)
+    except GroundingError as exc:
+        return _fail(exc)
+    print(f"wrote {args.n} images and {labels}")
+    return 0
+
+
+def _eval(args: argparse.Namespace) -> int:
+    from grounding.errors import GroundingError
+    from grounding.evaluate import evaluate
+
+    try:
+        result = evaluate(args.images, n_train=args.train, seed=args.seed, cache_dir=args.cache)
+    except GroundingError as exc:
+        return _fail(exc)
+    if args.json:
+        print(json.dumps(result.to_json()))
+        return 0
+    print(f"{result.images} images: {result.n_train} train, {result.n_test} test "
+          f"(features {result.feature_seconds:.1f} s)")
+    for group, acc in result.accuracy.items():
+        print(f"  {group:<12} {acc:6.1%}")
+    return 0

@@ -1,0 +1,289 @@
+"""Our English tutoring grammar (lexicon/english/): the files, and what it parses to.
+
+The grammar is data; these tests check the folder (data only, loads and lints clean, the
+domain vocabulary is there as plain lexicon lines), the record types the parser builds
+from it for the key tutoring utterances and exchanges (skipped while ``ds_grammar.parser``
+is not importable), and the BURCHAK template extraction of ``bench/burchak_coverage.py``.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from ttr.parse import parse as rt
+from ttr.relabel import alpha_equivalent
+from ttr.subtype import is_subtype
+
+ROOT = Path(__file__).resolve().parents[2]
+GRAMMAR = ROOT / "lexicon" / "english"
+COLOURS = ("black", "blue", "green", "orange", "purple", "red")
+SHAPES = ("circle", "square", "triangle")
+
+
+def _bench() -> Any:
+    name = "burchak_coverage"
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, ROOT / "bench" / "burchak_coverage.py")
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _lexicon() -> list[list[str]]:
+    rows = []
+    for line in (GRAMMAR / "lexicon.txt").read_text(encoding="utf-8").splitlines():
+        if line.strip() and not line.lstrip().startswith("//"):
+            rows.append(line.split())
+    return rows
+
+
+# ------------------------------------------------------------------ the folder
+
+
+def test_lexicon_folder_is_data_only() -> None:
+    py = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "lexicon").rglob("*.py"))
+    assert py == ["lexicon/__init__.py"]
+    assert (ROOT / "lexicon" / "__init__.py").read_text() == ""
+    for name in ("lexicon.txt", "lexical-actions.txt", "computational-actions.txt",
+                 "lexical-macros.txt", "speech-act-inference-grammar.txt", "README.md"):
+        assert (GRAMMAR / name).is_file(), name
+
+
+def test_domain_words_are_plain_lexicon_lines() -> None:
+    rows = _lexicon()
+    senses = {(r[0], r[1]) for r in rows}
+    for c in COLOURS:
+        assert {(c, "concept"), (c, "attr_adj")} <= senses, c
+    for s in SHAPES:
+        assert {(s, "concept"), (s, "noun")} <= senses, s
+    for w in ("colour", "color", "shape"):
+        assert {(w, "noun"), (w, "noun_bare")} <= senses, w
+    words = {r[0] for r in rows}
+    for w in ("this", "that", "it", "one", "is", "'s", "are", "what", "which", "about", "not",
+              "n't", "and", "so", "maybe", "errm", "uh", "um", "sorry", "yes", "no", "ok",
+              "okay", "good", "job", "correct", "right", "great", "yep", "yeah", "do", "you",
+              "know", "i", "show", "me", "another", "next", "a", "the", ".", "?", ","):
+        assert w in words, w
+
+
+def test_grammar_loads_and_lints_clean() -> None:
+    lint = pytest.importorskip("ds_grammar.lint")
+    problems = lint.lint(GRAMMAR)
+    assert [str(p) for p in problems] == []
+
+
+# ------------------------------------------------------------------ parsing
+
+
+@pytest.fixture(scope="module")
+def parser() -> Any:
+    mod = pytest.importorskip("ds_grammar.parser")
+    return mod.Parser(str(GRAMMAR))
+
+
+def _tokens(text: str) -> list[str]:
+    from ds_grammar.tokenize import tokenize
+
+    return tokenize(text)
+
+
+def _state(parser: Any, turns: list[tuple[str, str]]) -> Any:
+    st = parser.start()
+    for speaker, text in turns:
+        for w in _tokens(text):
+            st = st.advance(w, speaker=speaker, unknown="fail")
+            assert st.last_ok, f"{w!r} failed in {text!r}"
+    return st
+
+
+def _semantics(parser: Any, *turns: tuple[str, str]) -> Any:
+    return _state(parser, list(turns)).semantics()
+
+
+SENTENCES = [
+    ("this is a red square.",
+     "[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|"
+     "x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+    ("it is red.",
+     "[x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
+     "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+    ("is this red?",
+     "[p5==question(e1) : t|x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|"
+     "p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+    ("what colour is this?",
+     "[p5==question(x1) : t|x1 : e|pred1==color(x1) : cn|p1==attr(pred1) : t|x2==this : e|"
+     "e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]"),
+    ("what is this?",
+     "[p4==question(x1) : t|x1 : e|x2==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
+     "p2==subj(e1, x2) : t|p3==obj(e1, x1) : t]"),
+    ("the shape is square.",
+     "[x2==square : e|p6==shape(x2) : t|x1 : e|pred1==shape(x1) : cn|p2==attr(pred1) : t|"
+     "p1==def(x1) : t|e1==eq : es|head==e1 : es|p3==pres(e1) : t|p4==subj(e1, x1) : t|p5==obj(e1, x2) : t]"),
+    ("no, it is a circle.",
+     "[x2 : e|pred1==circle(x2) : cn|p4==shape(pred1) : t|x1==this : e|e2==eq : es|head==e2 : es|"
+     "p1==pres(e2) : t|p2==subj(e2, x1) : t|p3==obj(e2, x2) : t]"),
+    ("yes. and the shape is square.",
+     "[x2==square : e|p6==shape(x2) : t|x1 : e|pred1==shape(x1) : cn|p2==attr(pred1) : t|"
+     "p1==def(x1) : t|e2==eq : es|head==e2 : es|p3==pres(e2) : t|p4==subj(e2, x1) : t|p5==obj(e2, x2) : t]"),
+    ("ok", "[e1==ok : es|head==e1 : es]"),
+    ("good job", "[e1==good : es|head==e1 : es]"),
+    ("next", "[e1==next : es|head==e1 : es]"),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), SENTENCES, ids=[s for s, _ in SENTENCES])
+def test_sentence_semantics(parser: Any, text: str, expected: str) -> None:
+    got = _semantics(parser, ("T", text))
+    assert alpha_equivalent(got, rt(expected)), str(got)
+
+
+# Fragments and partial sentences: the record type must contain these fields (up to
+# relabelling); the parser may add the fields of the clause still being built.
+CONTAINS = [
+    ("a square", "[x : e|pred==square(x) : cn|p==shape(pred) : t]"),
+    ("red", "[x==red : e|p==color(x) : t]"),
+    ("a red square", "[x : e|pred==square(x) : cn|p==shape(pred) : t|p1==red(x) : t|p2==color(p1) : t]"),
+    ("and the shape?", "[x : e|p==def(x) : t|pred==shape(x) : cn|p1==attr(pred) : t]"),
+    ("what about this colour?",
+     "[x : e|y : e|p==def(y) : t|p1==here(y) : t|pred==color(y) : cn|p2==attr(pred) : t|e==eq : es|"
+     "p3==about(e) : t|p4==subj(e, y) : t|p5==obj(e, x) : t|p6==question(x) : t]"),
+    ("errm, maybe a square?", "[x : e|pred==square(x) : cn|p==shape(pred) : t|p1==question(x) : t]"),
+    ("i don't know the colour",
+     "[x : e|pred==color(x) : cn|p==attr(pred) : t|p1==def(x) : t|e==know : es|p2==neg(e) : t|p3==obj(e, x) : t]"),
+    ("i don't know", "[e==know : es|p==neg(e) : t|x : e|p1==subj(e, x) : t]"),
+    ("do you know this colour?",
+     "[x : e|pred==color(x) : cn|p==attr(pred) : t|e==know : es|p1==obj(e, x) : t|p2==question(e) : t]"),
+    ("show me another one",
+     "[e==show : es|p==imper(e) : t|x : e|p1==another(x) : t|p2==obj(e, x) : t|y : e|p3==ind_obj(e, y) : t]"),
+    ("i'm not sure.", "[e==eq : es|p==neg(e) : t|x : e|p1==sure(x) : t|p2==obj(e, x) : t]"),
+    ("the colour is?", "[x : e|pred==color(x) : cn|p==attr(pred) : t|e==eq : es|y : e|p1==obj(e, y) : t|p2==question(y) : t]"),
+]
+
+
+@pytest.mark.parametrize(("text", "pattern"), CONTAINS, ids=[s for s, _ in CONTAINS])
+def test_fragment_semantics_contains(parser: Any, text: str, pattern: str) -> None:
+    got = _semantics(parser, ("T", text))
+    assert is_subtype(got, rt(pattern), relabel=True), str(got)
+
+
+# Exchanges between a tutor T and a learner L, parsed in one context.
+DIALOGUES = [
+    # wh-question and short answer: the answer completes the question's proposition
+    ([("T", "what is this?"), ("L", "a square.")],
+     "[x3 : e|pred1==square(x3) : cn|p4==shape(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|"
+     "p1==pres(e1) : t|p2==subj(e1, x2) : t|p3==obj(e1, x3) : t]"),
+    ([("T", "what colour is this?"), ("L", "red.")],
+     "[x3==red : e|p5==color(x3) : t|pred1==color(x3) : cn|p1==attr(pred1) : t|x2==this : e|"
+     "e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x3) : t]"),
+    # polar question accepted: the question's content, now asserted
+    ([("T", "is this red?"), ("L", "yes.")],
+     "[x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
+     "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+    # correction after an assertion
+    ([("L", "this is red."), ("T", "no, it is a circle.")],
+     "[x4 : e|pred1==circle(x4) : cn|p8==shape(pred1) : t|x3==this : e|e3==eq : es|head==e3 : es|"
+     "p5==pres(e3) : t|p6==subj(e3, x3) : t|p7==obj(e3, x4) : t]"),
+    # split utterances: the other speaker completes the clause
+    ([("T", "so this one is"), ("L", "red.")],
+     "[x2==red : e|p6==color(x2) : t|x1 : e|p1==def(x1) : t|p2==here(x1) : t|e1==eq : es|"
+     "head==e1 : es|p3==pres(e1) : t|p4==subj(e1, x1) : t|p5==obj(e1, x2) : t]"),
+    ([("L", "this is a red"), ("T", "square.")],
+     "[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|"
+     "x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+]
+
+
+@pytest.mark.parametrize(("turns", "expected"), DIALOGUES,
+                         ids=[" / ".join(t for _, t in turns) for turns, _ in DIALOGUES])
+def test_dialogue_semantics(parser: Any, turns: list[tuple[str, str]], expected: str) -> None:
+    got = _state(parser, turns).semantics()
+    assert alpha_equivalent(got, rt(expected)), str(got)
+
+
+def test_polar_rejection_negates_the_question(parser: Any) -> None:
+    st = _state(parser, [("T", "is this red?"), ("L", "no.")])
+    pattern = rt("[x==red : e|p==color(x) : t|y==this : e|e==eq : es|p1==subj(e, y) : t|"
+                 "p2==obj(e, x) : t|p3==neg(e) : t]")
+    from ds_grammar.semantics import maximal_semantics
+
+    readings = [maximal_semantics(h.tree) for h in st.hypotheses]
+    assert any(is_subtype(r, pattern, relabel=True) for r in readings), [str(r) for r in readings]
+
+
+# ------------------------------------------------------------------ speech acts
+
+
+def _acts(parser: Any, text: str) -> list[str]:
+    result = parser.parse(_tokens(text), speaker="T")
+    for holder in (result, getattr(result, "state", None)):
+        acts = getattr(holder, "acts", None)
+        if callable(acts):
+            acts = acts()
+        if acts is not None:
+            return [str(a) for a in acts]
+    pytest.skip("the parser does not report speech acts yet")
+
+
+ACTS = [
+    ("this is a red square.", ["info(colour=red, shape=square)"]),
+    ("it is red.", ["info(colour=red)"]),
+    ("is this red?", ["polar(colour=red)"]),
+    ("what shape is this?", ["ask(shape)"]),
+    ("and the colour?", ["ask(colour)"]),
+    ("i don't know the colour.", ["dontknow(colour)"]),
+    ("ok.", ["ack"]),
+    ("no.", ["reject"]),
+    ("next.", ["next"]),
+]
+
+
+@pytest.mark.parametrize(("text", "expected"), ACTS, ids=[s for s, _ in ACTS])
+def test_speech_acts(parser: Any, text: str, expected: list[str]) -> None:
+    assert _acts(parser, text) == expected
+
+
+# ------------------------------------------------------------------ the BURCHAK templates
+
+
+def test_burchak_templates_and_fillings(shared_dir: Path) -> None:
+    b = _bench()
+    corpus = shared_dir / "corpora" / "burchak"
+    values = b.read_slot_values(corpus / "slot-values.txt")
+    assert values["%colorvalue"] == ("red", "blue", "green", "black", "purple", "orange")
+    assert values["%shapevalue"] == ("square", "triangle", "circle")
+    templates = b.read_templates(corpus / "dialogues.txt")
+    texts = [t.text for t in templates]
+    assert len(texts) == len(set(texts)) > 300
+    assert "<none>" not in texts and all("<rt>" not in t for t in texts)
+    by_text = {t.text: t for t in templates}
+    assert by_text["yes."].label == "Ack()" and by_text["yes."].count > 50
+    assert by_text["it is %colorvalue."].label == "Info(color=%colorvalue)"
+    filled = [f for t in templates for f in b.fill(t, values)]
+    assert all("%" not in f.text for f in filled)
+    both = b.fill(by_text["a %colorvalue %shapevalue"], values)
+    assert [f.text for f in both][:3] == ["a red square", "a blue triangle", "a green circle"]
+    assert len(both) == 6 and {f.values["%colorvalue"] for f in both} == set(COLOURS)
+    assert len(b.fill(by_text["yes."], values)) == 1
+
+
+def test_burchak_labels_as_acts() -> None:
+    b = _bench()
+    vals = {"%colorvalue": "red", "%shapevalue": "square"}
+    assert [str(a) for a in b.label_acts("Reject()&&Info(color=%colorvalue)", vals)] == [
+        "reject", "info(colour=red)"]
+    assert [str(a) for a in b.label_acts("info(color&shape)", vals)] == [
+        "info(colour=red, shape=square)"]
+    assert [str(a) for a in b.label_acts("Ask(shape)", vals)] == ["ask(shape)"]
+    assert [str(a) for a in b.label_acts("donotknow(color)", vals)] == ["dontknow(colour)"]
+    assert b.acts_match([b.parse_act("accept"), b.parse_act("info(colour=red)")],
+                        b.label_acts("Ack()&&Info(color=%colorvalue)", vals))
+    assert not b.acts_match([b.parse_act("info(colour=blue)")],
+                            b.label_acts("Info(color=%colorvalue)", vals))

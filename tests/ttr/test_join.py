@@ -1,0 +1,73 @@
+"""Laws of ``ttr.join.join``: one Hypothesis test per law, named after it."""
+
+from __future__ import annotations
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+from tests.ttr.strategies import record_types, related_pairs, subtypes_of
+from ttr.join import join
+from ttr.meet import meet
+from ttr.subtype import is_equivalent, is_subtype
+from ttr.types import BOTTOM, TOP, Const, E, JoinType, Path, PType, RecordType, Singleton
+
+R = RecordType.of
+
+
+@st.composite
+def sibling_pairs(draw: st.DrawFn) -> tuple[RecordType, RecordType]:
+    base = draw(record_types(min_fields=1))
+    return draw(subtypes_of(base)), draw(subtypes_of(base))
+
+
+pairs = st.one_of(related_pairs(), sibling_pairs())
+
+
+@given(pairs)
+def test_join_is_an_upper_bound(pair: tuple[RecordType, RecordType]) -> None:
+    a, b = pair
+    j = join(a, b)
+    assert is_subtype(a, j) and is_subtype(b, j)
+
+
+@given(st.data())
+def test_join_is_the_least_upper_bound(data: st.DataObject) -> None:
+    c = data.draw(record_types())
+    a = data.draw(subtypes_of(c))
+    b = data.draw(subtypes_of(c))
+    assert is_subtype(a, c) and is_subtype(b, c)  # antecedent, by construction
+    assert is_subtype(join(a, b), c)
+
+
+@given(pairs)
+def test_join_commutative(pair: tuple[RecordType, RecordType]) -> None:
+    a, b = pair
+    assert is_equivalent(join(a, b), join(b, a))
+
+
+@given(record_types(max_depth=2))
+def test_join_idempotent(a: RecordType) -> None:
+    assert join(a, a) == a
+
+
+@given(pairs)
+def test_absorption(pair: tuple[RecordType, RecordType]) -> None:
+    a, b = pair
+    assert is_equivalent(meet(a, join(a, b)), a)
+    assert is_equivalent(join(a, meet(a, b)), a)
+
+
+@given(record_types())
+def test_join_bottom_and_top(a: RecordType) -> None:
+    assert join(a, BOTTOM) == a and join(BOTTOM, a) == a
+    assert join(a, TOP) == TOP and join(TOP, a) == TOP
+
+
+def test_join_examples() -> None:
+    o1, o2 = Singleton(E, Const("o1")), Singleton(E, Const("o2"))
+    red = PType("red", (Path.of("x"),))
+    assert join(R(("x", o1), ("p", red)), R(("x", o1), ("q", PType("sq", (Path.of("x"),))))) == R(("x", o1))
+    j = join(R(("x", o1)), R(("x", o2)))
+    assert j == R(("x", JoinType(o1, o2)))
+    # a field that reads a label the join drops is dropped with it
+    assert join(R(("x", E), ("p", red)), R(("y", E), ("p", PType("red", (Path.of("y"),))))) == RecordType.EMPTY

@@ -1,0 +1,95 @@
+"""Laws of ``ttr.meet.meet``: one Hypothesis test per law, named after it."""
+
+from __future__ import annotations
+
+from hypothesis import event, given
+from hypothesis import strategies as st
+
+from tests.ttr.strategies import record_types, related_pairs, subtypes_of, supertypes_of
+from ttr.meet import meet
+from ttr.subtype import is_equivalent, is_subtype
+from ttr.types import (
+    BOTTOM,
+    TOP,
+    Const,
+    E,
+    MeetType,
+    Path,
+    PType,
+    RecordType,
+    Singleton,
+)
+
+R = RecordType.of
+
+
+@st.composite
+def clashing_pairs(draw: st.DrawFn) -> tuple[RecordType, RecordType]:
+    """Pairs that share labels, often with different manifest values."""
+    base = draw(record_types(min_fields=1))
+    a = draw(subtypes_of(base))
+    b = draw(subtypes_of(base))
+    return a, b
+
+
+pairs = st.one_of(related_pairs(), clashing_pairs())
+
+
+@given(pairs)
+def test_meet_is_a_lower_bound(pair: tuple[RecordType, RecordType]) -> None:
+    a, b = pair
+    m = meet(a, b)
+    event("bottom" if m == BOTTOM else "record")
+    assert is_subtype(m, a) and is_subtype(m, b)
+
+
+@given(st.data())
+def test_meet_is_the_greatest_lower_bound(data: st.DataObject) -> None:
+    c = data.draw(record_types(max_depth=2))
+    a = data.draw(supertypes_of(c))
+    b = data.draw(st.one_of(supertypes_of(c), supertypes_of(a)))
+    # the antecedent holds by construction
+    assert is_subtype(c, a) and is_subtype(c, b)
+    assert is_subtype(c, meet(a, b))
+
+
+@given(pairs)
+def test_meet_commutative(pair: tuple[RecordType, RecordType]) -> None:
+    a, b = pair
+    assert is_equivalent(meet(a, b), meet(b, a))
+
+
+@given(st.data())
+def test_meet_associative(data: st.DataObject) -> None:
+    base = data.draw(record_types(min_fields=1))
+    a, b, c = (data.draw(st.one_of(subtypes_of(base), supertypes_of(base))) for _ in range(3))
+    left, right = meet(meet(a, b), c), meet(a, meet(b, c))
+    event("bottom" if left == BOTTOM else "record")
+    assert is_equivalent(left, right)
+
+
+@given(record_types(max_depth=2))
+def test_meet_idempotent(a: RecordType) -> None:
+    assert meet(a, a) == a
+
+
+@given(record_types())
+def test_meet_bottom_and_top(a: RecordType) -> None:
+    assert meet(a, BOTTOM) == BOTTOM and meet(BOTTOM, a) == BOTTOM
+    assert meet(a, TOP) == a and meet(TOP, a) == a
+
+
+def test_meet_examples() -> None:
+    a = R(("x", E), ("p", PType("red", (Path.of("x"),))))
+    b = R(("x", Singleton(E, Const("o1"))), ("q", PType("square", (Path.of("x"),))))
+    m = meet(a, b)
+    assert m == R(("x", Singleton(E, Const("o1"))), ("p", a.index["p"]), ("q", b.index["q"]))
+    # clashing manifest values, also through a manifest chain
+    assert meet(R(("x", Singleton(E, Const("o1")))), R(("x", Singleton(E, Const("o2"))))) == BOTTOM
+    chain = R(("x", Singleton(E, Path.of("y"))), ("y", Singleton(E, Const("o2"))))
+    assert meet(R(("x", Singleton(E, Const("o1")))), chain) == BOTTOM
+    assert meet(R(("x", Singleton(E, Const("o2")))), chain) != BOTTOM
+    # nested clash
+    assert meet(R(("r", R(("x", Singleton(E, Const("o1")))))), R(("r", R(("x", Singleton(E, Const("o2"))))))) == BOTTOM
+    # incomparable non-record types meet as a MeetType
+    assert isinstance(meet(PType("red", ()), PType("blue", ())), MeetType)

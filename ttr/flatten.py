@@ -1,0 +1,227 @@
+"""Flattening nested record types into one level, rewriting the dependent paths.
+
+The field ``y`` of a nested field ``r : [y : e|...]`` becomes the top-level field ``r_y``
+(labels joined by ``sep``, ``"_"`` by default; DyLan has no flattening of its own, and a
+dot would read as a path), and every path that reaches it (``r.y`` outside, ``y`` inside
+``r``) becomes ``r_y``. A generated label that is already taken gets the least numeric
+suffix that makes it free (``r_y1``). Empty nested record types (``r : []``) are kept as
+they are, so that a record still needs a record under ``r``.
+
+>>> from ttr.types import *
+>>> rt = RecordType.of(("x", E), ("r", RecordType.of(("y", E), ("p", PType("near", (Path.of("x"), Path.of("y")))))),
+...                    ("q", PType("red", (Path.of("r.y"),))))
+>>> print(flatten(rt))
+[x : e|r_y : e|r_p==near(x, r_y) : t|q==red(r_y) : t]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TypeAlias, assert_never
+
+import attrs
+
+from ttr.errors import TTRError
+from ttr.records import MISSING, Record
+from ttr.types import (
+    Application,
+    Apply,
+    BasicType,
+    Bottom,
+    Const,
+    Field,
+    FunctionType,
+    JoinType,
+    Lambda,
+    ListType,
+    MeetType,
+    MergeType,
+    Path,
+    PType,
+    RecordType,
+    Singleton,
+    Term,
+    Top,
+    Type,
+    Var,
+)
+
+__all__ = ["flatten", "flatten_paths", "flatten_record"]
+
+_Key: TypeAlias = tuple[str, ...]
+
+
+def _flattens(t: Type) -> bool:
+    return isinstance(t, RecordType) and len(t) > 0
+
+
+def _leaves(rt: RecordType, prefix: _Key, out: list[_Key]) -> None:
+    for f in rt.fields:
+        key = prefix + (f.label,)
+        if _flattens(f.type):
+            assert isinstance(f.type, RecordType)
+            _leaves(f.type, key, out)
+        else:
+            out.append(key)
+
+
+def flatten_paths(rt: RecordType, sep: str = "_") -> dict[_Key, str]:
+    """Where each leaf field of ``rt`` goes: its label path -> its label in :func:`flatten`.
+
+    Top-level leaves keep their labels; nested ones get ``sep``-joined labels, made unique.
+
+    >>> from ttr.types import *
+    >>> flatten_paths(RecordType.of(("r_y", E), ("r", RecordType.of(("y", E)))))
+    {('r_y',): 'r_y', ('r', 'y'): 'r_y1'}
+    """
+    keys: list[_Key] = []
+    _leaves(rt, (), keys)
+    out: dict[_Key, str] = {}
+    taken = {k[0] for k in keys if len(k) == 1}
+    for k in keys:
+        if len(k) == 1:
+            out[k] = k[0]
+            continue
+        candidate = sep.join(k)
+        label, i = candidate, 0
+        while label in taken:
+            i += 1
+            label = f"{candidate}{i}"
+        taken.add(label)
+        out[k] = label
+    return out
+
+
+@attrs.frozen
+class _Scope:
+    """A record type in scope: its labels, and (if it is being flattened) its path."""
+
+    rt: RecordType
+    prefix: _Key | None
+
+
+@attrs.frozen
+class _Lam:
+    var: str
+
+
+class _Flattener:
+    def __init__(self, paths: Mapping[_Key, str]) -> None:
+        self.paths = paths
+
+    def path(self, labels: _Key, scopes: tuple[_Scope | _Lam, ...]) -> _Key:
+        head = labels[0]
+        for s in reversed(scopes):
+            if isinstance(s, _Lam):
+                if s.var == head:
+                    return labels
+                continue
+            if head in s.rt:
+                if s.prefix is None:
+                    return labels
+                full = s.prefix + labels
+                for n in range(len(s.prefix) + 1, len(full) + 1):
+                    label = self.paths.get(full[:n])
+                    if label is not None:
+                        return (label,) + full[n:]
+                if full in self.paths or any(k[: len(full)] == full for k in self.paths):
+                    raise TTRError(
+                        f"the path {'.'.join(labels)!r} refers to a whole nested record, "
+                        "which flattening removes"
+                    )
+                return labels  # a label path that leads nowhere stays as written
+        return labels
+
+    def term(self, term: Term, scopes: tuple[_Scope | _Lam, ...]) -> Term:
+        match term:
+            case Const():
+                return term
+            case Path(labels):
+                new = self.path(labels, scopes)
+                return term if new == labels else Path(new)
+            case Apply(functor, args):
+                return Apply(functor, tuple(self.term(a, scopes) for a in args))
+            case _:
+                assert_never(term)
+
+    def type(self, t: Type, scopes: tuple[_Scope | _Lam, ...]) -> Type:
+        match t:
+            case BasicType() | Var() | Top() | Bottom():
+                return t
+            case PType(pred, args):
+                return PType(pred, tuple(self.term(a, scopes) for a in args))
+            case Singleton(base, value):
+                return Singleton(self.type(base, scopes), self.term(value, scopes))
+            case RecordType():
+                inner = scopes + (_Scope(t, None),)
+                return RecordType(tuple(Field(f.label, self.type(f.type, inner)) for f in t.fields))
+            case FunctionType(domain, codomain):
+                return FunctionType(self.type(domain, scopes), self.type(codomain, scopes))
+            case Lambda(var, domain, body):
+                new_domain = None if domain is None else self.type(domain, scopes)
+                return Lambda(var, new_domain, self.type(body, scopes + (_Lam(var),)))
+            case MergeType(left, right):
+                return MergeType(self.type(left, scopes), self.type(right, scopes))
+            case Application(functor, argument):
+                return Application(self.type(functor, scopes), self.type(argument, scopes))
+            case ListType(element):
+                return ListType(self.type(element, scopes))
+            case MeetType(left, right):
+                return MeetType(self.type(left, scopes), self.type(right, scopes))
+            case JoinType(left, right):
+                return JoinType(self.type(left, scopes), self.type(right, scopes))
+            case _:
+                assert_never(t)
+
+    def fields(self, rt: RecordType, prefix: _Key, scopes: tuple[_Scope | _Lam, ...], out: list[Field]) -> None:
+        inner = scopes + (_Scope(rt, prefix),)
+        for f in rt.fields:
+            key = prefix + (f.label,)
+            if _flattens(f.type):
+                assert isinstance(f.type, RecordType)
+                self.fields(f.type, key, inner, out)
+            else:
+                out.append(Field(self.paths[key], self.type(f.type, inner)))
+
+
+def flatten(rt: RecordType, sep: str = "_") -> RecordType:
+    """``rt`` with its nested record-type fields spliced in at the top level.
+
+    Only fields whose type *is* a (non-empty) record type are flattened, recursively;
+    record types inside other types (a meet, a lambda, a singleton) stay, with their paths
+    rewritten. Lambda-bound paths are untouched. A path to a whole nested record (``r`` as
+    a ptype argument) has nothing to point to afterwards and raises
+    :class:`~ttr.errors.TTRError`.
+
+    Laws:
+
+    - ``flatten_preserves_witnesses``: ``of_type(r, rt, m) == of_type(flatten_record(r, rt),
+      flatten(rt), m)``;
+    - ``flatten_is_flat``: no field of ``flatten(rt)`` has a non-empty record type;
+    - ``flatten_is_idempotent``: ``flatten(flatten(rt)) == flatten(rt)``.
+
+    >>> from ttr.types import *
+    >>> print(flatten(RecordType.of(("r", RecordType.of(("s", RecordType.of(("z", E), ("h", Singleton(E, Path.of("z"))))),)))))
+    [r_s_z : e|r_s_h==r_s_z : e]
+    """
+    paths = flatten_paths(rt, sep)
+    out: list[Field] = []
+    _Flattener(paths).fields(rt, (), (), out)
+    return RecordType(tuple(out))
+
+
+def flatten_record(record: Record, rt: RecordType, sep: str = "_") -> Record:
+    """The record :func:`flatten` ``(rt)`` expects for ``record``: the value at each leaf
+    path of ``rt`` under its flattened label (fields ``rt`` does not mention are dropped,
+    missing ones stay missing).
+
+    >>> from ttr.types import *
+    >>> str(flatten_record(Record.of(x="o1", r=Record.of(y="o2"), z="o3"), RecordType.of(("x", E), ("r", RecordType.of(("y", E))))))
+    '[x=o1|r_y=o2]'
+    """
+    pairs = []
+    for key, label in flatten_paths(rt, sep).items():
+        value = record.at(key)
+        if value is not MISSING:
+            pairs.append((label, value))
+    return Record(tuple(pairs))
