@@ -55,9 +55,11 @@ def compare(parser: Parser, rec: dict[str, Any]) -> dict[str, Any]:
     state = parser.start()
     word_ok = word_sem = 0
     first_bad: str | None = None
+    ours_ok = True
     t0 = time.perf_counter()
     for w in rec["words"]:
         state = state.advance(w["word"], speaker=w.get("speaker") or "usr", unknown="fail")
+        ours_ok = ours_ok and state.last_ok
         ok_match = state.last_ok == w["ok"]
         sem_match = same_semantics(state.semantics(), w["semantics"])
         word_ok += ok_match
@@ -66,14 +68,7 @@ def compare(parser: Parser, rec: dict[str, Any]) -> dict[str, Any]:
             first_bad = (f"{w['word']!r}: ok {state.last_ok} vs {w['ok']}; ours "
                          f"{state.semantics()} vs {w['semantics']}")
     ms = (time.perf_counter() - t0) * 1000
-    ok = all(w["ok"] for w in rec["words"]) if rec["words"] else rec["ok"]
-    ours_ok = all_ok = True
-    # recompute our overall ok from the per-word flags
-    state2 = parser.start()
-    for w in rec["words"]:
-        state2 = state2.advance(w["word"], speaker=w.get("speaker") or "usr", unknown="fail")
-        all_ok = all_ok and state2.last_ok
-    ours_ok = all_ok
+    ok = rec["ok"]
     final_match = ours_ok == rec["ok"] and (
         not rec["ok"] or same_semantics(state.semantics(), rec["final_semantics"]))
     complete_match = state.complete == rec["complete"]

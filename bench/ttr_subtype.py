@@ -96,41 +96,58 @@ def best_time(fn: Callable[[], object], budget: float = 0.2) -> tuple[float, obj
 
 
 PEER = """
-import sys, time
+import signal, sys, time
 from dylan.formula.ttr_record_type import TTRRecordType
 left = TTRRecordType.parse(sys.argv[2])
 right = TTRRecordType.parse(sys.argv[3])
-method = sys.argv[1]
+method, cap = sys.argv[1], float(sys.argv[4])
 def call():
     if method == "plain":
         return right.subsumes_strict_label_identity(left)
+    if method == "subsumes":
+        return right.subsumes(left)
     return right.subsumes_mapped(left, {})
+class Cap(Exception):
+    pass
+def alarm(*_):
+    raise Cap
+signal.signal(signal.SIGALRM, alarm)
 best = None
 start = time.perf_counter()
-while True:
-    t0 = time.perf_counter()
-    r = call()
-    dt = time.perf_counter() - t0
-    best = dt if best is None else min(best, dt)
-    if time.perf_counter() - start > 0.2:
-        break
-print(best, r)
+try:
+    while True:
+        signal.setitimer(signal.ITIMER_REAL, cap)
+        t0 = time.perf_counter()
+        r = call()
+        dt = time.perf_counter() - t0
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        best = dt if best is None else min(best, dt)
+        if time.perf_counter() - start > 0.2:
+            break
+except (Cap, RecursionError):
+    print("cap ?")
+else:
+    print(best, r)
 """
 
 
 def peer_time(method: str, left: RecordType, right: RecordType, cap: float) -> tuple[float | None, str]:
+    """Best time of the peer call, in a subprocess whose call is cut at ``cap`` seconds
+    (an interval timer inside it; the import of the package is not timed)."""
     try:
         proc = subprocess.run(
-            [sys.executable, "-c", PEER, method, str(left), str(right)],
+            [sys.executable, "-c", PEER, method, str(left), str(right), str(cap)],
             capture_output=True,
             text=True,
-            timeout=cap,
+            timeout=cap + 120,
         )
     except subprocess.TimeoutExpired:
         return None, "?"
     if proc.returncode != 0:
         return None, "error: " + proc.stderr.strip().splitlines()[-1]
     seconds, answer = proc.stdout.split()
+    if seconds == "cap":
+        return None, "?"
     return float(seconds), answer
 
 

@@ -24,6 +24,7 @@ True
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any, TypeAlias
@@ -34,7 +35,7 @@ from ds_grammar import labels as L
 from ds_grammar.modality import Modality, Op, go as modal_go, path_to, reach
 from ds_grammar.tree import Node, Tree
 from ds_grammar.ttr_ops import beta_reduce, conjoin, freshen, parse_formula
-from ttr.types import Lambda, Type
+from ttr.types import Apply, Const, Field, JoinType, Lambda, MergeType, PType, RecordType, Singleton, Type
 
 __all__ = [
     "Make",
@@ -578,6 +579,10 @@ def _check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> I
             pass
     if node is None:
         return
+    if type(label) in _ATOMIC and not _has_meta_cached(label):
+        if label in node.labels:
+            yield b
+        return
     match label:
         case L.Exists("x"):
             yield b
@@ -613,8 +618,31 @@ def _check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> I
             yield nb
 
 
+def _label_key(x: Any) -> tuple[str, str]:
+    if isinstance(x, L.Fo):
+        return ("Fo", "")
+    return (type(x).__name__, str(x))
+
+
+_KEYS: dict[Any, tuple[str, str]] = {}
+
+
 def _ordered(node: Node) -> list[Any]:
-    return sorted(node.labels, key=str)
+    """The node's decorations in a fixed order (independent of hash seeds)."""
+    labels = node.labels
+    if len(labels) < 2:
+        return list(labels)
+    keys = _KEYS
+    out = []
+    for x in labels:
+        k = keys.get(x)
+        if k is None:
+            k = _label_key(x)
+            if len(keys) < 100_000:
+                keys[x] = k
+        out.append((k, x))
+    out.sort(key=lambda kx: kx[0])
+    return [x for _, x in out]
 
 
 def _address_subsumes(unfixed: str, fixed: str) -> bool:
@@ -712,6 +740,8 @@ def _effect(e: Effect, tree: Tree, b: Bindings, env: Env) -> _Result:
             if _formula_of(tree.pointed) is not None:
                 return tree
             counter = dict(tree.counters)
+            if b:
+                formula = _subst_metas(formula, b)
             fresh = freshen(formula, _fresh_fn(counter))
             t2 = tree.put(L.Fo(fresh))
             return t2.with_counters(tuple(sorted(counter.items())))
@@ -752,6 +782,46 @@ def _effect(e: Effect, tree: Tree, b: Bindings, env: Env) -> _Result:
             return _ite(e, tree, b, env)
         case _:
             raise TypeError(f"not an effect: {e!r}")
+
+
+_ATOMIC = (L.Ty, L.Req, L.Feature, L.Pred, L.Fo)
+
+
+@functools.lru_cache(maxsize=8192)
+def _has_meta_cached(label: Any) -> bool:
+    if isinstance(label, L.Req) and isinstance(label.label, L.Exists):
+        return False
+    return _has_meta(label)
+
+
+def _subst_metas(formula: Type, b: Bindings) -> Type:
+    """Replace constants named by bound metavariables (``[x==X:e]``) by their values."""
+    consts = {k: v for k, v in b.items() if isinstance(v, str)}
+    if not consts:
+        return formula
+    return _map_consts(formula, consts)
+
+
+def _map_term(t: Any, m: Mapping[str, str]) -> Any:
+    if isinstance(t, Const) and t.name in m:
+        return Const(m[t.name])
+    if isinstance(t, Apply):
+        return Apply(t.functor, tuple(_map_term(a, m) for a in t.args))
+    return t
+
+
+def _map_consts(t: Any, m: Mapping[str, str]) -> Any:
+    if isinstance(t, RecordType):
+        return RecordType(tuple(Field(f.label, _map_consts(f.type, m)) for f in t.fields))
+    if isinstance(t, Singleton):
+        return Singleton(t.base, _map_term(t.value, m))
+    if isinstance(t, PType):
+        return PType(t.pred, tuple(_map_term(a, m) for a in t.args))
+    if isinstance(t, Lambda):
+        return Lambda(t.var, t.domain, _map_consts(t.body, m))
+    if isinstance(t, (MergeType, JoinType)):
+        return type(t)(_map_consts(t.left, m), _map_consts(t.right, m))
+    return t
 
 
 def _has_meta(label: Any) -> bool:

@@ -49,6 +49,7 @@ from __future__ import annotations
 
 import itertools
 import re
+import threading
 import time
 from collections.abc import Iterator
 from importlib import resources
@@ -156,10 +157,15 @@ _ACTION_HINT = (
 # --------------------------------------------------------------------------- Lark parser
 
 _LARK: Lark | None = None
+_LOCK = threading.Lock()
 
 
 def _lark() -> Lark:
-    """The line parser, built once per process from the packaged ``grammar_files.lark``."""
+    """The line parser, built once per process from the packaged ``grammar_files.lark``.
+
+    The transformer runs inside the LALR parser (no parse tree is built); it reads the
+    line being parsed from :data:`_BUILD`, which :func:`_parse_uncached` sets under a lock.
+    """
     global _LARK
     if _LARK is None:
         text = resources.files("ds_grammar").joinpath("grammar_files.lark").read_text("utf-8")
@@ -170,8 +176,17 @@ def _lark() -> Lark:
             start=["label", "action"],
             propagate_positions=True,
             maybe_placeholders=True,
+            transformer=_BUILD,
         )
     return _LARK
+
+
+@attrs.frozen
+class _Span:
+    """Where a formula sits in the parsed text (0-based, end exclusive)."""
+
+    start: int
+    end: int
 
 
 @attrs.frozen
@@ -191,6 +206,7 @@ class _Build(Transformer[Token, Any]):
         super().__init__()
         self.text = text
         self.where = where
+        self.placed = False
 
     # labels
     def negated(self, _neg: Token, label: Label) -> Label:
@@ -220,8 +236,8 @@ class _Build(Transformer[Token, Any]):
     def type_label(self, _ty: Token, t: Any) -> Label:
         return TypeLabel(t)
 
-    def formula_label(self, _fo: Token, f: Any) -> Label:
-        return FormulaLabel(f)
+    def formula_label(self, _fo: Token, f: _Span) -> Label:
+        return FormulaLabel(self._formula(f))
 
     def tree_node_label(self, _tn: Token, a: Any) -> Label:
         return TreeNodeLabel(a)
@@ -237,7 +253,8 @@ class _Build(Transformer[Token, Any]):
         name = f[0].upper() + f[1:]
         return PredicateLabel(name, _argument(str(arg)))  # type: ignore[arg-type]
 
-    def participant_label(self, who: Token, f: Any) -> Label:
+    def participant_label(self, who: Token, span: _Span) -> Label:
+        f = self._formula(span)
         match str(who):
             case "Speaker":
                 return SpeakerLabel(f)
@@ -266,8 +283,8 @@ class _Build(Transformer[Token, Any]):
     def equality_label(self, a: Token, b: Token) -> Label:
         return FormulaEqualityLabel(MetaVariable(str(a)), MetaVariable(str(b)))
 
-    def subtype_label(self, a: Token, f: Any) -> Label:
-        return SubtypeLabel(MetaVariable(str(a)), f)
+    def subtype_label(self, a: Token, f: _Span) -> Label:
+        return SubtypeLabel(MetaVariable(str(a)), self._formula(f))
 
     def meta_label(self, a: Token) -> Label:
         return MetaVariable(str(a))
@@ -303,17 +320,25 @@ class _Build(Transformer[Token, Any]):
     def address_bound(self, tok: Token) -> Any:
         return BoundVariable(str(tok))
 
-    @v_args(meta=True)
-    def formula(self, meta: Any, _children: list[Any]) -> Any:
-        text = self.text[meta.start_pos : meta.end_pos]
+    def formula(self, *parts: Any) -> _Span:
+        spans = [
+            (p.start_pos, p.end_pos) if isinstance(p, Token) else (p.start, p.end)
+            for p in parts
+            if p is not None
+        ]
+        return _Span(min(a for a, _ in spans), max(b for _, b in spans))
+
+    def _formula(self, span: _Span) -> Any:
+        text = self.text[span.start : span.end]
         if re.fullmatch(r"[A-Z]", text):
             return MetaVariable(text)
         if re.fullmatch(r"[x-z]", text):
             return BoundVariable(text)
         w = self.where
+        self.placed = True
         return TTRFormula(
             text,
-            location=Location(w.file, w.line, w.column + meta.start_pos, w.text),
+            location=Location(w.file, w.line, w.column + span.start, w.text),
         )
 
     # modalities
@@ -342,11 +367,11 @@ class _Build(Transformer[Token, Any]):
     def freshput(self, label: Label) -> Action:
         return FreshPut(label)
 
-    def ttrput(self, f: Any) -> Action:
-        return TTRPut(f)
+    def ttrput(self, f: _Span) -> Action:
+        return TTRPut(self._formula(f))
 
-    def conjoin(self, f: Any) -> Action:
-        return Conjoin(f)
+    def conjoin(self, f: _Span) -> Action:
+        return Conjoin(self._formula(f))
 
     def merge(self, m: Any) -> Action:
         return Merge(m)
@@ -400,6 +425,8 @@ class _LineProblem(Exception):
         self.column = column
         self.hint = hint
 
+
+_BUILD = _Build("", Location("<string>", 1))
 
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*")
 _LABEL_WORDS = frozenset(
@@ -491,50 +518,76 @@ def _nice(name: str) -> str:
     return _NICE.get(name, name.lower())
 
 
-_LINE_CACHE: dict[tuple[str, str, str, int, int, str], Any] = {}
+_LINE_CACHE: dict[tuple[Any, ...], Any] = {}
 _LINE_CACHE_SIZE = 50_000
 
 
 def _parse_text(text: str, start: str, where: Location) -> Any:
     """Parse one line's content; raise GrammarSyntaxError located at ``where``.
 
-    Results (and errors) are cached per text and place, so reading the same folder again
-    (lint, then parse; the mutation tests) only parses the lines that changed.
+    Results (and errors) are cached per text, so reading a folder again (lint, then parse;
+    the mutation tests) only parses lines that changed. A value holding a TTR formula
+    remembers its place, so for those the place is part of the key.
     """
-    key = (start, text, where.file, where.line, where.column, where.text)
-    hit = _LINE_CACHE.get(key)
+    hit = _LINE_CACHE.get((start, text))
     if hit is None:
         try:
-            hit = (True, _parse_uncached(text, start, where))
-        except GrammarSyntaxError as err:
-            hit = (False, err)
-        if len(_LINE_CACHE) >= _LINE_CACHE_SIZE:
-            _LINE_CACHE.clear()
-        _LINE_CACHE[key] = hit
-    if hit[0]:
+            value, placed = _parse_uncached(text, start, where)
+            hit = ("ok", value, placed)
+        except _Failure as fail:
+            hit = ("err", fail)
+        _remember((start, text), hit)
+    if hit[0] == "err":
+        fail = hit[1]
+        raise GrammarSyntaxError(
+            fail.message,
+            file=where.file,
+            line=where.line,
+            column=where.column + fail.column - 1,
+            text=where.text,
+            hint=fail.hint or None,
+        )
+    if not hit[2]:
         return hit[1]
-    raise hit[1]
+    key = (start, text, where.file, where.line, where.column, where.text)
+    value = _LINE_CACHE.get(key)
+    if value is None:
+        value = _parse_uncached(text, start, where)[0]
+        _remember(key, value)
+    return value
 
 
-def _parse_uncached(text: str, start: str, where: Location) -> Any:
-    try:
-        tree = _lark().parse(text, start=start)
-        return _Build(text, where).transform(tree)
-    except lark.exceptions.UnexpectedInput as exc:
-        message, col, hint = _explain(exc, text, start)
-    except lark.exceptions.VisitError as exc:
-        inner = exc.orig_exc
-        if not isinstance(inner, _LineProblem):
-            raise
-        message, col, hint = inner.message, inner.column, inner.hint or ""
-    raise GrammarSyntaxError(
-        message,
-        file=where.file,
-        line=where.line,
-        column=where.column + col - 1,
-        text=where.text,
-        hint=hint or None,
-    )
+def _remember(key: tuple[Any, ...], value: Any) -> None:
+    if len(_LINE_CACHE) >= _LINE_CACHE_SIZE:
+        _LINE_CACHE.clear()
+    _LINE_CACHE[key] = value
+
+
+class _Failure(Exception):
+    def __init__(self, message: str, column: int, hint: str) -> None:
+        super().__init__(message)
+        self.message = message
+        self.column = column
+        self.hint = hint
+
+
+def _parse_uncached(text: str, start: str, where: Location) -> tuple[Any, bool]:
+    """The value and whether it holds a located TTR formula; raise _Failure."""
+    with _LOCK:
+        parser = _lark()
+        _BUILD.text, _BUILD.where, _BUILD.placed = text, where, False
+        try:
+            return parser.parse(text, start=start), _BUILD.placed
+        except lark.exceptions.UnexpectedInput as exc:
+            message, col, hint = _explain(exc, text, start)
+        except _LineProblem as problem:
+            message, col, hint = problem.message, problem.column, problem.hint or ""
+        except lark.exceptions.VisitError as exc:
+            inner = exc.orig_exc
+            if not isinstance(inner, _LineProblem):
+                raise
+            message, col, hint = inner.message, inner.column, inner.hint or ""
+    raise _Failure(message, col, hint)
 
 
 def _parses(start: str, text: str) -> bool:
@@ -930,15 +983,18 @@ class _Reader:
                 if kw == "IF":
                     body_text, body_off = rest, off
                 cond = ln.with_text(body_text, body_off)
-                label = self.label(cond, file, note) if _parses("label", cond.text) else None
-                if label is None:
+                try:
+                    label = _parse_text(cond.text, "label", cond.at(file))
+                except GrammarError:
+                    label = None
                     if _parses("action", cond.text):
                         self.error(
                             f"action '{cond.text}' among the conditions of an IF", cond, file,
                             note=note, hint="THEN goes before the first action",
                         )
                     else:
-                        self.label(cond, file, note)
+                        self.label(cond, file, note)  # records the error (with the note)
+                if label is None:
                     ok = False
                 else:
                     conds.append(label)

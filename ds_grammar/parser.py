@@ -1,14 +1,25 @@
-"""The incremental DS parser: word by word, every live hypothesis kept, DyLan's order.
+r"""The incremental DS parser: word by word, every live hypothesis kept, DyLan's order.
 
->>> import os
->>> folder = "/work/shared/dylan-grammars/2016-english-ttr-attribute-learning"
->>> if os.path.isdir(folder):
-...     p = Parser.from_folder(folder)
-...     r = p.parse(["this", "is", "red", "."])
-...     print(r.ok, r.complete, r.final)
-... else:
-...     print("True True [x1==this : e|pred1==red : cn|head==x1 : e|p4==color(pred1) : t|p3==subj(pred1, x1) : t]")
-True True [x1==this : e|pred1==red : cn|head==x1 : e|p4==color(pred1) : t|p3==subj(pred1, x1) : t]
+>>> g = read_texts({
+...     "lexicon.txt": "john proper john\nsnores v snore",
+...     "lexical-actions.txt": "proper(NAME)\nIF ?ty(e)\nTHEN put(ty(e))\ndelete(?ty(e))\n"
+...         "ttrput([x==NAME:e|head==x:e])\nELSE abort\n\n"
+...         "v(PRED)\nIF ?ty(e>t)\nTHEN put(ty(e>t))\ndelete(?ty(e>t))\n"
+...         "ttrput(R^(R ++ [e==PRED:es|head==e:es|p==subj(e, R.head):t]))\nELSE abort",
+...     "computational-actions.txt": "intro\nIF ?ty(t)\n¬<\\/0>Ex.x\nTHEN make(\\/1)\ngo(\\/1)\n"
+...         "put(?ty(e>t))\ngo(/\\1)\nmake(\\/0)\ngo(\\/0)\nput(?ty(e))\nELSE abort\n\n"
+...         "completion\nIF ty(X)\n</\\>Ex.x\nTHEN go(/\\)\nELSE abort\n\n"
+...         "anticipation\nIF <\\/1>Ex.?x\nTHEN go(\\/1)\nELSE abort\n\n"
+...         "*thinning\nIF ?X\nX\nTHEN delete(?X)\nELSE abort\n\n"
+...         "*elimination\nIF ?ty(X)\n¬Ex.fo(x)\n<\\/1>ty(Y>X)\n<\\/0>ty(Y)\n"
+...         "¬<\\/1>Ex.?x\n¬<\\/0>Ex.?x\nTHEN beta-reduce\nELSE abort"})
+>>> r = Parser(g).parse(["john", "snores"])
+>>> r.ok
+True
+>>> print(r.words[0].semantics)
+[x1==john : e|e1 : es|head==e1 : es|p1==subj(e1, x1) : t]
+>>> print(r.final)
+[x1==john : e|e1==snore : es|head==e1 : es|p1==subj(e1, x1) : t]
 
 A :class:`ParseState` is an immutable value: ``state.advance(word)`` returns a new state
 and leaves the old one usable (a generator can try every word of the lexicon from one
@@ -27,7 +38,7 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from functools import cached_property
 from typing import Any, Literal
 
@@ -42,7 +53,7 @@ from ds_grammar.actions import (
     parse_effect,
     wants_new_clause,
 )
-from ds_grammar.computational import CompAction, adjust, closure, java_hashmap_order
+from ds_grammar.computational import CompAction, adjust, closure, dylan_order
 from ds_grammar.errors import GrammarError
 from ds_grammar.semantics import maximal_semantics
 from ds_grammar.tree import Tree
@@ -65,7 +76,6 @@ ACKNOWLEDGEMENTS = frozenset({"uhu"})
 PASS_THROUGH_WORDS = REPAIR_MARKERS | DISFLUENCIES | ACKNOWLEDGEMENTS
 
 AXIOM_REQUIREMENT = L.Req(L.Ty("t"))
-MAX_HYPOTHESES = 400
 
 
 class UnknownWord(GrammarError):
@@ -167,29 +177,61 @@ def read_folder(folder: str) -> EngineGrammar:
     Used when the Lark loader (:mod:`ds_grammar.loader`) is not available; the loader is
     the checked route (every problem a GrammarError with its place).
     """
-
-    def read(name: str) -> str:
+    texts = {}
+    for name in ("lexicon.txt", "lexical-actions.txt", "lexical-macros.txt",
+                 "computational-actions.txt"):
         path = os.path.join(folder, name)
-        if not os.path.exists(path):
-            return ""
-        with open(path, encoding="utf-8") as fh:
-            return fh.read()
+        if os.path.exists(path):
+            with open(path, encoding="utf-8") as fh:
+                texts[name] = fh.read()
+    return read_texts(texts, name=os.path.basename(os.path.normpath(folder)))
 
-    macros: dict[str, tuple[list[str], list[str]]] = {}
+
+def read_texts(texts: Mapping[str, str], name: str = "") -> EngineGrammar:
+    r"""Read a grammar from the texts of its files (keys: ``lexicon.txt`` and so on).
+
+    >>> g = read_texts({
+    ...     "lexicon.txt": "john proper john",
+    ...     "lexical-actions.txt": "proper(NAME)\nIF ?ty(e)\nTHEN put(ty(e))\n"
+    ...                            "delete(?ty(e))\nttrput([x==NAME:e|head==x:e])\nELSE abort",
+    ...     "computational-actions.txt": "intro\nIF ?ty(t)\n¬<\\/0>Ex.x\nTHEN make(\\/0)\n"
+    ...                                  "go(\\/0)\nput(?ty(e))\nELSE abort"})
+    >>> s = Parser(g).start().advance("john")
+    >>> s.last_ok, str(s.tree.get("00").labels >= {L.Ty("e")})
+    (True, 'True')
+    """
+
+    def read(fname: str) -> str:
+        return texts.get(fname, "")
+
+    macros: dict[str, list[tuple[list[str], list[str]]]] = {}
     for head, body in _blocks(_strip_comments(read("lexical-macros.txt"))):
         m = _SPEC.match(head)
         if m:
-            macros[m.group(1)] = (m.group(2).split(","), body)
+            macros.setdefault(m.group(1), []).append(([a.strip() for a in m.group(2).split(",")], body))
         else:
-            macros[head] = ([], body)
+            macros.setdefault(head, []).append(([], body))
+
+    def find_macro(name: str, vals: list[str]) -> tuple[list[str], list[str]] | None:
+        """A macro whose literal arguments match the call (``aux_content(can)``)."""
+        generic = None
+        for params, body in macros.get(name, []):
+            if len(params) != len(vals):
+                continue
+            if all(p == v for p, v in zip(params, vals)):
+                return params, body
+            if generic is None and all(p == v or p.isupper() for p, v in zip(params, vals)):
+                generic = (params, body)
+        return generic
 
     def expand(line: str, depth: int = 0) -> list[str]:
         s = re.sub(r"^(THEN|ELSE)\s+", "", line).strip()
         prefix = line[: len(line) - len(line.lstrip())] + line.strip()[: len(line.strip()) - len(s)]
         m = _MACRO_CALL.match(s)
-        if m and m.group(1) in macros and depth < 10:
-            params, body = macros[m.group(1)]
-            vals = [v.strip() for v in m.group(2).split(",")] if m.group(2) else []
+        vals = [v.strip() for v in m.group(2).split(",")] if m and m.group(2) else []
+        found = find_macro(m.group(1), vals) if m else None
+        if m and found is not None and depth < 10:
+            params, body = found
             out: list[str] = []
             for bl in body:
                 for p, v in zip(params, vals):
@@ -254,12 +296,12 @@ def read_folder(folder: str) -> EngineGrammar:
             skipped.append(f"computational-actions.txt: {name}: {e}")
             continue
         order.append(name)
-    ordered = java_hashmap_order(order)
+    ordered = dylan_order(order)
     return EngineGrammar(
-        {w: tuple(reversed(v)) if os.environ.get("DSTTR_REV") else tuple(v) for w, v in lexicon.items()},
+        {w: tuple(v) for w, v in lexicon.items()},
         tuple(comp[n] for n in ordered if comp[n].optional),
         tuple(comp[n] for n in ordered if not comp[n].optional),
-        name=os.path.basename(os.path.normpath(folder)),
+        name=name,
         skipped=tuple(skipped),
     )
 
@@ -288,20 +330,69 @@ class WordResult:
                 "complete": self.complete}
 
 
+class _Lazy:
+    """A memoised lazy sequence of hypotheses (shared by the states that reach it).
+
+    Level ``i`` is every parse of the words so far in DyLan's depth-first order: the
+    children of the first parent of level ``i-1``, then those of the second, and so on.
+    Only as much is computed as is asked for, so a parse follows DyLan's first path and
+    backtracks (into earlier words too) only when that path dies.
+    """
+
+    __slots__ = ("_items", "_source", "_seen")
+
+    def __init__(self, source: Iterable[Hypothesis] | None, items: Sequence[Hypothesis] = ()) -> None:
+        self._items: list[Hypothesis] = list(items)
+        self._source = iter(source) if source is not None else None
+        self._seen: set[Hypothesis] = set(self._items)
+
+    def get(self, i: int) -> Hypothesis | None:
+        while len(self._items) <= i and self._source is not None:
+            try:
+                h = next(self._source)
+            except StopIteration:
+                self._source = None
+                break
+            if h not in self._seen:
+                self._seen.add(h)
+                self._items.append(h)
+        return self._items[i] if i < len(self._items) else None
+
+    def __iter__(self) -> Iterator[Hypothesis]:
+        i = 0
+        while True:
+            h = self.get(i)
+            if h is None:
+                return
+            yield h
+            i += 1
+
+
 @attrs.frozen(eq=False)
 class ParseState:
-    """An immutable parse state: the live hypotheses after the words so far."""
+    """An immutable parse state: the live hypotheses after the words so far (lazily)."""
 
     parser: Parser
-    hypotheses: tuple[Hypothesis, ...]
+    level: _Lazy
     words: tuple[str, ...] = ()
     prev_speaker: str | None = None
     last_ok: bool = True
 
     @property
+    def first(self) -> Hypothesis:
+        h = self.level.get(0)
+        assert h is not None
+        return h
+
+    @property
     def tree(self) -> Tree:
         """The first (DyLan's reported) hypothesis's tree."""
-        return self.hypotheses[0].tree
+        return self.first.tree
+
+    @property
+    def hypotheses(self) -> tuple[Hypothesis, ...]:
+        """Every live hypothesis (forces the whole search: use for inspection only)."""
+        return tuple(self.level)
 
     @property
     def complete(self) -> bool:
@@ -322,9 +413,6 @@ class ParseState:
 
     def can_advance(self, word: str, speaker: str = "usr") -> bool:
         return self.advance(word, speaker, unknown="fail").last_ok
-
-    def __len__(self) -> int:
-        return len(self.hypotheses)
 
 
 @attrs.frozen
@@ -361,22 +449,24 @@ class Parser:
     """``Parser(grammar)``: ``grammar`` is an :class:`EngineGrammar`, a loaded
     :class:`ds_grammar.syntax.Grammar` or a folder path."""
 
-    def __init__(self, grammar: Any) -> None:
+    def __init__(self, grammar: Any, participants: Sequence[str] = ("usr", "sys")) -> None:
+        self.participants = tuple(participants)
+        self._closures: dict[tuple[Hypothesis, Env], list[Hypothesis]] = {}
         if isinstance(grammar, EngineGrammar):
             self.grammar = grammar
         elif isinstance(grammar, (str, os.PathLike)):
             self.grammar = _load(os.fspath(grammar))
         else:
-            from ds_grammar.compile import compile_grammar  # type: ignore[import-not-found]
+            from ds_grammar.compile import compile_grammar
 
-            self.grammar = compile_grammar(grammar)
+            self.grammar = in_dylan_order(compile_grammar(grammar))
 
     @classmethod
     def from_folder(cls, folder: str) -> Parser:
         return cls(_load(folder))
 
     def start(self) -> ParseState:
-        return ParseState(self, (Hypothesis(Tree.axiom(AXIOM_REQUIREMENT)),))
+        return ParseState(self, _Lazy(None, (Hypothesis(Tree.axiom(AXIOM_REQUIREMENT)),)))
 
     def parse(self, tokens: Sequence[str] | str, speaker: str = "usr",
               unknown: Literal["error", "fail"] = "error") -> ParseResult:
@@ -401,68 +491,96 @@ class Parser:
             if unknown == "error":
                 raise UnknownWord(word)
             return attrs.evolve(state, words=state.words + (word,), last_ok=False)
-        g = self.grammar
-        out: list[Hypothesis] = []
-        seen: set[Hypothesis] = set()
-        for hyp in state.hypotheses:
-            env = Env(speaker=speaker, prev_speaker=state.prev_speaker, context=hyp.context)
-            children: list[Hypothesis] = []
+        env = Env(speaker=speaker, prev_speaker=state.prev_speaker,
+                  addressee=self._addressee(speaker))
+        parents = state.level
 
-            def run(ca: CompAction, h: Hypothesis, env: Env = env) -> Hypothesis | None:
-                r = execute(ca.action, h.tree, env)
-                if r is None:
-                    return None
-                if wants_new_clause(r):
-                    fresh = Tree.axiom(AXIOM_REQUIREMENT).with_counters(
-                        tuple((k, v) for k, v in r.counters if k != "__addaxiom__"))
-                    clean = r.with_counters(fresh.counters)
-                    return Hypothesis(fresh, h.context + (clean,))
-                return Hypothesis(r, h.context)
+        def children_of_all() -> Iterator[Hypothesis]:
+            for hyp in parents:
+                yield from self._children(hyp, actions, env)
 
-            def adj(h: Hypothesis, env: Env = env) -> Hypothesis:
-                t = adjust(h.tree, g.nonoptional, env)
-                return h if t is h.tree else Hypothesis(t, h.context)
-
-            for k, h in enumerate(closure(hyp, g.optional, run, adj)):
-                henv = attrs.evolve(env, context=h.context)
-                for la in actions:
-                    if not la.left_adjust:
-                        if k:
-                            continue
-                        h = hyp
-                    r = execute(la.action, h.tree, henv)
-                    if r is None:
-                        continue
-                    nh = Hypothesis(r, h.context)
-                    if nh not in seen:
-                        seen.add(nh)
-                        children.append(nh)
-            if SORT_BY_COMPLETENESS:
-                children.sort(key=_open_requirements)
-            out.extend(children)
-            if len(out) >= MAX_HYPOTHESES:
-                break
-        if not out:
+        level = _Lazy(children_of_all())
+        if level.get(0) is None:
             return attrs.evolve(state, words=state.words + (word,), last_ok=False)
-        return ParseState(self, tuple(out), state.words + (word,), speaker, True)
+        return ParseState(self, level, state.words + (word,), speaker, True)
 
+    def _addressee(self, speaker: str) -> str | None:
+        others = [p for p in self.participants if p != speaker]
+        return others[0] if len(others) == 1 else None
 
-SORT_BY_COMPLETENESS = bool(os.environ.get("DSTTR_SORT", "1") == "1")
+    def _closure(self, hyp: Hypothesis, env: Env) -> list[Hypothesis]:
+        key = (hyp, env)
+        hit = self._closures.get(key)
+        if hit is not None:
+            return hit
+        g = self.grammar
 
+        def run(ca: CompAction, h: Hypothesis) -> Hypothesis | None:
+            r = execute(ca.action, h.tree, attrs.evolve(env, context=h.context))
+            if r is None:
+                return None
+            if wants_new_clause(r):
+                fresh = Tree.axiom(AXIOM_REQUIREMENT).with_counters(
+                    tuple((k, v) for k, v in r.counters if k != "__addaxiom__"))
+                clean = r.with_counters(fresh.counters)
+                return Hypothesis(fresh, h.context + (clean,))
+            return Hypothesis(r, h.context)
 
-def _open_requirements(h: Hypothesis) -> int:
-    """How many requirements are outstanding (DyLan orders a tuple's edges by it)."""
-    return sum(isinstance(x, L.Req) for _, n in h.tree.nodes for x in n.labels)
+        def adj(h: Hypothesis) -> Hypothesis:
+            t = adjust(h.tree, g.nonoptional, attrs.evolve(env, context=h.context))
+            return h if t is h.tree else Hypothesis(t, h.context)
+
+        out = closure(hyp, g.optional, run, adj)
+        if len(self._closures) > 20000:
+            self._closures.clear()
+        self._closures[key] = out
+        return out
+
+    def _children(self, hyp: Hypothesis, actions: Sequence[LexAction], env: Env) -> list[Hypothesis]:
+        """Every tree one word's edge leads to from ``hyp``, in DyLan's order."""
+        children: list[Hypothesis] = []
+        seen: set[Hypothesis] = set()
+        for k, h in enumerate(self._closure(hyp, env)):
+            henv = attrs.evolve(env, context=h.context)
+            for la in actions:
+                src = h
+                if not la.left_adjust:
+                    if k:
+                        continue
+                    src = hyp
+                r = execute(la.action, src.tree, henv)
+                if r is None:
+                    continue
+                nh = Hypothesis(r, src.context)
+                if nh not in seen:
+                    seen.add(nh)
+                    children.append(nh)
+        return children
 
 
 _CACHE: dict[str, EngineGrammar] = {}
 
 
+def in_dylan_order(g: EngineGrammar) -> EngineGrammar:
+    """The grammar with its computational actions in :func:`dylan_order`."""
+    by_name = {c.name: c for c in g.optional + g.nonoptional}
+    names = dylan_order(list(by_name))
+    return attrs.evolve(
+        g,
+        optional=tuple(by_name[n] for n in names if by_name[n].optional),
+        nonoptional=tuple(by_name[n] for n in names if not by_name[n].optional),
+    )
+
+
 def _load(folder: str) -> EngineGrammar:
+    """Load (checked, with :mod:`ds_grammar.loader`) and compile a grammar folder, cached."""
     key = os.path.abspath(folder)
     g = _CACHE.get(key)
     if g is None:
-        g = read_folder(folder)
+        from ds_grammar.compile import compile_grammar
+        from ds_grammar.loader import load_grammar
+
+        g = in_dylan_order(compile_grammar(load_grammar(folder)))
         _CACHE[key] = g
     return g
 

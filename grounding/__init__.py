@@ -1,0 +1,64 @@
+"""Visual grounding: images, the paper's visual features, incremental classifiers that act
+as TTR judges, scene description and question answering by unification.
+
+Imports ``ttr`` only. Names are loaded lazily (``dsttr --help`` must not pay for OpenCV
+and scikit-learn). What a tutoring layer calls:
+
+- features: ``FeatureExtractor().features(paths)`` / ``.image_features(bgr_image)`` ->
+  1280-d vectors (cached on disk);
+- concepts: ``ClassifierSet()``, ``learn(classifiers, x, record_type, positive=...)`` (an
+  instance from dialogue), ``update(classifiers, x, positives, negatives)``,
+  ``classifiers.degree(concept, x)``;
+- judgement: ``ClassifierJudge(classifiers, {obj: x})`` plugged into ``ttr.Model``;
+- scenes: ``describe(scene, judge, concepts, threshold=...)`` and ``answer(question,
+  scene_type, focus=obj)``;
+- data: ``load_dataset(folder)``, ``builtin_dataset()``, ``render_dataset(out)``;
+  ``evaluate(...)`` is ``dsttr grounding eval``.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+_EXPORTS = {
+    "GroundingError": "grounding.errors",
+    "DatasetError": "grounding.errors",
+    "ImageError": "grounding.errors",
+    "Dataset": "grounding.dataset",
+    "load_dataset": "grounding.dataset",
+    "builtin_dataset": "grounding.dataset",
+    "read_image": "grounding.dataset",
+    "default_cache_dir": "grounding.dataset",
+    "render_object": "grounding.render",
+    "render_dataset": "grounding.render",
+    "COLOURS": "grounding.render",
+    "SHAPES": "grounding.render",
+    "FeatureExtractor": "grounding.features",
+    "FeatureSettings": "grounding.features",
+    "ClassifierSet": "grounding.classifiers",
+    "ClassifierSettings": "grounding.classifiers",
+    "ClassifierJudge": "grounding.judge",
+    "Judgement": "grounding.learning",
+    "atomic_judgements": "grounding.learning",
+    "learn": "grounding.learning",
+    "update": "grounding.learning",
+    "describe": "grounding.scene",
+    "answer": "grounding.scene",
+    "Answer": "grounding.scene",
+    "evaluate": "grounding.evaluate",
+    "EvalResult": "grounding.evaluate",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'grounding' has no attribute {name!r}")
+    return getattr(importlib.import_module(module), name)
+
+
+def __dir__() -> list[str]:
+    return __all__

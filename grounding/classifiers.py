@@ -78,6 +78,7 @@ class ClassifierSettings:
             learning_rate=self.learning_rate,
             eta0=self.eta0,
             average=self.average,
+            shuffle=False,  # rows are learned in the order given (the dialogue's order)
             random_state=self.seed,
         )
 
@@ -123,8 +124,8 @@ class ClassifierSet:
         self._categories[concept] = category
 
     def in_category(self, category: str) -> tuple[str, ...]:
-        """The known concepts of ``category``, in learning order."""
-        return tuple(c for c in self._concepts if self._categories.get(c) == category)
+        """The concepts of ``category`` (trained or only declared), in declaration order."""
+        return tuple(c for c, g in self._categories.items() if g == category)
 
     def counts(self, concept: str) -> tuple[int, int]:
         """``(positives, negatives)`` seen so far by ``concept`` (``(0, 0)`` if unknown)."""
@@ -148,14 +149,16 @@ class ClassifierSet:
             raise GroundingError(
                 f"{concept!r} was trained on {c.model.coef_.shape[1]}-d features, got {X.shape[1]}-d"
             )
-        c.positives += int(y.sum())
-        c.negatives += int(len(y) - y.sum())
         weight = None
         if self.settings.class_weighting:
-            total = c.positives + c.negatives
-            w_pos = total / (2.0 * c.positives) if c.positives else 1.0
-            w_neg = total / (2.0 * c.negatives) if c.negatives else 1.0
-            weight = np.where(y == 1, w_pos, w_neg)
+            # Row k is weighted by its class's frequency among the examples seen up to and
+            # including row k, so one call with n rows equals n calls with one row each.
+            pos = c.positives + np.cumsum(y)
+            neg = c.negatives + np.cumsum(1 - y)
+            total = (pos + neg).astype(np.float64)
+            weight = np.where(y == 1, total / (2.0 * np.maximum(pos, 1)), total / (2.0 * np.maximum(neg, 1)))
+        c.positives += int(y.sum())
+        c.negatives += int(len(y) - y.sum())
         c.model.partial_fit(X, y, classes=_CLASSES, sample_weight=weight)
 
     def degree(self, concept: str, x: np.ndarray) -> float | None:

@@ -34,6 +34,7 @@ def register(subparsers: Any) -> None:
     ev.add_argument("--seed", type=int, default=0, help="split seed (default 0)")
     ev.add_argument("--json", action="store_true", help="print one JSON object")
     ev.add_argument("--cache", default=None, help="cache folder (default: see grounding.dataset)")
+    ev.add_argument("--jobs", type=int, default=-1, help="worker processes (default: all cores)")
     ev.set_defaults(func=_eval)
 
 
@@ -59,7 +60,9 @@ def _eval(args: argparse.Namespace) -> int:
     from grounding.evaluate import evaluate
 
     try:
-        result = evaluate(args.images, n_train=args.train, seed=args.seed, cache_dir=args.cache)
+        result = evaluate(
+            args.images, n_train=args.train, seed=args.seed, cache_dir=args.cache, n_jobs=args.jobs
+        )
     except GroundingError as exc:
         return _fail(exc)
     if args.json:

@@ -71,12 +71,25 @@ def train_supervised(
     groups: Sequence[str],
     indices: Sequence[int],
 ) -> None:
-    """Feed ``indices`` (in that order) to ``classifiers`` as fully labelled instances."""
-    for g, words in _words(labels, groups).items():
-        for w in words:
+    """Feed ``indices`` (in that order) to ``classifiers`` as fully labelled instances.
+
+    The same as calling :func:`grounding.learning.update` with each image's labels in turn
+    (each word is in its group's category, so the other words of the group are its
+    negatives), but with one ``partial_fit`` call per concept instead of one per image and
+    concept: the concepts' classifiers are independent and each sees its rows in the same
+    order with the same weights, so the result is identical, only faster.
+    """
+    words = _words(labels, groups)
+    for g, ws in words.items():
+        for w in ws:
             classifiers.set_category(w, g)
-    for i in indices:
-        update(classifiers, X[i], positives=labels[i])
+    idx = list(indices)
+    if not idx:
+        return
+    for k, ws in enumerate(words.values()):
+        column = np.array([labels[i][k] for i in idx])
+        for w in ws:
+            classifiers.learn(w, X[idx], column == w)
 
 
 def group_accuracy(
@@ -90,7 +103,7 @@ def group_accuracy(
     (a group with an unlearned word scores on the learned ones)."""
     out: dict[str, float] = {}
     for k, g in enumerate(groups):
-        words = [w for w in classifiers.in_category(g)]
+        words = [w for w in classifiers.in_category(g) if w in classifiers]
         if not words:
             out[g] = 0.0
             continue

@@ -6,12 +6,12 @@ words (:mod:`grounding.sift`, :mod:`grounding.dictionary`), and stack them.
 
 **Normalisation** (``FeatureSettings.normalisation``, default ``"sqrt-l2"``): each block
 separately is square-rooted (Hellinger map: a histogram's big bins stop dominating) and
-scaled to unit L2 norm, so the full vector has norm sqrt(2) and the colour and shape
-blocks weigh the same. ``"none"`` stacks the raw histogram (sums to 1) and raw word counts
-(sum to the number of descriptors, a few hundred): the counts swamp the colour block and
-their scale makes SGD steps erratic; ``bench/features.py`` measures shape learning both
-ways and ``tests/grounding/test_features.py`` checks that normalised features learn shape
-better.
+scaled to unit L2 norm, so the colour and shape blocks weigh the same. ``"none"`` stacks
+the raw histogram (sums to 1) and raw word counts (sum to the number of descriptors, a few
+hundred): the counts swamp the colour block. Measured on the built-in set (500 train, 100
+test, one pass): sqrt-l2 gives colour 0.89 / shape 0.87, plain l2 0.81 / 0.89, none 0.17
+(chance) / 0.95 - so here it is *colour* that stays at chance without normalisation, not
+shape; ``tests/grounding/test_features.py`` checks that on a small set.
 
 **Cache**: raw (unnormalised) vectors are stored as ``.npy`` files under
 ``<cache>/features/<settings key>/<sha1 of the image file>.npy`` and the dictionary under

@@ -23,7 +23,8 @@ type ``e``; an unrestricted ``x : e`` stands for the instance's object.
    :class:`Update` list is empty);
 2. exclusion within a category: when ``c(o)`` is learned positively and ``c``'s category is
    known (``red`` is a ``color``), the object is also a negative example of every other
-   known concept of that category (an object has one colour and one shape). Concepts with
+   concept known to be of that category (trained already or only declared with
+   ``set_category``) (an object has one colour and one shape). Concepts with
    no known category get no implied negatives. A concept is never a negative example on
    the same update that makes it positive.
 
@@ -232,10 +233,7 @@ def update(
     for c in pos:
         cat = classifiers.category(c)
         if cat is not None:
-            neg.extend(
-                o for o in classifiers.concepts
-                if o not in pos and o not in neg and classifiers.category(o) == cat
-            )
+            neg.extend(o for o in classifiers.in_category(cat) if o not in pos and o not in neg)
     row = np.atleast_2d(x)
     done: list[Update] = []
     for c in pos:

@@ -22,7 +22,7 @@ finds ``red`` because ``color(pred1)`` in the question can only unify with a fie
 ``color(pred)`` of the scene, whose ``pred`` is manifestly ``red``.
 
 >>> import numpy as np
->>> from ttr.types import RecordType, Singleton, PType, Path, Const, E, T, CN
+>>> from ttr.types import RecordType, Field, Singleton, PType, Path, Const, E, CN
 >>> from grounding.classifiers import ClassifierSet
 >>> from grounding.judge import ClassifierJudge
 >>> from grounding.learning import update
@@ -40,17 +40,25 @@ finds ``red`` because ``color(pred1)`` in the question can only unify with a fie
 [x==o1 : e|p==red(x) : t|p1==square(x) : t]
 
 "What color is this?" as DyLan parses it (2016 attribute-learning grammar):
+``[x5==this : e|pred1 : cn|head==x5 : e|p6==color(pred1) : t|p5==class(pred1) : t|
+p15==question(pred1) : t|p9==subj(pred1, x5) : t]``
 
->>> from ttr.parse import parse
->>> q = parse("[x5==this : e|pred1 : cn|head==x5 : e|p6==color(pred1) : t|p5==class(pred1) : t"
-...           "|p15==question(pred1) : t|p9==subj(pred1, x5) : t]")
+>>> q = RecordType.of(("x5", Singleton(E, Const("this"))), ("pred1", CN),
+...     ("head", Singleton(E, Path.of("x5"))), ("p6", PType("color", (Path.of("pred1"),))),
+...     ("p5", PType("class", (Path.of("pred1"),))), ("p15", PType("question", (Path.of("pred1"),))),
+...     ("p9", PType("subj", (Path.of("pred1"), Path.of("x5")))))
 >>> a = answer(q, scene, focus="o1")
 >>> a.holds, a.values
 (True, {'pred1': 'red'})
->>> answer(parse("[x==this : e|pred1 : cn|p==shape(pred1) : t|p1==question(pred1) : t|p2==subj(pred1, x) : t]"),
-...        scene, focus="o1").values
+>>> print(a.record_type)
+[x5==o1 : e|pred1==red : cn|p6==color(pred1) : t|p9==subj(pred1, x5) : t]
+>>> shape_q = RecordType(tuple(f if f.label != "p6" else Field("p6", PType("shape", (Path.of("pred1"),)))
+...                            for f in q.fields))
+>>> answer(shape_q, scene, focus="o1").values
 {'pred1': 'square'}
->>> answer(parse("[x==o1 : e|pred==blue : cn|p==subj(pred, x) : t]"), scene).holds
+>>> is_it_blue = RecordType.of(("x", Singleton(E, Const("o1"))), ("pred", Singleton(CN, Const("blue"))),
+...                            ("p", PType("subj", (Path.of("pred"), Path.of("x")))))
+>>> answer(is_it_blue, scene).holds
 False
 """
 

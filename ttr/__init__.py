@@ -5,6 +5,15 @@ Standalone: this package imports nothing else of dsttr.
 
 from ttr.errors import TTRError, TTRSyntaxError
 from ttr.judgement import Judge, Model
+from ttr.join import join
+from ttr.meet import meet
+from ttr.merge import merge, symmetric_merge
+from ttr.of_type import of_type
+from ttr.parse import parse
+from ttr.printing import to_dylan
+from ttr.records import Record
+from ttr.relabel import alpha_equivalent, relabel
+from ttr.subtype import is_subtype
 from ttr.types import (
     BOTTOM,
     CN,
@@ -34,6 +43,17 @@ from ttr.types import (
 )
 
 __all__ = [
+    "parse",
+    "to_dylan",
+    "is_subtype",
+    "meet",
+    "merge",
+    "symmetric_merge",
+    "join",
+    "of_type",
+    "Record",
+    "relabel",
+    "alpha_equivalent",
     "TTRError",
     "TTRSyntaxError",
     "Judge",

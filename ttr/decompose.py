@@ -49,9 +49,9 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["AtomicJudgement", "BASIC", "PTYPE", "atomic_types", "ptype_judgements", "from_atomic"]
+__all__ = ["BASIC", "PTYPE", "AtomicJudgement", "atomic_types", "from_atomic", "ptype_judgements"]
 
-PTYPE: Final = "t"
+PTYPE: Final = "ptype"
 """The sort of a ptype judgement ``pred(args)`` (DyLan's ``p==pred(args) : t``)."""
 BASIC: Final = "basic"
 """The sort of a basic-type judgement: ``args[0]`` is of the basic type ``pred``."""
@@ -61,10 +61,11 @@ BASIC: Final = "basic"
 class AtomicJudgement:
     """One atomic judgement: ``pred(args)`` of sort ``sort``.
 
-    - ``sort == "t"`` (:data:`PTYPE`): the ptype ``pred(args)`` holds (``red(o1)``);
+    - ``sort == "ptype"`` (:data:`PTYPE`): the ptype ``pred(args)`` holds (``red(o1)``);
     - ``sort == "basic"`` (:data:`BASIC`): the object ``args[0]`` is of basic type ``pred``;
-    - any other sort ``s``: the object is the functional term ``pred(args)`` of basic type
-      ``s`` (DyLan's shape fields ``pred==square(x) : cn``).
+    - any other sort ``s`` (a basic type's name): the object is the functional term
+      ``pred(args)`` of basic type ``s`` (DyLan's shape fields ``pred==square(x) : cn``; a
+      manifest field ``Singleton(t, shape(x))`` gives sort ``"t"``, distinct from a ptype).
 
     Arguments are constants (``o1``) when the record type pins the object down, and paths
     (variables, ``x``) for objects it leaves open.
@@ -102,6 +103,18 @@ def _resolve(term: Term, fields: Mapping[str, Type], seen: frozenset[str] = froz
             assert_never(term)
 
 
+def _prefix(term: Term, label: str, own: frozenset[str]) -> Term:
+    match term:
+        case Const():
+            return term
+        case Path(labels):
+            return Path((label,) + labels) if labels[0] in own else term
+        case Apply(functor, args):
+            return Apply(functor, tuple(_prefix(a, label, own) for a in args))
+        case _:
+            assert_never(term)
+
+
 def _field(label: str, t: Type, fields: Mapping[str, Type], out: list[AtomicJudgement]) -> None:
     match t:
         case BasicType(name):
@@ -117,9 +130,18 @@ def _field(label: str, t: Type, fields: Mapping[str, Type], out: list[AtomicJudg
         case MeetType(left, right):
             _field(label, left, fields, out)
             _field(label, right, fields, out)
-        case Top() | RecordType():
-            if isinstance(t, RecordType) and len(t):
-                raise TTRError(f"nested record type left after flattening: {t}")
+        case RecordType():
+            # a nested record kept by flattening (a path reads it whole): its judgements,
+            # with its own labels reached through this field (``x.y``)
+            inner: list[AtomicJudgement] = []
+            _collect(t, inner)
+            own = frozenset(flatten(t).labels)
+            out.extend(
+                AtomicJudgement(j.pred, tuple(_prefix(a, label, own) for a in j.args), j.sort)
+                for j in inner
+            )
+        case Top():
+            pass
         case (
             Singleton()
             | FunctionType()
@@ -180,11 +202,12 @@ def atomic_types(t: Type) -> tuple[AtomicJudgement, ...]:
 
     - ``from_atomic_round_trip``: for judgements about constants only (what learning
       produces), ``set(atomic_types(from_atomic(js))) == set(js)``;
-    - ``type_below_its_atomic_rebuild``: for a flat record type ``t`` whose path-valued
-      manifest fields read fields of the same basic type,
-      ``is_subtype(t, from_atomic(atomic_types(t)), relabel=True)``;
-      ``from_atomic`` forgets only which label held what, and (for fields such as
-      ``head==x : e``) that two labels denote one object.
+    - ``type_below_its_atomic_rebuild``: for a flat record type ``t`` whose paths read only
+      object fields (fields of a basic type, or manifest ones),
+      ``is_subtype(t, from_atomic(atomic_types(t)), relabel=True)``: ``from_atomic`` forgets
+      which label held what, and (for fields such as ``head==x : e``) that two labels
+      denote one object, so the rebuilt type is above ``t`` up to relabelling. A path to a
+      ptype field (a proof used as an argument) is outside this fragment.
 
     >>> from ttr.types import *
     >>> rt = RecordType.of(("x", E), ("head", Singleton(E, Path.of("x"))), ("pred", Singleton(CN, Apply("square", (Path.of("x"),)))))
@@ -261,5 +284,10 @@ def from_atomic(judgements: Iterable[AtomicJudgement]) -> RecordType:
             fields.append(Field(label, PType(j.pred, tuple(arg(a) for a in j.args))))
         else:
             label, pool = pool.fresh("pred")
-            fields.append(Field(label, Singleton(BasicType(j.sort), Apply(j.pred, tuple(arg(a) for a in j.args)))))
+            fields.append(
+                Field(
+                    label,
+                    Singleton(BasicType(j.sort), Apply(j.pred, tuple(arg(a) for a in j.args))),
+                )
+            )
     return RecordType(tuple(fields))

@@ -21,7 +21,6 @@ from typing import TypeAlias, assert_never
 
 import attrs
 
-from ttr.errors import TTRError
 from ttr.records import MISSING, Record
 from ttr.types import (
     Application,
@@ -51,16 +50,23 @@ __all__ = ["flatten", "flatten_paths", "flatten_record"]
 _Key: TypeAlias = tuple[str, ...]
 
 
-def _flattens(t: Type) -> bool:
-    return isinstance(t, RecordType) and len(t) > 0
+class _Whole(Exception):
+    """A path reads the nested record at ``key`` as a whole: that record must stay."""
+
+    def __init__(self, key: _Key) -> None:
+        self.key = key
 
 
-def _leaves(rt: RecordType, prefix: _Key, out: list[_Key]) -> None:
+def _flattens(t: Type, key: _Key, keep: frozenset[_Key]) -> bool:
+    return isinstance(t, RecordType) and len(t) > 0 and key not in keep
+
+
+def _leaves(rt: RecordType, prefix: _Key, keep: frozenset[_Key], out: list[_Key]) -> None:
     for f in rt.fields:
         key = prefix + (f.label,)
-        if _flattens(f.type):
+        if _flattens(f.type, key, keep):
             assert isinstance(f.type, RecordType)
-            _leaves(f.type, key, out)
+            _leaves(f.type, key, keep, out)
         else:
             out.append(key)
 
@@ -69,13 +75,31 @@ def flatten_paths(rt: RecordType, sep: str = "_") -> dict[_Key, str]:
     """Where each leaf field of ``rt`` goes: its label path -> its label in :func:`flatten`.
 
     Top-level leaves keep their labels; nested ones get ``sep``-joined labels, made unique.
+    A nested record that some path reads as a whole is a leaf (it is kept as it is).
 
     >>> from ttr.types import *
     >>> flatten_paths(RecordType.of(("r_y", E), ("r", RecordType.of(("y", E)))))
     {('r_y',): 'r_y', ('r', 'y'): 'r_y1'}
     """
+    return _plan(rt, sep)[0]
+
+
+def _plan(rt: RecordType, sep: str) -> tuple[dict[_Key, str], list[Field]]:
+    keep: frozenset[_Key] = frozenset()
+    while True:
+        paths = _paths(rt, sep, keep)
+        out: list[Field] = []
+        try:
+            _Flattener(paths, keep).fields(rt, (), (), out)
+        except _Whole as whole:
+            keep |= {whole.key}
+            continue
+        return paths, out
+
+
+def _paths(rt: RecordType, sep: str, keep: frozenset[_Key]) -> dict[_Key, str]:
     keys: list[_Key] = []
-    _leaves(rt, (), keys)
+    _leaves(rt, (), keep, keys)
     out: dict[_Key, str] = {}
     taken = {k[0] for k in keys if len(k) == 1}
     for k in keys:
@@ -106,8 +130,9 @@ class _Lam:
 
 
 class _Flattener:
-    def __init__(self, paths: Mapping[_Key, str]) -> None:
+    def __init__(self, paths: Mapping[_Key, str], keep: frozenset[_Key]) -> None:
         self.paths = paths
+        self.keep = keep
 
     def path(self, labels: _Key, scopes: tuple[_Scope | _Lam, ...]) -> _Key:
         head = labels[0]
@@ -124,11 +149,8 @@ class _Flattener:
                     label = self.paths.get(full[:n])
                     if label is not None:
                         return (label,) + full[n:]
-                if full in self.paths or any(k[: len(full)] == full for k in self.paths):
-                    raise TTRError(
-                        f"the path {'.'.join(labels)!r} refers to a whole nested record, "
-                        "which flattening removes"
-                    )
+                if any(k[: len(full)] == full for k in self.paths):
+                    raise _Whole(full)
                 return labels  # a label path that leads nowhere stays as written
         return labels
 
@@ -173,11 +195,13 @@ class _Flattener:
             case _:
                 assert_never(t)
 
-    def fields(self, rt: RecordType, prefix: _Key, scopes: tuple[_Scope | _Lam, ...], out: list[Field]) -> None:
+    def fields(
+        self, rt: RecordType, prefix: _Key, scopes: tuple[_Scope | _Lam, ...], out: list[Field]
+    ) -> None:
         inner = scopes + (_Scope(rt, prefix),)
         for f in rt.fields:
             key = prefix + (f.label,)
-            if _flattens(f.type):
+            if _flattens(f.type, key, self.keep):
                 assert isinstance(f.type, RecordType)
                 self.fields(f.type, key, inner, out)
             else:
@@ -189,25 +213,23 @@ def flatten(rt: RecordType, sep: str = "_") -> RecordType:
 
     Only fields whose type *is* a (non-empty) record type are flattened, recursively;
     record types inside other types (a meet, a lambda, a singleton) stay, with their paths
-    rewritten. Lambda-bound paths are untouched. A path to a whole nested record (``r`` as
-    a ptype argument) has nothing to point to afterwards and raises
-    :class:`~ttr.errors.TTRError`.
+    rewritten. Lambda-bound paths are untouched. A nested record that a path reads as a
+    whole (``head==r : e`` for ``r : [x : e]``) is kept as a record-type field, since
+    flattening would leave that path nothing to point to; paths into it stay paths into it.
 
     Laws:
 
     - ``flatten_preserves_witnesses``: ``of_type(r, rt, m) == of_type(flatten_record(r, rt),
       flatten(rt), m)``;
-    - ``flatten_is_flat``: no field of ``flatten(rt)`` has a non-empty record type;
+    - ``flatten_is_flat``: a field of ``flatten(rt)`` has a non-empty record type only if a
+      path of the result reads it as a whole;
     - ``flatten_is_idempotent``: ``flatten(flatten(rt)) == flatten(rt)``.
 
     >>> from ttr.types import *
     >>> print(flatten(RecordType.of(("r", RecordType.of(("s", RecordType.of(("z", E), ("h", Singleton(E, Path.of("z"))))),)))))
     [r_s_z : e|r_s_h==r_s_z : e]
     """
-    paths = flatten_paths(rt, sep)
-    out: list[Field] = []
-    _Flattener(paths).fields(rt, (), (), out)
-    return RecordType(tuple(out))
+    return RecordType(tuple(_plan(rt, sep)[1]))
 
 
 def flatten_record(record: Record, rt: RecordType, sep: str = "_") -> Record:
@@ -220,7 +242,7 @@ def flatten_record(record: Record, rt: RecordType, sep: str = "_") -> Record:
     '[x=o1|r_y=o2]'
     """
     pairs = []
-    for key, label in flatten_paths(rt, sep).items():
+    for key, label in _plan(rt, sep)[0].items():
         value = record.at(key)
         if value is not MISSING:
             pairs.append((label, value))

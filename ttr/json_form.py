@@ -48,7 +48,7 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["to_json", "from_json", "dumps", "loads"]
+__all__ = ["dumps", "from_json", "loads", "to_json"]
 
 Json = dict[str, Any]
 
@@ -199,14 +199,15 @@ class _Reader:
     def type(self, data: Any) -> Type:
         o = self.obj(data)
         kind = o.get("kind")
-        pair = {"function": (FunctionType, "domain", "codomain"),
+        pair: dict[str, tuple[Any, str, str]] = {"function": (FunctionType, "domain", "codomain"),
                 "merge": (MergeType, "left", "right"),
                 "meet": (MeetType, "left", "right"),
                 "join": (JoinType, "left", "right"),
                 "application": (Application, "functor", "argument")}
         if kind in pair:
             make, a, b = pair[kind]
-            return make(self.sub(o, a, self.type), self.sub(o, b, self.type))  # type: ignore[no-any-return]
+            built: Type = make(self.sub(o, a, self.type), self.sub(o, b, self.type))
+            return built
         if kind == "basic":
             return BasicType(self.string(o, "name"))
         if kind == "ptype":

@@ -47,7 +47,7 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["to_latex", "TTRNODE_DEFINITION"]
+__all__ = ["TTRNODE_DEFINITION", "to_latex"]
 
 TTRNODE_DEFINITION = (
     r"\providecommand{\ttrnode}[2]{#1\left[\begin{array}{@{}l@{\ :\ }l@{}}#2\end{array}\right]}"

@@ -38,7 +38,7 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["of_type", "evaluate_term"]
+__all__ = ["evaluate_term", "of_type"]
 
 _Frame: TypeAlias = tuple[RecordType, Record]
 
@@ -86,7 +86,9 @@ def _judge(value: Value, t: Type, model: Model, frames: tuple[_Frame, ...]) -> b
             return model.holds(pred, objs)
         case Singleton(base, term):
             expected = evaluate_term(term, frames)
-            return expected is not MISSING and value == expected and _judge(value, base, model, frames)
+            return (
+                expected is not MISSING and value == expected and _judge(value, base, model, frames)
+            )
         case RecordType():
             if not isinstance(value, Record):
                 return False
@@ -98,7 +100,9 @@ def _judge(value: Value, t: Type, model: Model, frames: tuple[_Frame, ...]) -> b
                     return False
             return True
         case ListType(element):
-            return isinstance(value, tuple) and all(_judge(v, element, model, frames) for v in value)
+            return isinstance(value, tuple) and all(
+                _judge(v, element, model, frames) for v in value
+            )
         case MeetType(left, right):
             return _judge(value, left, model, frames) and _judge(value, right, model, frames)
         case JoinType(left, right):
@@ -158,4 +162,3 @@ def of_type(value: Value, t: Type, model: Model) -> bool:
     True
     """
     return _judge(value, t, model, ())
-

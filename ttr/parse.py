@@ -19,7 +19,8 @@ True
   ``A ++ B`` DyLan's asymmetric merge, ``A || B`` a join (DyLan's disjunction),
   ``A && B`` a meet, ``F @ A`` an unevaluated application, ``A -> B`` a function type, ``list(T)`` a list type, ``T_{a}`` a
   singleton type outside a field, ``Top`` and ``Bot`` the top and bottom types;
-- DyLan's epsilon terms ``(iota, r.head, r)`` are read as :class:`Apply` (``iota(r.head, r)``).
+- DyLan's epsilon terms ``(iota, r.head, r)`` are tuples: an :class:`Apply` with the empty
+  functor, ``Apply("", (Const("iota"), Path.of("r.head"), Path.of("r")))``.
 
 **The readable notation** is the same language laid out for people: one field per line
 (a line break inside ``[...]`` separates fields just as ``|`` does), ``=`` may stand for
@@ -108,7 +109,7 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["parse", "parse_term", "parse_field", "is_dylan_variable", "PARSE_CACHE_SIZE"]
+__all__ = ["PARSE_CACHE_SIZE", "is_dylan_variable", "parse", "parse_field", "parse_term"]
 
 PARSE_CACHE_SIZE = 8192
 """How many distinct texts :func:`parse` remembers (values are immutable, so sharing is safe)."""
@@ -240,14 +241,23 @@ class _Scanner:
             out.append(Token.new_borrow_pos("SEP", first.value, first))
 
 
+class _KeepSeparators:
+    """(Only makes Lark keep the BAR and NL terminals, which no rule uses, for the scanner.)"""
+
+    always_accept = ("BAR", "NL")
+
+    def process(self, stream: Iterator[Token]) -> Iterator[Token]:
+        return stream
+
+
 class _GivenTokens(lark.lexer.Lexer):
     """Lark's side of :class:`_Scanner`: the parser is handed the token list."""
 
     def __init__(self, lexer_conf: Any) -> None:
         pass
 
-    def lex(self, lexer_state: Any, parser_state: Any) -> Iterator[Token]:
-        return iter(lexer_state)
+    def lex(self, data: Any) -> Iterator[Token]:  # type: ignore[override]
+        return iter(data)
 
 
 def _names(tokens: Sequence[Token]) -> tuple[frozenset[str], frozenset[str]]:
@@ -414,8 +424,8 @@ class _Build(lark.Transformer[Token, Any]):
     def apply(self, c: list[Any]) -> Apply:
         return Apply(c[0], _args(c, 1))
 
-    def epsilon_term(self, c: list[Any]) -> Apply:
-        return Apply(str(c[0]), tuple(c[1]))
+    def tuple_term(self, c: list[Any]) -> Apply:
+        return Apply("", _args(c, 0))
 
     def terms(self, c: list[Any]) -> list[Term]:
         return c
@@ -439,6 +449,7 @@ def _parser() -> lark.Lark:
         grammar,
         parser="lalr",
         lexer=_GivenTokens,
+        postlex=_KeepSeparators(),
         transformer=_Build(),
         start=["start", "term_start", "field_start"],
         maybe_placeholders=True,
@@ -506,14 +517,14 @@ def _parse(text: str, source: str, start: str) -> Any:
     try:
         tokens = _scanner().tokens(body)
         _scope.labels, _scope.binders = _names(tokens)
-        return _parser().parse(tokens, start=start)  # type: ignore[arg-type]
+        return _parser().parse(tokens, start=start)  # type: ignore[arg-type, unused-ignore]
     except _BadCharacter as exc:
         raise _bad_character(text, body, source, exc) from None
     except _StraySeparator as exc:
-        raise _error(text, source, exc.token.line, exc.token.column, exc.message,
+        raise _error(text, source, exc.token.line or 1, exc.token.column or 1, exc.message,
                      _HINT_BAR) from None
     except _Located as exc:
-        raise _error(text, source, exc.token.line, exc.token.column, exc.message,
+        raise _error(text, source, exc.token.line or 1, exc.token.column or 1, exc.message,
                      exc.hint) from None
     except UnexpectedInput_ as exc:
         raise _explain(text, body, source, exc) from None
@@ -691,9 +702,10 @@ def _explain(text: str, body: str, source: str, exc: Exception) -> TTRSyntaxErro
 def _after_double_bar_in_record(body: str, tok: Token) -> bool:
     """Is ``tok`` right after a ``||`` written where fields are separated (``[a:e||b:e]``)?"""
     lines = body.splitlines()
-    if not 0 < (tok.line or 0) <= len(lines):
+    line = tok.line or 0
+    if not 0 < line <= len(lines):
         return False
-    before = lines[tok.line - 1][: (tok.column or 1) - 1]
+    before = lines[line - 1][: (tok.column or 1) - 1]
     if "||" not in before:
         return False
     depth = before.count("[") - before.count("]")

@@ -26,7 +26,8 @@ True
 
 from __future__ import annotations
 
-from typing import assert_never
+from collections.abc import Mapping
+from typing import ClassVar, assert_never
 
 from ttr.printing import _functor, _Names, _operand_needs_parens, _term, _type_leaf
 from ttr.types import (
@@ -49,7 +50,7 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["to_readable", "to_pretty"]
+__all__ = ["to_pretty", "to_readable"]
 
 _Lines = list[str]
 _T = BasicType("t")
@@ -70,7 +71,7 @@ def _cat(*parts: str | _Lines) -> _Lines:
 class _Style:
     """The readable notation (parseable); :class:`_Box` overrides the record layout."""
 
-    arrows = {"->": "->", "||": "||", "&&": "&&", "++": "++", "@": "@"}
+    arrows: ClassVar[Mapping[str, str]] = {"->": "->", "||": "||", "&&": "&&", "++": "++", "@": "@"}
     top, bottom = "Top", "Bot"
 
     def __init__(self, names: _Names) -> None:
@@ -86,7 +87,9 @@ class _Style:
         return lines
 
     def lam(self, var: str, domain: _Lines | None, body: _Lines) -> _Lines:
-        return _cat(var, *([":", domain] if domain is not None else []), "^", body)
+        if domain is None:
+            return _cat(var, "^", body)
+        return _cat(var, ":", domain, "^", body)
 
     def field(self, f: Field, width: int) -> _Lines:
         label = f.label.ljust(width)
@@ -137,7 +140,9 @@ class _Style:
 
 
 class _Box(_Style):
-    arrows = {"->": "→", "||": "∨", "&&": "∧", "++": "++", "@": "@"}
+    arrows: ClassVar[Mapping[str, str]] = {
+        "->": "→", "||": "∨", "&&": "∧", "++": "++", "@": "@"
+    }
     top, bottom = "⊤", "⊥"
 
     def record(self, rows: list[_Lines]) -> _Lines:
@@ -149,12 +154,19 @@ class _Box(_Style):
             return [f"[ {body[0]} ]"]
         out = []
         for i, line in enumerate(body):
-            left, right = ("⎡", "⎤") if i == 0 else ("⎣", "⎦") if i == len(body) - 1 else ("⎢", "⎥")
+            if i == 0:
+                left, right = "⎡", "⎤"
+            elif i == len(body) - 1:
+                left, right = "⎣", "⎦"
+            else:
+                left, right = "⎢", "⎥"
             out.append(f"{left} {line.ljust(width)} {right}")
         return out
 
     def lam(self, var: str, domain: _Lines | None, body: _Lines) -> _Lines:
-        return _cat("λ", var, *([" : ", domain] if domain is not None else []), " . ", body)
+        if domain is None:
+            return _cat("λ", var, " . ", body)
+        return _cat("λ", var, " : ", domain, " . ", body)
 
     def field(self, f: Field, width: int) -> _Lines:
         label = f.label.ljust(width)

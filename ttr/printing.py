@@ -56,7 +56,7 @@ _T = BasicType("t")
 class _Names:
     """Field labels and lambda variables anywhere in the value being printed."""
 
-    __slots__ = ("labels", "binders")
+    __slots__ = ("binders", "labels")
 
     def __init__(self, value: Type | Term | Field) -> None:
         self.labels: set[str] = set()
@@ -113,8 +113,12 @@ def _plain(name: str) -> bool:
     return _NAME.fullmatch(name) is not None
 
 
-def _functor(name: str) -> str:
-    return name if _plain(name) and name != "list" else _quote(name)
+def _functor(name: str, tuple_ok: bool = True) -> str:
+    """An application's functor; the empty one makes DyLan's tuples ``(iota, r.head, r)``
+    (except where a type is expected: there ``(x)`` would be a parenthesised type)."""
+    if (_plain(name) and name != "list") or (name == "" and tuple_ok):
+        return name
+    return _quote(name)
 
 
 def _term(term: Term, names: _Names) -> str:
@@ -163,7 +167,7 @@ def _type(t: Type, names: _Names) -> str:
                 return name
             return _quote(name)
         case PType(pred, args):
-            return f"{_functor(pred)}({', '.join(_term(a, names) for a in args)})"
+            return f"{_functor(pred, False)}({', '.join(_term(a, names) for a in args)})"
         case Singleton(base, value):
             return f"{_operand(base, names)}_{{{_term(value, names)}}}"
         case RecordType():

@@ -19,34 +19,30 @@ Record(fields=(('x', 'o1'), ('r', Record(fields=(('y', 'o2'),))), ('z', 'o3')))
 
 from __future__ import annotations
 
+import enum
 from collections.abc import Hashable, Iterable, Iterator, Mapping
-from typing import ClassVar
+from typing import ClassVar, Final
 
 import attrs
 
 from ttr.errors import TTRError
 
-__all__ = ["Record", "Value", "MISSING"]
+__all__ = ["MISSING", "Record", "Value"]
 
 Value = Hashable
 """What a record's field holds: an object, a nested :class:`Record`, a tuple, a proof."""
 
 
-class _Missing:
+class _Missing(enum.Enum):
     """The result of looking up a path a record does not have."""
 
-    _instance: _Missing | None = None
-
-    def __new__(cls) -> _Missing:
-        if cls._instance is None:
-            cls._instance = super().__new__(cls)
-        return cls._instance
+    MISSING = "MISSING"
 
     def __repr__(self) -> str:
         return "MISSING"
 
 
-MISSING = _Missing()
+MISSING: Final = _Missing.MISSING
 
 
 def _index(fields: tuple[tuple[str, Value], ...]) -> Mapping[str, Value]:

@@ -55,15 +55,15 @@ from ttr.types import (
 )
 
 __all__ = [
-    "relabel",
-    "alpha_equivalent",
+    "DEFAULT_FIXED",
     "FreshLabels",
-    "prefix_of",
-    "relabel_apart",
+    "alpha_equivalent",
     "apart_mapping",
     "names",
+    "prefix_of",
+    "relabel",
+    "relabel_apart",
     "top_labels",
-    "DEFAULT_FIXED",
 ]
 
 DEFAULT_FIXED: frozenset[str] = frozenset({"head"})
@@ -180,7 +180,9 @@ class _Relabeller:
                     )
                 )
             case FunctionType(domain, codomain):
-                return FunctionType(self.type(domain, scopes, depth), self.type(codomain, scopes, depth))
+                return FunctionType(
+                    self.type(domain, scopes, depth), self.type(codomain, scopes, depth)
+                )
             case Lambda(var, domain, body):
                 new_domain = None if domain is None else self.type(domain, scopes, depth)
                 inner = scopes + (_LamScope(var, domain, depth),)
@@ -453,7 +455,9 @@ class _Compiled:
         self.root_scopes = 0
         self.root: _IR = ()
 
-    def register(self, rt: RecordType, parent: int | None, pre: dict[int, dict[str, int]]) -> dict[str, int]:
+    def register(
+        self, rt: RecordType, parent: int | None, pre: dict[int, dict[str, int]]
+    ) -> dict[str, int]:
         ids: dict[str, int] = {}
         scope = self.root_scopes
         if parent is None:
@@ -532,7 +536,9 @@ def _compile(t: Type, offset: int, fixed: frozenset[str]) -> _Compiled:
                 break
         return tuple(out)
 
-    def typ(x: Type, scopes: tuple[_CRec | _CLam, ...], owner: int | None, pre: Mapping[str, int] | None) -> _IR:
+    def typ(
+        x: Type, scopes: tuple[_CRec | _CLam, ...], owner: int | None, pre: Mapping[str, int] | None
+    ) -> _IR:
         match x:
             case BasicType(name):
                 return ("B", name)
@@ -600,9 +606,9 @@ def _shape(ir: object, colour: Mapping[int, int]) -> object:
         return ir
     tag = ir[0]
     if tag == "b":
-        return ("b", colour[ir[1]])  # type: ignore[index]
+        return ("b", colour[ir[1]])
     if tag == "R":
-        return ("R", tuple(sorted(colour[b] for b in ir[1])))  # type: ignore[attr-defined]
+        return ("R", tuple(sorted(colour[b] for b in ir[1])))
     return tuple(_shape(x, colour) for x in ir)
 
 
@@ -642,10 +648,10 @@ def _canon_full(ir: object, c: _Compiled, rename: Mapping[int, int] | None) -> o
     tag = ir[0]
     if tag == "b":
         b = ir[1]
-        return ("b", b if rename is None else rename[b])  # type: ignore[index]
+        return ("b", b if rename is None else rename[b])
     if tag == "R":
         out = set()
-        for b in ir[1]:  # type: ignore[attr-defined]
+        for b in ir[1]:
             out.add((b if rename is None else rename[b], _canon_full(c.field_ir[b], c, rename)))
         return ("R", frozenset(out))
     return tuple(_canon_full(x, c, rename) for x in ir)
@@ -658,9 +664,9 @@ def _local(ir: object, rename: Mapping[int, int] | None) -> object:
     tag = ir[0]
     if tag == "b":
         b = ir[1]
-        return ("b", b if rename is None else rename[b])  # type: ignore[index]
+        return ("b", b if rename is None else rename[b])
     if tag == "R":
-        bs: tuple[int, ...] = ir[1]  # type: ignore[assignment]
+        bs: tuple[int, ...] = ir[1]
         return ("R", frozenset(bs if rename is None else (rename[b] for b in bs)))
     return tuple(_local(x, rename) for x in ir)
 

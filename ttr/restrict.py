@@ -55,7 +55,7 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["restrict", "remove", "dependencies", "OnDependents"]
+__all__ = ["OnDependents", "dependencies", "remove", "restrict"]
 
 OnDependents = Literal["drop", "keep", "error", "inline"]
 
@@ -177,11 +177,7 @@ class _Inliner:
 
 def _manifest_values(rt: RecordType, removed: set[str]) -> dict[str, Term]:
     """Removed manifest fields -> a value that no longer reads removed fields (if any)."""
-    raw = {
-        label: t.value
-        for label in removed
-        if isinstance(t := rt.index[label], Singleton)
-    }
+    raw = {label: t.value for label in removed if isinstance(t := rt.index[label], Singleton)}
     out: dict[str, Term] = {}
     for label, value in raw.items():
         seen = {label}
@@ -262,4 +258,6 @@ def restrict(
     [x : e|p==red(x) : t]
     """
     keep = set(labels)
-    return remove(rt, [label for label in rt.labels if label not in keep], on_dependents=on_dependents)
+    return remove(
+        rt, [label for label in rt.labels if label not in keep], on_dependents=on_dependents
+    )

@@ -45,7 +45,7 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["substitute", "beta_reduce", "normalise", "path_value"]
+__all__ = ["beta_reduce", "normalise", "path_value", "substitute"]
 
 
 class _Stuck(TTRError):

@@ -36,7 +36,7 @@ Modulo relabelling (``relabel=True``) the labels of ``right`` may be renamed one
 >>> is_subtype(left, q), is_subtype(left, q, relabel=True)
 (False, True)
 >>> sorted(find_relabelling(left, q).items())
-[('c', 'p'), ('y', 'head')]
+[('c', 'p'), ('y', 'x')]
 """
 
 from __future__ import annotations
@@ -479,7 +479,7 @@ def normalise(t: Type) -> Type:
     return _normalise(t, _Side(), (), {})
 
 
-def _term_of(c: CTerm, at: Key, reps: Mapping[Key, Key], side: _Side) -> Term:
+def _term_of(c: CTerm, at: Key, reps: Mapping[Key, list[Key]], side: _Side) -> Term:
     """A canonical term written back as a term read from the record type at ``at``."""
     tag = c[0]
     if tag == "c":
@@ -491,7 +491,7 @@ def _term_of(c: CTerm, at: Key, reps: Mapping[Key, Key], side: _Side) -> Term:
         return Path(c[1])  # type: ignore[arg-type]
     if tag == "p":
         target: Key = c[1]  # type: ignore[assignment]
-        for key in (reps.get(target, target), target):
+        for key in [*reps.get(target, []), target]:
             rel = _relative(key, at)
             if side.scope_of(at, rel[0]) == key[: len(key) - len(rel)]:
                 return Path(rel)
@@ -512,7 +512,7 @@ def _relative(key: Key, at: Key) -> tuple[str, ...]:
     return key
 
 
-def _normalise(t: Type, side: _Side, pos: Key, reps: dict[Key, Key]) -> Type:
+def _normalise(t: Type, side: _Side, pos: Key, reps: dict[Key, list[Key]]) -> Type:
     def term(c: CTerm, at: Key) -> Term:
         return _term_of(c, at, reps, side)
 
@@ -525,15 +525,16 @@ def _normalise(t: Type, side: _Side, pos: Key, reps: dict[Key, Key]) -> Type:
             # representative of each unrestricted class: its least label at this level
             for label in sorted(canon):
                 c = canon[label]
-                if c[0] == "p" and c[1] not in reps:
-                    reps[c[1]] = pos + (label,)  # type: ignore[index]
+                if c[0] == "p":
+                    # the class's members, its representative first
+                    reps.setdefault(c[1], []).append(pos + (label,))  # type: ignore[arg-type]
             fields = []
             for f in t.fields:
                 c = canon[f.label]
                 base = f.type.base if isinstance(f.type, Singleton) else f.type
                 own = pos + (f.label,)
                 nbase = _normalise(base, side, own, reps)
-                if c[0] == "p" and reps.get(c[1]) == own:  # type: ignore[call-overload]
+                if c[0] == "p" and reps[c[1]][0] == own:  # type: ignore[index]
                     fields.append(Field(f.label, nbase))
                 else:
                     fields.append(Field(f.label, Singleton(nbase, term(c, pos))))
@@ -625,7 +626,7 @@ def find_relabelling(
 
 
 _WILD = ("*",)
-_MATCH_EVERY_NODE = 64  # up to this many right labels, check all-different at every node
+_MATCH_EVERY_NODE = 24  # up to this many right labels, check all-different at every node
 
 
 def _signature(t: Type) -> tuple[object, ...]:
@@ -720,7 +721,8 @@ class _Search:
         for label, ds in self.deps.items():
             for x in ds:
                 self.readers[x].append(label)
-        self.implied: dict[tuple[str, str], dict[str, CTerm] | None] = {}
+        self.lindex, self.rindex = left.index, right.index
+        self.largs: dict[str, tuple[CTerm, ...]] = {}
         self.verified: dict[tuple[object, ...], bool] = {}
         self.holders: dict[str, list[str]] = {}
 
@@ -729,14 +731,10 @@ class _Search:
     def _implications(self, f2: str, l1: str) -> dict[str, CTerm] | None:
         """Bindings ``x -> canonical left term`` that mapping ``f2`` to ``l1`` forces, or
         ``None`` if the two fields cannot match whatever the other labels map to."""
-        key = (f2, l1)
-        if key in self.implied:
-            return self.implied[key]
-        t2 = self.right.index[f2]
+        t2 = self.rindex[f2]
         if not isinstance(t2, (Singleton, PType)):
-            self.implied[key] = {}
-            return self.implied[key]
-        t1 = self.left.index[l1]
+            return {}
+        t1 = self.lindex[l1]
         out: dict[str, CTerm] | None = {}
         if isinstance(t2, Singleton):
             out = self._bind_term(t2.value, self.canon[l1], {})
@@ -746,13 +744,15 @@ class _Search:
                 if base1.pred != t2.pred or len(base1.args) != len(t2.args):
                     out = None
                 else:
-                    for a1, a2 in zip(base1.args, t2.args):
-                        out = self._bind_term(
-                            a2, self.checker.left.canon_term((l1,), a1), out
-                        )
+                    cargs = self.largs.get(l1)
+                    if cargs is None:
+                        lside = self.checker.left
+                        cargs = tuple(lside.canon_term((l1,), a1) for a1 in base1.args)
+                        self.largs[l1] = cargs
+                    for c1, a2 in zip(cargs, t2.args):
+                        out = self._bind_term(a2, c1, out)
                         if out is None:
                             break
-        self.implied[key] = out
         return out
 
     def _bind_term(
@@ -781,7 +781,7 @@ class _Search:
                         if out is None:
                             return None
                     return out
-                return out if c1[0] != "c" else None
+                return None
             case _:
                 assert_never(a2)
 
@@ -814,6 +814,9 @@ class _Search:
         return ok
 
     # ------------------------------------------------------------------------- search
+    #
+    # Domains are bit masks over the left labels (bit i: ``self.llabels[i]``), one per
+    # right label (index j: ``self.rlabels[j]``); a node copies the list of masks only.
 
     def run(self) -> Mapping[str, str] | None:
         left, right = self.left, self.right
@@ -827,28 +830,146 @@ class _Search:
         by_sig: dict[tuple[object, ...], list[str]] = {}
         wild: list[str] = []
         for f in left.fields:
-            s = _signature(f.type)
-            if s == _WILD:
+            sig = _signature(f.type)
+            if sig == _WILD:
                 wild.append(f.label)
             else:
-                by_sig.setdefault(s, []).append(f.label)
-        domains: dict[str, set[str]] = {}
+                by_sig.setdefault(sig, []).append(f.label)
+        guess = self._greedy(by_sig, wild)
+        if guess is not None:
+            return guess
+        self.llabels = left.labels
+        # per right index: candidates whose check the implied bindings capture exactly
+        self.exact: dict[int, int] = {}
+        lpos = {label: i for i, label in enumerate(self.llabels)}
+        rpos = {label: j for j, label in enumerate(self.rlabels)}
+        self.clsmask = {c: _mask(lpos[x] for x in members) for c, members in self.cls.items()}
+        domains: list[int] = []
+        # per right label: for each candidate bit, the (right index, mask) pairs it forces
+        self.imp: list[dict[int, tuple[tuple[int, int], ...]]] = []
+        # per right label: the right labels every candidate constrains
+        self.always: list[tuple[int, ...]] = []
+        shared: dict[tuple[object, ...], dict[int, tuple[tuple[int, int], ...]]] = {}
         for f in right.fields:
             if f.label in self.fixed:
-                dom = {f.label} if f.label in left.index else set()
+                cands = [f.label] if f.label in left.index else []
             else:
-                s = _signature(f.type)
-                if s == _WILD:
-                    dom = set(left.labels)
+                sig = _signature(f.type)
+                if isinstance(f.type, BasicType) and not wild:
+                    # every left field of this signature is a basic type or a singleton
+                    # over it: all are below; one candidate table serves all such fields
+                    imps0 = shared.get(sig)
+                    if imps0 is None:
+                        imps0 = dict.fromkeys((lpos[x] for x in by_sig.get(sig, ())), ())
+                        shared[sig] = imps0
+                    if not imps0:
+                        return None
+                    self.exact[len(domains)] = _mask(imps0)
+                    domains.append(self.exact[len(domains)])
+                    self.imp.append(imps0)
+                    self.always.append(())
+                    continue
+                cands = list(left.labels) if sig == _WILD else by_sig.get(sig, []) + wild
+            deps = self.deps[f.label]
+            closed = not deps or deps == {f.label}
+            imps: dict[int, tuple[tuple[int, int], ...]] = {}
+            exact = 0
+            right_simple = _captured_right(f.type)
+            clsmask = self.clsmask
+            for l1 in cands:
+                implied = self._implications(f.label, l1)
+                if implied is None or (closed and not self._verify_closed(f.label, l1)):
+                    continue
+                i = lpos[l1]
+                if f.label in implied:
+                    imps[i] = tuple((rpos[x], clsmask[c]) for x, c in implied.items() if x != f.label)
                 else:
-                    dom = set(by_sig.get(s, ())) | set(wild)
-            dom = {l1 for l1 in dom if self._implications(f.label, l1) is not None}
-            if not self.deps[f.label] or self.deps[f.label] == {f.label}:
-                dom = {l1 for l1 in dom if self._verify_closed(f.label, l1)}
-            if not dom:
+                    imps[i] = tuple((rpos[x], clsmask[c]) for x, c in implied.items())
+                    if right_simple and _captured_left(f.type, left.index[l1]):
+                        exact |= 1 << i
+            if not imps:
                 return None
-            domains[f.label] = dom
-        return self._search(domains, list(self.rlabels))
+            self.exact[len(domains)] = exact
+            domains.append(_mask(imps))
+            self.imp.append(imps)
+            common: set[int] | None = None
+            for pairs in imps.values():
+                xs = {x for x, _ in pairs}
+                common = xs if common is None else common & xs
+            self.always.append(tuple(sorted(common or ())))
+        self.rdeps = [tuple(sorted(rpos[x] for x in self.deps[label])) for label in self.rlabels]
+        self.rreaders = [tuple(sorted(rpos[g] for g in self.readers[label])) for label in self.rlabels]
+        self.holders = [tuple(range(len(self.rlabels)))] * len(self.llabels)
+        return self._search(domains, list(range(len(self.rlabels))))
+
+    def _greedy(
+        self, by_sig: Mapping[tuple[object, ...], list[str]], wild: list[str]
+    ) -> Mapping[str, str] | None:
+        """One cheap pass before the search: give each right field the first free left
+        field of its signature that agrees with the bindings made so far (fields that
+        bind others first), then check the guess with the plain checker. Counts as one
+        search node."""
+        self._tick()
+        sigma: dict[str, str] = {}
+        used: set[str] = set()
+        lorder = {label: i for i, label in enumerate(self.left.labels)}
+        order = sorted(
+            self.right.fields, key=lambda f: not isinstance(f.type, (PType, Singleton))
+        )
+        for f in order:
+            if f.label in sigma:
+                continue
+            if f.label in self.fixed:
+                cands = [f.label]
+            else:
+                cands = by_sig.get(_signature(f.type), []) + wild
+                if f.label in self.lindex:
+                    cands = [f.label, *cands]
+            for l1 in cands:
+                if l1 in used:
+                    continue
+                implied = self._implications(f.label, l1)
+                if implied is None:
+                    continue
+                tentative: dict[str, str] = {}
+                taken: set[str] = {l1}
+                ok = True
+                for x, c in implied.items():
+                    have = sigma.get(x, tentative.get(x))
+                    if have is not None:
+                        if self.canon[have] != c:
+                            ok = False
+                            break
+                        continue
+                    members = self.cls.get(c, frozenset())
+                    if x == f.label:
+                        if l1 not in members:
+                            ok = False
+                            break
+                        continue
+                    free = [m for m in members if m not in used and m not in taken]
+                    if x in self.fixed:
+                        free = [x] if x in free else []
+                    if not free:
+                        ok = False
+                        break
+                    pick = x if x in free else min(free, key=lorder.__getitem__)
+                    tentative[x] = pick
+                    taken.add(pick)
+                if not ok:
+                    continue
+                sigma[f.label] = l1
+                used.add(l1)
+                for x, pick in tentative.items():
+                    sigma[x] = pick
+                    used.add(pick)
+                break
+            else:
+                return None
+        self.checker.sigma = sigma
+        if self.checker.records(self.left, (), self.right, ()):
+            return sigma
+        return None
 
     def _tick(self) -> None:
         self.nodes += 1
@@ -858,126 +979,178 @@ class _Search:
                 f"({len(self.right.fields)} fields against {len(self.left.fields)})"
             )
 
-    def _propagate(self, domains: dict[str, set[str]], queue: list[str]) -> bool:
+    def _sigma_of(self, domains: list[int], js: Iterable[int]) -> dict[str, str]:
+        return {self.rlabels[j]: self.llabels[domains[j].bit_length() - 1] for j in js}
+
+    def _propagate(self, domains: list[int], queue: list[int]) -> bool:
         """Arc consistency between fields and the labels they read, and injectivity of
-        decided labels. False when some domain empties."""
+        decided labels, to a fixpoint. False when some domain empties."""
         pending = set(queue)
+        imp, always, rdeps, rreaders = self.imp, self.always, self.rdeps, self.rreaders
+
+        def touch(j: int) -> None:
+            if j not in pending:
+                pending.add(j)
+                queue.append(j)
+
         while queue:
             f = queue.pop()
             pending.discard(f)
             dom = domains[f]
-            if len(dom) == 1:
-                (l1,) = dom
-                for u in self.holders.get(l1, self.rlabels):
-                    if u != f and l1 in domains[u]:
-                        # copy-on-write: a domain set may be shared with the parent node
-                        domains[u] = domains[u] - {l1}
-                        if not domains[u]:
+            if dom & (dom - 1) == 0:  # decided: no other right label may take this one
+                for u in self.holders[dom.bit_length() - 1]:
+                    if u != f and domains[u] & dom:
+                        left_over = domains[u] & ~dom
+                        if not left_over:
                             return False
-                        if u not in pending:
-                            pending.add(u)
-                            queue.append(u)
-            ds = self.deps[f]
-            if not ds:
+                        domains[u] = left_over
+                        touch(u)
+                        if left_over & (left_over - 1) == 0:
+                            # newly decided: what reads it can now be narrowed
+                            for g in rreaders[u]:
+                                touch(g)
+            if not rdeps[f]:
                 continue
-            # prune candidates of f that lack support in the domains of what f reads
-            keep = set()
-            support: dict[str, set[str]] = {}
-            unconstrained: set[str] = set()
-            for l1 in dom:
-                imp = self.implied.get((f, l1))
-                if imp is None:
-                    imp = self._implications(f, l1)
-                if imp is None:
-                    continue
-                ok = True
-                for x, c in imp.items():
-                    if not (self.cls[c] & domains[x]):
-                        ok = False
-                        break
-                if not ok:
-                    continue
-                keep.add(l1)
-                for x in ds:
-                    c2 = imp.get(x)
-                    if c2 is None:
-                        unconstrained.add(x)
-                    else:
-                        support.setdefault(x, set()).update(self.cls[c2])
+            # prune candidates of f without support in the domains of what f reads
+            keep = 0
+            support = dict.fromkeys(always[f], 0)
+            imps = imp[f]
+            m = dom
+            while m:
+                low = m & -m
+                m ^= low
+                pairs = imps[low.bit_length() - 1]
+                if all(mask & domains[x] for x, mask in pairs):
+                    keep |= low
+                    for x, mask in pairs:
+                        if x in support:
+                            support[x] |= mask
             if not keep:
                 return False
-            if len(keep) < len(dom):
+            if keep != dom:
                 domains[f] = keep
-                for g in [f] + self.readers[f]:
-                    if g not in pending:
-                        pending.add(g)
-                        queue.append(g)
-            for x in ds:
-                if x in unconstrained or x == f:
-                    continue
-                new = domains[x] & support.get(x, set())
-                if len(new) < len(domains[x]):
+                touch(f)
+                for g in rreaders[f]:
+                    touch(g)
+            for x, sup in support.items():
+                new = domains[x] & sup
+                if new != domains[x]:
                     if not new:
                         return False
                     domains[x] = new
-                    for g in [x] + self.readers[x]:
-                        if g not in pending:
-                            pending.add(g)
-                            queue.append(g)
-            # verify fields whose own label and dependencies are all decided
-            if len(domains[f]) == 1 and all(len(domains[x]) == 1 for x in ds):
-                sigma = {x: next(iter(domains[x])) for x in ds | {f}}
-                if not self._verify(sigma, f):
+                    touch(x)
+                    for g in rreaders[x]:
+                        touch(g)
+            # verify a field once its own label and what it reads are all decided
+            keep = domains[f]
+            if keep & (keep - 1) == 0 and not keep & self.exact[f] and all(
+                domains[x] & (domains[x] - 1) == 0 for x in rdeps[f]
+            ):
+                label = self.rlabels[f]
+                if not self._verify(self._sigma_of(domains, rdeps[f] + (f,)), label):
                     return False
         return True
 
-    def _matching_ok(self, domains: dict[str, set[str]]) -> bool:
+    def _matching_ok(self, domains: list[int]) -> bool:
         """All-different: can every right label get a distinct left label from its domain?"""
-        match: dict[str, str] = {}
-        order = sorted(self.rlabels, key=lambda u: len(domains[u]))
+        owner: dict[int, int] = {}
 
-        def augment(u: str, seen: set[str]) -> bool:
-            for v in domains[u]:
-                if v in seen:
-                    continue
-                seen.add(v)
-                w = match.get(v)
-                if w is None or augment(w, seen):
-                    match[v] = u
-                    return True
-            return False
+        def augment(u: int, seen: int) -> tuple[bool, int]:
+            m = domains[u] & ~seen
+            while m:
+                low = m & -m
+                m ^= low
+                seen |= low
+                w = owner.get(low)
+                if w is None:
+                    owner[low] = u
+                    return True, seen
+                ok, seen = augment(w, seen)
+                if ok:
+                    owner[low] = u
+                    return True, seen
+            return False, seen
 
-        for u in order:
-            if not augment(u, set()):
+        for u in sorted(range(len(domains)), key=lambda j: domains[j].bit_count()):
+            if not augment(u, 0)[0]:
                 return False
         return True
 
-    def _search(self, domains: dict[str, set[str]], queue: list[str]) -> Mapping[str, str] | None:
+    def _search(self, domains: list[int], queue: list[int]) -> Mapping[str, str] | None:
         self._tick()
         if not self._propagate(domains, queue):
             return None
-        if self.nodes == 1 or len(self.rlabels) <= _MATCH_EVERY_NODE:
-            if not self._matching_ok(domains):
-                return None
-        if self.nodes == 1:
-            # right labels that may still take each left label (for injectivity below)
-            holders: dict[str, list[str]] = {}
-            for u in self.rlabels:
-                for v in domains[u]:
-                    holders.setdefault(v, []).append(u)
-            self.holders = holders
-        undecided = [u for u in self.rlabels if len(domains[u]) > 1]
-        if not undecided:
-            sigma = {u: next(iter(domains[u])) for u in self.rlabels}
-            self.checker.sigma = sigma
-            if self.checker.records(self.left, (), self.right, ()):
-                return sigma
+        root = self.nodes == 1
+        if (root or len(domains) <= _MATCH_EVERY_NODE) and not self._matching_ok(domains):
             return None
-        var = min(undecided, key=lambda u: (len(domains[u]), -len(self.readers[u]), u))
-        for v in sorted(domains[var], key=lambda v: (v != var, v)):
-            trial = dict(domains)  # sets are replaced, never mutated (copy-on-write)
-            trial[var] = {v}
-            found = self._search(trial, [var] + self.readers[var])
+        if root:
+            # which right labels may still take each left label (for injectivity)
+            holders: list[list[int]] = [[] for _ in self.llabels]
+            for j, dom in enumerate(domains):
+                m = dom
+                while m:
+                    low = m & -m
+                    m ^= low
+                    holders[low.bit_length() - 1].append(j)
+            self.holders = [tuple(h) for h in holders]
+        best, best_size = -1, 0
+        for j, dom in enumerate(domains):
+            size = dom.bit_count()
+            if size > 1 and (best < 0 or size < best_size):
+                best, best_size = j, size
+                if size == 2:
+                    break
+        if best < 0:
+            # a complete assignment: the bindings already decide the exactly captured
+            # fields; check the others as the plain checker does
+            sigma = self._sigma_of(domains, range(len(domains)))
+            for j, dom in enumerate(domains):
+                if not dom & self.exact[j] and not self._verify(sigma, self.rlabels[j]):
+                    return None
+            return sigma
+        var = best
+        dom = domains[var]
+        own = self.llabels.index(self.rlabels[var]) if self.rlabels[var] in self.left.index else -1
+        bits = []
+        m = dom
+        while m:
+            low = m & -m
+            m ^= low
+            bits.append(low)
+        if own >= 0 and dom >> own & 1:
+            bits.remove(1 << own)
+            bits.insert(0, 1 << own)
+        for low in bits:
+            trial = list(domains)
+            trial[var] = low
+            found = self._search(trial, [var, *self.rreaders[var]])
             if found is not None:
                 return found
         return None
+
+
+def _simple_term(term: Term) -> bool:
+    return isinstance(term, Const) or (isinstance(term, Path) and len(term.labels) == 1)
+
+
+def _captured_right(t2: Type) -> bool:
+    """Is right field type ``t2`` one whose check :meth:`_Search._implications` captures
+    exactly, given a left field of the same kind (see :func:`_captured_left`)?"""
+    if isinstance(t2, PType):
+        return all(_simple_term(a) for a in t2.args)
+    if isinstance(t2, Singleton):
+        return isinstance(t2.base, BasicType) and _simple_term(t2.value)
+    return False
+
+
+def _captured_left(t2: Type, t1: Type) -> bool:
+    if isinstance(t2, PType):
+        return isinstance(t1, PType)
+    return _signature(t1)[0] == "b"
+
+
+def _mask(bits: Iterable[int]) -> int:
+    out = 0
+    for i in bits:
+        out |= 1 << i
+    return out

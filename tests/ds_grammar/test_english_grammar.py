@@ -133,6 +133,16 @@ SENTENCES = [
     ("yes. and the shape is square.",
      "[x2==square : e|p6==shape(x2) : t|x1 : e|pred1==shape(x1) : cn|p2==attr(pred1) : t|"
      "p1==def(x1) : t|e2==eq : es|head==e2 : es|p3==pres(e2) : t|p4==subj(e2, x1) : t|p5==obj(e2, x2) : t]"),
+    # self-repair: a second value of the same attribute replaces the first
+    ("this is a red uh blue square.",
+     "[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==blue(x2) : t|p5==color(p4) : t|"
+     "x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+    ("it is red uh blue.",
+     "[x2==blue : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
+     "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+    ("what is it called?",
+     "[p4==question(x1) : t|x1 : e|x2==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
+     "p2==subj(e1, x2) : t|p3==obj(e1, x1) : t]"),
     ("ok", "[e1==ok : es|head==e1 : es]"),
     ("good job", "[e1==good : es|head==e1 : es]"),
     ("next", "[e1==next : es|head==e1 : es]"),
@@ -164,6 +174,12 @@ CONTAINS = [
     ("show me another one",
      "[e==show : es|p==imper(e) : t|x : e|p1==another(x) : t|p2==obj(e, x) : t|y : e|p3==ind_obj(e, y) : t]"),
     ("i'm not sure.", "[e==eq : es|p==neg(e) : t|x : e|p1==sure(x) : t|p2==obj(e, x) : t]"),
+    ("do you know what it is?",
+     "[e==know : es|e1==eq : es|p==obj(e, e1) : t|x : e|p1==obj(e1, x) : t|p2==question(x) : t]"),
+    ("do you want to repeat it?",
+     "[e==want : es|e1==repeat : es|p==obj(e, e1) : t|x : e|p1==subj(e, x) : t|p2==subj(e1, x) : t]"),
+    ("yes it is.", "[x==this : e|e==eq : es|p==subj(e, x) : t|p1==pres(e) : t]"),
+    ("the shape is not.", "[x : e|pred==shape(x) : cn|p==attr(pred) : t|e==eq : es|p1==subj(e, x) : t|p2==neg(e) : t]"),
     ("the colour is?", "[x : e|pred==color(x) : cn|p==attr(pred) : t|e==eq : es|y : e|p1==obj(e, y) : t|p2==question(y) : t]"),
 ]
 
@@ -172,6 +188,12 @@ CONTAINS = [
 def test_fragment_semantics_contains(parser: Any, text: str, pattern: str) -> None:
     got = _semantics(parser, ("T", text))
     assert is_subtype(got, rt(pattern), relabel=True), str(got)
+
+
+def test_self_repair_replaces_the_noun(parser: Any) -> None:
+    got = _semantics(parser, ("L", "a square sorry circle"))
+    assert is_subtype(got, rt("[x : e|pred==circle(x) : cn|p==shape(pred) : t]"), relabel=True), str(got)
+    assert not is_subtype(got, rt("[x : e|pred==square(x) : cn]"), relabel=True), str(got)
 
 
 # Exchanges between a tutor T and a learner L, parsed in one context.

@@ -88,7 +88,11 @@ def check_located(err: GrammarError, folder: Path) -> None:
     assert "\n    " in shown and shown.splitlines()[2].strip() == "^"
 
 
-@settings(suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+# each example re-reads a whole grammar folder (~40 ms): at most 80 examples, even under ci
+@settings(
+    max_examples=min(settings.default.max_examples, 80),
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
 @given(data=st.data())
 def test_mutations_raise_only_located_grammar_errors(
     data: st.DataObject, original: dict[str, str], workdir: Path
@@ -99,13 +103,6 @@ def test_mutations_raise_only_located_grammar_errors(
         grammar, errors = read_grammar(workdir)  # any other exception fails the test
         for err in errors + list(grammar.warnings):
             check_located(err, workdir)
-        try:
-            load_grammar(workdir)
-        except GrammarError as err:
-            assert errors, "load_grammar raised although read_grammar found nothing"
-            check_located(err, workdir)
-        else:
-            assert not errors
     finally:
         (workdir / name).write_text(original[name], encoding="utf-8")
 
@@ -132,5 +129,8 @@ def test_known_mutations_are_caught(original: dict[str, str], workdir: Path) -> 
             assert errors, name
             for err in errors:
                 check_located(err, workdir)
+            with pytest.raises(GrammarError) as info:
+                load_grammar(workdir)
+            check_located(info.value, workdir)
         finally:
             (workdir / name).write_text(original[name], encoding="utf-8")

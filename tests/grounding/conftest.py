@@ -47,3 +47,29 @@ def toy_blobs(n: int, dim: int = 8, seed: int = 0) -> tuple[np.ndarray, np.ndarr
     y = rng.random(n) < 0.5
     centre = np.where(y[:, None], 1.0, -1.0) * np.ones(dim) / np.sqrt(dim)
     return centre + rng.normal(0, 0.15, (n, dim)), y
+
+
+# Record types are built with ttr's constructors rather than ttr.parse, so these tests
+# depend on the type classes only.
+def manifest(obj: str) -> object:
+    from ttr.types import E, Const, Singleton
+
+    return Singleton(E, Const(obj))
+
+
+def concept(name: str) -> object:
+    from ttr.types import CN, Const, Singleton
+
+    return Singleton(CN, Const(name))
+
+
+def ptype(pred: str, *labels: str) -> object:
+    from ttr.types import Path, PType
+
+    return PType(pred, tuple(Path.of(label) for label in labels))
+
+
+def rt(*pairs: tuple[str, object]) -> object:
+    from ttr.types import RecordType
+
+    return RecordType.of(*pairs)  # type: ignore[arg-type]

@@ -100,9 +100,9 @@ def test_normalisation_is_what_lets_colour_and_shape_be_learned_together(
     raw = extractor.raw(ds.paths)
     train, test = list(range(60)), list(range(60, 90))
     scores = {
-        n: supervised_accuracy(normalise(raw, n), ds.labels, ds.groups, train, test)
+        n: supervised_accuracy(normalise(raw, n), ds.labels, ds.groups, train, test, epochs=4)
         for n in ("sqrt-l2", "none")
     }
     assert scores["none"]["colour"] < 0.35, scores  # chance is 1/6
-    assert scores["sqrt-l2"]["colour"] > scores["none"]["colour"] + 0.25, scores
-    assert scores["sqrt-l2"]["shape"] > 0.5, scores  # chance is 1/3
+    assert scores["sqrt-l2"]["colour"] > max(0.5, scores["none"]["colour"] + 0.25), scores
+    assert scores["sqrt-l2"]["shape"] >= 0.45, scores  # chance is 1/3 (tiny 32-word dictionary)

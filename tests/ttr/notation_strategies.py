@@ -33,7 +33,7 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["IDENTS", "terms", "types", "record_types_any"]
+__all__ = ["IDENTS", "record_types_any", "terms", "types"]
 
 # Identifiers (usable as labels, lambda variables, path components): DyLan-variable-like,
 # constant-like, reserved-looking, with digits, underscores and primes.

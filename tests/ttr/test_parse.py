@@ -33,7 +33,6 @@ from ttr.types import (
     PType,
     RecordType,
     Singleton,
-    T,
     Var,
 )
 
@@ -116,13 +115,15 @@ def test_empty_record_type_and_spacing() -> None:
 
 def test_lexical_action_formulas() -> None:
     # as they stand in DyLan grammar files: metavariables, epsilon terms, a record variable
-    t = parse("R^[r:R | x1==(iota, r.head, r):e | head==x1:e]")
+    text = "R^[r:R | x1==(iota, r.head, r):e | head==x1:e]"
+    t = parse(text)
+    assert str(t) == "R^[r : R|x1==(iota, r.head, r) : e|head==x1 : e]"
     assert t == Lambda(
         "R",
         None,
         rt(
             ("r", Var("R")),
-            ("x1", Singleton(E, Apply("iota", (p("r.head"), p("r"))))),
+            ("x1", Singleton(E, Apply("", (Const("iota"), p("r.head"), p("r"))))),
             ("head", Singleton(E, p("x1"))),
         ),
     )

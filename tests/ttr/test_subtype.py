@@ -224,12 +224,19 @@ def test_relabel_false_case_is_fast() -> None:
 
 
 def test_relabel_budget() -> None:
-    # a symmetric problem: solvable, but only after branching
-    n = 6
-    left = R(*[(f"x{i}", E) for i in range(n)], *[(f"p{i}", ptype("red", f"x{i}")) for i in range(n)])
-    right = R(*[(f"y{i}", E) for i in range(n)], *[(f"q{i}", ptype("red", f"y{i}")) for i in range(n)])
+    # the greedy first pass maps y1 to x0 and fails; the search proper needs another node
+    left = R(("x0", E), ("x1", E), ("p0", ptype("red", "x0")), ("s0", ptype("square", "x0")), ("p1", ptype("red", "x1")))
+    right = R(("y0", E), ("y1", E), ("q", ptype("red", "y1")), ("r", ptype("square", "y0")))
     with pytest.raises(RelabellingBudgetExceeded):
         find_relabelling(left, right, budget=1)
     assert find_relabelling(left, right, budget=1, on_budget="none") is None
+    sigma = find_relabelling(left, right)
+    assert sigma == {"y0": "x0", "y1": "x1", "q": "p1", "r": "s0"}
+
+
+def test_relabel_symmetric_problem() -> None:
+    n = 6
+    left = R(*[(f"x{i}", E) for i in range(n)], *[(f"p{i}", ptype("red", f"x{i}")) for i in range(n)])
+    right = R(*[(f"y{i}", E) for i in range(n)], *[(f"q{i}", ptype("red", f"y{i}")) for i in range(n)])
     sigma = find_relabelling(left, right)
     assert sigma is not None and is_subtype(left, rename_top_labels(right, sigma))

@@ -1,0 +1,106 @@
+"""``make demo``: a tour of dsttr on the built-in data.
+
+1. The TTR algebra on the paper's own record types (Fig. 1 and Fig. 2).
+2. Dynamic Syntax: our English grammar parses a tutor's turn word by word; the record type
+   after each word.
+3. Grounding: render a small set of handmade-looking objects, extract the paper's features,
+   train the colour and shape classifiers and judge held-out objects as TTR ptypes.
+
+Run with ``--quick`` for a smaller grounding run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from ttr import is_subtype, join, meet, merge, parse
+from ttr.antiunify import most_specific_common_supertype
+from ttr.decompose import atomic_types
+from ttr.latex import to_latex
+from ttr.pretty import to_pretty
+
+
+def banner(title: str) -> None:
+    print()
+    print(title)
+    print("=" * len(title))
+
+
+def ttr_tour() -> None:
+    banner("1. TTR: record types, subtyping, meet, merge, join")
+    red_square = parse("[x==o1 : e|p2==red(x) : t|p3==square(x) : t]")
+    red_thing = parse("[x : e|p2==red(x) : t]")
+    square_thing = parse("[x : e|p3==square(x) : t]")
+    print("the scene (paper, Fig. 1):")
+    print(to_pretty(red_square))
+    print("LaTeX:", to_latex(red_square))
+    print(f"{red_square}  <=  {red_thing} ?", is_subtype(red_square, red_thing))
+    print(f"{red_thing}  <=  {red_square} ?", is_subtype(red_thing, red_square))
+    print("every record type <= [] ?", is_subtype(red_thing, parse("[]")))
+    print("meet(red thing, square thing) =", meet(red_thing, square_thing))
+    print("merge(red thing, [x==o2 : e])   =", merge(red_thing, parse("[x==o2 : e]")))
+    print("meet with a clashing manifest   =", meet(red_square, parse("[x==o2 : e]")))
+    print("join(red square, [x : e|p3==square(x) : t]) =", join(red_square, square_thing))
+    relabelled = parse("[y==o1 : e|q==square(y) : t]")
+    print(f"{red_square} <= {relabelled} up to relabelling ?",
+          is_subtype(red_square, relabelled, relabel=True))
+    other = parse("[z==o1 : e|q1==square(z) : t|q2==blue(z) : t]")
+    print("most specific common supertype of the red and the blue square:",
+          most_specific_common_supertype(red_square, other))
+    print("atomic judgements a learner trains on:",
+          ", ".join(str(a) for a in atomic_types(red_square)))
+
+
+def ds_tour() -> None:
+    banner("2. Dynamic Syntax: word-by-word parsing with our English grammar")
+    try:
+        from ds_grammar.parser import Parser
+        from ds_grammar.loader import load_grammar
+    except ImportError as exc:  # pragma: no cover - only while the engine is absent
+        print("(DS parser not available:", exc, ")")
+        return
+    root = Path(__file__).resolve().parent.parent
+    grammar = load_grammar(root / "lexicon" / "english")
+    parser = Parser(grammar)
+    for sentence in ["this is a red square", "what colour is this ?"]:
+        print(f"\n  {sentence!r}")
+        state = parser.start()
+        for word in sentence.replace("colour", "color").split():
+            state = state.advance(word)
+            print(f"    {word:>8}  {state.semantics()}")
+
+
+def grounding_tour(quick: bool) -> None:
+    banner("3. Grounding: features, classifiers, judgements")
+    try:
+        from grounding.evaluate import supervised_evaluation
+    except ImportError as exc:  # pragma: no cover
+        print("(grounding not available:", exc, ")")
+        return
+    n = 120 if quick else 600
+    with tempfile.TemporaryDirectory() as tmp:
+        start = time.perf_counter()
+        report = supervised_evaluation(n_images=n, n_train=int(n * 5 / 6), seed=0,
+                                       cache_dir=Path(tmp) / "cache")
+        print(f"  {n} rendered images, trained on {report.n_train}, tested on {report.n_test}")
+        for group, acc in report.accuracy.items():
+            print(f"  {group:>6} accuracy: {acc:.3f}")
+        print(f"  ({time.perf_counter() - start:.1f} s including rendering and features)")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="smaller grounding run")
+    args = ap.parse_args(argv)
+    ttr_tour()
+    ds_tour()
+    grounding_tour(args.quick)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

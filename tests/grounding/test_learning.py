@@ -1,0 +1,94 @@
+"""Learning from (object, record type): atomic decomposition and negative evidence."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from grounding.classifiers import ClassifierSet
+from grounding.learning import Judgement, Update, atomic_judgements, categories, learn
+from tests.grounding.conftest import concept, manifest, ptype, rt
+from ttr.types import E
+
+# [head==o1 : e|pred==red : cn|p1==subj(pred, head) : t|p2==color(pred) : t
+#  |pred1==square : cn|p3==subj(pred1, head) : t|p4==shape(pred1) : t]
+RED_SQUARE_DS = rt(
+    ("head", manifest("o1")), ("pred", concept("red")), ("p1", ptype("subj", "pred", "head")),
+    ("p2", ptype("color", "pred")), ("pred1", concept("square")),
+    ("p3", ptype("subj", "pred1", "head")), ("p4", ptype("shape", "pred1")),
+)
+RED_SQUARE = rt(("x", manifest("o1")), ("p", ptype("red", "x")), ("p1", ptype("square", "x")))
+
+
+def test_ptype_record_type_decomposes_into_its_atomic_judgements() -> None:
+    assert atomic_judgements(RED_SQUARE) == (Judgement("red", "o1"), Judgement("square", "o1"))
+    assert categories(RED_SQUARE) == {}
+
+
+def test_dylan_attribute_form_decomposes_and_gives_categories() -> None:
+    assert atomic_judgements(RED_SQUARE_DS) == (Judgement("red", "o1"), Judgement("square", "o1"))
+    assert categories(RED_SQUARE_DS) == {"red": "color", "square": "shape"}
+
+
+def test_an_unrestricted_object_field_stands_for_the_instance() -> None:
+    t = rt(("x", E), ("p", ptype("blue", "x")))
+    assert atomic_judgements(t) == (Judgement("blue", "x"),)
+    cs = ClassifierSet()
+    assert learn(cs, np.ones(3), t) == (Update("blue", True),)
+
+
+def test_each_atomic_type_updates_its_own_classifier() -> None:
+    cs = ClassifierSet()
+    ups = learn(cs, np.ones(3), RED_SQUARE_DS)
+    assert set(ups) == {Update("red", True), Update("square", True)}
+    assert cs.counts("red") == (1, 0) and cs.counts("square") == (1, 0)
+    assert cs.category("square") == "shape"
+
+
+def test_judgements_about_other_objects_are_not_learned_for_this_one() -> None:
+    from ttr.types import Path, Singleton
+
+    t = rt(("x", manifest("o1")), ("y", manifest("o2")), ("head", Singleton(E, Path.of("x"))),
+           ("p", ptype("red", "x")), ("p1", ptype("blue", "y")))
+    cs = ClassifierSet()
+    assert learn(cs, np.ones(3), t) == (Update("red", True),)
+
+
+def test_category_exclusion_gives_negatives_for_the_other_known_words() -> None:
+    cs = ClassifierSet()
+    learn(cs, np.ones(3), RED_SQUARE_DS)
+    blue = rt(("head", manifest("o2")), ("pred", concept("blue")),
+              ("p1", ptype("subj", "pred", "head")), ("p2", ptype("color", "pred")))
+    ups = learn(cs, np.zeros(3), blue)
+    assert ups == (Update("blue", True), Update("red", False))  # not square: another category
+    assert cs.counts("red") == (1, 1) and cs.counts("square") == (1, 0)
+
+
+def test_a_rejected_single_judgement_is_a_negative_example() -> None:
+    cs = ClassifierSet()
+    red = rt(("x", manifest("o1")), ("p", ptype("red", "x")))
+    ups = learn(cs, np.ones(3), red, positive=False)
+    assert ups == (Update("red", False),) and cs.counts("red") == (0, 1)
+
+
+def test_a_rejected_conjunction_teaches_nothing() -> None:
+    cs = ClassifierSet()
+    assert learn(cs, np.ones(3), RED_SQUARE, positive=False) == () and cs.concepts == ()
+
+
+def test_supervised_training_equals_one_update_per_image() -> None:
+    from grounding.evaluate import train_supervised
+    from grounding.learning import update
+
+    rng = np.random.default_rng(0)
+    X = rng.random((12, 5))
+    labels = [(("red", "blue", "green")[i % 3], ("square", "circle")[i % 2]) for i in range(12)]
+    fast, slow = ClassifierSet(), ClassifierSet()
+    train_supervised(fast, X, labels, ("colour", "shape"), range(12))
+    for w, g in (("blue", "colour"), ("green", "colour"), ("red", "colour"),
+                 ("circle", "shape"), ("square", "shape")):
+        slow.set_category(w, g)
+    for i in range(12):
+        update(slow, X[i], labels[i])
+    names = sorted(fast.concepts)
+    assert sorted(slow.concepts) == names
+    assert np.allclose(fast.degrees(X, names), slow.degrees(X, names))

@@ -1,0 +1,227 @@
+"""Laws of ttr.substitute: substitution, beta-reduction and normalisation."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from tests.ttr.strategies import record_types
+from ttr.errors import TTRError
+from ttr.merge import merge
+from ttr.relabel import names
+from ttr.substitute import beta_reduce, normalise, path_value, substitute
+from ttr.types import (
+    ES,
+    Application,
+    Apply,
+    BasicType,
+    Bottom,
+    Const,
+    E,
+    Field,
+    FunctionType,
+    JoinType,
+    Lambda,
+    ListType,
+    MeetType,
+    MergeType,
+    Path,
+    PType,
+    RecordType,
+    Singleton,
+    Top,
+    Type,
+    Var,
+)
+
+# ------------------------------------------------------------------------- strategies
+
+
+@st.composite
+def arguments(draw: st.DrawFn) -> RecordType:
+    """DyLan-like arguments: an object, a head equal to it, and more fields."""
+    rest = draw(record_types(max_fields=3, max_depth=1))
+    rest = RecordType(tuple(f for f in rest.fields if f.label not in ("x1", "head")))
+    obj = Singleton(E, draw(st.sampled_from([Const("o1"), Const("john")]))) if draw(st.booleans()) else E
+    return RecordType((Field("x1", obj), Field("head", Singleton(E, Path.of("x1")))) + rest.fields)
+
+
+@st.composite
+def word_semantics(draw: st.DrawFn, var: str = "R") -> Lambda:
+    """``R^(R ++ [...])`` whose added fields read ``R.head`` (DyLan's adjectives, nouns)."""
+    added = draw(record_types(max_fields=3, max_depth=1))
+    reads = [
+        Field(f"p{i}", PType(pred, (Path((var, "head")),)))
+        for i, pred in enumerate(draw(st.lists(st.sampled_from(["red", "square", "man"]), max_size=2)))
+    ]
+    extra = RecordType(tuple(f for f in added.fields if f.label not in {g.label for g in reads}))
+    body: Type = MergeType(Var(var), RecordType(extra.fields + tuple(reads)))
+    return Lambda(var, None, body)
+
+
+def _nodes(t: Type) -> list[Type]:
+    out: list[Type] = [t]
+    match t:
+        case Singleton(base, _):
+            out += _nodes(base)
+        case RecordType():
+            for f in t.fields:
+                out += _nodes(f.type)
+        case Lambda(_, domain, body):
+            out += ([] if domain is None else _nodes(domain)) + _nodes(body)
+        case (
+            FunctionType(a, b)
+            | MergeType(a, b)
+            | Application(a, b)
+            | MeetType(a, b)
+            | JoinType(a, b)
+        ):
+            out += _nodes(a) + _nodes(b)
+        case ListType(element):
+            out += _nodes(element)
+        case BasicType() | PType() | Var() | Top() | Bottom():
+            pass
+    return out
+
+
+# ----------------------------------------------------------------------- substitution
+
+
+@given(word_semantics(), arguments())
+def test_substitute_fresh_is_identity(f: Lambda, value: RecordType) -> None:
+    assert "Q" not in names(f.body)
+    assert substitute(f.body, "Q", value) == f.body
+
+
+@given(word_semantics())
+def test_substitute_var_round_trip(f: Lambda) -> None:
+    assert "S" not in names(f.body)
+    there = substitute(f.body, "R", Var("S"))
+    assert "R" not in names(there)
+    assert substitute(there, "S", Var("R")) == f.body
+
+
+def test_substitute_respects_binding_and_shadowing() -> None:
+    inner = Lambda("R", None, Var("R"))
+    assert substitute(inner, "R", RecordType.EMPTY) == inner
+    # a record label R shadows the variable R for paths (not for Var nodes)
+    shadow = RecordType.of(("R", E), ("p", PType("red", (Path.of("R"),))))
+    assert substitute(shadow, "R", RecordType.of(("x", E))) == shadow
+    # no capture: the inner S is renamed before R := S goes under it
+    out = substitute(Lambda("S", None, MergeType(Var("R"), Var("S"))), "R", Var("S"))
+    assert out == Lambda("S1", None, MergeType(Var("S"), Var("S1")))
+
+
+def test_path_value_follows_manifest_fields() -> None:
+    v = RecordType.of(
+        ("x", Singleton(E, Const("o1"))),
+        ("head", Singleton(E, Path.of("x"))),
+        ("y", E),
+        ("r", RecordType.of(("z", Singleton(E, Const("o9"))), ("w", E))),
+        ("loop", Singleton(E, Path.of("loop"))),
+    )
+    assert path_value(("head",), v) == Const("o1")
+    assert path_value(("y",), v) == Path.of("y")
+    assert path_value(("r", "z"), v) == Const("o9")
+    assert path_value(("r", "w"), v) == Path.of("r.w")
+    assert path_value(("loop",), v) == Path.of("loop")
+    with pytest.raises(TTRError):
+        path_value(("nope",), v)
+
+
+# ----------------------------------------------------------------------- beta, normalise
+
+
+@given(arguments())
+def test_beta_reduce_of_identity(a: RecordType) -> None:
+    assert beta_reduce(Application(Lambda("R", None, Var("R")), a)) == a
+
+
+@given(word_semantics(), arguments())
+def test_applying_a_word_merges_it_into_its_argument(f: Lambda, a: RecordType) -> None:
+    out = normalise(Application(f, a))
+    assert isinstance(out, RecordType)
+    assert isinstance(f.body, MergeType) and isinstance(f.body.right, RecordType)
+    added = substitute(f.body.right, "R", a)
+    assert out == merge(a, added)
+    # every R.head became what the argument's head denotes
+    head = path_value(("head",), a)
+    for g in f.body.right.fields:
+        if isinstance(g.type, PType) and g.type.args == (Path.of("R.head"),):
+            assert out.index[g.label] == PType(g.type.pred, (head,))
+
+
+@given(st.lists(word_semantics(), min_size=1, max_size=3), arguments())
+def test_normalise_is_idempotent(fs: list[Lambda], a: RecordType) -> None:
+    t: Type = a
+    for f in fs:
+        t = Application(f, t)
+    once = normalise(t)
+    assert normalise(once) == once
+
+
+@given(st.lists(word_semantics(), min_size=1, max_size=3), arguments())
+def test_normalise_leaves_no_record_merges(fs: list[Lambda], a: RecordType) -> None:
+    t: Type = a
+    for f in fs:
+        t = Application(f, t)
+    out = normalise(MeetType(t, Lambda("Q", None, Application(fs[0], Var("Q")))))
+    for node in _nodes(out):
+        if isinstance(node, MergeType):
+            assert not (isinstance(node.left, RecordType) and isinstance(node.right, RecordType))
+        if isinstance(node, Application):
+            assert not (isinstance(node.functor, Lambda) and isinstance(node.argument, RecordType))
+
+
+def test_normalise_dylan_transitive_verb() -> None:
+    # R1^R2^(R1 ++ (R2 ++ [e1 : es|p==subj(e1, R1.head) : t|p1==obj(e1, R2.head) : t]))
+    see = Lambda(
+        "R1",
+        None,
+        Lambda(
+            "R2",
+            None,
+            MergeType(
+                Var("R1"),
+                MergeType(
+                    Var("R2"),
+                    RecordType.of(
+                        ("e1", ES),
+                        ("p", PType("subj", (Path.of("e1"), Path.of("R1.head")))),
+                        ("p1", PType("obj", (Path.of("e1"), Path.of("R2.head")))),
+                    ),
+                ),
+            ),
+        ),
+    )
+    john = RecordType.of(("x", Singleton(E, Const("john"))), ("head", Singleton(E, Path.of("x"))))
+    mary = RecordType.of(("x1", Singleton(E, Const("mary"))), ("head", Singleton(E, Path.of("x1"))))
+    out = normalise(Application(Application(see, john), mary))
+    assert out == RecordType.of(
+        ("x", Singleton(E, Const("john"))),
+        ("x1", Singleton(E, Const("mary"))),
+        ("head", Singleton(E, Path.of("x1"))),
+        ("e1", ES),
+        ("p", PType("subj", (Path.of("e1"), Const("john")))),
+        ("p1", PType("obj", (Path.of("e1"), Const("mary")))),
+    )
+    # partially applied: a lambda, normalised under its binder
+    half = normalise(Application(see, john))
+    assert isinstance(half, Lambda) and half.var == "R2"
+
+
+def test_beta_reduce_stuck_and_typed() -> None:
+    f = Lambda("R", None, RecordType.of(("p", PType("red", (Path.of("R.head"),)))))
+    stuck = Application(f, MergeType(Var("Q"), RecordType.EMPTY))
+    assert beta_reduce(stuck) == stuck
+    assert beta_reduce(Application(Var("F"), RecordType.EMPTY)) == Application(Var("F"), RecordType.EMPTY)
+    typed = Lambda("R", RecordType.of(("head", E)), Var("R"))
+    with pytest.raises(TTRError, match="domain"):
+        beta_reduce(Application(typed, RecordType.of(("x", E))))
+    arg = RecordType.of(("head", Singleton(E, Const("o1"))))
+    assert beta_reduce(Application(typed, arg)) == arg
+    shape = Lambda("R", None, RecordType.of(("pred", Singleton(BasicType("cn"), Apply("square", (Path.of("R.head"),))))))
+    assert normalise(Application(shape, arg)) == RecordType.of(
+        ("pred", Singleton(BasicType("cn"), Apply("square", (Const("o1"),))))
+    )
