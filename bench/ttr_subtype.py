@@ -15,6 +15,10 @@ rules it out). The relabelled cases rename every right label (``xK`` to ``yK`` .
 The peer: plain is ``right.subsumes_strict_label_identity(left)``, relabelled is
 ``right.subsumes_mapped(left, {})`` (both mean ``left <= right``). Every peer call runs in
 its own subprocess with a time cap; a call that exceeds it is reported as ``>cap``.
+
+Times are mean *CPU* times (``time.process_time``) over repeated calls lasting at least
+0.3 s, on both sides, so that other processes on a shared machine do not distort the
+ratios; the cap is on CPU time too.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable
+from functools import partial
 
 from ttr.subtype import is_subtype
 from ttr.types import Const, E, Field, Path, PType, RecordType, Singleton, Type
@@ -81,18 +86,18 @@ def cases(n: int) -> dict[str, tuple[RecordType, RecordType]]:
     }
 
 
-def best_time(fn: Callable[[], object], budget: float = 0.2) -> tuple[float, object]:
-    """Minimum wall time of ``fn`` over repetitions lasting about ``budget`` seconds."""
+def best_time(fn: Callable[[], object], budget: float = 0.3) -> tuple[float, object]:
+    """Mean CPU time of ``fn`` over repeated calls lasting at least ``budget`` CPU seconds
+    (a mean over many calls is robust to the clock's granularity)."""
     result = fn()
-    times = []
-    start = time.perf_counter()
+    calls = 0
+    start = time.process_time()
     while True:
-        t0 = time.perf_counter()
         result = fn()
-        times.append(time.perf_counter() - t0)
-        if time.perf_counter() - start > budget or len(times) >= 200:
-            break
-    return min(times), result
+        calls += 1
+        spent = time.process_time() - start
+        if spent >= budget:
+            return spent / calls, result
 
 
 PEER = """
@@ -111,18 +116,17 @@ class Cap(Exception):
     pass
 def alarm(*_):
     raise Cap
-signal.signal(signal.SIGALRM, alarm)
-best = None
-start = time.perf_counter()
+signal.signal(signal.SIGPROF, alarm)
+calls = 0
+start = time.process_time()
 try:
     while True:
-        signal.setitimer(signal.ITIMER_REAL, cap)
-        t0 = time.perf_counter()
+        signal.setitimer(signal.ITIMER_PROF, cap)
         r = call()
-        dt = time.perf_counter() - t0
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        best = dt if best is None else min(best, dt)
-        if time.perf_counter() - start > 0.2:
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        calls += 1
+        best = (time.process_time() - start) / calls
+        if time.process_time() - start >= 0.3:
             break
 except (Cap, RecursionError):
     print("cap ?")
@@ -131,15 +135,18 @@ else:
 """
 
 
-def peer_time(method: str, left: RecordType, right: RecordType, cap: float) -> tuple[float | None, str]:
-    """Best time of the peer call, in a subprocess whose call is cut at ``cap`` seconds
-    (an interval timer inside it; the import of the package is not timed)."""
+def peer_time(
+    method: str, left: RecordType, right: RecordType, cap: float
+) -> tuple[float | None, str]:
+    """Best CPU time of the peer call, in a subprocess whose call is cut after ``cap`` CPU
+    seconds (a profiling interval timer inside it; the import is not timed)."""
     try:
         proc = subprocess.run(
             [sys.executable, "-c", PEER, method, str(left), str(right), str(cap)],
             capture_output=True,
             text=True,
             timeout=cap + 120,
+            check=False,
         )
     except subprocess.TimeoutExpired:
         return None, "?"
@@ -171,11 +178,13 @@ def main(argv: list[str] | None = None) -> int:
     sizes = args.sizes or ([10, 16, 50] if args.quick else [10, 16, 50, 200, 800])
     cap = args.cap if args.cap is not None else (2.0 if args.quick else 20.0)
 
-    print(f"{'fields':>6} {'case':<14} {'answer':<6} {'dsttr':>10} {'dynamicsyntax':>14} {'ratio':>10}")
+    print(
+        f"{'fields':>6} {'case':<14} {'answer':<6} {'dsttr':>10} {'dynamicsyntax':>14} {'ratio':>10}"
+    )
     for n in sizes:
         for name, (left, right) in cases(n).items():
             relabel = name.startswith("relabel")
-            ours, answer = best_time(lambda: is_subtype(left, right, relabel=relabel))
+            ours, answer = best_time(partial(is_subtype, left, right, relabel=relabel))
             expected = name.endswith("true")
             assert answer == expected, (name, n, answer)
             if args.no_peer:
@@ -188,7 +197,7 @@ def main(argv: list[str] | None = None) -> int:
                 ratio = f"{theirs / ours:.0f}x"
             note = "" if peer_answer in ("?", "-", str(answer)) else f"  (peer says {peer_answer})"
             print(
-                f"{n:>6} {name:<14} {str(answer):<6} {fmt(ours, cap):>10} "
+                f"{n:>6} {name:<14} {answer!s:<6} {fmt(ours, cap):>10} "
                 f"{fmt(theirs, cap) if peer_answer != '-' else '-':>14} {ratio:>10}{note}",
                 flush=True,
             )

@@ -635,6 +635,9 @@ def _ordered(node: Node) -> list[Any]:
     keys = _KEYS
     out = []
     for x in labels:
+        if isinstance(x, L.Fo):
+            out.append((("Fo", ""), x))
+            continue
         k = keys.get(x)
         if k is None:
             k = _label_key(x)
@@ -938,6 +941,19 @@ def _ite(ite: IfThenElse, tree: Tree, b: Bindings, env: Env) -> _Result:
     return None
 
 
+def _quick_fail(action: IfThenElse, tree: Tree) -> bool:
+    """True when the first condition is a plain decoration absent from the pointed node
+    and the ELSE branch is ``abort`` (most actions, most of the time): no search needed."""
+    if not action.conditions or action.else_ != (Abort(),):
+        return False
+    first = action.conditions[0]
+    if type(first) in _ATOMIC and not _has_meta_cached(first):
+        return first not in tree.pointed.labels
+    return False
+
+
 def execute(action: IfThenElse, tree: Tree, env: Env) -> Tree | None:
     """Run an action on a tree: the new tree, or None when it aborts."""
+    if _quick_fail(action, tree):
+        return None
     return _ite(action, tree, {}, env)

@@ -30,7 +30,7 @@ from ds_grammar.computational import CompAction, dylan_order
 from ds_grammar.errors import GrammarError
 from ds_grammar.parser import EngineGrammar, LexAction
 
-__all__ = ["compile_grammar", "compile_action"]
+__all__ = ["compile_action", "compile_grammar"]
 
 
 def compile_grammar(grammar: S.Grammar) -> EngineGrammar:

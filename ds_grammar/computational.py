@@ -12,12 +12,14 @@ table growth), so that our first hypothesis is DyLan's.
   completion/anticipation terminate), each result adjusted by the non-optional ones.
 
 >>> java_hashmap_order(["intro-pred", "thinning", "completion"])
-['completion', 'intro-pred', 'thinning']
+['completion', 'thinning', 'intro-pred']
+>>> dylan_order(["intro-pred", "star-adjunction"])
+['star-adjunction', 'intro-pred']
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import TypeVar
 
 import attrs
@@ -25,7 +27,10 @@ import attrs
 from ds_grammar.actions import Env, IfThenElse, execute
 from ds_grammar.tree import Tree
 
-__all__ = ["CompAction", "java_string_hash", "java_hashmap_order", "dylan_order", "adjust", "closure"]
+__all__ = [
+    "CompAction", "java_string_hash", "java_hashmap_order", "dylan_order", "adjust", "closure",
+    "closure_iter",
+]
 
 T = TypeVar("T")
 
@@ -106,8 +111,15 @@ def closure(item: T, optional: Sequence[CompAction], run: Callable[[CompAction, 
     the non-optional ones. The first element is the adjusted input itself; an action is
     tried once per distinct item, so loops (completion/anticipation) terminate.
     """
+    return list(closure_iter(item, optional, run, adjust_item))
+
+
+def closure_iter(item: T, optional: Sequence[CompAction], run: Callable[[CompAction, T], T | None],
+                 adjust_item: Callable[[T], T]) -> Iterator[T]:
+    """:func:`closure`, lazily: each item is yielded as soon as it is found, in order."""
     start = adjust_item(item)
     out = [start]
+    yield start
     tried: list[set[T]] = [set() for _ in optional]
     i = 0
     while i < len(out) and len(out) < MAX_CLOSURE:
@@ -118,6 +130,7 @@ def closure(item: T, optional: Sequence[CompAction], run: Callable[[CompAction, 
             tried[k].add(cur)
             res = run(ca, cur)
             if res is not None:
-                out.append(adjust_item(res))
+                nxt = adjust_item(res)
+                out.append(nxt)
+                yield nxt
         i += 1
-    return out

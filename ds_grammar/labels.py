@@ -62,7 +62,7 @@ class LabelSyntaxError(ValueError):
     """A label string DyLan's label language cannot read."""
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Meta:
     """A metavariable (``X``, ``Y``, ``V``): bound to a value by the first match."""
 
@@ -72,7 +72,7 @@ class Meta:
         return self.name
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Fn:
     """The DS function type ``arg>res``."""
 
@@ -92,7 +92,7 @@ class Fn:
 DSType: TypeAlias = str | Fn | Meta
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Ty:
     type: DSType
 
@@ -100,7 +100,7 @@ class Ty:
         return f"ty({self.type})"
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Fo:
     """A formula decoration; ``formula`` is a TTR type or a formula metavariable."""
 
@@ -110,7 +110,7 @@ class Fo:
         return f"fo({self.formula})"
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Req:
     """A requirement ``?L``."""
 
@@ -120,7 +120,7 @@ class Req:
         return f"?{self.label}"
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Feature:
     """A feature label: ``+Q``, ``+eval``, ``+indef``, or ``!`` (the bottom restriction)."""
 
@@ -130,7 +130,7 @@ class Feature:
         return self.name
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Pred:
     """A predicate label ``f(a1, ..)``: ``person(s3)``, ``class(obj)``, ``tn(0)``, ``Speaker(X)``."""
 
@@ -141,7 +141,7 @@ class Pred:
         return f"{self.functor}({', '.join(str(a) for a in self.args)})"
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Exists:
     """``Ex.x`` (the node exists), ``Ex.fo(x)``, ``Ex.tn(x)`` (fixed address), ``Ex.?x``."""
 
@@ -151,7 +151,7 @@ class Exists:
         return {"x": "Ex.x", "fo": "Ex.fo(x)", "tn": "Ex.tn(x)", "?": "Ex.?x"}[self.what]
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Not:
     label: Label
 
@@ -159,7 +159,7 @@ class Not:
         return f"¬{self.label}"
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Modal:
     """``<modality>label``: the label holds at some node the modality leads to."""
 
@@ -170,7 +170,7 @@ class Modal:
         return f"{self.modality}{self.label}"
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class MetaModal:
     """``<Y>label``: some node where ``label`` holds; ``Y`` is bound to the path there."""
 
@@ -181,7 +181,7 @@ class MetaModal:
         return f"<{self.meta}>{self.label}"
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Or:
     options: tuple[Label, ...]
 
@@ -189,7 +189,7 @@ class Or:
         return "(" + " || ".join(str(o) for o in self.options) + ")"
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class And:
     parts: tuple[Label, ...]
 
@@ -197,7 +197,7 @@ class And:
         return "(" + " & ".join(str(o) for o in self.parts) + ")"
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Complete:
     """``complete``: the whole tree has no outstanding requirement."""
 
@@ -205,7 +205,7 @@ class Complete:
         return "complete"
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Subsumes:
     """``subsumes(Y)``: the pointed node's decorations are compatible with node ``Y``'s."""
 
@@ -215,7 +215,7 @@ class Subsumes:
         return f"subsumes({self.meta})"
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Equals:
     """``X=Y``: two bound metavariables hold the same value."""
 

@@ -22,11 +22,17 @@ The files are read the way DyLan reads them, quirks included:
 - computational action names may carry the ``*`` (non-optional) and ``+`` (exhaustive)
   prefixes.
 
-Where DyLan silently drops something (a lexicon line naming no template, a macro call it
-cannot expand) or crashes (more arguments than placeholders), we raise
-:class:`~ds_grammar.errors.GrammarError` with ``file:line:col``, the line and a caret.
-:func:`load_grammar` collects every problem and raises them together
+- repeated ``ELSE`` (or ``THEN``) lines of one IF add to its ELSE (THEN) branch.
+
+Where DyLan crashes or silently drops an entry it cannot build (more arguments than
+placeholders, a macro call it cannot expand, an unknown label or action, a syntax error),
+we report a :class:`~ds_grammar.errors.GrammarError` with ``file:line:col``, the line and
+a caret. What DyLan leaves out on purpose is kept as a *warning* on ``Grammar.warnings``
+(a lexicon line whose template is commented out or missing, a duplicate lexicon line,
+problems in templates no lexicon line uses, an indented ``IF`` that DyLan splits off).
+:func:`load_grammar` collects every error and raises them together
 (:class:`~ds_grammar.errors.GrammarErrors`); :func:`read_grammar` returns them instead.
+Every TTR formula is parsed once with ``ttr.parse`` (``check_formulas=False`` skips it).
 
 >>> a = parse_actions("IF ?ty(e)\nTHEN put(ty(e))\n     delete(?ty(e))\nELSE abort")
 >>> print(a[0])
@@ -50,7 +56,6 @@ from __future__ import annotations
 import itertools
 import re
 import threading
-import time
 from collections.abc import Iterator
 from importlib import resources
 from pathlib import Path
@@ -321,8 +326,8 @@ class _Build(Transformer[Token, Any]):
         return BoundVariable(str(tok))
 
     def formula(self, *parts: Any) -> _Span:
-        spans = [
-            (p.start_pos, p.end_pos) if isinstance(p, Token) else (p.start, p.end)
+        spans: list[tuple[int, int]] = [
+            (p.start_pos or 0, p.end_pos or 0) if isinstance(p, Token) else (p.start, p.end)
             for p in parts
             if p is not None
         ]
@@ -529,16 +534,16 @@ def _parse_text(text: str, start: str, where: Location) -> Any:
     the mutation tests) only parses lines that changed. A value holding a TTR formula
     remembers its place, so for those the place is part of the key.
     """
-    hit = _LINE_CACHE.get((start, text))
+    hit: tuple[Any, ...] | None = _LINE_CACHE.get((start, text))
     if hit is None:
         try:
             value, placed = _parse_uncached(text, start, where)
             hit = ("ok", value, placed)
-        except _Failure as fail:
-            hit = ("err", fail)
+        except _Failure as exc:
+            hit = ("err", exc)
         _remember((start, text), hit)
     if hit[0] == "err":
-        fail = hit[1]
+        fail: _Failure = hit[1]
         raise GrammarSyntaxError(
             fail.message,
             file=where.file,
@@ -671,7 +676,7 @@ def _read_lines(
     keep = comments if comments is not None else []
     out: list[_Line | None] = []
     try:
-        content = path.read_text(encoding="utf-8")
+        content = path.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError as exc:
         errors.append(GrammarError(f"not UTF-8 text: {exc.reason}", file=str(path)))
         return out
@@ -773,6 +778,7 @@ class _Reader:
         self.prefix = file_prefix
         self.disabled: set[str] = set()
         self.called: set[str] = set()
+        self._split_warned: set[tuple[str, int]] = set()
         self.lenient = False
         self.warnings: list[GrammarError] = []
 
@@ -1034,6 +1040,18 @@ class _Reader:
         if not starts or starts[0] != 0:
             self.error("a lexical action must start with IF", lines[0], file, note=note)
             return ()
+        for i in starts[1:]:
+            ln = lines[i]
+            if ln.column > lines[0].column and (file, ln.number) not in self._split_warned:
+                self._split_warned.add((file, ln.number))
+                elses = [x for x in lines[i + 1 :] if _has_else(x.text)]
+                self.warn(
+                    "this indented IF starts a new top-level IF/THEN/ELSE: DyLan splits a "
+                    "lexical action at every line that starts with IF"
+                    + (f", so the ELSE at line {elses[-1].number} belongs to it" if elses else ""),
+                    ln, file,
+                    note="to nest it, write it after THEN or ELSE on the same line",
+                )
         out: list[Action] = []
         bounds = starts + [len(lines)]
         for a, b in itertools.pairwise(bounds):
@@ -1390,11 +1408,3 @@ def load_grammar(folder: str | Path, *, check_formulas: bool = True) -> Grammar:
     if errors:
         raise GrammarErrors(errors)
     return grammar
-
-
-def timed_load(folder: str | Path) -> tuple[Grammar, float]:
-    """``load_grammar`` and the wall time it took, in milliseconds."""
-    t0 = time.perf_counter()
-    g = load_grammar(folder)
-    return g, (time.perf_counter() - t0) * 1000.0
-

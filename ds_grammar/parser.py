@@ -53,7 +53,7 @@ from ds_grammar.actions import (
     parse_effect,
     wants_new_clause,
 )
-from ds_grammar.computational import CompAction, adjust, closure, dylan_order
+from ds_grammar.computational import CompAction, adjust, closure_iter, dylan_order
 from ds_grammar.errors import GrammarError
 from ds_grammar.semantics import maximal_semantics
 from ds_grammar.tree import Tree
@@ -451,7 +451,7 @@ class Parser:
 
     def __init__(self, grammar: Any, participants: Sequence[str] = ("usr", "sys")) -> None:
         self.participants = tuple(participants)
-        self._closures: dict[tuple[Hypothesis, Env], list[Hypothesis]] = {}
+        self._closures: dict[tuple[Hypothesis, Env], _Memo] = {}
         if isinstance(grammar, EngineGrammar):
             self.grammar = grammar
         elif isinstance(grammar, (str, os.PathLike)):
@@ -460,6 +460,10 @@ class Parser:
             from ds_grammar.compile import compile_grammar
 
             self.grammar = in_dylan_order(compile_grammar(grammar))
+
+    def knows(self, word: str) -> bool:
+        """Is ``word`` in the lexicon (or one the parser handles itself, like ``uh``)?"""
+        return word in self.grammar.lexicon or word in PASS_THROUGH_WORDS
 
     @classmethod
     def from_folder(cls, folder: str) -> Parser:
@@ -508,7 +512,8 @@ class Parser:
         others = [p for p in self.participants if p != speaker]
         return others[0] if len(others) == 1 else None
 
-    def _closure(self, hyp: Hypothesis, env: Env) -> list[Hypothesis]:
+    def _closure(self, hyp: Hypothesis, env: Env) -> _Memo:
+        """The closure of ``hyp`` under the computational actions: lazy and memoised."""
         key = (hyp, env)
         hit = self._closures.get(key)
         if hit is not None:
@@ -516,7 +521,7 @@ class Parser:
         g = self.grammar
 
         def run(ca: CompAction, h: Hypothesis) -> Hypothesis | None:
-            r = execute(ca.action, h.tree, attrs.evolve(env, context=h.context))
+            r = execute(ca.action, h.tree, attrs.evolve(env, context=h.context) if h.context else env)
             if r is None:
                 return None
             if wants_new_clause(r):
@@ -527,21 +532,20 @@ class Parser:
             return Hypothesis(r, h.context)
 
         def adj(h: Hypothesis) -> Hypothesis:
-            t = adjust(h.tree, g.nonoptional, attrs.evolve(env, context=h.context))
+            t = adjust(h.tree, g.nonoptional, attrs.evolve(env, context=h.context) if h.context else env)
             return h if t is h.tree else Hypothesis(t, h.context)
 
-        out = closure(hyp, g.optional, run, adj)
+        out = _Memo(closure_iter(hyp, g.optional, run, adj))
         if len(self._closures) > 20000:
             self._closures.clear()
         self._closures[key] = out
         return out
 
-    def _children(self, hyp: Hypothesis, actions: Sequence[LexAction], env: Env) -> list[Hypothesis]:
-        """Every tree one word's edge leads to from ``hyp``, in DyLan's order."""
-        children: list[Hypothesis] = []
+    def _children(self, hyp: Hypothesis, actions: Sequence[LexAction], env: Env) -> Iterator[Hypothesis]:
+        """Every tree one word's edge leads to from ``hyp``, in DyLan's order, lazily."""
         seen: set[Hypothesis] = set()
         for k, h in enumerate(self._closure(hyp, env)):
-            henv = attrs.evolve(env, context=h.context)
+            henv = attrs.evolve(env, context=h.context) if h.context else env
             for la in actions:
                 src = h
                 if not la.left_adjust:
@@ -554,8 +558,32 @@ class Parser:
                 nh = Hypothesis(r, src.context)
                 if nh not in seen:
                     seen.add(nh)
-                    children.append(nh)
-        return children
+                    yield nh
+
+
+class _Memo:
+    """A memoised lazy sequence (no de-duplication)."""
+
+    __slots__ = ("_items", "_source")
+
+    def __init__(self, source: Iterable[Hypothesis]) -> None:
+        self._items: list[Hypothesis] = []
+        self._source: Iterator[Hypothesis] | None = iter(source)
+
+    def __iter__(self) -> Iterator[Hypothesis]:
+        i = 0
+        while True:
+            if i < len(self._items):
+                yield self._items[i]
+                i += 1
+                continue
+            if self._source is None:
+                return
+            try:
+                self._items.append(next(self._source))
+            except StopIteration:
+                self._source = None
+                return
 
 
 _CACHE: dict[str, EngineGrammar] = {}

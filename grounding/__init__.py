@@ -50,7 +50,34 @@ _EXPORTS = {
     "EvalResult": "grounding.evaluate",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = [
+    "COLOURS",
+    "SHAPES",
+    "Answer",
+    "ClassifierJudge",
+    "ClassifierSet",
+    "ClassifierSettings",
+    "Dataset",
+    "DatasetError",
+    "EvalResult",
+    "FeatureExtractor",
+    "FeatureSettings",
+    "GroundingError",
+    "ImageError",
+    "Judgement",
+    "answer",
+    "atomic_judgements",
+    "builtin_dataset",
+    "default_cache_dir",
+    "describe",
+    "evaluate",
+    "learn",
+    "load_dataset",
+    "read_image",
+    "render_dataset",
+    "render_object",
+    "update",
+]
 
 
 def __getattr__(name: str) -> Any:

@@ -52,7 +52,7 @@ from sklearn.linear_model import SGDClassifier
 
 from grounding.errors import GroundingError
 
-__all__ = ["ClassifierSettings", "ClassifierSet", "DEFAULT_SETTINGS"]
+__all__ = ["DEFAULT_SETTINGS", "ClassifierSet", "ClassifierSettings"]
 
 
 @attrs.frozen

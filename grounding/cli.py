@@ -21,6 +21,8 @@ def register(subparsers: Any) -> None:
     render.add_argument("--n", type=int, default=600, help="number of images (default 600)")
     render.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     render.add_argument("--size", type=int, default=128, help="image side in px (default 128)")
+    render.add_argument("--contact-sheet", default=None, metavar="PNG",
+                        help="also write a contact sheet of the first 36 images")
     render.set_defaults(func=_render)
 
     grounding = subparsers.add_parser("grounding", help="visual features and classifiers")
@@ -45,13 +47,18 @@ def _fail(exc: Exception) -> int:
 
 def _render(args: argparse.Namespace) -> int:
     from grounding.errors import GroundingError
-    from grounding.render import render_dataset
+    from grounding.render import render_dataset, write_contact_sheet
 
     try:
         labels = render_dataset(args.out, n=args.n, seed=args.seed, size=args.size)
+        if args.contact_sheet:
+            sheet = write_contact_sheet(args.contact_sheet, n=min(36, args.n), seed=args.seed,
+                                        size=args.size)
     except GroundingError as exc:
         return _fail(exc)
     print(f"wrote {args.n} images and {labels}")
+    if args.contact_sheet:
+        print(f"wrote {sheet}")
     return 0
 
 

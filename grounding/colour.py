@@ -18,7 +18,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-__all__ = ["H_BINS", "S_BINS", "V_BINS", "COLOUR_DIM", "hue_bin", "hsv_histogram"]
+__all__ = ["COLOUR_DIM", "H_BINS", "S_BINS", "V_BINS", "hsv_histogram", "hue_bin"]
 
 H_BINS, S_BINS, V_BINS = 16, 4, 4
 COLOUR_DIM = H_BINS * S_BINS * V_BINS

@@ -36,12 +36,12 @@ import numpy as np
 from grounding.errors import DatasetError, ImageError
 
 __all__ = [
+    "NAME_COLUMNS",
     "Dataset",
+    "builtin_dataset",
+    "default_cache_dir",
     "load_dataset",
     "read_image",
-    "default_cache_dir",
-    "builtin_dataset",
-    "NAME_COLUMNS",
     "split",
 ]
 

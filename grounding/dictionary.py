@@ -19,6 +19,7 @@ from __future__ import annotations
 import attrs
 import numpy as np
 from sklearn.cluster import MiniBatchKMeans
+from threadpoolctl import threadpool_limits
 
 from grounding.errors import GroundingError
 
@@ -69,5 +70,8 @@ def build_dictionary(descriptors: np.ndarray, n_words: int, seed: int = 0) -> Di
         max_no_improvement=10,
         init_size=min(len(descriptors), 3 * n_words + 1000),
     )
-    km.fit(np.asarray(descriptors, dtype=np.float32))
+    # One BLAS/OpenMP thread: k-means' many small steps lose more to thread hand-offs than
+    # they gain (measured on this 2-core machine: 12 s with 1 thread, 30 s with 2 under load).
+    with threadpool_limits(1):
+        km.fit(np.asarray(descriptors, dtype=np.float32))
     return Dictionary(km.cluster_centers_.astype(np.float32))

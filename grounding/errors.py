@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-__all__ = ["GroundingError", "DatasetError", "ImageError"]
+__all__ = ["DatasetError", "GroundingError", "ImageError"]
 
 
 class GroundingError(Exception):

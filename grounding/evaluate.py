@@ -28,15 +28,14 @@ import numpy as np
 
 from grounding.classifiers import ClassifierSet, ClassifierSettings
 from grounding.dataset import Dataset, builtin_dataset, load_dataset, split
-from grounding.learning import update
 
 __all__ = [
     "EvalResult",
-    "train_supervised",
-    "group_accuracy",
-    "supervised_accuracy",
-    "learning_curve",
     "evaluate",
+    "group_accuracy",
+    "learning_curve",
+    "supervised_accuracy",
+    "train_supervised",
 ]
 
 

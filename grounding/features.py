@@ -23,6 +23,7 @@ files computes nothing. Missing vectors are extracted in parallel with joblib.
 from __future__ import annotations
 
 import hashlib
+import itertools
 import json
 import time
 from collections.abc import Sequence
@@ -41,7 +42,7 @@ from grounding.errors import GroundingError
 from grounding.segment import bounding_box
 from grounding.sift import dense_sift
 
-__all__ = ["DEFAULT_SETTINGS", "FeatureSettings", "FeatureExtractor", "normalise", "raw_features", "ExtractionStats"]
+__all__ = ["DEFAULT_SETTINGS", "ExtractionStats", "FeatureExtractor", "FeatureSettings", "normalise", "raw_features"]
 
 Normalisation = Literal["sqrt-l2", "l2", "none"]
 
@@ -154,14 +155,16 @@ def _chunks(items: Sequence[object], n: int) -> list[list[object]]:
     """``n`` contiguous chunks (so results concatenate back in the original order)."""
     n = max(1, min(n, len(items)))
     bounds = np.linspace(0, len(items), n + 1).round().astype(int)
-    return [list(items[a:b]) for a, b in zip(bounds[:-1], bounds[1:], strict=True) if b > a]
+    return [list(items[a:b]) for a, b in itertools.pairwise(bounds) if b > a]
 
 
 class FeatureExtractor:
     """Extracts (or loads cached) feature vectors for image files.
 
     A service object, not a value: it owns a cache directory and counts its work in
-    :attr:`stats`.
+    :attr:`stats`. Work is spread over ``n_jobs`` workers (``-1``: one per core) with
+    joblib; the default ``"threading"`` backend suffices because OpenCV and NumPy release
+    the GIL, and it starts instantly (``"loky"`` processes cost seconds to spawn).
     """
 
     def __init__(
@@ -169,8 +172,10 @@ class FeatureExtractor:
         settings: FeatureSettings | None = None,
         cache_dir: Path | str | None = None,
         n_jobs: int = -1,
+        backend: str = "threading",
     ) -> None:
         self.settings = settings or DEFAULT_SETTINGS
+        self.backend = backend
         self.cache_dir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
         self.n_jobs = n_jobs
         self.stats = ExtractionStats()
@@ -195,7 +200,7 @@ class FeatureExtractor:
         t0 = time.perf_counter()
         chunks = _chunks(list(range(s.dictionary_images)), self._workers())
         if len(chunks) > 1 and self._workers() > 1:
-            results = Parallel(n_jobs=self._workers())(
+            results = Parallel(n_jobs=self._workers(), backend=self.backend)(
                 delayed(_render_and_describe)(c, s) for c in chunks
             )
         else:
@@ -250,7 +255,7 @@ class FeatureExtractor:
             first = list(uniq.values())
             chunks = _chunks([str(paths[i]) for i in first], self._workers() * 2)
             if len(chunks) > 1 and self._workers() > 1:
-                results = Parallel(n_jobs=self._workers())(
+                results = Parallel(n_jobs=self._workers(), backend=self.backend)(
                     delayed(_raw_from_paths)(c, s, centres) for c in chunks
                 )
             else:

@@ -32,7 +32,7 @@ import numpy as np
 
 from grounding.classifiers import ClassifierSet
 
-__all__ = ["ClassifierJudge", "SUBJ"]
+__all__ = ["SUBJ", "ClassifierJudge"]
 
 SUBJ = "subj"
 """DyLan's predicate linking a concept to the object it is predicated of."""

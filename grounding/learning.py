@@ -11,8 +11,10 @@ atomic judgement are understood:
   ``red(o1)``, and ``color(pred)`` (a ptype over a concept, not over an object) says that
   ``red`` is a colour: a *category* fact, recorded in the classifier set's ontology.
 
-The object a judgement is about is the field ``head`` if present, else the only field of
-type ``e``; an unrestricted ``x : e`` stands for the instance's object.
+The decomposition is :func:`ttr.decompose.atomic_types`; this module only sorts its
+atomic types into perceptual judgements and category facts. The object a judgement is
+about is the field ``head`` if present, else the only object (field of type ``e``); an
+unrestricted ``x : e`` stands for the instance's object.
 
 **Negative evidence** (which negatives are used, exactly):
 
@@ -32,7 +34,7 @@ No other negatives are assumed (no closed world over all concepts: ``[p==red(x)]
 nothing about shapes).
 
 >>> import numpy as np
->>> from ttr.types import RecordType, Singleton, PType, Path, Const, E, T, CN
+>>> from ttr.types import RecordType, Singleton, PType, Path, Const, E, CN
 >>> from grounding.classifiers import ClassifierSet
 >>> cs = ClassifierSet()
 >>> red = RecordType.of(("head", Singleton(E, Const("o1"))), ("pred", Singleton(CN, Const("red"))),
@@ -63,15 +65,9 @@ import numpy as np
 
 from grounding.classifiers import ClassifierSet
 from grounding.errors import GroundingError
-from ttr.types import (
-    BasicType,
-    Const,
-    PType,
-    RecordType,
-    Singleton,
-    Term,
-    Type,
-)
+from ttr.decompose import BASIC, PTYPE, AtomicJudgement, atomic_types
+from ttr.errors import TTRError
+from ttr.types import Const, Path, RecordType, Singleton, Term
 
 __all__ = ["Judgement", "Update", "atomic_judgements", "categories", "learn", "update"]
 
@@ -97,127 +93,99 @@ class Update:
     positive: bool
 
 
-@attrs.frozen
-class _Value:
-    """What a term denotes inside a record type: an object, a concept, or unknown."""
-
-    kind: str  # "object" | "concept" | "other"
-    name: Hashable
-
-
-def _flat_fields(rt: RecordType, prefix: tuple[str, ...] = ()) -> list[tuple[tuple[str, ...], Type]]:
-    out: list[tuple[tuple[str, ...], Type]] = []
-    for f in rt.fields:
-        path = prefix + (f.label,)
-        if isinstance(f.type, RecordType):
-            out.extend(_flat_fields(f.type, path))
-        else:
-            out.append((path, f.type))
-    return out
-
-
-def _resolve(term: Term, index: Mapping[tuple[str, ...], Type], depth: int = 0) -> _Value:
-    from ttr.types import Apply, Path
-
+def _obj_name(term: Term) -> Hashable:
     match term:
         case Const(name):
-            return _Value("const", name)
+            return name
         case Path(labels):
-            ty = index.get(labels)
-            if ty is None or depth > 20:
-                return _Value("other", ".".join(labels))
-            match ty:
-                case Singleton(base, value):
-                    inner = _resolve(value, index, depth + 1)
-                    if inner.kind == "const":
-                        return _Value(_kind_of(base), inner.name)
-                    return inner
-                case BasicType(name) if name in _OBJECT_TYPES:
-                    return _Value("object", ".".join(labels))
-                case BasicType("cn"):
-                    return _Value("concept-var", ".".join(labels))
-                case _:
-                    return _Value("other", ".".join(labels))
-        case Apply():
-            return _Value("other", str(term))
-    return _Value("other", str(term))  # pragma: no cover - Term is closed
-
-
-def _kind_of(base: Type) -> str:
-    match base:
-        case BasicType(name) if name in _OBJECT_TYPES:
-            return "object"
-        case BasicType("cn"):
-            return "concept"
+            return ".".join(labels)
         case _:
-            return "other"
+            return str(term)
 
 
-def _ptypes(rt: RecordType) -> tuple[list[PType], dict[tuple[str, ...], Type]]:
-    flat = _flat_fields(rt)
-    index = dict(flat)
-    # Paths inside a nested record type may also be written relative to it.
-    for path, ty in flat:
-        for k in range(1, len(path)):
-            index.setdefault(path[k:], ty)
-    return [ty for _, ty in flat if isinstance(ty, PType)], index
+def _analyse(rt: RecordType) -> tuple[tuple[AtomicJudgement, ...], dict[Term, str]]:
+    """``rt``'s atomic types (:func:`ttr.decompose.atomic_types`) and the basic sort of each
+    term they mention (``o1 -> e``, ``red -> cn``)."""
+    try:
+        js = atomic_types(rt)
+    except TTRError as exc:
+        raise GroundingError(f"cannot learn from {rt}: {exc}") from None
+    sorts = {j.args[0]: j.pred for j in js if j.sort == BASIC and j.args}
+    return js, sorts
+
+
+def _is_object(term: Term, sorts: Mapping[Term, str]) -> bool:
+    sort = sorts.get(term)
+    return sort in _OBJECT_TYPES or (sort is None and isinstance(term, Const))
+
+
+def _is_concept(term: Term, sorts: Mapping[Term, str]) -> bool:
+    return isinstance(term, Const) and sorts.get(term) == "cn"
 
 
 def atomic_judgements(rt: RecordType) -> tuple[Judgement, ...]:
     """The perceptual atomic judgements ``concept(obj)`` in ``rt``, in field order.
 
-    A unary ptype over an object (``red(x)``) and DyLan's ``subj(pred, x)`` with a manifest
-    concept ``pred==red : cn`` both count; ptypes over concepts (``color(pred)``) and the
-    grammar's bookkeeping (``question``, ``class``) do not. Duplicates are dropped.
+    Built on :func:`ttr.decompose.atomic_types`. A unary ptype over an object
+    (``red(x)``), DyLan's ``subj(pred, x)`` with a manifest concept ``pred==red : cn`` and
+    DyLan 2017's functional ``pred==square(x) : cn`` all count; ptypes over concepts
+    (``color(pred)``) and the grammar's bookkeeping (``question``, ``class``) do not.
+    Duplicates are dropped.
     """
-    ptypes, index = _ptypes(rt)
+    js, sorts = _analyse(rt)
     out: list[Judgement] = []
-    for p in ptypes:
-        args = [_resolve(a, index) for a in p.args]
-        j: Judgement | None = None
-        if p.pred == _SUBJ and len(args) == 2:
-            concept, obj = args
-            if concept.kind in ("concept", "const") and obj.kind == "object":
-                j = Judgement(str(concept.name), obj.name)
-        elif p.pred not in _STRUCTURAL and len(args) == 1 and args[0].kind in ("object", "const"):
-            j = Judgement(p.pred, args[0].name)
-        if j is not None and j not in out:
-            out.append(j)
+    for j in js:
+        found: Judgement | None = None
+        if j.sort == PTYPE and j.pred == _SUBJ and len(j.args) == 2:
+            concept, obj = j.args
+            if _is_concept(concept, sorts) and _is_object(obj, sorts):
+                found = Judgement(str(_obj_name(concept)), _obj_name(obj))
+        elif j.sort == PTYPE and j.pred not in _STRUCTURAL and len(j.args) == 1:
+            if _is_object(j.args[0], sorts):
+                found = Judgement(j.pred, _obj_name(j.args[0]))
+        elif j.sort == "cn" and len(j.args) == 1 and _is_object(j.args[0], sorts):
+            found = Judgement(j.pred, _obj_name(j.args[0]))
+        if found is not None and found not in out:
+            out.append(found)
     return tuple(out)
 
 
 def categories(rt: RecordType) -> dict[str, str]:
     """Category facts in ``rt``: ``color(pred)`` with ``pred==red : cn`` gives ``red -> color``."""
-    ptypes, index = _ptypes(rt)
-    out: dict[str, str] = {}
-    for p in ptypes:
-        if p.pred in _STRUCTURAL or len(p.args) != 1:
-            continue
-        v = _resolve(p.args[0], index)
-        if v.kind == "concept":
-            out[str(v.name)] = p.pred
-    return out
+    js, sorts = _analyse(rt)
+    return {
+        str(_obj_name(j.args[0])): j.pred
+        for j in js
+        if j.sort == PTYPE and j.pred not in _STRUCTURAL and len(j.args) == 1
+        and _is_concept(j.args[0], sorts)
+    }
+
+
+def _head(rt: RecordType) -> Hashable | None:
+    """What ``head`` denotes: followed through manifest fields to a constant or a label."""
+    label, seen = "head", set()
+    while label in rt and label not in seen:
+        seen.add(label)
+        t = rt.get(label)
+        if not isinstance(t, Singleton):
+            return label
+        match t.value:
+            case Const(name):
+                return name
+            case Path(labels) if len(labels) == 1:
+                label = labels[0]
+            case _:
+                return None
+    return label if seen else None
 
 
 def _subject(rt: RecordType) -> Hashable | None:
-    index = dict(_flat_fields(rt))
-    if ("head",) in index:
-        v = _resolve_label("head", index)
-        if v.kind == "object":
-            return v.name
-    objects = [
-        _resolve_label(".".join(path), index).name
-        for path, ty in index.items()
-        if _kind_of(ty.base if isinstance(ty, Singleton) else ty) == "object"
-    ]
-    distinct = list(dict.fromkeys(objects))
-    return distinct[0] if len(distinct) == 1 else None
-
-
-def _resolve_label(label: str, index: Mapping[tuple[str, ...], Type]) -> _Value:
-    from ttr.types import Path
-
-    return _resolve(Path.of(label), index)
+    head = _head(rt)
+    if head is not None:
+        return head
+    js, sorts = _analyse(rt)
+    objects = list(dict.fromkeys(_obj_name(t) for t, s in sorts.items() if s in _OBJECT_TYPES))
+    return objects[0] if len(objects) == 1 else None
 
 
 def update(

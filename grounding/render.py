@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import csv
 import math
-from collections import Counter
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -42,14 +41,15 @@ from grounding.errors import GroundingError
 
 __all__ = [
     "COLOURS",
-    "SHAPES",
-    "render_object",
-    "dataset_labels",
-    "render_dataset",
-    "dictionary_images",
-    "contact_sheet",
     "DICTIONARY_SEED_OFFSET",
     "RENDER_VERSION",
+    "SHAPES",
+    "contact_sheet",
+    "dataset_labels",
+    "dictionary_images",
+    "render_dataset",
+    "render_object",
+    "write_contact_sheet",
 ]
 
 # Bump when the drawing changes, so cached renders of the built-in set are redrawn.
@@ -159,7 +159,7 @@ def _subdivide(corners: np.ndarray, per_edge: int) -> np.ndarray:
 
 def _round_corners(mask: np.ndarray, radius: float) -> np.ndarray:
     """Round convex corners to ``radius`` px: a morphological opening with a disc."""
-    r = int(round(radius))
+    r = round(radius)
     if r < 1:
         return mask
     disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
@@ -311,6 +311,18 @@ def dictionary_images(n: int = 150, seed: int = 0, size: int = 128) -> list[np.n
         render_object(*combos[i % len(combos)], [seed + DICTIONARY_SEED_OFFSET, i], size)
         for i in range(n)
     ]
+
+
+def write_contact_sheet(path: Path | str, n: int = 36, seed: int = 0, size: int = 128) -> Path:
+    """Write a PNG of the first ``n`` images of the built-in set (``seed``), captioned."""
+    labels = dataset_labels(max(n, 1), seed)[:n]
+    images = [render_object(c, s, _image_seed(seed, i), size) for i, (c, s) in enumerate(labels)]
+    sheet = contact_sheet(images, [f"{c} {s}" for c, s in labels])
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not cv2.imwrite(str(path), sheet):
+        raise GroundingError(f"cannot write {path}")
+    return path
 
 
 def contact_sheet(images: Sequence[np.ndarray], captions: Sequence[str], cols: int = 9) -> np.ndarray:

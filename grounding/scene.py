@@ -74,9 +74,9 @@ from ttr.judgement import Judge
 from ttr.subtype import find_relabelling
 from ttr.types import (
     CN,
-    E,
     Apply,
     Const,
+    E,
     Field,
     Path,
     PType,
@@ -86,7 +86,7 @@ from ttr.types import (
     Type,
 )
 
-__all__ = ["describe", "answer", "Answer", "DEIXIS", "QUESTION", "BOOKKEEPING"]
+__all__ = ["BOOKKEEPING", "DEIXIS", "QUESTION", "Answer", "answer", "describe"]
 
 Style = Literal["dylan", "ptype"]
 
@@ -145,7 +145,7 @@ def describe(
     """
     cat_of: Callable[[str], str | None]
     if categories is None:
-        cat_of = lambda c: None  # noqa: E731
+        cat_of = lambda c: None
     elif isinstance(categories, Mapping):
         cat_of = categories.get
     else:

@@ -19,23 +19,26 @@ below ``flat_threshold`` grey levels per pixel) are dropped, as PHOW drops low-c
 
 from __future__ import annotations
 
+import threading
+
 import cv2
 import numpy as np
 
 from grounding.segment import Box, bounding_box
 
-__all__ = ["DESCRIPTOR_DIM", "square_crop", "dense_sift"]
+__all__ = ["DESCRIPTOR_DIM", "dense_sift", "square_crop"]
 
 DESCRIPTOR_DIM = 32
 
-_SIFT = None
+_LOCAL = threading.local()
 
 
 def _sift() -> cv2.SIFT:
-    global _SIFT
-    if _SIFT is None:
-        _SIFT = cv2.SIFT_create()
-    return _SIFT
+    """One SIFT extractor per thread (extraction may run in a thread pool)."""
+    sift = getattr(_LOCAL, "sift", None)
+    if sift is None:
+        sift = _LOCAL.sift = cv2.SIFT_create()
+    return sift
 
 
 def square_crop(img: np.ndarray, box: Box, canon: int, margin: float = 1.2) -> np.ndarray:
@@ -65,7 +68,7 @@ def dense_sift(
     # Flatness: mean gradient magnitude over the descriptor's window.
     gx = cv2.Sobel(grey, cv2.CV_32F, 1, 0, ksize=3) / 8
     gy = cv2.Sobel(grey, cv2.CV_32F, 0, 1, ksize=3) / 8
-    win = max(3, int(round(size * 3)) | 1)
+    win = max(3, round(size * 3) | 1)
     energy = cv2.blur(cv2.magnitude(gx, gy), (win, win))
     pts = [p for p in pts if energy[int(p[1]), int(p[0])] >= flat_threshold]
     if not pts:

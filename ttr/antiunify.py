@@ -125,9 +125,12 @@ def anti_unify(a: RecordType, b: RecordType) -> AntiUnification:
             continue
         pa = fa.type
         cands = [
-            f.label for f in b.fields
-            if isinstance(f.type, PType) and f.type.pred == pa.pred
-            and len(f.type.args) == len(pa.args) and f.label not in used
+            f.label
+            for f in b.fields
+            if isinstance(f.type, PType)
+            and f.type.pred == pa.pred
+            and len(f.type.args) == len(pa.args)
+            and f.label not in used
         ]
         for lb in order(cands, fa.label):
             pb = b.index[lb]
@@ -146,7 +149,9 @@ def anti_unify(a: RecordType, b: RecordType) -> AntiUnification:
 
         def rank(lb: str, la: str = fa.label, value: CTerm | None = value) -> tuple[int, int, int]:
             tb = b.index[lb]
-            same = value is not None and isinstance(tb, Singleton) and canon(bside, tb.value) == value
+            same = (
+                value is not None and isinstance(tb, Singleton) and canon(bside, tb.value) == value
+            )
             return (not same, lb != la, b.labels.index(lb))
 
         for lb in sorted(cands, key=rank):
@@ -207,7 +212,9 @@ def _pair_type(ta: Type, tb: Type, ca: CTerm, cb: CTerm, pairs: Mapping[str, str
     return None if isinstance(j, Top) else j
 
 
-def _prune(a: RecordType, b: RecordType, r: RecordType, pairs: Mapping[str, str]) -> AntiUnification:
+def _prune(
+    a: RecordType, b: RecordType, r: RecordType, pairs: Mapping[str, str]
+) -> AntiUnification:
     """Drop fields reading unkept labels, then fields not above both sides."""
     fields = list(r.fields)
     while True:
@@ -223,7 +230,8 @@ def _prune(a: RecordType, b: RecordType, r: RecordType, pairs: Mapping[str, str]
             sigma = {label: pairs[label] for label in kept}
             rb = rename_top_labels(cand, sigma)
             failing = [
-                f.label for f in fields
+                f.label
+                for f in fields
                 if not _field_ok(a, cand, f.label) or not _field_ok(b, rb, sigma[f.label])
             ]
             if not failing:

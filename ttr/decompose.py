@@ -24,7 +24,7 @@ from typing import Final, assert_never
 import attrs
 
 from ttr.errors import TTRError
-from ttr.flatten import flatten
+from ttr.flatten import flatten, flatten_paths
 from ttr.relabel import FreshLabels
 from ttr.types import (
     Application,
@@ -103,12 +103,14 @@ def _resolve(term: Term, fields: Mapping[str, Type], seen: frozenset[str] = froz
             assert_never(term)
 
 
-def _prefix(term: Term, label: str, own: frozenset[str]) -> Term:
+def _prefix(term: Term, label: str, own: Mapping[str, tuple[str, ...]]) -> Term:
+    """A path of a nested record's flattened form, as a path from the enclosing record."""
     match term:
         case Const():
             return term
         case Path(labels):
-            return Path((label,) + labels) if labels[0] in own else term
+            key = own.get(labels[0])
+            return term if key is None else Path((label,) + key + labels[1:])
         case Apply(functor, args):
             return Apply(functor, tuple(_prefix(a, label, own) for a in args))
         case _:
@@ -135,7 +137,7 @@ def _field(label: str, t: Type, fields: Mapping[str, Type], out: list[AtomicJudg
             # with its own labels reached through this field (``x.y``)
             inner: list[AtomicJudgement] = []
             _collect(t, inner)
-            own = frozenset(flatten(t).labels)
+            own = {flat: key for key, flat in flatten_paths(t).items()}
             out.extend(
                 AtomicJudgement(j.pred, tuple(_prefix(a, label, own) for a in j.args), j.sort)
                 for j in inner
@@ -191,7 +193,9 @@ def atomic_types(t: Type) -> tuple[AtomicJudgement, ...]:
     """The atomic judgements ``t`` makes about its objects, without repeats, in field order.
 
     ``t`` is a record type (nested ones are flattened first, :func:`ttr.flatten.flatten`)
-    or a meet of record types; each field gives: a basic type, a judgement that the field's
+    or a meet of record types; a nested record that flattening keeps (one a path reads as
+    a whole) contributes its own judgements, its variables reached through it (``r.y``).
+    Each field gives: a basic type, a judgement that the field's
     object (the constant it is equal to, or else the field itself as a variable) is of that
     type; a ptype, the ptype with its arguments resolved through manifest fields; a manifest
     functional term ``pred==square(x) : cn``, that functional judgement; a meet, both.

@@ -80,7 +80,9 @@ def _other(s: Type, t: Type) -> Type:
     match s:
         case Singleton(base, value):
             if isinstance(t, Singleton):
-                if _distinct_constants(_Side().canon_term((), value), _Side().canon_term((), t.value)):
+                if _distinct_constants(
+                    _Side().canon_term((), value), _Side().canon_term((), t.value)
+                ):
                     return BOTTOM
                 if value == t.value:
                     return _singleton(meet(base, t.base), value)
@@ -92,8 +94,18 @@ def _other(s: Type, t: Type) -> Type:
                 return ListType(m)
             return MeetType(s, t)
         case (
-            BasicType() | PType() | RecordType() | FunctionType() | Lambda() | Var()
-            | MergeType() | Application() | MeetType() | JoinType() | Top() | Bottom()
+            BasicType()
+            | PType()
+            | RecordType()
+            | FunctionType()
+            | Lambda()
+            | Var()
+            | MergeType()
+            | Application()
+            | MeetType()
+            | JoinType()
+            | Top()
+            | Bottom()
         ):
             if isinstance(t, Singleton):
                 return _singleton(meet(s, t.base), t.value)

@@ -33,7 +33,7 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["merge", "symmetric_merge", "evaluate_merges"]
+__all__ = ["evaluate_merges", "merge", "symmetric_merge"]
 
 
 def merge(s: Type, t: Type) -> Type:
@@ -127,7 +127,9 @@ def evaluate_merges(t: Type) -> Type:
     match t:
         case MergeType(left, right):
             a, b = evaluate_merges(left), evaluate_merges(right)
-            if isinstance(a, (RecordType, Top, Bottom)) and isinstance(b, (RecordType, Top, Bottom)):
+            if isinstance(a, (RecordType, Top, Bottom)) and isinstance(
+                b, (RecordType, Top, Bottom)
+            ):
                 return merge(a, b)
             return t if (a is left and b is right) else MergeType(a, b)
         case RecordType():
@@ -164,4 +166,3 @@ def evaluate_merges(t: Type) -> Type:
             return t
         case _:
             assert_never(t)
-

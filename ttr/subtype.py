@@ -70,11 +70,11 @@ from ttr.types import (
 )
 
 __all__ = [
-    "is_subtype",
-    "is_equivalent",
-    "find_relabelling",
-    "RelabellingBudgetExceeded",
     "DEFAULT_BUDGET",
+    "RelabellingBudgetExceeded",
+    "find_relabelling",
+    "is_equivalent",
+    "is_subtype",
     "normalise",
 ]
 
@@ -104,7 +104,7 @@ class _Side:
     enclosing record type that has its first label (lexical scoping).
     """
 
-    __slots__ = ("records", "cache")
+    __slots__ = ("cache", "records")
 
     def __init__(self) -> None:
         self.records: dict[Key, RecordType] = {}
@@ -112,6 +112,9 @@ class _Side:
 
     def scope_of(self, pos: Key, head: str) -> Key | None:
         records = self.records
+        if len(pos) == 1 and pos not in records:  # a top-level field's own type
+            root = records.get(())
+            return () if root is not None and head in root.index else None
         for j in range(len(pos), -1, -1):
             p = pos[:j]
             r = records.get(p)
@@ -183,7 +186,7 @@ class _Checker:
     """State of one subtype problem: the two sides, the pairing of right record positions
     with left ones, the top-level relabelling and the lambda-variable pairing."""
 
-    __slots__ = ("left", "right", "r2l", "sigma", "vars")
+    __slots__ = ("left", "r2l", "right", "sigma", "vars")
 
     def __init__(self, left: Type, right: Type) -> None:
         self.left = _Side()
@@ -223,6 +226,21 @@ class _Checker:
 
     def sub(self, t1: Type, p1: Key, t2: Type, p2: Key) -> bool:
         """``t1 <= t2`` where ``t1`` sits at left position ``p1`` and ``t2`` at ``p2``."""
+        # fast paths for the atomic fields that make up most record types
+        k1, k2 = type(t1), type(t2)
+        if k2 is BasicType:
+            if k1 is BasicType:
+                return t1.name == t2.name  # type: ignore[union-attr]
+            if k1 is Singleton:
+                return self.sub(t1.base, p1, t2, p2)  # type: ignore[union-attr]
+        elif k2 is PType and k1 is PType:
+            args1, args2 = t1.args, t2.args  # type: ignore[union-attr]
+            if t1.pred != t2.pred or len(args1) != len(args2):  # type: ignore[union-attr]
+                return False
+            for a1, a2 in zip(args1, args2):
+                if self.left_term(p1, a1) != self.right_term(p2, a2):
+                    return False
+            return True
         # The easy and symmetric cases first (order matters for completeness: split the
         # universally quantified sides before the existential ones).
         if isinstance(t2, Top) or isinstance(t1, Bottom):
@@ -235,22 +253,20 @@ class _Checker:
             return self.sub(t1, p1, t2.left, p2 + ("#l",)) and self.sub(
                 t1, p1, t2.right, p2 + ("#r",)
             )
-        if isinstance(t2, JoinType):
-            if self.sub(t1, p1, t2.left, p2 + ("#l",)) or self.sub(
-                t1, p1, t2.right, p2 + ("#r",)
-            ):
-                return True
+        if isinstance(t2, JoinType) and (
+            self.sub(t1, p1, t2.left, p2 + ("#l",)) or self.sub(t1, p1, t2.right, p2 + ("#r",))
+        ):
+            return True
         if isinstance(t1, MeetType) and isinstance(t2, Singleton):
             # a conjunction is a singleton of v if one conjunct is, and is below the base
             want = self.right_term(p2, t2.value)
             return any(
-                self.left_term(p1, leaf.value) == want for leaf in _conjuncts(t1)
+                self.left_term(p1, leaf.value) == want
+                for leaf in _conjuncts(t1)
                 if isinstance(leaf, Singleton)
             ) and self.sub(t1, p1, t2.base, p2)
         if isinstance(t1, MeetType):
-            if self.sub(t1.left, p1 + ("#l",), t2, p2) or self.sub(
-                t1.right, p1 + ("#r",), t2, p2
-            ):
+            if self.sub(t1.left, p1 + ("#l",), t2, p2) or self.sub(t1.right, p1 + ("#r",), t2, p2):
                 return True
             from ttr.meet import meet
 
@@ -260,9 +276,7 @@ class _Checker:
             return False
         if isinstance(t1, (MergeType, Application)) or isinstance(t2, (MergeType, Application)):
             e1, e2 = _evaluate(t1), _evaluate(t2)
-            if isinstance(e1, (MergeType, Application)) or isinstance(
-                e2, (MergeType, Application)
-            ):
+            if isinstance(e1, (MergeType, Application)) or isinstance(e2, (MergeType, Application)):
                 return e1 == e2
             return self.sub(e1, p1 + ("#e",), e2, p2 + ("#e",))
         match t2:
@@ -286,9 +300,9 @@ class _Checker:
             case Singleton(base, value):
                 if not isinstance(t1, Singleton):
                     return False
-                return self.left_term(p1, t1.value) == self.right_term(
-                    p2, value
-                ) and self.sub(t1.base, p1, base, p2)
+                return self.left_term(p1, t1.value) == self.right_term(p2, value) and self.sub(
+                    t1.base, p1, base, p2
+                )
             case RecordType():
                 if isinstance(t1, Singleton):
                     return self.sub(t1.base, p1, t2, p2)
@@ -631,6 +645,11 @@ _MATCH_EVERY_NODE = 24  # up to this many right labels, check all-different at e
 
 def _signature(t: Type) -> tuple[object, ...]:
     """What a field type must share with its counterpart (a necessary condition)."""
+    k = type(t)
+    if k is BasicType:
+        return ("b", t.name)  # type: ignore[union-attr]
+    if k is PType:
+        return ("p", t.pred, len(t.args))  # type: ignore[union-attr]
     match t:
         case BasicType(name):
             return ("b", name)
@@ -673,7 +692,10 @@ def _heads(t: Type | Term, bound: frozenset[str], out: set[str]) -> None:
             for f in t.fields:
                 _heads(f.type, inner, out)
         case (
-            FunctionType(a, b) | MeetType(a, b) | JoinType(a, b) | MergeType(a, b)
+            FunctionType(a, b)
+            | MeetType(a, b)
+            | JoinType(a, b)
+            | MergeType(a, b)
             | Application(a, b)
         ):
             _heads(a, bound, out)
@@ -703,18 +725,29 @@ class _Search:
         self.checker.r2l[()] = ()
         self.fixed = fixed
         lside = self.checker.left
-        self.canon: dict[str, CTerm] = {f.label: lside.walk((), (f.label,)) for f in left.fields}
-        self.cls: dict[CTerm, frozenset[str]] = {}
+        self.canon: dict[str, CTerm] = {}
         groups: dict[CTerm, set[str]] = {}
-        for label, c in self.canon.items():
-            groups.setdefault(c, set()).add(label)
-        self.cls = {c: frozenset(s) for c, s in groups.items()}
+        for f in left.fields:
+            t = f.type
+            if type(t) is Singleton and type(t.value) is Const:
+                c: CTerm = ("c", t.value.name)
+            elif type(t) is not Singleton:
+                c = ("p", (f.label,))
+            else:
+                c = lside.walk((), (f.label,))
+            self.canon[f.label] = c
+            groups.setdefault(c, set()).add(f.label)
+        self.cls: dict[CTerm, frozenset[str]] = {c: frozenset(g) for c, g in groups.items()}
         self.rlabels = right.labels
         self.deps: dict[str, frozenset[str]] = {}
         rl = frozenset(self.rlabels)
         for f in right.fields:
+            t2 = f.type
+            if type(t2) is BasicType:
+                self.deps[f.label] = frozenset()
+                continue
             heads: set[str] = set()
-            _heads(f.type, frozenset(), heads)
+            _heads(t2, frozenset(), heads)
             self.deps[f.label] = frozenset(h for h in heads if h in rl)
         # fields that read label x (to requeue when x's domain changes)
         self.readers: dict[str, list[str]] = {x: [] for x in self.rlabels}
@@ -724,7 +757,7 @@ class _Search:
         self.lindex, self.rindex = left.index, right.index
         self.largs: dict[str, tuple[CTerm, ...]] = {}
         self.verified: dict[tuple[object, ...], bool] = {}
-        self.holders: dict[str, list[str]] = {}
+        self.holders: list[tuple[int, ...]] = []
 
     # --------------------------------------------------------------- field constraints
 
@@ -882,7 +915,9 @@ class _Search:
                     continue
                 i = lpos[l1]
                 if f.label in implied:
-                    imps[i] = tuple((rpos[x], clsmask[c]) for x, c in implied.items() if x != f.label)
+                    imps[i] = tuple(
+                        (rpos[x], clsmask[c]) for x, c in implied.items() if x != f.label
+                    )
                 else:
                     imps[i] = tuple((rpos[x], clsmask[c]) for x, c in implied.items())
                     if right_simple and _captured_left(f.type, left.index[l1]):
@@ -898,7 +933,9 @@ class _Search:
                 common = xs if common is None else common & xs
             self.always.append(tuple(sorted(common or ())))
         self.rdeps = [tuple(sorted(rpos[x] for x in self.deps[label])) for label in self.rlabels]
-        self.rreaders = [tuple(sorted(rpos[g] for g in self.readers[label])) for label in self.rlabels]
+        self.rreaders = [
+            tuple(sorted(rpos[g] for g in self.readers[label])) for label in self.rlabels
+        ]
         self.holders = [tuple(range(len(self.rlabels)))] * len(self.llabels)
         return self._search(domains, list(range(len(self.rlabels))))
 
@@ -912,10 +949,9 @@ class _Search:
         self._tick()
         sigma: dict[str, str] = {}
         used: set[str] = set()
+        settled: set[str] = set()
         lorder = {label: i for i, label in enumerate(self.left.labels)}
-        order = sorted(
-            self.right.fields, key=lambda f: not isinstance(f.type, (PType, Singleton))
-        )
+        order = sorted(self.right.fields, key=lambda f: not isinstance(f.type, (PType, Singleton)))
         for f in order:
             if f.label in sigma:
                 continue
@@ -960,16 +996,28 @@ class _Search:
                     continue
                 sigma[f.label] = l1
                 used.add(l1)
+                if l1 not in wild and (
+                    isinstance(f.type, BasicType)
+                    or (_captured_right(f.type) and _captured_left(f.type, self.lindex[l1]))
+                ):
+                    settled.add(f.label)  # its check is what the bindings just enforced
                 for x, pick in tentative.items():
                     sigma[x] = pick
                     used.add(pick)
                 break
             else:
                 return None
-        self.checker.sigma = sigma
-        if self.checker.records(self.left, (), self.right, ()):
-            return sigma
-        return None
+        rindex, lindex = self.rindex, self.lindex
+        for label in self.rlabels:
+            if label in settled:
+                continue
+            t2, t1 = rindex[label], lindex[sigma[label]]
+            if type(t2) is BasicType and sigma[label] not in wild:
+                if _signature(t1) == ("b", t2.name):
+                    continue
+            if not self._verify(sigma, label):
+                return None
+        return sigma
 
     def _tick(self) -> None:
         self.nodes += 1
@@ -1043,8 +1091,10 @@ class _Search:
                         touch(g)
             # verify a field once its own label and what it reads are all decided
             keep = domains[f]
-            if keep & (keep - 1) == 0 and not keep & self.exact[f] and all(
-                domains[x] & (domains[x] - 1) == 0 for x in rdeps[f]
+            if (
+                keep & (keep - 1) == 0
+                and not keep & self.exact[f]
+                and all(domains[x] & (domains[x] - 1) == 0 for x in rdeps[f])
             ):
                 label = self.rlabels[f]
                 if not self._verify(self._sigma_of(domains, rdeps[f] + (f,)), label):
@@ -1076,11 +1126,12 @@ class _Search:
                 return False
         return True
 
-    def _search(self, domains: list[int], queue: list[int]) -> Mapping[str, str] | None:
+    def _search(
+        self, domains: list[int], queue: list[int], root: bool = True
+    ) -> Mapping[str, str] | None:
         self._tick()
         if not self._propagate(domains, queue):
             return None
-        root = self.nodes == 1
         if (root or len(domains) <= _MATCH_EVERY_NODE) and not self._matching_ok(domains):
             return None
         if root:
@@ -1123,7 +1174,7 @@ class _Search:
         for low in bits:
             trial = list(domains)
             trial[var] = low
-            found = self._search(trial, [var, *self.rreaders[var]])
+            found = self._search(trial, [var, *self.rreaders[var]], root=False)
             if found is not None:
                 return found
         return None

@@ -43,7 +43,7 @@ from ttr.types import (
     Type,
 )
 
-__all__ = ["Unification", "unify", "rename_top_labels"]
+__all__ = ["Unification", "rename_top_labels", "unify"]
 
 
 @attrs.frozen
@@ -85,7 +85,9 @@ class Unification:
         )
 
 
-def unify(s: RecordType, t: RecordType, *, budget: int | None = DEFAULT_BUDGET) -> Unification | None:
+def unify(
+    s: RecordType, t: RecordType, *, budget: int | None = DEFAULT_BUDGET
+) -> Unification | None:
     """Unify two record types up to a one-to-one relabelling of the more general one.
 
     First ``s`` is taken as the general side (the question): a relabelling ``sigma`` of
@@ -142,9 +144,7 @@ def _result(
         v = _value(side.walk((), (sigma[label],)))
         if v is not None:
             bindings[label] = v
-    unrestricted = frozenset(
-        f.label for f in general.fields if not isinstance(f.type, Singleton)
-    )
+    unrestricted = frozenset(f.label for f in general.fields if not isinstance(f.type, Singleton))
     # the answer: the specific fields used, under the general labels, with what they read
     back = {v: k for k, v in sigma.items()}
     needed = set(back)
@@ -197,7 +197,9 @@ def _rename_type(t: Type, mapping: Mapping[str, str], bound: frozenset[str]) -> 
     if isinstance(t, PType):
         return PType(t.pred, tuple(_rename_term(a, mapping, bound) for a in t.args))
     if isinstance(t, Singleton):
-        return Singleton(_rename_type(t.base, mapping, bound), _rename_term(t.value, mapping, bound))
+        return Singleton(
+            _rename_type(t.base, mapping, bound), _rename_term(t.value, mapping, bound)
+        )
     if isinstance(t, RecordType):
         inner = bound | frozenset(t.labels)
         return RecordType(tuple(Field(f.label, _rename_type(f.type, mapping, inner)) for f in t))

@@ -110,39 +110,39 @@ def _semantics(parser: Any, *turns: tuple[str, str]) -> Any:
 
 SENTENCES = [
     ("this is a red square.",
-     "[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|"
-     "x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+     ("[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|"
+     "x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")),
     ("it is red.",
-     "[x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
-     "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+     ("[x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
+     "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")),
     ("is this red?",
-     "[p5==question(e1) : t|x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|"
-     "p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+     ("[p5==question(e1) : t|x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|"
+     "p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")),
     ("what colour is this?",
-     "[p5==question(x1) : t|x1 : e|pred1==color(x1) : cn|p1==attr(pred1) : t|x2==this : e|"
-     "e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]"),
+     ("[p5==question(x1) : t|x1 : e|pred1==color(x1) : cn|p1==attr(pred1) : t|x2==this : e|"
+     "e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]")),
     ("what is this?",
-     "[p4==question(x1) : t|x1 : e|x2==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
-     "p2==subj(e1, x2) : t|p3==obj(e1, x1) : t]"),
+     ("[p4==question(x1) : t|x1 : e|x2==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
+     "p2==subj(e1, x2) : t|p3==obj(e1, x1) : t]")),
     ("the shape is square.",
-     "[x2==square : e|p6==shape(x2) : t|x1 : e|pred1==shape(x1) : cn|p2==attr(pred1) : t|"
-     "p1==def(x1) : t|e1==eq : es|head==e1 : es|p3==pres(e1) : t|p4==subj(e1, x1) : t|p5==obj(e1, x2) : t]"),
+     ("[x2==square : e|p6==shape(x2) : t|x1 : e|pred1==shape(x1) : cn|p2==attr(pred1) : t|"
+     "p1==def(x1) : t|e1==eq : es|head==e1 : es|p3==pres(e1) : t|p4==subj(e1, x1) : t|p5==obj(e1, x2) : t]")),
     ("no, it is a circle.",
-     "[x2 : e|pred1==circle(x2) : cn|p4==shape(pred1) : t|x1==this : e|e2==eq : es|head==e2 : es|"
-     "p1==pres(e2) : t|p2==subj(e2, x1) : t|p3==obj(e2, x2) : t]"),
+     ("[x2 : e|pred1==circle(x2) : cn|p4==shape(pred1) : t|x1==this : e|e2==eq : es|head==e2 : es|"
+     "p1==pres(e2) : t|p2==subj(e2, x1) : t|p3==obj(e2, x2) : t]")),
     ("yes. and the shape is square.",
-     "[x2==square : e|p6==shape(x2) : t|x1 : e|pred1==shape(x1) : cn|p2==attr(pred1) : t|"
-     "p1==def(x1) : t|e2==eq : es|head==e2 : es|p3==pres(e2) : t|p4==subj(e2, x1) : t|p5==obj(e2, x2) : t]"),
+     ("[x2==square : e|p6==shape(x2) : t|x1 : e|pred1==shape(x1) : cn|p2==attr(pred1) : t|"
+     "p1==def(x1) : t|e2==eq : es|head==e2 : es|p3==pres(e2) : t|p4==subj(e2, x1) : t|p5==obj(e2, x2) : t]")),
     # self-repair: a second value of the same attribute replaces the first
     ("this is a red uh blue square.",
-     "[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==blue(x2) : t|p5==color(p4) : t|"
-     "x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+     ("[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==blue(x2) : t|p5==color(p4) : t|"
+     "x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")),
     ("it is red uh blue.",
-     "[x2==blue : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
-     "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+     ("[x2==blue : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
+     "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")),
     ("what is it called?",
-     "[p4==question(x1) : t|x1 : e|x2==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
-     "p2==subj(e1, x2) : t|p3==obj(e1, x1) : t]"),
+     ("[p4==question(x1) : t|x1 : e|x2==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
+     "p2==subj(e1, x2) : t|p3==obj(e1, x1) : t]")),
     ("ok", "[e1==ok : es|head==e1 : es]"),
     ("good job", "[e1==good : es|head==e1 : es]"),
     ("next", "[e1==next : es|head==e1 : es]"),
@@ -163,8 +163,8 @@ CONTAINS = [
     ("a red square", "[x : e|pred==square(x) : cn|p==shape(pred) : t|p1==red(x) : t|p2==color(p1) : t]"),
     ("and the shape?", "[x : e|p==def(x) : t|pred==shape(x) : cn|p1==attr(pred) : t]"),
     ("what about this colour?",
-     "[x : e|y : e|p==def(y) : t|p1==here(y) : t|pred==color(y) : cn|p2==attr(pred) : t|e==eq : es|"
-     "p3==about(e) : t|p4==subj(e, y) : t|p5==obj(e, x) : t|p6==question(x) : t]"),
+     ("[x : e|y : e|p==def(y) : t|p1==here(y) : t|pred==color(y) : cn|p2==attr(pred) : t|e==eq : es|"
+     "p3==about(e) : t|p4==subj(e, y) : t|p5==obj(e, x) : t|p6==question(x) : t]")),
     ("errm, maybe a square?", "[x : e|pred==square(x) : cn|p==shape(pred) : t|p1==question(x) : t]"),
     ("i don't know the colour",
      "[x : e|pred==color(x) : cn|p==attr(pred) : t|p1==def(x) : t|e==know : es|p2==neg(e) : t|p3==obj(e, x) : t]"),
@@ -200,26 +200,42 @@ def test_self_repair_replaces_the_noun(parser: Any) -> None:
 DIALOGUES = [
     # wh-question and short answer: the answer completes the question's proposition
     ([("T", "what is this?"), ("L", "a square.")],
-     "[x3 : e|pred1==square(x3) : cn|p4==shape(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|"
-     "p1==pres(e1) : t|p2==subj(e1, x2) : t|p3==obj(e1, x3) : t]"),
+     ("[x3 : e|pred1==square(x3) : cn|p4==shape(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|"
+     "p1==pres(e1) : t|p2==subj(e1, x2) : t|p3==obj(e1, x3) : t]")),
     ([("T", "what colour is this?"), ("L", "red.")],
-     "[x3==red : e|p5==color(x3) : t|pred1==color(x3) : cn|p1==attr(pred1) : t|x2==this : e|"
-     "e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x3) : t]"),
+     ("[x3==red : e|p5==color(x3) : t|pred1==color(x3) : cn|p1==attr(pred1) : t|x2==this : e|"
+     "e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x3) : t]")),
+    # a short answer left open, accepted by the tutor in the next turn
+    ([("T", "what is this?"), ("L", "a red square"), ("T", "yes.")],
+     ("[x3 : e|pred1==square(x3) : cn|p6==shape(pred1) : t|p4==red(x3) : t|p5==color(p4) : t|"
+     "x2==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x2) : t|p3==obj(e1, x3) : t]")),
     # polar question accepted: the question's content, now asserted
     ([("T", "is this red?"), ("L", "yes.")],
-     "[x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
-     "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+     ("[x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
+     "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")),
+    # polar question rejected: the question's content, negated
+    (
+        [("T", "is this red?"), ("L", "no.")],
+        ("[x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
+        "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t|p5==neg(e1) : t]"),
+    ),
+    # rejection and correction in one turn: the correction is the last clause
+    (
+        [("T", "is this red?"), ("L", "no, it is blue.")],
+        ("[x4==blue : e|p9==color(x4) : t|x3==this : e|e2==eq : es|head==e2 : es|p6==pres(e2) : t|"
+        "p7==subj(e2, x3) : t|p8==obj(e2, x4) : t]"),
+    ),
     # correction after an assertion
     ([("L", "this is red."), ("T", "no, it is a circle.")],
-     "[x4 : e|pred1==circle(x4) : cn|p8==shape(pred1) : t|x3==this : e|e3==eq : es|head==e3 : es|"
-     "p5==pres(e3) : t|p6==subj(e3, x3) : t|p7==obj(e3, x4) : t]"),
+     ("[x4 : e|pred1==circle(x4) : cn|p8==shape(pred1) : t|x3==this : e|e3==eq : es|head==e3 : es|"
+     "p5==pres(e3) : t|p6==subj(e3, x3) : t|p7==obj(e3, x4) : t]")),
     # split utterances: the other speaker completes the clause
     ([("T", "so this one is"), ("L", "red.")],
-     "[x2==red : e|p6==color(x2) : t|x1 : e|p1==def(x1) : t|p2==here(x1) : t|e1==eq : es|"
-     "head==e1 : es|p3==pres(e1) : t|p4==subj(e1, x1) : t|p5==obj(e1, x2) : t]"),
+     ("[x2==red : e|p6==color(x2) : t|x1 : e|p1==def(x1) : t|p2==here(x1) : t|e1==eq : es|"
+     "head==e1 : es|p3==pres(e1) : t|p4==subj(e1, x1) : t|p5==obj(e1, x2) : t]")),
     ([("L", "this is a red"), ("T", "square.")],
-     "[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|"
-     "x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"),
+     ("[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|"
+     "x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")),
 ]
 
 
@@ -228,16 +244,6 @@ DIALOGUES = [
 def test_dialogue_semantics(parser: Any, turns: list[tuple[str, str]], expected: str) -> None:
     got = _state(parser, turns).semantics()
     assert alpha_equivalent(got, rt(expected)), str(got)
-
-
-def test_polar_rejection_negates_the_question(parser: Any) -> None:
-    st = _state(parser, [("T", "is this red?"), ("L", "no.")])
-    pattern = rt("[x==red : e|p==color(x) : t|y==this : e|e==eq : es|p1==subj(e, y) : t|"
-                 "p2==obj(e, x) : t|p3==neg(e) : t]")
-    from ds_grammar.semantics import maximal_semantics
-
-    readings = [maximal_semantics(h.tree) for h in st.hypotheses]
-    assert any(is_subtype(r, pattern, relabel=True) for r in readings), [str(r) for r in readings]
 
 
 # ------------------------------------------------------------------ speech acts
@@ -263,6 +269,8 @@ ACTS = [
     ("i don't know the colour.", ["dontknow(colour)"]),
     ("ok.", ["ack"]),
     ("no.", ["reject"]),
+    ("this is not red.", ["reject"]),
+    ("got it.", ["ack"]),
     ("next.", ["next"]),
 ]
 

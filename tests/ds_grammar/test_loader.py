@@ -403,3 +403,18 @@ def test_make_takes_a_modality() -> None:
     (ite,) = parse_actions("IF ?ty(t)\nTHEN make(\\/0)\nELSE abort")
     assert isinstance(ite.then[0], Make)
     assert parse_label("Ex.fo(x)") != FormulaLabel(MetaVariable("X"))
+
+
+def test_indented_if_split_is_warned(tmp_path: Path) -> None:
+    actions = ACTIONS.replace(
+        "        delete(?ty(e))\n        ttrput([x==NAME:e|head==x:e])\nELSE    abort",
+        "        delete(?ty(e))\n        IF      +Q\n        THEN    ttrput([x==NAME:e|head==x:e])\n"
+        "        ELSE    do_nothing\nELSE    abort",
+    )
+    g, errs = read_grammar(write(tmp_path, actions=actions))
+    assert errs == []
+    (john,) = g.actions_for("john")
+    first, second = john.body
+    assert first.orelse == () and len(second.orelse) == 2  # do_nothing, then the outer abort
+    (w,) = [w for w in g.warnings if "indented IF" in w.message]
+    assert w.line == 9 and "ELSE at line 12" in w.message

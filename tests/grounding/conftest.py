@@ -52,7 +52,7 @@ def toy_blobs(n: int, dim: int = 8, seed: int = 0) -> tuple[np.ndarray, np.ndarr
 # Record types are built with ttr's constructors rather than ttr.parse, so these tests
 # depend on the type classes only.
 def manifest(obj: str) -> object:
-    from ttr.types import E, Const, Singleton
+    from ttr.types import Const, E, Singleton
 
     return Singleton(E, Const(obj))
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import attrs
 import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
@@ -59,9 +60,21 @@ def test_cache_is_keyed_by_content_not_name(small_set: Path, tmp_path: Path) -> 
 
 def test_parallel_extraction_matches_serial(small_set: Path, tmp_path: Path) -> None:
     ds = load_dataset(small_set)
+    import shutil
+
     serial = FeatureExtractor(SMALL, cache_dir=tmp_path / "a", n_jobs=1).raw(ds.paths[:6])
-    parallel = FeatureExtractor(SMALL, cache_dir=tmp_path / "b", n_jobs=2).raw(ds.paths[:6])
-    assert np.allclose(serial, parallel)
+    (tmp_path / "b").mkdir()
+    shutil.copytree(tmp_path / "a" / "dictionary", tmp_path / "b" / "dictionary")  # same words
+    fx = FeatureExtractor(SMALL, cache_dir=tmp_path / "b", n_jobs=2)
+    parallel = fx.raw(ds.paths[:6])
+    assert fx.stats.computed == 6 and np.array_equal(serial, parallel)
+
+
+def test_the_dictionary_does_not_depend_on_the_number_of_workers(tmp_path: Path) -> None:
+    small = attrs.evolve(SMALL, dictionary_images=8, n_words=16)
+    a = FeatureExtractor(small, cache_dir=tmp_path / "a", n_jobs=1).dictionary()
+    b = FeatureExtractor(small, cache_dir=tmp_path / "b", n_jobs=2).dictionary()
+    assert np.array_equal(a.centres, b.centres)
 
 
 def test_in_memory_image_matches_the_file(extractor: FeatureExtractor, tmp_path: Path) -> None:

@@ -16,12 +16,13 @@ from grounding.learning import atomic_judgements, update
 from grounding.scene import answer, describe
 from tests.grounding.conftest import concept, manifest, ptype, rt
 from ttr.subtype import is_subtype
-from ttr.types import CN, E, Const, Path, Singleton
+from ttr.types import CN, Const, E, Singleton
+from ttr.types import Path as TPath
 
 
 def _what(category: str, deixis: str = "this") -> object:
     """DyLan's parse of "what <category> is this?" (2016 attribute-learning grammar)."""
-    return rt(("x5", Singleton(E, Const(deixis))), ("pred1", CN), ("head", Singleton(E, Path.of("x5"))),
+    return rt(("x5", Singleton(E, Const(deixis))), ("pred1", CN), ("head", Singleton(E, TPath.of("x5"))),
               ("p6", ptype(category, "pred1")), ("p5", ptype("class", "pred1")),
               ("p15", ptype("question", "pred1")), ("p9", ptype("subj", "pred1", "x5")))
 

@@ -35,19 +35,19 @@ from ttr.types import (
 )
 
 __all__ = [
-    "LABELS",
     "BASIC_TYPES",
     "CONSTS",
+    "LABELS",
     "PREDICATES",
+    "equivalents_of",
+    "path_heads",
     "record_types",
-    "subtypes_of",
-    "supertypes_of",
     "relabelled",
     "relabellings",
-    "rename_top_labels",
-    "path_heads",
-    "equivalents_of",
     "related_pairs",
+    "rename_top_labels",
+    "subtypes_of",
+    "supertypes_of",
 ]
 
 LABELS: tuple[str, ...] = ("x", "y", "z", "head", "p", "q", "r", "s")
@@ -117,10 +117,7 @@ def path_heads(t: Type | Term) -> set[str]:
     def walk(x: object) -> None:
         if isinstance(x, Path):
             out.add(x.labels[0])
-        elif isinstance(x, Apply):
-            for a in x.args:
-                walk(a)
-        elif isinstance(x, PType):
+        elif isinstance(x, (Apply, PType)):
             for a in x.args:
                 walk(a)
         elif isinstance(x, Singleton):
@@ -230,7 +227,9 @@ def _rename_type(t: Type, mapping: Mapping[str, str], bound: frozenset[str]) -> 
     if isinstance(t, PType):
         return PType(t.pred, tuple(_rename_term(a, mapping, bound) for a in t.args))
     if isinstance(t, Singleton):
-        return Singleton(_rename_type(t.base, mapping, bound), _rename_term(t.value, mapping, bound))
+        return Singleton(
+            _rename_type(t.base, mapping, bound), _rename_term(t.value, mapping, bound)
+        )
     if isinstance(t, RecordType):
         inner = bound | frozenset(t.labels)
         return RecordType(tuple(Field(f.label, _rename_type(f.type, mapping, inner)) for f in t))

@@ -25,7 +25,9 @@ def siblings(draw: st.DrawFn) -> tuple[RecordType, RecordType]:
 
 
 @given(siblings())
-def test_anti_unification_result_is_a_supertype_of_both(pair: tuple[RecordType, RecordType]) -> None:
+def test_anti_unification_result_is_a_supertype_of_both(
+    pair: tuple[RecordType, RecordType],
+) -> None:
     a, b = pair
     au = anti_unify(a, b)
     assert is_subtype(a, au.type)
@@ -48,7 +50,17 @@ def test_anti_unification_of_related_types(data: st.DataObject) -> None:
 
 
 def test_anti_unification_keeps_shared_structure_across_labels() -> None:
-    a = R(("x", Singleton(E, Const("o1"))), ("p", PType("red", (Path.of("x"),))), ("q", PType("square", (Path.of("x"),))))
-    b = R(("y", Singleton(E, Const("o2"))), ("r", PType("square", (Path.of("y"),))), ("s", PType("red", (Path.of("y"),))))
+    a = R(
+        ("x", Singleton(E, Const("o1"))),
+        ("p", PType("red", (Path.of("x"),))),
+        ("q", PType("square", (Path.of("x"),))),
+    )
+    b = R(
+        ("y", Singleton(E, Const("o2"))),
+        ("r", PType("square", (Path.of("y"),))),
+        ("s", PType("red", (Path.of("y"),))),
+    )
     r = most_specific_common_supertype(a, b)
-    assert r == R(("x", E), ("p", PType("red", (Path.of("x"),))), ("q", PType("square", (Path.of("x"),))))
+    assert r == R(
+        ("x", E), ("p", PType("red", (Path.of("x"),))), ("q", PType("square", (Path.of("x"),)))
+    )

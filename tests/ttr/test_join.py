@@ -66,8 +66,13 @@ def test_join_bottom_and_top(a: RecordType) -> None:
 def test_join_examples() -> None:
     o1, o2 = Singleton(E, Const("o1")), Singleton(E, Const("o2"))
     red = PType("red", (Path.of("x"),))
-    assert join(R(("x", o1), ("p", red)), R(("x", o1), ("q", PType("sq", (Path.of("x"),))))) == R(("x", o1))
+    assert join(R(("x", o1), ("p", red)), R(("x", o1), ("q", PType("sq", (Path.of("x"),))))) == R(
+        ("x", o1)
+    )
     j = join(R(("x", o1)), R(("x", o2)))
     assert j == R(("x", JoinType(o1, o2)))
     # a field that reads a label the join drops is dropped with it
-    assert join(R(("x", E), ("p", red)), R(("y", E), ("p", PType("red", (Path.of("y"),))))) == RecordType.EMPTY
+    assert (
+        join(R(("x", E), ("p", red)), R(("y", E), ("p", PType("red", (Path.of("y"),)))))
+        == RecordType.EMPTY
+    )

@@ -90,6 +90,12 @@ def test_meet_examples() -> None:
     assert meet(R(("x", Singleton(E, Const("o1")))), chain) == BOTTOM
     assert meet(R(("x", Singleton(E, Const("o2")))), chain) != BOTTOM
     # nested clash
-    assert meet(R(("r", R(("x", Singleton(E, Const("o1")))))), R(("r", R(("x", Singleton(E, Const("o2"))))))) == BOTTOM
+    assert (
+        meet(
+            R(("r", R(("x", Singleton(E, Const("o1")))))),
+            R(("r", R(("x", Singleton(E, Const("o2")))))),
+        )
+        == BOTTOM
+    )
     # incomparable non-record types meet as a MeetType
     assert isinstance(meet(PType("red", ()), PType("blue", ())), MeetType)

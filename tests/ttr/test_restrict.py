@@ -11,7 +11,7 @@ from tests.ttr.test_of_type import witnesses_of
 from ttr.errors import TTRError
 from ttr.of_type import of_type
 from ttr.restrict import dependencies, remove, restrict
-from ttr.types import E, Const, Lambda, Path, PType, RecordType, Singleton, Var
+from ttr.types import Apply, Const, E, Lambda, Path, PType, RecordType, Singleton, Term, Type, Var
 
 
 @st.composite
@@ -31,12 +31,30 @@ def test_remove_drop_is_supertype(case: tuple[RecordType, set[str]]) -> None:
     assert not set(out.labels) & labels
 
 
+def _free_heads(t: Type | Term, bound: frozenset[str] = frozenset()) -> set[str]:
+    """Path heads not bound by an inner record type (independent of ttr.restrict)."""
+    if isinstance(t, Path):
+        return set() if t.labels[0] in bound else {t.labels[0]}
+    if isinstance(t, (PType, Apply)):
+        return set().union(*(_free_heads(a, bound) for a in t.args))
+    if isinstance(t, Singleton):
+        return _free_heads(t.base, bound) | _free_heads(t.value, bound)
+    if isinstance(t, RecordType):
+        inner = bound | set(t.labels)
+        return set().union(*(_free_heads(f.type, inner) for f in t.fields))
+    return set()
+
+
 @given(types_and_labels())
 def test_remove_drop_leaves_no_dangling_paths(case: tuple[RecordType, set[str]]) -> None:
     rt, labels = case
     out = remove(rt, labels)
     for f in out.fields:
-        assert (path_heads(f.type) & set(rt.labels)) <= set(out.labels)
+        assert (_free_heads(f.type) & set(rt.labels)) <= set(out.labels)
+    # the conservative (unscoped) reading agrees whenever no nested label shadows
+    if not any(isinstance(f.type, RecordType) for f in rt.fields):
+        for f in out.fields:
+            assert (path_heads(f.type) & set(rt.labels)) <= set(out.labels)
 
 
 @given(st.data(), types_and_labels())

@@ -11,9 +11,9 @@ from hypothesis import strategies as st
 from tests.ttr.strategies import (
     equivalents_of,
     record_types,
-    related_pairs,
-    relabellings,
     relabelled,
+    relabellings,
+    related_pairs,
     rename_top_labels,
     subtypes_of,
     supertypes_of,
@@ -118,7 +118,7 @@ def test_subtypes_of_are_subtypes(data: st.DataObject) -> None:
 @given(st.data())
 def test_subtyping_modulo_relabelling_invariant_under_relabelling(data: st.DataObject) -> None:
     a, b = data.draw(related_pairs())
-    b2, mapping = data.draw(relabellings(b))
+    b2, _ = data.draw(relabellings(b))
     plain = is_subtype(a, b)
     r1 = is_subtype(a, b, relabel=True)
     r2 = is_subtype(a, b2, relabel=True)
@@ -172,7 +172,10 @@ def test_manifest_chain_resolution() -> None:
     assert is_subtype(left, R(("head", Singleton(E, Const("john")))))
     assert not is_subtype(left, R(("head", Singleton(E, Const("mary")))))
     # dependent manifest without a constant
-    assert is_subtype(R(("x", E), ("y", Singleton(E, Path.of("x")))), R(("x", Singleton(E, Path.of("y"))), ("y", E)))
+    assert is_subtype(
+        R(("x", E), ("y", Singleton(E, Path.of("x")))),
+        R(("x", Singleton(E, Path.of("y"))), ("y", E)),
+    )
     assert not is_subtype(R(("x", E), ("y", E)), R(("x", Singleton(E, Path.of("y"))), ("y", E)))
 
 
@@ -225,7 +228,13 @@ def test_relabel_false_case_is_fast() -> None:
 
 def test_relabel_budget() -> None:
     # the greedy first pass maps y1 to x0 and fails; the search proper needs another node
-    left = R(("x0", E), ("x1", E), ("p0", ptype("red", "x0")), ("s0", ptype("square", "x0")), ("p1", ptype("red", "x1")))
+    left = R(
+        ("x0", E),
+        ("x1", E),
+        ("p0", ptype("red", "x0")),
+        ("s0", ptype("square", "x0")),
+        ("p1", ptype("red", "x1")),
+    )
     right = R(("y0", E), ("y1", E), ("q", ptype("red", "y1")), ("r", ptype("square", "y0")))
     with pytest.raises(RelabellingBudgetExceeded):
         find_relabelling(left, right, budget=1)
@@ -236,7 +245,11 @@ def test_relabel_budget() -> None:
 
 def test_relabel_symmetric_problem() -> None:
     n = 6
-    left = R(*[(f"x{i}", E) for i in range(n)], *[(f"p{i}", ptype("red", f"x{i}")) for i in range(n)])
-    right = R(*[(f"y{i}", E) for i in range(n)], *[(f"q{i}", ptype("red", f"y{i}")) for i in range(n)])
+    left = R(
+        *[(f"x{i}", E) for i in range(n)], *[(f"p{i}", ptype("red", f"x{i}")) for i in range(n)]
+    )
+    right = R(
+        *[(f"y{i}", E) for i in range(n)], *[(f"q{i}", ptype("red", f"y{i}")) for i in range(n)]
+    )
     sigma = find_relabelling(left, right)
     assert sigma is not None and is_subtype(left, rename_top_labels(right, sigma))

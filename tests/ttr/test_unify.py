@@ -74,5 +74,9 @@ def test_what_colour_is_the_circle() -> None:
 
 
 def test_unanswerable_question() -> None:
-    q = R(("x", E), ("s", Singleton(SHAPE, Const("star"))), ("q", PType("shape_of", (Path.of("x"), Path.of("s")))))
+    q = R(
+        ("x", E),
+        ("s", Singleton(SHAPE, Const("star"))),
+        ("q", PType("shape_of", (Path.of("x"), Path.of("s")))),
+    )
     assert unify(q, scene()) is None

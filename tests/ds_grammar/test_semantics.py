@@ -1,0 +1,52 @@
+"""Maximal semantics of partial trees, as DyLan reports it."""
+
+from __future__ import annotations
+
+from ds_grammar import labels as L
+from ds_grammar.labels import parse_label
+from ds_grammar.semantics import maximal_semantics
+from ds_grammar.tree import Tree
+from ds_grammar.ttr_ops import alpha_equivalent, parse_formula
+
+
+def fo(text: str) -> L.Fo:
+    return L.Fo(parse_formula(text))
+
+
+def same(t: object, text: str) -> bool:
+    return alpha_equivalent(t, parse_formula(text))  # type: ignore[arg-type]
+
+
+def test_axiom_is_an_underspecified_event() -> None:
+    assert same(maximal_semantics(Tree.axiom(parse_label("?ty(t)"))), "[e1:es|head==e1:es]")
+
+
+def test_subject_only_tree_gets_an_underspecified_predicate() -> None:
+    t = Tree.axiom(parse_label("?ty(t)")).make("0").make("1")
+    t = t.go_to("00").put(L.Ty("e")).put(fo("[x1==this:e|head==x1:e]"))
+    t = t.go_to("01").put(parse_label("?ty(e>t)")).go_to("0")
+    assert same(maximal_semantics(t), "[e3 : es|x1==this : e|head==e3 : es|p2==subj(e3, x1) : t]")
+
+
+def test_question_feature_adds_question_of_head() -> None:
+    t = Tree.axiom().put(L.Ty("t")).put(fo("[x1==this:e|head==x1:e]")).put(L.Feature("+Q"))
+    assert same(maximal_semantics(t), "[x1==this:e|head==x1:e|p==question(x1):t]")
+
+
+def test_linked_tree_is_conjoined_with_heads_identified() -> None:
+    t = Tree.axiom().put(L.Ty("cn")).put(fo("[pred1:cn|head==pred1:cn]"))
+    t = t.make("L").go_to("0L").put(L.Ty("cn")).put(fo("[head:cn|p==shape(head):t]")).go_to("0")
+    assert same(maximal_semantics(t), "[pred1:cn|head==pred1:cn|p==shape(pred1):t]")
+
+
+def test_unfixed_node_without_fixed_daughters() -> None:
+    t = Tree.axiom(parse_label("?ty(t)")).make("*").go_to("0*")
+    t = t.put(L.Ty("e")).put(parse_label("?Ex.tn(x)")).put(fo("[x1==red:e|head==x1:e]")).go_to("0")
+    assert same(maximal_semantics(t), "[e1:es|head==e1:es|x1==red:e]")
+
+
+def test_semantics_does_not_change_the_tree() -> None:
+    t = Tree.axiom(parse_label("?ty(t)")).make("0").make("1").go_to("00")
+    before = t
+    maximal_semantics(t)
+    assert t == before and t.counters == before.counters
