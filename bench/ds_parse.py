@@ -20,6 +20,7 @@ from typing import Any
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SHARED = os.environ.get("DSTTR_SHARED", os.path.join(HERE, "..", "..", "shared"))
+ORDER = "oldest-first"
 GOLDEN = {
     "2016": ("golden_2016.jsonl", "2016-english-ttr-attribute-learning"),
     "2017": ("golden_2017.jsonl", "2017-english-ttr"),
@@ -45,8 +46,9 @@ def ours(folder: str, sents: list[list[str]]) -> list[float]:
 
     times: list[float] = []
     for rep in range(2):
-        parser = Parser(folder)  # grammar cached after the first load
+        parser = Parser(folder, order=ORDER)  # grammar cached after the first load
         parser._closures.clear()
+        parser._runs.clear()
         for toks in sents:
             state = parser.start()
             for w in toks:
@@ -86,7 +88,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--n", type=int, default=60, help="inputs for our parser")
     ap.add_argument("--peer-n", type=int, default=20, help="inputs for the peer (slow)")
     ap.add_argument("--budget", type=float, default=15.0, help="peer seconds per input")
+    ap.add_argument("--order", choices=["newest-first", "oldest-first"], default="oldest-first")
     args = ap.parse_args(argv)
+    global ORDER
+    ORDER = args.order
     if not os.path.isdir(os.path.join(SHARED, "golden")):
         print(f"no golden folder under {SHARED}", file=sys.stderr)
         return 2
@@ -95,7 +100,7 @@ def main(argv: list[str] | None = None) -> int:
         sents = inputs(key, args.n)
         a = ours(folder, sents)
         line: dict[str, Any] = {
-            "grammar": key, "words": len(a),
+            "grammar": key, "order": ORDER, "words": len(a),
             "ours_median_ms": round(statistics.median(a), 3), "ours_p90_ms": round(pct(a, 0.9), 3),
         }
         try:

@@ -36,7 +36,8 @@ from grounding.evaluate import group_accuracy, learning_curve, supervised_accura
 from grounding.features import FeatureExtractor, normalise
 
 ALTERNATIVES = {
-    "chosen (constant eta0=1, class-weighted)": DEFAULT_SETTINGS,
+    "chosen (constant eta0=0.5, alpha 1e-4, class-weighted)": DEFAULT_SETTINGS,
+    "constant eta0=1, class-weighted": ClassifierSettings(eta0=1.0),
     "optimal schedule, alpha 1e-4": ClassifierSettings(
         learning_rate="optimal", alpha=1e-4, class_weighting=False
     ),
@@ -46,7 +47,7 @@ ALTERNATIVES = {
     "optimal schedule, alpha 1e-2": ClassifierSettings(
         learning_rate="optimal", alpha=1e-2, class_weighting=False
     ),
-    "constant eta0=1, no class weighting": ClassifierSettings(class_weighting=False),
+    "constant eta0=0.5, no class weighting": ClassifierSettings(class_weighting=False),
     "constant eta0=0.1, class-weighted": ClassifierSettings(eta0=0.1),
 }
 

@@ -82,8 +82,8 @@ def compare(parser: Parser, rec: dict[str, Any]) -> dict[str, Any]:
 
 
 def run(shared: str, key: str, kinds: Iterable[str] = ("utterance", "extra"),
-        limit: int | None = None) -> Iterator[dict[str, Any]]:
-    parser = Parser.from_folder(grammar_dir(shared, key))
+        limit: int | None = None, order: str = "newest-first") -> Iterator[dict[str, Any]]:
+    parser = Parser(grammar_dir(shared, key), order=order)
     n = 0
     for rec in load_golden(shared, key):
         if rec["kind"] not in kinds:
@@ -121,6 +121,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--limit", type=int)
     ap.add_argument("--dialogues", action="store_true")
     ap.add_argument("-v", "--verbose", action="store_true")
+    ap.add_argument("--order", choices=["newest-first", "oldest-first"], default="newest-first",
+                    help="the parser's search order (newest-first is DyLan's)")
     args = ap.parse_args(argv)
     if not os.path.isdir(os.path.join(args.shared, "golden")):
         print(f"no golden folder under {args.shared}", file=sys.stderr)
@@ -128,10 +130,10 @@ def main(argv: list[str] | None = None) -> int:
     kinds = ("utterance", "extra", "dialogue") if args.dialogues else ("utterance", "extra")
     for key in args.grammar or sorted(GOLDEN):
         t0 = time.perf_counter()
-        results = list(run(args.shared, key, kinds, args.limit))
+        results = list(run(args.shared, key, kinds, args.limit, args.order))
         s = summary(results)
         dt = time.perf_counter() - t0
-        print(f"{key}: inputs {s['input_pass']}/{s['inputs']} "
+        print(f"{key} [{args.order}]: inputs {s['input_pass']}/{s['inputs']} "
               f"({100 * s['input_pass'] / max(1, s['inputs']):.1f}%) "
               f"[ok {s['ok_match']}, final {s['final_match']}, complete {s['complete_match']}] "
               f"words ok {s['word_ok']}/{s['words']} sem {s['word_sem']}/{s['words']} "

@@ -32,33 +32,45 @@ from typing import Any, TypeAlias
 import attrs
 
 from ds_grammar import labels as L
-from ds_grammar.modality import Modality, Op, go as modal_go, path_to, reach
+from ds_grammar.modality import Modality, path_to, reach
+from ds_grammar.modality import go as modal_go
 from ds_grammar.tree import Node, Tree
 from ds_grammar.ttr_ops import beta_reduce, conjoin, freshen, parse_formula
-from ttr.types import Apply, Const, Field, JoinType, Lambda, MergeType, PType, RecordType, Singleton, Type
+from ttr.types import (
+    Apply,
+    Const,
+    Field,
+    JoinType,
+    Lambda,
+    MergeType,
+    PType,
+    RecordType,
+    Singleton,
+    Type,
+)
 
 __all__ = [
-    "Make",
-    "Go",
-    "Put",
-    "Delete",
-    "TTRPut",
+    "Abort",
+    "ActionSyntaxError",
+    "AddAxiom",
     "BetaReduce",
     "Conjoin",
-    "Merge",
-    "Abort",
+    "Delete",
     "DoNothing",
-    "AddAxiom",
-    "Unreduce",
-    "NoOp",
-    "IfThenElse",
     "Effect",
     "Env",
-    "ActionSyntaxError",
-    "parse_effect",
-    "parse_action",
-    "execute",
+    "Go",
+    "IfThenElse",
+    "Make",
+    "Merge",
+    "NoOp",
+    "Put",
+    "TTRPut",
+    "Unreduce",
     "check",
+    "execute",
+    "parse_action",
+    "parse_effect",
 ]
 
 
@@ -191,7 +203,7 @@ Effect: TypeAlias = (
 
 # ------------------------------------------------------------------ parsing
 
-_CALL = re.compile(r"^([A-Za-z_][A-Za-z0-9_\-]*)\s*(?:\((.*)\))?$", re.S)
+_CALL = re.compile(r"^([A-Za-z_][A-Za-z0-9_\-]*)\s*(?:\((.*)\))?$", re.DOTALL)
 
 
 def _target(arg: str) -> Modality | L.Meta:
@@ -260,7 +272,7 @@ def parse_effect(text: str) -> Effect:
     raise ActionSyntaxError(f"unknown action {text!r}")
 
 
-_KEYWORD = re.compile(r"^(IF|THEN|ELSE)\b\s*(.*)$", re.S)
+_KEYWORD = re.compile(r"^(IF|THEN|ELSE)\b\s*(.*)$", re.DOTALL)
 
 
 def _split(line: str) -> tuple[str | None, str]:
@@ -941,15 +953,50 @@ def _ite(ite: IfThenElse, tree: Tree, b: Bindings, env: Env) -> _Result:
     return None
 
 
+def _may_hold(label: L.Label, tree: Tree, addr: str) -> bool:
+    """A cheap necessary condition for ``label`` at ``addr`` (False: it cannot hold)."""
+    node = tree.get(addr)
+    match label:
+        case L.Modal(mod, inner) if len(mod.ops) == 1 and not mod.is_context:
+            op = mod.ops[0]
+            if not op.up and op.path in ("0", "1", "L"):
+                return addr + op.path in tree and _may_hold(inner, tree, addr + op.path)
+            if op.up and op.path in ("0", "1", "L"):
+                return addr.endswith(op.path) and len(addr) > 1
+            return True
+        case L.Not() | L.MetaModal() | L.Or() | L.And() | L.Complete() | L.Equals() | L.Subsumes():
+            return True
+        case L.Pred(f, _) if f in ("Speaker", "PrevSpeaker", "Addressee", "tn"):
+            return True
+        case _:
+            pass
+    if node is None:
+        return False
+    if type(label) in _ATOMIC and not _has_meta_cached(label):
+        return label in node.labels
+    match label:
+        case L.Req(inner):
+            if isinstance(inner, L.Ty):
+                return any(isinstance(x, L.Req) and isinstance(x.label, L.Ty) for x in node.labels)
+            return any(isinstance(x, L.Req) for x in node.labels)
+        case L.Ty(_):
+            return any(isinstance(x, L.Ty) for x in node.labels)
+        case L.Fo(_):
+            return any(isinstance(x, L.Fo) for x in node.labels)
+        case L.Exists("fo"):
+            return any(isinstance(x, L.Fo) for x in node.labels)
+        case L.Exists("?"):
+            return any(isinstance(x, L.Req) for x in node.labels)
+        case _:
+            return True
+
+
 def _quick_fail(action: IfThenElse, tree: Tree) -> bool:
-    """True when the first condition is a plain decoration absent from the pointed node
-    and the ELSE branch is ``abort`` (most actions, most of the time): no search needed."""
+    """True when the first condition cannot hold and the ELSE branch is ``abort`` (most
+    actions, most of the time): no search needed."""
     if not action.conditions or action.else_ != (Abort(),):
         return False
-    first = action.conditions[0]
-    if type(first) in _ATOMIC and not _has_meta_cached(first):
-        return first not in tree.pointed.labels
-    return False
+    return not _may_hold(action.conditions[0], tree, tree.pointer)
 
 
 def execute(action: IfThenElse, tree: Tree, env: Env) -> Tree | None:

@@ -1,4 +1,5 @@
-"""``dsttr`` sub-commands of the DS layer: ``lint`` (grammar folders).
+"""``dsttr`` sub-commands of the DS layer: ``parse`` (:mod:`ds_grammar.parse_cli`) and
+``lint`` (grammar folders).
 
 No logic here: parse the arguments, call the library, print. Exit 0 clean, 1 problems
 (listed on stderr), 2 usage. Imports of the library happen inside the command functions,
@@ -16,6 +17,9 @@ __all__ = ["register"]
 
 def register(subparsers: Any) -> None:
     """Add the DS-layer sub-commands to ``dsttr``."""
+    from ds_grammar import parse_cli
+
+    parse_cli.register(subparsers)
     p = subparsers.add_parser(
         "lint",
         help="check a DyLan-format grammar folder (all problems, file:line:col)",

@@ -13,7 +13,7 @@ table growth), so that our first hypothesis is DyLan's.
 
 >>> java_hashmap_order(["intro-pred", "thinning", "completion"])
 ['completion', 'thinning', 'intro-pred']
->>> dylan_order(["intro-pred", "star-adjunction"])
+>>> dylan_order(["intro-pred", "star-adjunction"])   # a 16-bucket table
 ['star-adjunction', 'intro-pred']
 """
 
@@ -28,8 +28,14 @@ from ds_grammar.actions import Env, IfThenElse, execute
 from ds_grammar.tree import Tree
 
 __all__ = [
-    "CompAction", "java_string_hash", "java_hashmap_order", "dylan_order", "adjust", "closure",
+    "CompAction",
+    "adjust",
+    "closure",
     "closure_iter",
+    "dylan_order",
+    "first_order",
+    "java_hashmap_order",
+    "java_string_hash",
 ]
 
 T = TypeVar("T")
@@ -78,13 +84,15 @@ def java_hashmap_order(keys: Sequence[str], capacity: int = 16, grow: bool = Tru
 
 
 def dylan_order(names: Sequence[str]) -> list[str]:
-    """The order in which our parser tries computational actions.
+    """The order in which DyLan tries its computational actions: its ``HashMap``'s."""
+    return java_hashmap_order(names)
 
-    DyLan iterates a ``HashMap`` of its actions. Its reported parses on the golden
-    inputs agree best with the order of a 16-bucket table (``star-adjunction`` before
-    ``intro-pred`` in the 2017 grammar): on the 2017 golden utterances this order gives
-    90% input parity against 81% for file order, alphabetical order or a grown table.
-    This is an empirical choice, measured with bench/parity.py.
+
+def first_order(names: Sequence[str]) -> list[str]:
+    """The order of the parser's ``oldest-first`` search: a 16-bucket ``HashMap``'s.
+
+    Empirical: with the oldest edge explored first, this order agrees best with the parses
+    DyLan reports (2017 golden inputs: 93% against 85% for the grown table).
     """
     return java_hashmap_order(names, 16, grow=False)
 

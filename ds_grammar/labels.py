@@ -32,29 +32,29 @@ from ds_grammar.ttr_ops import parse_formula
 from ttr.types import Type
 
 __all__ = [
-    "Meta",
-    "Fn",
-    "DSType",
-    "Ty",
-    "Fo",
-    "Req",
-    "Feature",
-    "Pred",
-    "Exists",
-    "Not",
-    "Modal",
-    "MetaModal",
-    "Or",
+    "BOTTOM_LABEL",
     "And",
     "Complete",
-    "Subsumes",
+    "DSType",
     "Equals",
+    "Exists",
+    "Feature",
+    "Fn",
+    "Fo",
     "Label",
     "LabelSyntaxError",
-    "parse_label",
-    "parse_dstype",
+    "Meta",
+    "MetaModal",
+    "Modal",
+    "Not",
+    "Or",
+    "Pred",
+    "Req",
+    "Subsumes",
+    "Ty",
     "is_meta_name",
-    "BOTTOM_LABEL",
+    "parse_dstype",
+    "parse_label",
 ]
 
 
@@ -283,13 +283,9 @@ def _split_top(s: str, sep: str) -> list[str]:
     while i < n:
         c = s[i]
         if c in "([<":
-            if c == "<" and sep != ">":
+            if c == "<" and sep != ">" or c != "<":
                 depth += 1
-            elif c != "<":
-                depth += 1
-        elif c in ")]":
-            depth -= 1
-        elif c == ">" and sep != ">" and depth > 0:
+        elif c in ")]" or c == ">" and sep != ">" and depth > 0:
             depth -= 1
         if depth == 0 and s.startswith(sep, i):
             out.append(s[cur:i])
@@ -376,7 +372,7 @@ def parse_label(text: str) -> Label:
     m = re.match(r"^([A-Z][0-9]*)\s*=\s*([A-Z][0-9]*)$", s)
     if m:
         return Equals(Meta(m.group(1)), Meta(m.group(2)))
-    m = re.match(r"^([A-Za-z_][A-Za-z0-9_\-]*)\((.*)\)$", s, re.S)
+    m = re.match(r"^([A-Za-z_][A-Za-z0-9_\-]*)\((.*)\)$", s, re.DOTALL)
     if m is None:
         raise LabelSyntaxError(f"unknown label {text!r}")
     functor, arg = m.group(1), m.group(2).strip()

@@ -29,7 +29,7 @@ import attrs
 
 from ds_grammar.tree import NodeAddress, Tree
 
-__all__ = ["Op", "Modality", "reach", "go", "path_to"]
+__all__ = ["Modality", "Op", "go", "path_to", "reach"]
 
 
 @attrs.frozen

@@ -17,7 +17,7 @@ import sys
 import time
 from typing import Any
 
-__all__ = ["register", "run_parse", "DEFAULT_GRAMMAR"]
+__all__ = ["DEFAULT_GRAMMAR", "register", "run_parse"]
 
 DEFAULT_GRAMMAR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                "lexicon", "english")
@@ -66,6 +66,7 @@ def run_parse(args: argparse.Namespace) -> int:
         if args.json:
             result = parser.parse(tokens, speaker=args.speaker, unknown="fail")
             out = result.to_json(text)
+            out["acts"] = result.state.acts() or []  # H8: speech acts (ds_grammar.speech_acts)
             print(json.dumps(out))
             for w in unknown:
                 print(f"dsttr parse: unknown word {w!r}", file=sys.stderr)

@@ -50,24 +50,23 @@ from ds_grammar.actions import (
     IfThenElse,
     execute,
     parse_action,
-    parse_effect,
     wants_new_clause,
 )
-from ds_grammar.computational import CompAction, adjust, closure_iter, dylan_order
+from ds_grammar.computational import CompAction, adjust, closure_iter, dylan_order, first_order
 from ds_grammar.errors import GrammarError
 from ds_grammar.semantics import maximal_semantics
 from ds_grammar.tree import Tree
 from ttr.types import Type
 
 __all__ = [
-    "EngineGrammar",
-    "Parser",
-    "ParseState",
-    "ParseResult",
-    "WordResult",
-    "UnknownWord",
-    "read_folder",
     "PASS_THROUGH_WORDS",
+    "EngineGrammar",
+    "ParseResult",
+    "ParseState",
+    "Parser",
+    "UnknownWord",
+    "WordResult",
+    "read_folder",
 ]
 
 REPAIR_MARKERS = frozenset({"sorry", "oops", "wait", "erm"})
@@ -285,8 +284,7 @@ def read_texts(texts: Mapping[str, str], name: str = "") -> EngineGrammar:
         if name.startswith("*"):
             optional = False
             name = name[1:]
-        if name.startswith("+"):
-            name = name[1:]
+        name = name.removeprefix("+")
         lines = []
         for bl in body:
             lines.extend(expand(bl))
@@ -339,7 +337,7 @@ class _Lazy:
     backtracks (into earlier words too) only when that path dies.
     """
 
-    __slots__ = ("_items", "_source", "_seen")
+    __slots__ = ("_items", "_seen", "_source")
 
     def __init__(self, source: Iterable[Hypothesis] | None, items: Sequence[Hypothesis] = ()) -> None:
         self._items: list[Hypothesis] = list(items)
@@ -414,6 +412,13 @@ class ParseState:
     def can_advance(self, word: str, speaker: str = "usr") -> bool:
         return self.advance(word, speaker, unknown="fail").last_ok
 
+    def acts(self) -> list[str] | None:
+        """The speech acts inferred for the clauses so far, by the grammar folder's
+        speech-act rules (:mod:`ds_grammar.speech_acts`; H8 hook)."""
+        from ds_grammar.speech_acts import acts_of_state
+
+        return acts_of_state(self)
+
 
 @attrs.frozen
 class ParseResult:
@@ -445,21 +450,45 @@ class ParseResult:
         }
 
 
-class Parser:
-    """``Parser(grammar)``: ``grammar`` is an :class:`EngineGrammar`, a loaded
-    :class:`ds_grammar.syntax.Grammar` or a folder path."""
+Order = Literal["newest-first", "oldest-first"]
 
-    def __init__(self, grammar: Any, participants: Sequence[str] = ("usr", "sys")) -> None:
+
+class Parser:
+    """``Parser(grammar, participants=("usr", "sys"), order="oldest-first")``.
+
+    ``grammar`` is an :class:`EngineGrammar`, a loaded :class:`ds_grammar.syntax.Grammar`
+    or a folder path (loaded with :mod:`ds_grammar.loader`, cached).
+
+    ``order`` is the search order among the parses of a word (it decides which parse is
+    reported first, never whether a word parses):
+
+    - ``"newest-first"``: DyLan's. Computational actions in DyLan's Java ``HashMap``
+      order; out of one tuple the newest edge first (closure trees from the last found to
+      the first, the word's lexical entries in lexicon order for each). Input parity with
+      the golden files 99.6% / 95.8% / 99.6% (2016 / 2017 / 2017 attribute learning).
+    - ``"oldest-first"`` (default, what ``lexicon/english`` is written against): a
+      16-bucket ``HashMap`` order, the oldest edge first, lazily (fastest). Input parity
+      99.6% / 93.1% / 99.6%, better per-word semantics (95% / 71% / 92% against
+      90% / 75% / 86%).
+    """
+
+    def __init__(self, grammar: Any, participants: Sequence[str] = ("usr", "sys"),
+                 order: Order = "oldest-first") -> None:
+        if order not in ("newest-first", "oldest-first"):
+            raise ValueError(f"unknown search order {order!r}")
         self.participants = tuple(participants)
+        self.order = order
         self._closures: dict[tuple[Hypothesis, Env], _Memo] = {}
+        self._runs: dict[tuple[int, Tree, Env], Tree | None] = {}
         if isinstance(grammar, EngineGrammar):
-            self.grammar = grammar
+            g = grammar
         elif isinstance(grammar, (str, os.PathLike)):
-            self.grammar = _load(os.fspath(grammar))
+            g = _load(os.fspath(grammar))
         else:
             from ds_grammar.compile import compile_grammar
 
-            self.grammar = in_dylan_order(compile_grammar(grammar))
+            g = compile_grammar(grammar)
+        self.grammar = in_order(g, order)
 
     def knows(self, word: str) -> bool:
         """Is ``word`` in the lexicon (or one the parser handles itself, like ``uh``)?"""
@@ -521,7 +550,7 @@ class Parser:
         g = self.grammar
 
         def run(ca: CompAction, h: Hypothesis) -> Hypothesis | None:
-            r = execute(ca.action, h.tree, attrs.evolve(env, context=h.context) if h.context else env)
+            r = self._execute(ca.action, h.tree, attrs.evolve(env, context=h.context) if h.context else env)
             if r is None:
                 return None
             if wants_new_clause(r):
@@ -541,10 +570,25 @@ class Parser:
         self._closures[key] = out
         return out
 
+    def _execute(self, action: IfThenElse, tree: Tree, env: Env) -> Tree | None:
+        """:func:`~ds_grammar.actions.execute`, memoised (actions are pure functions)."""
+        key = (id(action), tree, env)
+        runs = self._runs
+        if key in runs:
+            return runs[key]
+        r = execute(action, tree, env)
+        if len(runs) > 50_000:
+            runs.clear()
+        runs[key] = r
+        return r
+
     def _children(self, hyp: Hypothesis, actions: Sequence[LexAction], env: Env) -> Iterator[Hypothesis]:
-        """Every tree one word's edge leads to from ``hyp``, in DyLan's order, lazily."""
+        """Every tree one word's edge leads to from ``hyp``, in the parser's order."""
         seen: set[Hypothesis] = set()
-        for k, h in enumerate(self._closure(hyp, env)):
+        closure_items: Iterable[tuple[int, Hypothesis]] = enumerate(self._closure(hyp, env))
+        if self.order == "newest-first":
+            closure_items = reversed(list(closure_items))
+        for k, h in closure_items:
             henv = attrs.evolve(env, context=h.context) if h.context else env
             for la in actions:
                 src = h
@@ -552,7 +596,7 @@ class Parser:
                     if k:
                         continue
                     src = hyp
-                r = execute(la.action, src.tree, henv)
+                r = self._execute(la.action, src.tree, henv)
                 if r is None:
                     continue
                 nh = Hypothesis(r, src.context)
@@ -589,10 +633,10 @@ class _Memo:
 _CACHE: dict[str, EngineGrammar] = {}
 
 
-def in_dylan_order(g: EngineGrammar) -> EngineGrammar:
-    """The grammar with its computational actions in :func:`dylan_order`."""
+def in_order(g: EngineGrammar, order: Order = "newest-first") -> EngineGrammar:
+    """The grammar with its computational actions in the order ``order`` tries them."""
     by_name = {c.name: c for c in g.optional + g.nonoptional}
-    names = dylan_order(list(by_name))
+    names = dylan_order(list(by_name)) if order == "newest-first" else first_order(list(by_name))
     return attrs.evolve(
         g,
         optional=tuple(by_name[n] for n in names if by_name[n].optional),
@@ -608,7 +652,7 @@ def _load(folder: str) -> EngineGrammar:
         from ds_grammar.compile import compile_grammar
         from ds_grammar.loader import load_grammar
 
-        g = in_dylan_order(compile_grammar(load_grammar(folder)))
+        g = compile_grammar(load_grammar(folder))
         _CACHE[key] = g
     return g
 

@@ -9,7 +9,8 @@ Following DyLan's ``Tree.getMaximalSemantics``:
    its subject, ``t``: ``[e1:es|head==e1:es]``...), with fresh labels;
 3. bottom-up: a node with both daughters is the functor beta-reduced with the argument,
    conjoined with its unfixed daughters (minus their heads) and its LINKed tree; a ``+Q``
-   node adds ``question(head)``, a ``+neg`` node ``not(head)``.
+   node adds ``question(head)``. (Negation, ``+neg``, is not part of it in the DyLan
+   version the golden files come from: ``no`` leaves no ``not(...)`` there.)
 
 >>> from ds_grammar.tree import Tree
 >>> from ds_grammar.labels import parse_label
@@ -27,7 +28,7 @@ from ds_grammar.tree import Node, Tree
 from ds_grammar.ttr_ops import beta_reduce, conjoin, freshen, parse_formula, remove_head
 from ttr.types import JoinType, Lambda, RecordType, Type
 
-__all__ = ["maximal_semantics", "UNDERSPECIFIED"]
+__all__ = ["UNDERSPECIFIED", "maximal_semantics"]
 
 _P = parse_formula
 
@@ -48,10 +49,8 @@ UNDERSPECIFIED: dict[str, Type] = {
 }
 
 _QUESTION = _P("[p==question(head):t]")
-_NEGATED = _P("[p==not(head):t]")
 _IMAGINARY_E = _P("[x:e|head==x:e]")
 _Q = L.Feature("+Q")
-_NEG = L.Feature("+neg")
 
 
 def _formula(node: Node) -> Any:
@@ -89,9 +88,9 @@ def _merge_unfixed(nodes: dict[str, Node]) -> dict[str, Node]:
             continue
         un = nodes[u]
         for a in sorted(nodes):
-            if a.startswith(u) or "*" in a[-1:] or a.endswith("U"):
+            if a.startswith(u) or a.endswith(("*", "U")):
                 continue
-            if not (a.endswith("*") or a.endswith("U")) and _fixed_daughters(nodes, a) == 0 and _unifiable(nodes[a], un):
+            if _fixed_daughters(nodes, a) == 0 and _unifiable(nodes[a], un):
                 point = nodes[a]
                 pf, uf = _formula(point), _formula(un)
                 labels = set(point.labels) | set(un.labels)
@@ -147,8 +146,6 @@ def _sem(nodes: dict[str, Node], addr: str, fresh: Callable[[str], str]) -> Any:
         result = conjoin(result, _sem(nodes, addr + "L", fresh))
     if _Q in root.labels:
         result = conjoin(freshen(_QUESTION, fresh), result)
-    if _NEG in root.labels:
-        result = conjoin(freshen(_NEGATED, fresh), result)
     return result
 
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["tokenize", "AMERICAN"]
+__all__ = ["AMERICAN", "tokenize"]
 
 AMERICAN = {
     "colour": "color",

@@ -26,7 +26,7 @@ from typing import Any
 
 import attrs
 
-__all__ = ["NodeAddress", "Node", "Tree", "ROOT"]
+__all__ = ["ROOT", "Node", "NodeAddress", "Tree"]
 
 ROOT = "0"
 
@@ -59,7 +59,7 @@ class NodeAddress:
 
     @staticmethod
     def is_locally_fixed(address: str) -> bool:
-        return not (address.endswith("*") or address.endswith("U"))
+        return not address.endswith(("*", "U"))
 
     @staticmethod
     def is_fixed(address: str) -> bool:

@@ -29,13 +29,10 @@ from collections.abc import Callable, Iterator, Mapping
 from ttr.types import (
     Apply,
     BasicType,
-    Bottom,
     Const,
     Field,
-    FunctionType,
     JoinType,
     Lambda,
-    ListType,
     MeetType,
     MergeType,
     Path,
@@ -50,17 +47,17 @@ from ttr.types import (
 
 __all__ = [
     "FormulaSyntaxError",
-    "parse_formula",
-    "label_root",
-    "freshen",
-    "substitute_var",
-    "beta_reduce",
-    "evaluate",
-    "merge",
-    "conjoin",
-    "remove_head",
     "alpha_equivalent",
+    "beta_reduce",
+    "conjoin",
+    "evaluate",
+    "freshen",
+    "label_root",
     "labels_in",
+    "merge",
+    "parse_formula",
+    "remove_head",
+    "substitute_var",
 ]
 
 HEAD = "head"
@@ -468,10 +465,37 @@ def merge(left: RecordType, right: RecordType) -> RecordType:
     if rename:
         right = _rename(right, rename)  # type: ignore[assignment]
         assert isinstance(right, RecordType)
+    # a right proposition identical to one on the left is the same field (DyLan keeps one)
+    lprops = {f.type: f.label for f in left.fields if isinstance(f.type, PType)}
+    same = {f.label: lprops[f.type] for f in right.fields
+            if isinstance(f.type, PType) and f.type in lprops and f.label != lprops[f.type]
+            and f.label not in lidx}
+    if same:
+        kept = RecordType(tuple(f for f in right.fields if f.label not in same))
+        right = _rename(kept, same)  # type: ignore[assignment]
+        assert isinstance(right, RecordType)
     ridx = right.index
     fields = [f for f in left.fields if f.label not in ridx]
     fields.extend(right.fields)
-    return _deref_head(RecordType(tuple(fields)))
+    return _dedup_props(_deref_head(RecordType(tuple(fields))))
+
+
+def _dedup_props(rt: RecordType) -> RecordType:
+    """Keep one of several fields holding the same proposition (renaming references)."""
+    first: dict[Type, str] = {}
+    same: dict[str, str] = {}
+    for f in rt.fields:
+        if isinstance(f.type, PType) and f.label != HEAD:
+            if f.type in first:
+                same[f.label] = first[f.type]
+            else:
+                first[f.type] = f.label
+    if not same:
+        return rt
+    kept = RecordType(tuple(f for f in rt.fields if f.label not in same))
+    out = _rename(kept, same)
+    assert isinstance(out, RecordType)
+    return out
 
 
 def _deref_head(rt: RecordType) -> RecordType:
@@ -631,7 +655,7 @@ def _type_shape(t: Type, m: Mapping[str, str] | None) -> object:
         case PType(pred, args):
             return ("T", pred, tuple(_term_shape(a, m) for a in args))
         case RecordType():
-            return ("R", str(t)) if m is None else ("R", str(t))
+            return ("R", str(t))
         case _:
             return ("X", str(t))
 
@@ -662,10 +686,11 @@ def _rec_alpha(a: RecordType, b: RecordType) -> bool:
             if f.label not in mapping:
                 continue
             j = next(k for k, g in enumerate(bfs) if g.label == mapping[f.label])
-            if _type_shape(f.type, mapping) != _type_shape(bfs[j].type, _identity_on(bfs)):
-                # only decided once every label it mentions is mapped
-                if _mentions_mapped(f.type, mapping):
-                    return False
+            # only decided once every label it mentions is mapped
+            if _type_shape(f.type, mapping) != _type_shape(
+                bfs[j].type, _identity_on(bfs)
+            ) and _mentions_mapped(f.type, mapping):
+                return False
         return True
 
     def go(k: int) -> bool:
@@ -743,5 +768,3 @@ def alpha_equivalent(a: Type, b: Type) -> bool:
         return _rec_alpha(x, y)
     return x == y
 
-
-_UNUSED = (BasicType, Bottom, FunctionType, ListType)

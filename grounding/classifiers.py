@@ -6,8 +6,8 @@ the first time the concept is learned, so the set of concepts is open. Its confi
 an object (a feature vector) witnesses the concept is ``predict_proba``'s positive column.
 
 **The settings live here, in** :class:`ClassifierSettings` **and nowhere else.** Chosen by
-measurement (``bench/features.py`` prints the calibration table for them; the numbers are
-in its docstring):
+measurement (``bench/features.py`` prints the calibration table for them and for the
+alternatives; numbers below):
 
 - ``learning_rate="constant"`` with a small ``eta0``: each example moves the weights by a
   bounded step, so one positive example lifts the probability on *everything* only a
@@ -24,7 +24,25 @@ in its docstring):
 
 With these settings the share of predictions above 0.9 grows with training and those
 predictions are mostly right, so thresholds such as the paper's 0.5 (base) and 0.9
-(positive) mean something early in learning.
+(positive) mean something early in learning. Measured on the built-in set (100 test
+images x 9 concepts, fully supervised, one pass; "right": the concept is the label)::
+
+    after n   P>0.9 share  right   P>0.5 share  right   accuracy colour  shape
+    chosen: constant eta0=0.5, alpha 1e-4, class-weighted
+        1        0.000       -        0.222    0.250           0.19   0.31
+       10        0.000       -        0.437    0.265           0.22   0.49
+       50        0.007     0.33       0.393    0.364           0.36   0.56
+      500        0.119     0.95       0.256    0.787           0.90   0.85
+    'optimal' schedule, alpha 1e-4 (scikit-learn's default schedule)
+        1        0.222     0.25       0.222    0.250           0.19   0.31
+       50        0.164     0.50       0.231    0.442           0.25   0.63
+      500        0.191     0.92       0.231    0.846           0.89   0.87
+
+(0.222 is the share of true pairs, two labels in nine concepts.) The default schedule is
+certain of everything it has seen once; the chosen one is never above 0.9 after one
+example, and above 0.9 is 95 % right after 500. Known weakness: class weighting makes
+P > 0.5 generous (only about a third right up to 50 examples); without it P > 0.5 is
+right 97 % of the time at 50 examples but P > 0.9 almost never happens (4 % at 500).
 
 >>> import numpy as np
 >>> cs = ClassifierSet()
@@ -61,7 +79,7 @@ class ClassifierSettings:
 
     alpha: float = 1e-4
     """L2 penalty per update."""
-    eta0: float = 1.0
+    eta0: float = 0.5
     """The constant learning rate."""
     learning_rate: str = "constant"
     class_weighting: bool = True

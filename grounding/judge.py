@@ -2,7 +2,9 @@
 
 :class:`ClassifierJudge` implements :class:`ttr.judgement.Judge`: asked for ``red(o1)`` it
 returns the ``red`` classifier's ``P(red | features of o1)``. It also answers DyLan's
-attribute-learning form ``subj(red, o1)`` the same way. For anything else (an unknown
+attribute-learning form ``subj(red, o1)`` the same way, and category facts of the
+ontology such as ``color(red)`` (1.0 if the classifier set has ``red`` as a ``color``, 0.0
+if it has it in another category), so a DyLan-style scene type is witnessed too. For anything else (an unknown
 concept, an object it has no features for, another arity) it has no opinion (``None``), so
 a :class:`ttr.judgement.Model` falls back to its facts and other judges.
 
@@ -51,6 +53,9 @@ class ClassifierJudge:
             pred, args = args[0], args[1:]
         if len(args) != 1:
             return None
+        if isinstance(args[0], str) and self.classifiers.category(args[0]) is not None:
+            # ``color(red)``: a category fact of the ontology, not a perceptual judgement
+            return 1.0 if self.classifiers.category(args[0]) == pred else 0.0
         x = self.features.get(args[0])
         if x is None:
             return None

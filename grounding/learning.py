@@ -183,7 +183,7 @@ def _subject(rt: RecordType) -> Hashable | None:
     head = _head(rt)
     if head is not None:
         return head
-    js, sorts = _analyse(rt)
+    _, sorts = _analyse(rt)
     objects = list(dict.fromkeys(_obj_name(t) for t, s in sorts.items() if s in _OBJECT_TYPES))
     return objects[0] if len(objects) == 1 else None
 

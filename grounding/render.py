@@ -16,7 +16,11 @@ What makes it handmade and photographed (each drawn per image):
   whose tails meet the neighbours' (orange vs red, purple vs blue, dark shades vs black).
 
 The spread is tuned so that fully supervised classifiers reach roughly 85-95 % on held-out
-images, not 100 % (``bench/features.py`` measures it).
+images, not 100 % (``bench/features.py`` measures it): the shape group's difficulty is set
+in ``_SHAPE`` (corner rounding up to 0.4 of the object's radius, faceted circles, aspect
+changes; without them shape reached 100 %), the colour group's in ``_PALETTE``. Measured
+with ``dsttr grounding eval`` (500 train / 100 test, split seeds 0, 1, 2): colour 0.90,
+0.95, 0.85; shape 0.85, 0.91, 0.88.
 
 >>> img = render_object("red", "square", seed=3, size=64)
 >>> img.shape, img.dtype.name
@@ -263,6 +267,7 @@ def dataset_labels(n: int, seed: int) -> list[tuple[str, str]]:
     """Balanced (colour, shape) labels in a seeded order: colours as even as ``n`` allows
     (100 each for 600), shapes balanced within each colour.
 
+    >>> from collections import Counter
     >>> labs = dataset_labels(600, seed=1)
     >>> sorted(Counter(c for c, _ in labs).values())
     [100, 100, 100, 100, 100, 100]

@@ -122,7 +122,11 @@ def to_json(value: Type | Term | Field) -> Json:
 
 
 def dumps(value: Type | Term | Field, indent: int | None = None) -> str:
-    """:func:`to_json` as text."""
+    """:func:`to_json` as text.
+
+    >>> dumps(Path.of("x"))
+    '{"kind": "path", "labels": ["x"]}'
+    """
     return json.dumps(to_json(value), indent=indent, ensure_ascii=False)
 
 
@@ -252,7 +256,17 @@ def from_json(data: Json | str) -> Type:
 
 
 def loads(text: str, source: str = "<json>") -> Any:
-    """Parse JSON text, reporting malformed text as :class:`~ttr.errors.TTRSyntaxError`."""
+    """Parse JSON text, reporting malformed text as :class:`~ttr.errors.TTRSyntaxError`.
+
+    >>> loads('{"kind": "top"}')
+    {'kind': 'top'}
+    >>> loads('{"kind": top}')
+    Traceback (most recent call last):
+    ...
+    ttr.errors.TTRSyntaxError: <json>:1:10: Expecting value
+        {"kind": top}
+                 ^
+    """
     try:
         return json.loads(text)
     except json.JSONDecodeError as exc:

@@ -480,7 +480,7 @@ def parse(text: str, source: str = "<string>") -> Type:
     ttr.errors.TTRSyntaxError: <string>:1:1: unclosed '['
         [x : e
         ^
-    hint: unbalanced brackets: every '[' needs a matching ']'
+    hint: unbalanced brackets: '[' needs a matching ']'
     """
     if source == "<string>":
         return _parse_cached(text)
@@ -548,6 +548,8 @@ _HINT_BAR = (
     "no '|' before the first field or after the last"
 )
 _HINT_FIELD = "a field is written label : type, or label==value : type, e.g. x==john : e"
+_HINT_TYPE = "a type is e.g. e, red(x), [x : e], R^(R ++ [...]), ([...] || [...]) or Top"
+_TYPE_START = {"LSQB", "NAME", "LPAR"}
 _HINT_MANIFEST = "a manifest field is written label==value : type, e.g. x==john : e"
 
 _NICE = {
@@ -642,9 +644,9 @@ def _bad_character(text: str, body: str, source: str, exc: _BadCharacter) -> TTR
 
 
 def _unbalanced(text: str, source: str, line: int, column: int, message: str) -> TTRSyntaxError:
-    square = "[" in message or "]" in message
-    hint = ("unbalanced brackets: every '[' needs a matching ']'" if square else
-            "unbalanced brackets: every '(' needs a matching ')' and every '_{' a '}'")
+    first = message[message.index("'") + 1]
+    want = {"[": "]", "]": "[", "(": ")", ")": "(", "{": "}", "}": "_{"}[first]
+    hint = f"unbalanced brackets: {first!r} needs a matching {want!r}"
     return _error(text, source, line, column, message, hint)
 
 
@@ -658,6 +660,9 @@ def _explain(text: str, body: str, source: str, exc: Exception) -> TTRSyntaxErro
         got = repr(str(tok.value)) if tok.type != "SEP" else "'|'"
         message = f"unexpected {got}, expected " + _expected(expected)
         hint: str | None = None
+        if expected >= _TYPE_START:
+            message = f"expected a type, got {got}"
+            hint = _HINT_TYPE
         if tok.type == "BAR":
             hint = "'|' separates fields inside [...]; the join of two types is (A || B)"
         elif tok.type == "SEP":
@@ -694,6 +699,8 @@ def _explain(text: str, body: str, source: str, exc: Exception) -> TTRSyntaxErro
         hint = ("a record type is written in brackets: [x : e]; "
                 "NAME:T^body is a lambda with a domain")
     message = "unexpected end of input" + (", expected " + _expected(expected) if expected else "")
+    if expected >= _TYPE_START:
+        message, hint = "unexpected end of input, expected a type", _HINT_TYPE
     if not body.strip():
         message, hint = "empty input: expected a type", "for example [x : e]"
     return _error(text, source, line, column, message, hint)

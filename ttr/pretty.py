@@ -68,6 +68,19 @@ def _cat(*parts: str | _Lines) -> _Lines:
     return lines
 
 
+def _side(*parts: str | _Lines) -> _Lines:
+    """Put blocks side by side, each centred vertically on the tallest (box display)."""
+    blocks = [[part] if isinstance(part, str) else part for part in parts]
+    height = max(len(b) for b in blocks)
+    columns = []
+    for b in blocks:
+        width = max(len(line) for line in b)
+        top = (height - len(b)) // 2
+        padded = [""] * top + b + [""] * (height - len(b) - top)
+        columns.append([line.ljust(width) for line in padded])
+    return ["".join(row).rstrip() for row in zip(*columns, strict=True)]
+
+
 class _Style:
     """The readable notation (parseable); :class:`_Box` overrides the record layout."""
 
@@ -165,8 +178,11 @@ class _Box(_Style):
 
     def lam(self, var: str, domain: _Lines | None, body: _Lines) -> _Lines:
         if domain is None:
-            return _cat("λ", var, " . ", body)
-        return _cat("λ", var, " : ", domain, " . ", body)
+            return _side(f"λ{var} . ", body)
+        return _side(f"λ{var} : ", domain, " . ", body)
+
+    def binary(self, op: str, a: Type, b: Type) -> _Lines:
+        return _side("(", self.operand(a), f" {self.arrows[op]} ", self.operand(b), ")")
 
     def field(self, f: Field, width: int) -> _Lines:
         label = f.label.ljust(width)
@@ -188,8 +204,8 @@ def to_readable(t: Type) -> str:
     R^(R ++ [ head = R.head : e
               p    : red(head) ])
     >>> print(to_pretty(parse("R^(R ++ [head==R.head : e|p==red(head) : t])")))
-    λR . (R ++ ⎡ head = R.head : e ⎤
-               ⎣ p    : red(head)  ⎦)
+    λR . (R ++ ⎡ head = R.head : e ⎤)
+               ⎣ p    : red(head)  ⎦
     """
     return "\n".join(_Style(_Names(t)).type(t))
 

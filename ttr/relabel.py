@@ -147,6 +147,9 @@ class _Relabeller:
                 )
 
     def term(self, term: Term, scopes: tuple[_Scope, ...]) -> Term:
+        if type(term) is Path:
+            new = self.path(term.labels, scopes)
+            return term if new == term.labels else Path(new)
         match term:
             case Const():
                 return term
@@ -160,6 +163,19 @@ class _Relabeller:
 
     # -- types
     def type(self, t: Type, scopes: tuple[_Scope, ...], depth: int) -> Type:
+        # fast paths for the common classes, returning ``t`` itself when nothing changes
+        cls = type(t)
+        if cls is BasicType:
+            return t
+        if cls is PType:
+            args = tuple(self.term(a, scopes) for a in t.args)  # type: ignore[union-attr]
+            return t if args == t.args else PType(t.pred, args)  # type: ignore[union-attr]
+        if cls is Singleton:
+            base = self.type(t.base, scopes, depth)  # type: ignore[union-attr]
+            value = self.term(t.value, scopes)  # type: ignore[union-attr]
+            if base is t.base and value is t.value:  # type: ignore[union-attr]
+                return t
+            return Singleton(base, value)
         match t:
             case BasicType() | Var() | Top() | Bottom():
                 return t
@@ -255,6 +271,34 @@ def names(t: Type | Term) -> frozenset[str]:
 
 
 def _collect_names(t: Type | Term, out: set[str]) -> None:
+    # fast paths for the classes record types are mostly made of (this is on the hot path
+    # of relabel_apart); everything else goes through the exhaustive match below
+    cls = type(t)
+    if cls is Path:
+        out.update(t.labels)  # type: ignore[union-attr]
+        return
+    if cls is BasicType or cls is Const:
+        return
+    if cls is PType:
+        for a in t.args:  # type: ignore[union-attr]
+            if type(a) is Path:
+                out.update(a.labels)
+            else:
+                _collect_names(a, out)
+        return
+    if cls is RecordType:
+        for f in t.fields:  # type: ignore[union-attr]
+            out.add(f.label)
+            _collect_names(f.type, out)
+        return
+    if cls is Singleton:
+        _collect_names(t.base, out)  # type: ignore[union-attr]
+        _collect_names(t.value, out)  # type: ignore[union-attr]
+        return
+    _collect_names_slow(t, out)
+
+
+def _collect_names_slow(t: Type | Term, out: set[str]) -> None:
     match t:
         case Const() | BasicType() | Top() | Bottom():
             pass
@@ -390,15 +434,23 @@ class FreshLabels:
 
 
 def apart_mapping(
-    a: Type, b: Type, *, fixed: frozenset[str] = DEFAULT_FIXED, pool: FreshLabels | None = None
+    a: Type,
+    b: Type | frozenset[str],
+    *,
+    fixed: frozenset[str] = DEFAULT_FIXED,
+    pool: FreshLabels | None = None,
 ) -> tuple[dict[str, str], FreshLabels]:
     """The renaming :func:`relabel_apart` applies, and the pool after it.
 
     Every outermost label of ``a`` that ``b`` uses anywhere (:func:`names`) and that is not
     ``fixed`` gets a fresh label with its prefix, avoiding every name of ``a`` and ``b`` (and
-    ``pool.used``).
+    ``pool.used``). ``b`` may be given as its precomputed ``names(b)``.
+
+    >>> from ttr.types import *
+    >>> apart_mapping(RecordType.of(("x", E), ("head", E)), frozenset({"x", "x1", "head"}))[0]
+    {'x': 'x2'}
     """
-    b_names = names(b)
+    b_names = b if isinstance(b, frozenset) else names(b)
     clashing = sorted(top_labels(a) & b_names - fixed)
     if not clashing:
         return {}, pool if pool is not None else FreshLabels()
@@ -411,8 +463,13 @@ def apart_mapping(
     return mapping, pool
 
 
-def relabel_apart(a: Type, b: Type, *, fixed: frozenset[str] = DEFAULT_FIXED) -> Type:
+def relabel_apart(
+    a: Type, b: Type | frozenset[str], *, fixed: frozenset[str] = DEFAULT_FIXED
+) -> Type:
     """``a`` with its outermost labels renamed apart from ``b``'s names (``fixed`` stay).
+
+    Cost: linear in the sizes of ``a`` and ``b``; to rename many types apart from one
+    context, pass ``names(context)`` (a frozenset) once computed as ``b``.
 
     Laws:
 

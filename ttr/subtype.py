@@ -596,25 +596,41 @@ def find_relabelling(
     Only top-level labels are renamed (labels inside nested record types are attribute
     names and stay fixed); every path to a renamed label follows it. By default no label is
     fixed, as in DyLan (``head`` may map to any label); pass ``fixed={"head"}`` to keep
-    some labels as they are. Deterministic: the same inputs give the same mapping; the
-    identity is tried first.
+    some labels as they are. Deterministic: the same inputs give the same mapping (which
+    of several valid mappings is returned is not otherwise specified). Labels inside
+    types other than record types, ptypes and singletons are compared as they are.
 
-    The search is a constraint-satisfaction search over ``right``'s labels: each gets a
-    domain of ``left`` labels whose field has a compatible signature (constructor, basic
-    type name, predicate and arity, manifest constant); a field with no dependencies is
-    checked outright. A ptype or manifest field implies bindings for the labels it reads
-    (if ``p==red(x)`` goes to ``p'==red(y)`` then ``x`` goes to a label equivalent to
-    ``y``); these are propagated to a fixpoint (arc consistency), injectivity is enforced
-    by a bipartite-matching check (all-different), and the variable with the smallest
-    domain is branched on first. Every complete assignment is verified with the plain
-    checker, so the result is exact whenever the search finishes.
+    Three stages, cheapest first:
 
-    Complexity: preprocessing is ``O(|left| + |right| * c)`` for ``c`` candidates per
-    field, each propagation round ``O(sum of domain sizes * arity)`` and each matching
-    check ``O(|right| * edges)``. The number of search nodes is exponential in the worst
-    case (the problem contains subgraph isomorphism), so it is capped by ``budget`` nodes:
-    beyond it a :class:`RelabellingBudgetExceeded` is raised (``on_budget="raise"``), or
-    ``None`` is returned (``on_budget="none"``). ``budget=None`` searches without a cap.
+    1. the identity, when ``right``'s labels are all ``left``'s (one plain check);
+    2. one greedy pass: each right field (those that bind others first) takes the first
+       free left field of its signature whose implied bindings agree with those made so
+       far, and the guess is checked;
+    3. a constraint-satisfaction search over ``right``'s labels. Each gets a domain: the
+       ``left`` labels whose field has the same signature (constructor, basic type name,
+       predicate and arity; meets, joins, Top and Bottom on the left are wildcards); a
+       field with no dependencies is checked outright. A ptype or manifest field implies
+       bindings for the labels it reads (if ``p==red(x)`` goes to ``p'==red(y)`` then
+       ``x`` must go to a label whose canonical value is ``y``'s); these are propagated
+       to a fixpoint (arc consistency, forward checking after every decision),
+       injectivity is enforced when a label is decided and by a bipartite-matching
+       (all-different) check at the root (and at every node for up to 24 right labels),
+       and the label with the smallest domain is branched on first, its own name tried
+       first. Fields whose check the bindings do not capture exactly (nested record
+       types, functions, lists...) are verified with the plain checker as soon as what
+       they read is decided, so the result is exact whenever the search finishes.
+
+    Complexity: stage 1 is one plain check, ``O(|right|)``; stage 2 is
+    ``O(sum of candidates per field)`` plus one check; stage 3 preprocesses in
+    ``O(|left| + sum of candidates * arity)``, each propagation round costs
+    ``O(sum of domain sizes * arity)`` on bit-mask domains and the matching
+    ``O(|right| * edges)``. The number of search nodes is exponential in the worst case
+    (the problem contains subgraph isomorphism), so it is capped by ``budget`` nodes
+    (the greedy pass counts as one): beyond it a :class:`RelabellingBudgetExceeded` is
+    raised (``on_budget="raise"``), or ``None`` is returned (``on_budget="none"``);
+    ``budget=None`` searches without a cap. On DyLan-style scenes (objects with a colour
+    and a shape) the true cases need no search node at all and the false ones are
+    refuted at the root: see ``bench/ttr_subtype.py``.
 
     Law (``test_subtyping_modulo_relabelling_invariant_under_relabelling``): the answer
     does not change when ``right`` is relabelled one-to-one.
@@ -755,6 +771,7 @@ class _Search:
             for x in ds:
                 self.readers[x].append(label)
         self.lindex, self.rindex = left.index, right.index
+        self.lorder = {f.label: i for i, f in enumerate(left.fields)}
         self.largs: dict[str, tuple[CTerm, ...]] = {}
         self.verified: dict[tuple[object, ...], bool] = {}
         self.holders: list[tuple[int, ...]] = []
@@ -782,7 +799,14 @@ class _Search:
                         lside = self.checker.left
                         cargs = tuple(lside.canon_term((l1,), a1) for a1 in base1.args)
                         self.largs[l1] = cargs
+                    rindex, cls = self.rindex, self.cls
                     for c1, a2 in zip(cargs, t2.args):
+                        if type(a2) is Path and len(a2.labels) == 1 and a2.labels[0] in rindex:
+                            x = a2.labels[0]  # the common case, inlined
+                            if c1 not in cls or out.get(x, c1) != c1:  # type: ignore[union-attr]
+                                return None
+                            out[x] = c1  # type: ignore[index]
+                            continue
                         out = self._bind_term(a2, c1, out)
                         if out is None:
                             break
@@ -950,7 +974,7 @@ class _Search:
         sigma: dict[str, str] = {}
         used: set[str] = set()
         settled: set[str] = set()
-        lorder = {label: i for i, label in enumerate(self.left.labels)}
+        lorder = self.lorder
         order = sorted(self.right.fields, key=lambda f: not isinstance(f.type, (PType, Singleton)))
         for f in order:
             if f.label in sigma:
@@ -958,8 +982,10 @@ class _Search:
             if f.label in self.fixed:
                 cands = [f.label]
             else:
-                cands = by_sig.get(_signature(f.type), []) + wild
-                if f.label in self.lindex:
+                sig = _signature(f.type)
+                cands = by_sig.get(sig, []) + wild
+                own = self.lindex.get(f.label)
+                if own is not None and _signature(own) == sig:
                     cands = [f.label, *cands]
             for l1 in cands:
                 if l1 in used:
@@ -1012,9 +1038,12 @@ class _Search:
             if label in settled:
                 continue
             t2, t1 = rindex[label], lindex[sigma[label]]
-            if type(t2) is BasicType and sigma[label] not in wild:
-                if _signature(t1) == ("b", t2.name):
-                    continue
+            if (
+                type(t2) is BasicType
+                and sigma[label] not in wild
+                and _signature(t1) == ("b", t2.name)
+            ):
+                continue
             if not self._verify(sigma, label):
                 return None
         return sigma

@@ -61,7 +61,8 @@ class Unification:
     - ``answer``: the general record type instantiated: its labels, with each field's type
       taken from the specific side (so manifest where the scene is); fields the specific
       side needs to state them that have no general counterpart are kept under their own
-      labels (renamed apart if they clash);
+      labels (renamed apart if they clash), and so is a field whose general label a
+      nested field of the same name would capture;
     - ``type``: the unified record type, the meet of both sides after relabelling, which,
       since the specific side is a subtype of the relabelled general one, is the specific
       side.
@@ -102,8 +103,9 @@ def unify(
     scene fields were used.
 
     Laws (tests in ``tests/ttr/test_unify.py``): the specific side is a subtype of the
-    relabelled general side, and of ``answer``; ``answer`` is a subtype of the general side
-    (no relabelling needed); unifying a record type with itself gives the identity.
+    relabelled general side, and (modulo relabelling) of ``answer``; ``answer`` is a
+    subtype of the general side (modulo relabelling; with the same labels unless a nested
+    label would capture one); unifying a record type with itself gives the identity.
 
     >>> from ttr.types import *
     >>> a = RecordType.of(("x", Singleton(E, Const("john"))), ("p", PType("run", (Path.of("x"),))))
@@ -155,22 +157,38 @@ def _result(
             if head in specific.index and head not in needed:
                 needed.add(head)
                 frontier.append(head)
-    taken = set(general.labels)
+    used_fields = [f for f in specific.fields if f.label in needed]
+    inner = _nested_labels(used_fields)
+    # a general label that a nested field of the same name would capture stays the scene's
+    back = {k: v for k, v in back.items() if v == k or v not in inner}
+    taken = set(back.values())
     mapping: dict[str, str] = {}
-    for f in specific.fields:
+    for f in used_fields:
         if f.label in back:
             mapping[f.label] = back[f.label]
-        elif f.label in needed:
+        else:
             new = f.label
             i = 1
-            while new in taken:
+            while new in taken or (new != f.label and new in inner):
                 new = f"{f.label}_{i}"
                 i += 1
             taken.add(new)
             mapping[f.label] = new
-    used = RecordType(tuple(f for f in specific.fields if f.label in needed))
-    answer = rename_top_labels(used, mapping)
+    answer = rename_top_labels(RecordType(tuple(used_fields)), mapping)
     return Unification(general_first, dict(sigma), bindings, unrestricted, answer, specific)
+
+
+def _nested_labels(fields: list[Field]) -> set[str]:
+    out: set[str] = set()
+    stack: list[Type] = [f.type for f in fields]
+    while stack:
+        t = stack.pop()
+        if isinstance(t, RecordType):
+            out.update(t.labels)
+            stack.extend(f.type for f in t.fields)
+        elif isinstance(t, Singleton):
+            stack.append(t.base)
+    return out
 
 
 def _reads(t: Type) -> set[str]:

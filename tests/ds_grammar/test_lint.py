@@ -69,3 +69,10 @@ def test_cli_usage_error() -> None:
 def test_shared_grammars_lint_without_errors(shared_dir: Path, name: str) -> None:
     problems = lint(shared_dir / "dylan-grammars" / name)
     assert not has_errors(problems), [str(p) for p in problems if p.severity == "error"]
+
+
+def test_ds_commands_are_registered() -> None:
+    from tutoring.cli import build_parser
+
+    actions = [a for a in build_parser()._actions if a.dest == "command"]
+    assert {"lint", "parse"} <= set(actions[0].choices)

@@ -32,7 +32,7 @@ TARGETS = [("2016", 0.95), ("2017", 0.85), ("2017al", 0.95)]
 @pytest.mark.parametrize("key, target", TARGETS)
 def test_golden_parity_sample(shared_dir: Path, key: str, target: float) -> None:
     h = _harness()
-    parser = Parser(h.grammar_dir(str(shared_dir), key))
+    parser = Parser(h.grammar_dir(str(shared_dir), key), order="newest-first")
     recs = [r for r in h.load_golden(str(shared_dir), key) if r["kind"] in ("utterance", "extra")]
     results = [h.compare(parser, r) for r in recs[::5]]
     s = h.summary(results)

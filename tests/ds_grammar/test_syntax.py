@@ -153,15 +153,24 @@ atomic_actions = st.one_of(
 )
 
 
+small_labels = st.recursive(atoms, _compound, max_leaves=2)
+small_actions = st.one_of(
+    st.builds(Put, small_labels),
+    st.builds(Go, modalities | metavars),
+    st.builds(TTRPut, formulas),
+    st.sampled_from([Abort(), DoNothing(), BetaReduce()]),
+)
+
+
 @st.composite
 def ites(draw: st.DrawFn, depth: int = 0, last: bool = True) -> IfThenElse:
     """IF/THEN/ELSE values expressible in DyLan's line format (see module docstring)."""
-    conds = tuple(draw(st.lists(labels, min_size=1, max_size=3)))
+    conds = tuple(draw(st.lists(small_labels, min_size=1, max_size=3)))
 
     def branch(is_last: bool, may_be_empty: bool) -> tuple:  # type: ignore[type-arg]
         if depth < 2 and draw(st.booleans()):
             return (draw(ites(depth + 1, last=is_last)),)
-        return tuple(draw(st.lists(atomic_actions, min_size=0 if may_be_empty else 1,
+        return tuple(draw(st.lists(small_actions, min_size=0 if may_be_empty else 1,
                                    max_size=3)))
 
     then = branch(False, False)

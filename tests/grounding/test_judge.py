@@ -52,3 +52,10 @@ def test_the_judge_sees_later_learning() -> None:
     assert judge.degree("round", ("o1",)) is None
     cs.learn("round", objs["o1"][None], [True])
     assert judge.degree("round", ("o1",)) is not None
+
+
+def test_category_facts_come_from_the_ontology() -> None:
+    cs, objs = _trained()
+    judge = ClassifierJudge(cs, objs)
+    assert judge.degree("color", ("red",)) == 1.0 and judge.degree("shape", ("red",)) == 0.0
+    assert judge.degree("color", ("wug",)) is None

@@ -57,10 +57,22 @@ def test_scene_type_holds_exactly_the_atomic_types_above_threshold(learned) -> N
 
 
 def test_ptype_style_is_witnessed_through_the_judge(learned) -> None:
+    from ttr.judgement import Model
+    from ttr.of_type import of_type
+    from ttr.records import Record
+
     cs, objs = learned
-    scene = describe({"x": "o1"}, ClassifierJudge(cs, objs), cs.concepts, threshold=0.9,
-                     style="ptype")
-    assert scene == rt(("x", manifest("o1")), ("p", ptype("red", "x")), ("p1", ptype("square", "x")))
+    judge = ClassifierJudge(cs, objs)
+    scene = Record.of(x="o1")  # the individuated objects, as a TTR record
+    t = describe(scene, judge, cs.concepts, threshold=0.9, style="ptype")
+    assert t == rt(("x", manifest("o1")), ("p", ptype("red", "x")), ("p1", ptype("square", "x")))
+    model = Model.of().with_judge(judge, threshold=0.9)
+    witness = scene.set("p", "e1").set("p1", "e2")  # the scene with proofs of its ptypes
+    assert of_type(witness, t, model)
+    assert not of_type(Record.of(x="o2", p="e1", p1="e2"), t, model)  # o2 is no red square
+    dylan = describe(scene, judge, cs.concepts, categories=cs.category, threshold=0.9)
+    labels = {f.label: "w" for f in dylan.fields if f.label not in ("x", "pred", "pred1")}
+    assert of_type(Record.of(x="o1", pred="red", pred1="square", **labels), dylan, model)
 
 
 def test_what_colour_and_what_shape_are_answered_by_unification(learned) -> None:

@@ -33,7 +33,7 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["IDENTS", "record_types_any", "terms", "types"]
+__all__ = ["IDENTS", "terms", "types"]
 
 # Identifiers (usable as labels, lambda variables, path components): DyLan-variable-like,
 # constant-like, reserved-looking, with digits, underscores and primes.
@@ -104,9 +104,3 @@ def terms() -> st.SearchStrategy[Term]:
 def types() -> st.SearchStrategy[Type]:
     """Every type class, nested, with awkward names."""
     return _TYPES
-
-
-def record_types_any() -> st.SearchStrategy[RecordType]:
-    """Record types whose fields may hold any type (singletons of ``t`` with applications,
-    lambdas, joins...)."""
-    return _record(_TYPES)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.ttr.strategies import record_types, relabelled, subtypes_of, supertypes_of
@@ -12,6 +12,8 @@ from ttr.types import Const, E, Path, PType, RecordType, Singleton
 from ttr.unify import rename_top_labels
 
 R = RecordType.of
+# checks of the strategies and of side properties: fewer examples than the laws
+AUXILIARY = settings(max_examples=40)
 
 
 @st.composite
@@ -35,6 +37,7 @@ def test_anti_unification_result_is_a_supertype_of_both(
     assert is_subtype(b, au.type, relabel=True)
 
 
+@AUXILIARY
 @given(siblings())
 def test_anti_unification_deterministic(pair: tuple[RecordType, RecordType]) -> None:
     a, b = pair

@@ -85,3 +85,10 @@ def test_stdin_and_file_arguments(
     f.write_text("[x : e\n y : e\n", encoding="utf-8")
     code, _, err = run(["ttr", "show", f"@{f}"], capsys)
     assert code == 1 and f"{f}:1:1: unclosed '['" in err
+
+
+def test_registered_in_the_dsttr_command(capsys: pytest.CaptureFixture[str]) -> None:
+    from tutoring.cli import main
+
+    assert main(["ttr", "subtype", "[x==a : e]", "[x : e]"]) == 0
+    assert capsys.readouterr().out == "true\n"

@@ -82,9 +82,9 @@ def test_atomic_judgements_hold_of_witnesses(data: st.DataObject, rt: RecordType
     for j in atomic_types(rt):
         args = tuple(_ground(a, flat, fr) for a in j.args)
         if j.sort == PTYPE:
-            assert m.holds(j.pred, args)  # type: ignore[arg-type]
+            assert m.holds(j.pred, args)
         elif j.sort == BASIC:
-            assert m.witnesses_basic(args[0], j.pred)  # type: ignore[arg-type]
+            assert m.witnesses_basic(args[0], j.pred)
         else:
             assert m.witnesses_basic((j.pred, args), j.sort)
 
@@ -110,7 +110,12 @@ def test_atomic_types_of_the_paper_example() -> None:
         ("head", Singleton(E, Path.of("x"))),
         ("pred", Singleton(CN, Apply("square", (Path.of("x"),)))),
         ("p", PType("red", (Path.of("head"),))),
-        ("r", RecordType.of(("y", Singleton(E, Const("o2"))), ("q", PType("near", (Path.of("x"), Path.of("y")))))),
+        (
+            "r",
+            RecordType.of(
+                ("y", Singleton(E, Const("o2"))), ("q", PType("near", (Path.of("x"), Path.of("y"))))
+            ),
+        ),
     )
     assert atomic_types(dylan) == (
         AtomicJudgement("e", (Path.of("x"),), BASIC),

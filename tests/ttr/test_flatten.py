@@ -23,7 +23,9 @@ def test_flatten_preserves_witnesses(data: st.DataObject, rt: RecordType) -> Non
 
 
 @given(st.data(), nested_record_types(), nested_record_types())
-def test_flatten_preserves_non_witnesses(data: st.DataObject, rt: RecordType, other: RecordType) -> None:
+def test_flatten_preserves_non_witnesses(
+    data: st.DataObject, rt: RecordType, other: RecordType
+) -> None:
     # a witness of some other type: judged the same before and after flattening
     r, m = data.draw(witnesses_of(other))
     assert isinstance(r, Record)
@@ -71,7 +73,16 @@ def test_flatten_rewrites_paths_and_avoids_clashes() -> None:
         ("r_y", E),
         ("r", RecordType.of(("y", E), ("p", PType("near", (Path.of("x"), Path.of("y")))))),
         ("q", PType("red", (Path.of("r.y"),))),
-        ("f", Lambda("R", None, MeetType(Var("R"), RecordType.of(("s", PType("red", (Path.of("r.y"), Path.of("R.y")))))))),
+        (
+            "f",
+            Lambda(
+                "R",
+                None,
+                MeetType(
+                    Var("R"), RecordType.of(("s", PType("red", (Path.of("r.y"), Path.of("R.y")))))
+                ),
+            ),
+        ),
     )
     assert flatten_paths(rt) == {
         ("x",): "x",
@@ -87,7 +98,16 @@ def test_flatten_rewrites_paths_and_avoids_clashes() -> None:
         ("r_y1", E),
         ("r_p", PType("near", (Path.of("x"), Path.of("r_y1")))),
         ("q", PType("red", (Path.of("r_y1"),))),
-        ("f", Lambda("R", None, MeetType(Var("R"), RecordType.of(("s", PType("red", (Path.of("r_y1"), Path.of("R.y")))))))),
+        (
+            "f",
+            Lambda(
+                "R",
+                None,
+                MeetType(
+                    Var("R"), RecordType.of(("s", PType("red", (Path.of("r_y1"), Path.of("R.y")))))
+                ),
+            ),
+        ),
     )
     assert flatten(rt, sep="__").labels[2] == "r__y"
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.ttr.strategies import record_types, related_pairs, subtypes_of
@@ -12,6 +12,8 @@ from ttr.subtype import is_equivalent, is_subtype
 from ttr.types import BOTTOM, TOP, Const, E, JoinType, Path, PType, RecordType, Singleton
 
 R = RecordType.of
+# checks of the strategies and of side properties: fewer examples than the laws
+AUXILIARY = settings(max_examples=40)
 
 
 @st.composite
@@ -57,6 +59,7 @@ def test_absorption(pair: tuple[RecordType, RecordType]) -> None:
     assert is_equivalent(join(a, meet(a, b)), a)
 
 
+@AUXILIARY
 @given(record_types())
 def test_join_bottom_and_top(a: RecordType) -> None:
     assert join(a, BOTTOM) == a and join(BOTTOM, a) == a

@@ -70,7 +70,7 @@ def test_malformed_json_names_the_place(data: object, message: str) -> None:
     assert message in str(info.value)
 
 
-@given(record_types(max_depth=2))
+@given(record_types())
 def test_json_round_trip(t: RecordType) -> None:
     assert from_json(to_json(t)) == t
     assert from_json(dumps(t)) == t

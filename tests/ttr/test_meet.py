@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hypothesis import event, given
+from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
 from tests.ttr.strategies import record_types, related_pairs, subtypes_of, supertypes_of
@@ -21,6 +21,8 @@ from ttr.types import (
 )
 
 R = RecordType.of
+# checks of the strategies and of side properties: fewer examples than the laws
+AUXILIARY = settings(max_examples=40)
 
 
 @st.composite
@@ -73,6 +75,7 @@ def test_meet_idempotent(a: RecordType) -> None:
     assert meet(a, a) == a
 
 
+@AUXILIARY
 @given(record_types())
 def test_meet_bottom_and_top(a: RecordType) -> None:
     assert meet(a, BOTTOM) == BOTTOM and meet(BOTTOM, a) == BOTTOM

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.ttr.strategies import record_types, related_pairs, subtypes_of
@@ -23,6 +23,8 @@ from ttr.types import (
 )
 
 R = RecordType.of
+# checks of the strategies and of side properties: fewer examples than the laws
+AUXILIARY = settings(max_examples=40)
 
 
 @st.composite
@@ -52,6 +54,7 @@ def test_asymmetric_merge_right_side_wins(pair: tuple[RecordType, RecordType]) -
     assert is_subtype(m, t)
 
 
+@AUXILIARY
 @given(record_types(max_depth=2))
 def test_merge_with_empty_is_identity(a: RecordType) -> None:
     assert merge(a, RecordType.EMPTY) == a
@@ -66,6 +69,7 @@ def test_symmetric_merge_is_normalised_meet(pair: tuple[RecordType, RecordType])
     assert is_equivalent(sm, symmetric_merge(t, s))
 
 
+@AUXILIARY
 @given(pairs)
 def test_evaluate_merges_reduces_record_merges(pair: tuple[RecordType, RecordType]) -> None:
     s, t = pair

@@ -109,7 +109,7 @@ class _Builder:
         rec = start
         for f in t.fields:
             inner = frames + ((t, rec),)
-            rec = rec.set(f.label, self.value(f.type, inner, rec[f.label] if f.label in rec else MISSING))
+            rec = rec.set(f.label, self.value(f.type, inner, rec.get(f.label, MISSING)))
         if start is Record.EMPTY and self.draw(st.integers(0, 3)) == 0:
             label = self.draw(st.sampled_from(["extra", "zz"]))  # records may have more fields
             if label not in rec:
@@ -128,7 +128,12 @@ def witnesses_of(draw: st.DrawFn, t: Type) -> tuple[Value, Model]:
     value = b.value(t, ())
     for name in list(b.basic):
         b.basic[name] |= set(draw(st.lists(st.sampled_from(OBJECTS), max_size=2)))
-    noise = draw(st.lists(st.tuples(st.sampled_from(["red", "man", "square"]), st.sampled_from(OBJECTS)), max_size=3))
+    noise = draw(
+        st.lists(
+            st.tuples(st.sampled_from(["red", "man", "square"]), st.sampled_from(OBJECTS)),
+            max_size=3,
+        )
+    )
     facts = b.facts | {(p, (o,)) for p, o in noise}
     return value, Model.of(basic=b.basic, facts=facts)
 
@@ -164,7 +169,9 @@ def test_meet_is_judged_as_both_sides(data: st.DataObject, a: RecordType, b: Rec
 
 
 @given(st.data(), record_types(max_depth=1), record_types(max_depth=1))
-def test_merge_is_judged_as_its_evaluation(data: st.DataObject, a: RecordType, b: RecordType) -> None:
+def test_merge_is_judged_as_its_evaluation(
+    data: st.DataObject, a: RecordType, b: RecordType
+) -> None:
     ab = merge(a, b)
     r, m = data.draw(witnesses_of(ab))
     assert of_type(r, MergeType(a, b), m) == of_type(r, ab, m) is True
@@ -172,7 +179,9 @@ def test_merge_is_judged_as_its_evaluation(data: st.DataObject, a: RecordType, b
 
 # ---------------------------------------------------------------------------- examples
 
-MODEL = Model.of(basic={"e": {"o1", "o2", "john"}}, facts={("red", ("o1",)), ("near", ("o1", "o2"))})
+MODEL = Model.of(
+    basic={"e": {"o1", "o2", "john"}}, facts={("red", ("o1",)), ("near", ("o1", "o2"))}
+)
 RED = RecordType.of(("x", E), ("p", PType("red", (Path.of("x"),))))
 
 
@@ -224,7 +233,9 @@ def test_of_type_consults_judges() -> None:
 
 
 def test_of_type_merges_and_applications() -> None:
-    f = Lambda("R", None, MergeType(Var("R"), RecordType.of(("p", PType("red", (Path.of("R.head"),))))))
+    f = Lambda(
+        "R", None, MergeType(Var("R"), RecordType.of(("p", PType("red", (Path.of("R.head"),)))))
+    )
     from ttr.types import Application
 
     arg = RecordType.of(("x", E), ("head", Singleton(E, Path.of("x"))))

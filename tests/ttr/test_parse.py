@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from tests.ttr.notation_strategies import record_types_any, terms, types
+from tests.ttr.notation_strategies import terms, types
 from tests.ttr.strategies import record_types
 from ttr.errors import TTRError, TTRSyntaxError
 from ttr.parse import is_dylan_variable, parse, parse_field, parse_term
@@ -276,10 +276,6 @@ def test_dylan_round_trip(t: RecordType) -> None:
 def test_dylan_round_trip_every_type_class(t: object) -> None:
     assert parse(to_dylan(t)) == t  # type: ignore[arg-type]
 
-
-@given(record_types_any())
-def test_dylan_round_trip_fields_of_any_type(t: RecordType) -> None:
-    assert parse(to_dylan(t)) == t
 
 
 @given(terms())

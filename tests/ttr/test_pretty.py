@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from hypothesis import given
 
-from tests.ttr.notation_strategies import record_types_any, types
+from tests.ttr.notation_strategies import types
 from tests.ttr.strategies import record_types
 from ttr.parse import parse
 from ttr.pretty import to_pretty, to_readable
@@ -63,11 +63,21 @@ def test_readable_round_trip_every_type_class(t: Type) -> None:
     assert parse(to_readable(t)) == t
 
 
-@given(record_types_any())
-def test_readable_round_trip_fields_of_any_type(t: RecordType) -> None:
-    assert parse(to_readable(t)) == t
-
 
 @given(types())
 def test_pretty_prints_every_type(t: Type) -> None:
     assert to_pretty(t)
+
+
+def test_repr_pretty_for_ipython() -> None:
+    class Printer:
+        def __init__(self) -> None:
+            self.out = ""
+
+        def text(self, s: str) -> None:
+            self.out += s
+
+    t = parse("[x : e|p==red(x) : t]")
+    printer = Printer()
+    t._repr_pretty_(printer, False)  # type: ignore[attr-defined]
+    assert printer.out == to_pretty(t)

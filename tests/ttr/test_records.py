@@ -15,7 +15,9 @@ labels = st.sampled_from(["x", "y", "head", "p", "r"])
 leaf = st.sampled_from(["o1", "o2", "john", "e1"])
 records = st.recursive(
     st.dictionaries(labels, leaf, max_size=4).map(Record.from_mapping),
-    lambda inner: st.dictionaries(labels, st.one_of(leaf, inner), max_size=4).map(Record.from_mapping),
+    lambda inner: st.dictionaries(labels, st.one_of(leaf, inner), max_size=4).map(
+        Record.from_mapping
+    ),
     max_leaves=8,
 )
 

@@ -20,8 +20,8 @@ from ttr.relabel import (
     top_labels,
 )
 from ttr.types import (
-    E,
     Const,
+    E,
     Field,
     Lambda,
     MeetType,
@@ -112,7 +112,9 @@ def test_relabel_follows_long_paths_and_leaves_lambda_variables() -> None:
     assert out == Lambda(
         "R", None, MergeType(Var("R"), RecordType.of(("p1", PType("red", (Path.of("R.head"),)))))
     )
-    typed = Lambda("R", RecordType.of(("x", E)), RecordType.of(("q", PType("red", (Path.of("R.x"),)))))
+    typed = Lambda(
+        "R", RecordType.of(("x", E)), RecordType.of(("q", PType("red", (Path.of("R.x"),))))
+    )
     assert relabel(typed, {"x": "y"}) == Lambda(
         "R", RecordType.of(("y", E)), RecordType.of(("q", PType("red", (Path.of("R.y"),))))
     )
@@ -207,15 +209,25 @@ def test_alpha_equivalent_matches_brute_force(data: st.DataObject, a: RecordType
 def test_alpha_equivalent_distinguishes_structure() -> None:
     # same colours locally, different wiring: red and blue on one object vs on two
     one = RecordType.of(
-        ("x", E), ("y", E), ("p", PType("red", (Path.of("x"),))), ("q", PType("blue", (Path.of("x"),)))
+        ("x", E),
+        ("y", E),
+        ("p", PType("red", (Path.of("x"),))),
+        ("q", PType("blue", (Path.of("x"),))),
     )
     two = RecordType.of(
-        ("x", E), ("y", E), ("p", PType("red", (Path.of("x"),))), ("q", PType("blue", (Path.of("y"),)))
+        ("x", E),
+        ("y", E),
+        ("p", PType("red", (Path.of("x"),))),
+        ("q", PType("blue", (Path.of("y"),))),
     )
     assert not alpha_equivalent(one, two)
     ring = [(f"x{i}", E) for i in range(6)]
     hexagon = RecordType.of(
-        *ring, *[(f"p{i}", PType("near", (Path.of(f"x{i}"), Path.of(f"x{(i + 1) % 6}")))) for i in range(6)]
+        *ring,
+        *[
+            (f"p{i}", PType("near", (Path.of(f"x{i}"), Path.of(f"x{(i + 1) % 6}"))))
+            for i in range(6)
+        ],
     )
     triangles = RecordType.of(
         *ring,
@@ -225,7 +237,9 @@ def test_alpha_equivalent_distinguishes_structure() -> None:
         ],
     )
     assert not alpha_equivalent(hexagon, triangles)
-    assert alpha_equivalent(hexagon, relabel(hexagon, {f"x{i}": f"y{(i + 2) % 6}" for i in range(6)}))
+    assert alpha_equivalent(
+        hexagon, relabel(hexagon, {f"x{i}": f"y{(i + 2) % 6}" for i in range(6)})
+    )
 
 
 def _graph(edges: list[tuple[int, int]]) -> RecordType:
@@ -250,21 +264,32 @@ def test_alpha_equivalent_beyond_colour_refinement() -> None:
 
 
 def test_alpha_equivalent_lambdas_and_fixed_labels() -> None:
-    f = Lambda("R", None, MergeType(Var("R"), RecordType.of(("p", PType("red", (Path.of("R.head"),))))))
-    g = Lambda("S", None, MergeType(Var("S"), RecordType.of(("q", PType("red", (Path.of("S.head"),))))))
+    f = Lambda(
+        "R", None, MergeType(Var("R"), RecordType.of(("p", PType("red", (Path.of("R.head"),)))))
+    )
+    g = Lambda(
+        "S", None, MergeType(Var("S"), RecordType.of(("q", PType("red", (Path.of("S.head"),)))))
+    )
     assert alpha_equivalent(f, g)
-    h = Lambda("S", None, MergeType(Var("S"), RecordType.of(("q", PType("red", (Path.of("S.x"),))))))
+    h = Lambda(
+        "S", None, MergeType(Var("S"), RecordType.of(("q", PType("red", (Path.of("S.x"),)))))
+    )
     assert not alpha_equivalent(f, h)
     a = RecordType.of(("head", E))
     assert not alpha_equivalent(a, RecordType.of(("x", E)))
     assert alpha_equivalent(a, RecordType.of(("x", E)), fixed=frozenset())
-    assert alpha_equivalent(MeetType(a, RecordType.of(("y", E))), MeetType(a, RecordType.of(("z", E))))
+    assert alpha_equivalent(
+        MeetType(a, RecordType.of(("y", E))), MeetType(a, RecordType.of(("z", E)))
+    )
 
 
 # ------------------------------------------------------------------------ fresh labels
 
 
-@given(st.sets(st.sampled_from([f"{p}{i}" for p in "xep" for i in range(6)])), st.lists(st.sampled_from("xepr"), max_size=12))
+@given(
+    st.sets(st.sampled_from([f"{p}{i}" for p in "xep" for i in range(6)])),
+    st.lists(st.sampled_from("xepr"), max_size=12),
+)
 def test_fresh_labels_are_fresh_and_distinct(used: set[str], prefixes: list[str]) -> None:
     pool = FreshLabels.avoiding(used)
     out = []
@@ -295,12 +320,19 @@ def test_relabel_apart_is_alpha_equivalent(a: RecordType, b: RecordType) -> None
 def test_relabel_apart_is_apart(a: RecordType, b: RecordType) -> None:
     out = relabel_apart(a, b)
     assert top_labels(out) & names(b) <= {"head"}
+    assert relabel_apart(a, names(b)) == out  # precomputed names give the same renaming
 
 
 def test_relabel_apart_of_a_word_into_context() -> None:
     ctx = RecordType.of(("x", Singleton(E, Const("o1"))), ("head", Singleton(E, Path.of("x"))))
-    word = Lambda("R", None, MergeType(Var("R"), RecordType.of(("x", E), ("p", PType("red", (Path.of("x"),))))))
+    word = Lambda(
+        "R",
+        None,
+        MergeType(Var("R"), RecordType.of(("x", E), ("p", PType("red", (Path.of("x"),))))),
+    )
     out = relabel_apart(word, ctx)
     assert out == Lambda(
-        "R", None, MergeType(Var("R"), RecordType.of(("x1", E), ("p", PType("red", (Path.of("x1"),)))))
+        "R",
+        None,
+        MergeType(Var("R"), RecordType.of(("x1", E), ("p", PType("red", (Path.of("x1"),))))),
     )

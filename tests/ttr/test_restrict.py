@@ -58,7 +58,9 @@ def test_remove_drop_leaves_no_dangling_paths(case: tuple[RecordType, set[str]])
 
 
 @given(st.data(), types_and_labels())
-def test_remove_inline_keeps_witnesses(data: st.DataObject, case: tuple[RecordType, set[str]]) -> None:
+def test_remove_inline_keeps_witnesses(
+    data: st.DataObject, case: tuple[RecordType, set[str]]
+) -> None:
     rt, labels = case
     r, m = data.draw(witnesses_of(rt))
     out = remove(rt, labels, on_dependents="inline")

@@ -43,7 +43,11 @@ def arguments(draw: st.DrawFn) -> RecordType:
     """DyLan-like arguments: an object, a head equal to it, and more fields."""
     rest = draw(record_types(max_fields=3, max_depth=1))
     rest = RecordType(tuple(f for f in rest.fields if f.label not in ("x1", "head")))
-    obj = Singleton(E, draw(st.sampled_from([Const("o1"), Const("john")]))) if draw(st.booleans()) else E
+    obj = (
+        Singleton(E, draw(st.sampled_from([Const("o1"), Const("john")])))
+        if draw(st.booleans())
+        else E
+    )
     return RecordType((Field("x1", obj), Field("head", Singleton(E, Path.of("x1")))) + rest.fields)
 
 
@@ -53,7 +57,9 @@ def word_semantics(draw: st.DrawFn, var: str = "R") -> Lambda:
     added = draw(record_types(max_fields=3, max_depth=1))
     reads = [
         Field(f"p{i}", PType(pred, (Path((var, "head")),)))
-        for i, pred in enumerate(draw(st.lists(st.sampled_from(["red", "square", "man"]), max_size=2)))
+        for i, pred in enumerate(
+            draw(st.lists(st.sampled_from(["red", "square", "man"]), max_size=2))
+        )
     ]
     extra = RecordType(tuple(f for f in added.fields if f.label not in {g.label for g in reads}))
     body: Type = MergeType(Var(var), RecordType(extra.fields + tuple(reads)))
@@ -215,13 +221,19 @@ def test_beta_reduce_stuck_and_typed() -> None:
     f = Lambda("R", None, RecordType.of(("p", PType("red", (Path.of("R.head"),)))))
     stuck = Application(f, MergeType(Var("Q"), RecordType.EMPTY))
     assert beta_reduce(stuck) == stuck
-    assert beta_reduce(Application(Var("F"), RecordType.EMPTY)) == Application(Var("F"), RecordType.EMPTY)
+    assert beta_reduce(Application(Var("F"), RecordType.EMPTY)) == Application(
+        Var("F"), RecordType.EMPTY
+    )
     typed = Lambda("R", RecordType.of(("head", E)), Var("R"))
     with pytest.raises(TTRError, match="domain"):
         beta_reduce(Application(typed, RecordType.of(("x", E))))
     arg = RecordType.of(("head", Singleton(E, Const("o1"))))
     assert beta_reduce(Application(typed, arg)) == arg
-    shape = Lambda("R", None, RecordType.of(("pred", Singleton(BasicType("cn"), Apply("square", (Path.of("R.head"),))))))
+    shape = Lambda(
+        "R",
+        None,
+        RecordType.of(("pred", Singleton(BasicType("cn"), Apply("square", (Path.of("R.head"),))))),
+    )
     assert normalise(Application(shape, arg)) == RecordType.of(
         ("pred", Singleton(BasicType("cn"), Apply("square", (Const("o1"),))))
     )

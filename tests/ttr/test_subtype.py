@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 
 import pytest
-from hypothesis import event, given
+from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
 from tests.ttr.strategies import (
@@ -44,6 +44,8 @@ from ttr.types import (
 )
 
 R = RecordType.of
+# checks of the strategies and of side properties: fewer examples than the laws
+AUXILIARY = settings(max_examples=40)
 
 
 def man(*args: str) -> PType:
@@ -73,6 +75,7 @@ def test_transitivity(data: st.DataObject) -> None:
     assert is_subtype(a, c)
 
 
+@AUXILIARY
 @given(related_pairs())
 def test_transitivity_random_middle(pair: tuple[RecordType, RecordType]) -> None:
     a, b = pair
@@ -94,12 +97,14 @@ def test_antisymmetry(data: st.DataObject) -> None:
         assert normalise(a) != normalise(b)
 
 
+@AUXILIARY
 @given(record_types())
 def test_antisymmetry_equivalents_are_mutual_subtypes(a: RecordType) -> None:
     # the equivalence strategy really produces mutual subtypes (so the law above is exercised)
     assert is_equivalent(a, normalise(a))
 
 
+@AUXILIARY
 @given(record_types(max_depth=2))
 def test_bottom_and_top(a: RecordType) -> None:
     assert is_subtype(BOTTOM, a)
@@ -108,6 +113,7 @@ def test_bottom_and_top(a: RecordType) -> None:
     assert not is_subtype(TOP, a)
 
 
+@AUXILIARY
 @given(st.data())
 def test_subtypes_of_are_subtypes(data: st.DataObject) -> None:
     a = data.draw(record_types(max_depth=2))
@@ -132,6 +138,7 @@ def test_subtyping_modulo_relabelling_invariant_under_relabelling(data: st.DataO
         assert is_subtype(a, rename_top_labels(b2, sigma))
 
 
+@AUXILIARY
 @given(st.data())
 def test_relabelled_supertype_is_found(data: st.DataObject) -> None:
     a = data.draw(record_types())
@@ -139,6 +146,7 @@ def test_relabelled_supertype_is_found(data: st.DataObject) -> None:
     assert is_subtype(a, b, relabel=True)
 
 
+@AUXILIARY
 @given(st.data())
 def test_independent_of_field_order(data: st.DataObject) -> None:
     a, b = data.draw(related_pairs())

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.ttr.strategies import record_types, relabelled, subtypes_of, supertypes_of
@@ -11,6 +11,8 @@ from ttr.types import BasicType, Const, E, Path, PType, RecordType, Singleton
 from ttr.unify import rename_top_labels, unify
 
 R = RecordType.of
+# checks of the strategies and of side properties: fewer examples than the laws
+AUXILIARY = settings(max_examples=40)
 COLOUR, SHAPE = BasicType("colour"), BasicType("shape")
 
 
@@ -22,10 +24,11 @@ def test_unify_specific_is_below_general(data: st.DataObject) -> None:
     assert u is not None and u.general_first
     assert is_subtype(scene, rename_top_labels(question, u.relabelling))
     assert is_subtype(scene, u.answer, relabel=True)
-    assert is_subtype(u.answer, question)
+    assert is_subtype(u.answer, question, relabel=True)
     assert u.type == scene
 
 
+@AUXILIARY
 @given(record_types())
 def test_unify_with_itself_is_identity(a: RecordType) -> None:
     u = unify(a, a)
@@ -33,6 +36,7 @@ def test_unify_with_itself_is_identity(a: RecordType) -> None:
     assert dict(u.relabelling) == {label: label for label in a.labels}
 
 
+@AUXILIARY
 @given(st.data())
 def test_unify_swaps_roles(data: st.DataObject) -> None:
     general = data.draw(record_types())
