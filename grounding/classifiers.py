@@ -151,7 +151,11 @@ class ClassifierSet:
         return (0, 0) if c is None else (c.positives, c.negatives)
 
     def learn(self, concept: str, x: np.ndarray, positive: Iterable[bool]) -> None:
-        """One incremental update of ``concept`` with feature rows ``x`` and their labels."""
+        """One incremental update of ``concept`` with feature rows ``x`` and their labels.
+
+        Law (``test_one_batch_update_equals_row_by_row_updates``): rows are learned in
+        order, so one call with n rows equals n calls with one row each.
+        """
         if not concept:
             raise GroundingError("a concept needs a non-empty name")
         X = np.atleast_2d(np.asarray(x, dtype=np.float64))

@@ -76,7 +76,8 @@ def train_supervised(
     (each word is in its group's category, so the other words of the group are its
     negatives), but with one ``partial_fit`` call per concept instead of one per image and
     concept: the concepts' classifiers are independent and each sees its rows in the same
-    order with the same weights, so the result is identical, only faster.
+    order with the same weights, so the result is identical, only faster (law
+    ``test_supervised_training_equals_one_update_per_image``).
     """
     words = _words(labels, groups)
     for g, ws in words.items():

@@ -34,6 +34,7 @@ import attrs
 import cv2
 import numpy as np
 from joblib import Parallel, delayed
+from threadpoolctl import threadpool_limits
 
 from grounding.colour import COLOUR_DIM, hsv_histogram
 from grounding.dataset import default_cache_dir, read_image
@@ -199,12 +200,13 @@ class FeatureExtractor:
             return self._dictionary
         t0 = time.perf_counter()
         chunks = _chunks(list(range(s.dictionary_images)), self._workers())
-        if len(chunks) > 1 and self._workers() > 1:
-            results = Parallel(n_jobs=self._workers(), backend=self.backend)(
-                delayed(_render_and_describe)(c, s) for c in chunks
-            )
-        else:
-            results = [_render_and_describe(c, s) for c in chunks]
+        with threadpool_limits(1):
+            if len(chunks) > 1 and self._workers() > 1:
+                results = Parallel(n_jobs=self._workers(), backend=self.backend)(
+                    delayed(_render_and_describe)(c, s) for c in chunks
+                )
+            else:
+                results = [_render_and_describe(c, s) for c in chunks]
         desc = np.concatenate([d for r in results for d in r if len(d)], axis=0)
         rng = np.random.default_rng(s.dictionary_seed)
         if len(desc) > s.max_dictionary_descriptors:
@@ -254,12 +256,15 @@ class FeatureExtractor:
                 uniq.setdefault(keys[i], i)
             first = list(uniq.values())
             chunks = _chunks([str(paths[i]) for i in first], self._workers() * 2)
-            if len(chunks) > 1 and self._workers() > 1:
-                results = Parallel(n_jobs=self._workers(), backend=self.backend)(
-                    delayed(_raw_from_paths)(c, s, centres) for c in chunks
-                )
-            else:
-                results = [_raw_from_paths(c, s, centres) for c in chunks]
+            # One BLAS thread per worker: the word assignment is many small products, and
+            # BLAS threads competing with the workers made extraction 2.5x slower.
+            with threadpool_limits(1):
+                if len(chunks) > 1 and self._workers() > 1:
+                    results = Parallel(n_jobs=self._workers(), backend=self.backend)(
+                        delayed(_raw_from_paths)(c, s, centres) for c in chunks
+                    )
+                else:
+                    results = [_raw_from_paths(c, s, centres) for c in chunks]
             by_path = {p: v for c, r in zip(chunks, results, strict=True) for p, v in zip(c, r, strict=True)}
             folder.mkdir(parents=True, exist_ok=True)
             for i in first:
@@ -278,4 +283,7 @@ class FeatureExtractor:
 
     def image_features(self, img: np.ndarray) -> np.ndarray:
         """The normalised vector of one in-memory BGR image (not cached)."""
-        return normalise(raw_features(img, self.settings, self.dictionary()), self.settings.normalisation)[0]
+        d = self.dictionary()
+        with threadpool_limits(1):
+            raw = raw_features(img, self.settings, d)
+        return normalise(raw, self.settings.normalisation)[0]

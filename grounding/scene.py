@@ -139,9 +139,10 @@ def describe(
     manifest ``e`` field per object and, for each of ``concepts`` that ``judge`` judges at
     or above ``threshold`` of it, its atomic type (and its category, if known).
 
-    Law: each atomic type in the result was judged at or above ``threshold``, and each
-    concept so judged appears (maximality); objects the judge has no opinion about get
-    their manifest field only.
+    Law (``test_scene_type_holds_exactly_the_atomic_types_above_threshold``): the atomic
+    judgements of the result are exactly the concepts judged at or above ``threshold``
+    (sound and maximal), so lowering the threshold gives a subtype; objects the judge has
+    no opinion about get their manifest field only.
     """
     cat_of: Callable[[str], str | None]
     if categories is None:

@@ -228,11 +228,10 @@ def _prune(
         if not bad:
             cand = RecordType(tuple(fields))
             sigma = {label: pairs[label] for label in kept}
-            rb = rename_top_labels(cand, sigma)
             failing = [
                 f.label
                 for f in fields
-                if not _field_ok(a, cand, f.label) or not _field_ok(b, rb, sigma[f.label])
+                if not _field_ok(a, cand, f.label) or not _field_ok(b, cand, f.label, sigma)
             ]
             if not failing:
                 return AntiUnification(cand, sigma)
@@ -240,11 +239,16 @@ def _prune(
         fields = [f for f in fields if f.label not in bad]
 
 
-def _field_ok(side: RecordType, cand: RecordType, label: str) -> bool:
-    """Is field ``label`` of ``cand`` met by ``side`` (labels as they are)?"""
+def _field_ok(
+    side: RecordType, cand: RecordType, label: str, sigma: Mapping[str, str] | None = None
+) -> bool:
+    """Is field ``label`` of ``cand`` met by ``side``, reading ``cand``'s top-level labels
+    through ``sigma`` (no renaming, so no nested label can capture a path)?"""
     ch = _Checker(side, cand)
     ch.left.records[()] = side
     ch.right.records[()] = cand
     ch.r2l[()] = ()
-    t1 = side.index.get(label)
-    return t1 is not None and ch.field((), label, t1, (), label, cand.index[label])
+    ch.sigma = sigma
+    target = label if sigma is None else sigma[label]
+    t1 = side.index.get(target)
+    return t1 is not None and ch.field((), target, t1, (), label, cand.index[label])

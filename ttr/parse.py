@@ -17,8 +17,11 @@ True
 - fields are separated by ``|``; ``[]`` is the empty record type;
 - ``R^body`` is a lambda abstract over record types (``R:dom^body`` with a domain),
   ``A ++ B`` DyLan's asymmetric merge, ``A || B`` a join (DyLan's disjunction),
-  ``A && B`` a meet, ``F @ A`` an unevaluated application, ``A -> B`` a function type, ``list(T)`` a list type, ``T_{a}`` a
-  singleton type outside a field, ``Top`` and ``Bot`` the top and bottom types;
+  ``A && B`` a meet, ``F @ A`` an unevaluated application, ``A -> B`` a function type,
+  ``list(T)`` a list type, ``T_{a}`` a singleton type outside a field, ``Top`` and
+  ``Bot`` the top and bottom types (reserved: ``Top``, ``Bot`` and ``list(``);
+- a field ``l : t_{f(x)}`` (a singleton of ``t`` holding an application) is kept apart
+  from the ptype field ``l==f(x) : t``;
 - DyLan's epsilon terms ``(iota, r.head, r)`` are tuples: an :class:`Apply` with the empty
   functor, ``Apply("", (Const("iota"), Path.of("r.head"), Path.of("r")))``.
 
@@ -132,11 +135,11 @@ def is_dylan_variable(name: str) -> bool:
     return _DYLAN_VARIABLE.fullmatch(name) is not None
 
 
-# ------------------------------------------------------------------------- post-lexer
+# ------------------------------------------------------------------------------ lexer
 
 
 class _Scope(threading.local):
-    """Names the post-lexer found in the text being parsed (per thread)."""
+    """Names the lexer found in the text being parsed (per thread)."""
 
     labels: frozenset[str] = frozenset()
     binders: frozenset[str] = frozenset()

@@ -657,20 +657,43 @@ def _compile(t: Type, offset: int, fixed: frozenset[str]) -> _Compiled:
     return c
 
 
-def _shape(ir: object, colour: Mapping[int, int]) -> object:
-    """``ir`` with binder ids replaced by their colours; record types as sorted colour lists."""
-    if not isinstance(ir, tuple) or not ir:
-        return ir
-    tag = ir[0]
-    if tag == "b":
-        return ("b", colour[ir[1]])
-    if tag == "R":
-        return ("R", tuple(sorted(colour[b] for b in ir[1])))
-    return tuple(_shape(x, colour) for x in ir)
+_Template: TypeAlias = tuple[int, tuple[int, ...], tuple[tuple[int, ...], ...]]
+
+
+def _template(ir: object, skeletons: dict[object, int]) -> _Template:
+    """``ir`` split into a binder-free skeleton (interned), the binders it reads in order,
+    and the binder lists of its record types: a shape is then cheap to recompute."""
+    refs: list[int] = []
+    recs: list[tuple[int, ...]] = []
+
+    def walk(x: object) -> object:
+        if not isinstance(x, tuple) or not x:
+            return x
+        tag = x[0]
+        if tag == "b":
+            refs.append(x[1])
+            return ("b",)
+        if tag == "R":
+            recs.append(x[1])
+            return ("R", len(x[1]))
+        return tuple(walk(y) for y in x)
+
+    skeleton = walk(ir)
+    return skeletons.setdefault(skeleton, len(skeletons)), tuple(refs), tuple(recs)
+
+
+def _shape(tpl: _Template, colour: Mapping[int, int]) -> object:
+    """A template with binders replaced by their colours, record types as sorted colours."""
+    skeleton, refs, recs = tpl
+    return (
+        skeleton,
+        tuple([colour[r] for r in refs]),
+        tuple([tuple(sorted([colour[c] for c in ids])) for ids in recs]),
+    )
 
 
 def _refine(
-    comp: Mapping[int, _IR],
+    tpl: Mapping[int, _Template],
     parent: Mapping[int, int | None],
     readers: Mapping[int, list[int]],
     binders: list[int],
@@ -686,9 +709,9 @@ def _refine(
             p = parent[u]
             sig = (
                 colour[u],
-                _shape(comp[u], colour),
+                _shape(tpl[u], colour),
                 None if p is None else colour[p],
-                tuple(sorted(colour[r] for r in readers[u])),
+                tuple(sorted([colour[r] for r in readers[u]])),
             )
             new[u] = table.setdefault(sig, len(table))
         colour.update(new)
@@ -696,36 +719,6 @@ def _refine(
         if new_count == count:
             return colour
         count = new_count
-
-
-def _canon_full(ir: object, c: _Compiled, rename: Mapping[int, int] | None) -> object:
-    """A comparable form of ``ir``: binders renamed, record types as frozensets of fields."""
-    if not isinstance(ir, tuple) or not ir:
-        return ir
-    tag = ir[0]
-    if tag == "b":
-        b = ir[1]
-        return ("b", b if rename is None else rename[b])
-    if tag == "R":
-        out = set()
-        for b in ir[1]:
-            out.add((b if rename is None else rename[b], _canon_full(c.field_ir[b], c, rename)))
-        return ("R", frozenset(out))
-    return tuple(_canon_full(x, c, rename) for x in ir)
-
-
-def _local(ir: object, rename: Mapping[int, int] | None) -> object:
-    """``ir`` with binders renamed and record types as frozensets of binders (shallow)."""
-    if not isinstance(ir, tuple) or not ir:
-        return ir
-    tag = ir[0]
-    if tag == "b":
-        b = ir[1]
-        return ("b", b if rename is None else rename[b])
-    if tag == "R":
-        bs: tuple[int, ...] = ir[1]
-        return ("R", frozenset(bs if rename is None else (rename[b] for b in bs)))
-    return tuple(_local(x, rename) for x in ir)
 
 
 def _components(c: _Compiled) -> list[list[int]]:
@@ -756,15 +749,26 @@ class _Matcher:
         self.comp = {**ca.field_ir, **cb.field_ir}
         self.parent = {**ca.parent, **cb.parent}
         self.readers = {**ca.readers, **cb.readers}
+        self.skeletons: dict[object, int] = {}
+        self.tpl = {u: _template(ir, self.skeletons) for u, ir in self.comp.items()}
 
     def refine(self, binders: list[int], colour: dict[int, int]) -> dict[int, int]:
-        return _refine(self.comp, self.parent, self.readers, binders, colour, self.table)
+        return _refine(self.tpl, self.parent, self.readers, binders, colour, self.table)
+
+    def root_shapes_agree(self, colour: Mapping[int, int]) -> bool:
+        ta = _template(self.ca.root, self.skeletons)
+        tb = _template(self.cb.root, self.skeletons)
+        return _shape(ta, colour) == _shape(tb, colour)
 
     def match(
         self, us: list[int], vs: list[int], colour: dict[int, int], level: int = 0
     ) -> dict[int, int] | None:
-        """A colour-respecting isomorphism from component ``us`` onto ``vs``, or None."""
-        colour = self.refine(us + vs, colour)
+        """A colour-respecting isomorphism from component ``us`` onto ``vs``, or None.
+
+        ``colour`` is stable on entry at level 0 (refined globally); deeper levels refine
+        after individualising a pair."""
+        if level:
+            colour = self.refine(us + vs, colour)
         cells: dict[int, tuple[list[int], list[int]]] = {}
         for u in us:
             cells.setdefault(colour[u], ([], []))[0].append(u)
@@ -790,14 +794,33 @@ class _Matcher:
         return None
 
     def verify(self, us: list[int], rename: Mapping[int, int]) -> bool:
+        """Is ``rename`` an exact isomorphism on the fields of ``us`` (shallowly: each
+        binder's field type, with binders renamed, is its image's; parents correspond)?"""
         for u in us:
             v = rename[u]
             pu, pv = self.parent[u], self.parent[v]
             if (pu is None) != (pv is None) or (pu is not None and rename.get(pu) != pv):
                 return False
-            if _local(self.comp[u], rename) != _local(self.comp[v], None):
+            if not _same(self.tpl[u], self.tpl[v], rename):
                 return False
         return True
+
+    def verify_root(self, rename: Mapping[int, int]) -> bool:
+        ta = _template(self.ca.root, self.skeletons)
+        tb = _template(self.cb.root, self.skeletons)
+        return _same(ta, tb, rename)
+
+
+def _same(ta: _Template, tb: _Template, rename: Mapping[int, int]) -> bool:
+    """Do two templates agree once ``ta``'s binders are renamed (record types as sets)?"""
+    if ta[0] != tb[0] or len(ta[2]) != len(tb[2]):
+        return False
+    if tuple([rename.get(r, -1) for r in ta[1]]) != tb[1]:
+        return False
+    return all(
+        frozenset([rename.get(c, -1) for c in x]) == frozenset(y)
+        for x, y in zip(ta[2], tb[2], strict=True)
+    )
 
 
 def alpha_equivalent(a: Type, b: Type, fixed: frozenset[str] = DEFAULT_FIXED) -> bool:
@@ -850,7 +873,7 @@ def alpha_equivalent(a: Type, b: Type, fixed: frozenset[str] = DEFAULT_FIXED) ->
     colour = m.refine(list(ca.label) + list(cb.label), colour)
     if _histogram(ca, colour) != _histogram(cb, colour):
         return False
-    if _shape(ca.root, colour) != _shape(cb.root, colour):
+    if not m.root_shapes_agree(colour):
         return False
     groups: dict[tuple[int, ...], list[list[int]]] = {}
     for comp in _components(cb):
@@ -866,7 +889,7 @@ def alpha_equivalent(a: Type, b: Type, fixed: frozenset[str] = DEFAULT_FIXED) ->
                 break
         else:
             return False
-    return _canon_full(ca.root, ca, rename) == _canon_full(cb.root, cb, None)
+    return m.verify_root(rename)
 
 
 def _histogram(c: _Compiled, colour: Mapping[int, int]) -> dict[int, int]:

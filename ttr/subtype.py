@@ -755,21 +755,7 @@ class _Search:
             groups.setdefault(c, set()).add(f.label)
         self.cls: dict[CTerm, frozenset[str]] = {c: frozenset(g) for c, g in groups.items()}
         self.rlabels = right.labels
-        self.deps: dict[str, frozenset[str]] = {}
-        rl = frozenset(self.rlabels)
-        for f in right.fields:
-            t2 = f.type
-            if type(t2) is BasicType:
-                self.deps[f.label] = frozenset()
-                continue
-            heads: set[str] = set()
-            _heads(t2, frozenset(), heads)
-            self.deps[f.label] = frozenset(h for h in heads if h in rl)
-        # fields that read label x (to requeue when x's domain changes)
-        self.readers: dict[str, list[str]] = {x: [] for x in self.rlabels}
-        for label, ds in self.deps.items():
-            for x in ds:
-                self.readers[x].append(label)
+        self.deps: dict[str, frozenset[str]] = {}  # filled lazily (see _deps_of)
         self.lindex, self.rindex = left.index, right.index
         self.lorder = {f.label: i for i, f in enumerate(left.fields)}
         self.largs: dict[str, tuple[CTerm, ...]] = {}
@@ -777,6 +763,20 @@ class _Search:
         self.holders: list[tuple[int, ...]] = []
 
     # --------------------------------------------------------------- field constraints
+
+    def _deps_of(self, label: str) -> frozenset[str]:
+        """The right top-level labels that right field ``label`` reads."""
+        ds = self.deps.get(label)
+        if ds is None:
+            t2 = self.rindex[label]
+            if type(t2) is BasicType:
+                ds = frozenset()
+            else:
+                heads: set[str] = set()
+                _heads(t2, frozenset(), heads)
+                ds = frozenset(h for h in heads if h in self.rindex)
+            self.deps[label] = ds
+        return ds
 
     def _implications(self, f2: str, l1: str) -> dict[str, CTerm] | None:
         """Bindings ``x -> canonical left term`` that mapping ``f2`` to ``l1`` forces, or
@@ -858,7 +858,7 @@ class _Search:
 
     def _verify(self, sigma: Mapping[str, str], f2: str) -> bool:
         """The plain check of right field ``f2`` under the (partial) relabelling."""
-        ds = self.deps[f2]
+        ds = self._deps_of(f2)
         key = (f2,) + tuple(sorted((x, sigma[x]) for x in ds | {f2}))
         hit = self.verified.get(key)
         if hit is not None:
@@ -927,7 +927,7 @@ class _Search:
                     self.always.append(())
                     continue
                 cands = list(left.labels) if sig == _WILD else by_sig.get(sig, []) + wild
-            deps = self.deps[f.label]
+            deps = self._deps_of(f.label)
             closed = not deps or deps == {f.label}
             imps: dict[int, tuple[tuple[int, int], ...]] = {}
             exact = 0
@@ -956,6 +956,11 @@ class _Search:
                 xs = {x for x, _ in pairs}
                 common = xs if common is None else common & xs
             self.always.append(tuple(sorted(common or ())))
+        # fields that read label x (to requeue when x's domain changes)
+        self.readers: dict[str, list[str]] = {x: [] for x in self.rlabels}
+        for label in self.rlabels:
+            for x in self._deps_of(label):
+                self.readers[x].append(label)
         self.rdeps = [tuple(sorted(rpos[x] for x in self.deps[label])) for label in self.rlabels]
         self.rreaders = [
             tuple(sorted(rpos[g] for g in self.readers[label])) for label in self.rlabels

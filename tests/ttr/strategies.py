@@ -256,6 +256,11 @@ def _nested_fields(t: Type) -> list[Field]:
     return out
 
 
+def nested_labels(t: RecordType) -> set[str]:
+    """Every label of a record type nested (at any depth) inside ``t``'s fields."""
+    return {g.label for f in t for g in _nested_fields(f.type)}
+
+
 @st.composite
 def relabellings(draw: st.DrawFn, t: RecordType) -> tuple[RecordType, dict[str, str]]:
     """``(t relabelled, mapping)``: a one-to-one renaming of ``t``'s top-level labels."""

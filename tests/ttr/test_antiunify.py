@@ -5,7 +5,13 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import record_types, relabelled, subtypes_of, supertypes_of
+from tests.ttr.strategies import (
+    nested_labels,
+    record_types,
+    relabelled,
+    subtypes_of,
+    supertypes_of,
+)
 from ttr.antiunify import anti_unify, most_specific_common_supertype
 from ttr.subtype import is_equivalent, is_subtype
 from ttr.types import Const, E, Path, PType, RecordType, Singleton
@@ -33,7 +39,8 @@ def test_anti_unification_result_is_a_supertype_of_both(
     a, b = pair
     au = anti_unify(a, b)
     assert is_subtype(a, au.type)
-    assert is_subtype(b, rename_top_labels(au.type, au.right_labels))
+    if not set(au.right_labels.values()) & nested_labels(au.type):  # no capture by renaming
+        assert is_subtype(b, rename_top_labels(au.type, au.right_labels))
     assert is_subtype(b, au.type, relabel=True)
 
 

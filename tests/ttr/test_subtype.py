@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 from tests.ttr.strategies import (
     equivalents_of,
+    nested_labels,
     record_types,
     relabelled,
     relabellings,
@@ -132,9 +133,10 @@ def test_subtyping_modulo_relabelling_invariant_under_relabelling(data: st.DataO
     assert r1 == r2
     if plain:
         assert r1
-    # a found relabelling is a witness: renaming right by it gives a plain subtype
+    # a found relabelling is a witness: renaming right by it gives a plain subtype (when
+    # the renaming does not make a nested label capture a path: that is inexpressible)
     sigma = find_relabelling(a, b2)
-    if sigma is not None:
+    if sigma is not None and not set(sigma.values()) & nested_labels(b2):
         assert is_subtype(a, rename_top_labels(b2, sigma))
 
 

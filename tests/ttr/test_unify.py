@@ -5,7 +5,13 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import record_types, relabelled, subtypes_of, supertypes_of
+from tests.ttr.strategies import (
+    nested_labels,
+    record_types,
+    relabelled,
+    subtypes_of,
+    supertypes_of,
+)
 from ttr.subtype import is_subtype
 from ttr.types import BasicType, Const, E, Path, PType, RecordType, Singleton
 from ttr.unify import rename_top_labels, unify
@@ -22,7 +28,8 @@ def test_unify_specific_is_below_general(data: st.DataObject) -> None:
     question = data.draw(relabelled(data.draw(supertypes_of(scene))))
     u = unify(question, scene)
     assert u is not None and u.general_first
-    assert is_subtype(scene, rename_top_labels(question, u.relabelling))
+    if not set(u.relabelling.values()) & nested_labels(question):  # no capture by renaming
+        assert is_subtype(scene, rename_top_labels(question, u.relabelling))
     assert is_subtype(scene, u.answer, relabel=True)
     assert is_subtype(u.answer, question, relabel=True)
     assert u.type == scene

@@ -1,0 +1,383 @@
+r"""Generation from a goal record type, word by word, with the parser's own grammar.
+
+DS generation is parsing with a goal: a word is a candidate when the parser can take it
+from the current state, and a sequence is a solution when the semantics of the state
+after it (in the dialogue context it started from) is equivalent to the goal: subtype
+both ways, up to relabelling. :func:`generate` runs a best-first search over the
+lexicon with three safeguards DyLan's generator lacks:
+
+- *progress by subsumption*: a word after which the first parse is the same tree as
+  before ("also", "uh", "please") adds nothing and is pruned, and so is a state whose
+  parse was already reached by another word sequence; every state is scored by how far
+  its semantics is from the goal (the fields of either that the other lacks, by their
+  type shape), so words that head away from the goal sink;
+- *vocabulary*: only words whose lexical entries introduce no content name absent from
+  the goal are tried (a colour not in the goal is never said);
+- *bounds*: at most ``max_words`` words and ``max_states`` parser steps; when they run out
+  :class:`NoSentence` (a :class:`~ds_grammar.errors.GrammarError`) says so.
+
+States are ordered by ``words + heuristic`` so the shortest sentences come first.
+
+>>> r = generate("[x1==this : e|x2==red : e|p4==color(x2) : t|e1==eq : es|head==e1 : es|"
+...              "p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")
+>>> r.text
+'this is red'
+>>> generate("[x1==blorp : e|head==x1 : e]", max_states=300)  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+ds_grammar.generator.NoSentence: no sentence ...
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import os
+import re
+from collections import Counter
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import attrs
+
+from ds_grammar import labels as EL
+from ds_grammar.errors import GrammarError
+from ds_grammar.parser import Parser, ParseState
+from ds_grammar.speech_acts import DEFAULT_GRAMMAR
+from ttr.parse import parse as parse_rt
+from ttr.relabel import alpha_equivalent
+from ttr.subtype import is_subtype
+from ttr.types import Apply, BasicType, Const, PType, RecordType, Singleton, Type
+
+__all__ = ["generate", "Generation", "NoSentence", "Generator", "equivalent"]
+
+
+class NoSentence(GrammarError):
+    """No word sequence of the grammar reaches the goal within the bounds."""
+
+
+@attrs.frozen
+class Generation:
+    """A generated utterance: its words, and the semantics they reach in context."""
+
+    goal: Type
+    words: tuple[str, ...]
+    semantics: Type
+    state: ParseState = attrs.field(eq=False, repr=False)
+    steps: int = 0
+
+    @property
+    def text(self) -> str:
+        return " ".join(self.words)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"goal": str(self.goal), "ok": True, "words": list(self.words),
+                "text": self.text, "semantics": str(self.semantics)}
+
+
+def equivalent(a: Type, b: Type) -> bool:
+    """Subtype both ways up to relabelling (alpha-equivalence first: it is cheaper)."""
+    if alpha_equivalent(a, b):
+        return True
+    return is_subtype(a, b, relabel=True) and is_subtype(b, a, relabel=True)
+
+
+# ------------------------------------------------------------------ scoring
+
+
+def _shape(t: Type) -> tuple[str, ...]:
+    """A field's type with its labels forgotten: what the heuristic compares."""
+    match t:
+        case BasicType(name=n):
+            return ("b", n)
+        case Singleton(base=BasicType(name=b), value=Const(name=v)):
+            return ("m", b, v)
+        case Singleton(base=BasicType(name=b), value=Apply(functor=f, args=args)):
+            return ("a", b, f, str(len(args)))
+        case Singleton(base=BasicType(name=b)):
+            return ("s", b)
+        case PType(pred=p, args=args):
+            return ("p", p, str(len(args)))
+        case _:
+            return ("o", type(t).__name__)
+
+
+def fingerprint(t: Type) -> Counter[tuple[str, ...]]:
+    """The multiset of field shapes of a record type (``head`` left out)."""
+    if not isinstance(t, RecordType):
+        return Counter({("o", type(t).__name__): 1})
+    return Counter(_shape(f.type) for f in t.fields if f.label != "head")
+
+
+def distance(goal: Counter[tuple[str, ...]], sem: Counter[tuple[str, ...]]) -> int:
+    """Fields of either side the other lacks (0 for equivalent record types)."""
+    return sum((goal - sem).values()) + sum((sem - goal).values())
+
+
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
+def content_names(t: Type) -> frozenset[str]:
+    """Constants, predicates and functors of a record type (what words must say)."""
+    out: set[str] = set()
+    if isinstance(t, RecordType):
+        for f in t.fields:
+            match f.type:
+                case Singleton(value=Const(name=v)):
+                    out.add(v)
+                case Singleton(value=Apply(functor=fn)):
+                    out.add(fn)
+                case PType(pred=p):
+                    out.add(p)
+                case _:
+                    pass
+    return frozenset(out)
+
+
+# ------------------------------------------------------------------ the generator
+
+
+class Generator:
+    """Generation with one parser; per-word vocabularies are computed once."""
+
+    def __init__(self, parser: Parser) -> None:
+        self.parser = parser
+        self._vocab, self._order = _word_vocabulary(parser)
+        self._sem: dict[Any, Type] = {}
+        self._proxy: dict[Any, frozenset[tuple[str, ...]]] = {}
+
+    def candidates(self, goal: Type) -> list[str]:
+        """The words worth trying for ``goal``, in lexicon order, one per group of words
+        with the same lexical actions ("is" for "'s", "are", "'re"): some entry of the
+        word says nothing the goal does not contain (its content names, the names it puts
+        into formulas beyond those every entry of its template shares), or its content
+        depends on who speaks (``Speaker(X)``: "i", "you")."""
+        have = content_names(goal)
+        out = []
+        for w in self._order:
+            entries = self._vocab[w]
+            if any(names is None or names <= have for names in entries):
+                out.append(w)
+        return out
+
+    def _semantics(self, state: ParseState) -> Type:
+        key = state.first
+        s = self._sem.get(key)
+        if s is None:
+            s = state.semantics()
+            if len(self._sem) > 100000:
+                self._sem.clear()
+            self._sem[key] = s
+        return s
+
+    def _shapes(self, state: ParseState) -> frozenset[tuple[str, ...]]:
+        """Field shapes of every formula on the first parse's tree (cheap: no reduction),
+        plus ``question`` when a node is marked ``+Q``."""
+        tree = state.first.tree
+        hit = self._proxy.get(tree)
+        if hit is not None:
+            return hit
+        out: set[tuple[str, ...]] = set()
+        for _, node in tree.nodes:
+            for lab in node.labels:
+                if isinstance(lab, EL.Fo):
+                    out |= _formula_shapes(lab.formula)
+                elif lab == _Q:
+                    out.add(("p", "question", "1"))
+        res = frozenset(out)
+        if len(self._proxy) > 100000:
+            self._proxy.clear()
+        self._proxy[tree] = res
+        return res
+
+    def generate(self, goal: Type | str, start: ParseState | None = None, speaker: str = "usr",
+                 max_words: int | None = None, max_states: int = 3000,
+                 full_sentences: bool = False, weight: float = 1.0) -> Generation:
+        """Words whose semantics from ``start`` (default: a fresh state) is equivalent to
+        ``goal``; raises :class:`NoSentence` when none is found within the bounds. With
+        ``full_sentences`` the final tree must also be complete (the -CD condition)."""
+        g = parse_rt(goal) if isinstance(goal, str) else goal
+        state0 = start if start is not None else self.parser.start()
+        gshapes = frozenset(fingerprint(g))
+        size = len(gshapes)
+        limit = max_words if max_words is not None else max(4, 2 + size)
+        words = self.candidates(g)
+        tick = itertools.count()
+
+        def score(st: ParseState) -> tuple[int, int]:
+            have = self._shapes(st)
+            missing = len(gshapes - have)
+            extra = sum(_STICKY.get(x[1], 1) for x in have - gshapes if x[0] in "map")
+            return missing, missing + extra
+
+        m0, h0 = score(state0)
+        frontier: list[tuple[float, int, int, ParseState, tuple[str, ...], int]] = [
+            (weight * h0, 0, next(tick), state0, (), m0)]
+        seen = {state0.first}
+        tested: set[Any] = set()
+        steps = 0
+        while frontier:
+            _, n, _, state, said, missing = heapq.heappop(frontier)
+            if n and missing == 0 and state.first not in tested:
+                tested.add(state.first)
+                sem = self._semantics(state)
+                if equivalent(sem, g) and (not full_sentences or state.complete):
+                    return Generation(g, said, sem, state, steps)
+            if n >= limit:
+                continue
+            for w in words:
+                if steps >= max_states:
+                    raise NoSentence(
+                        f"no sentence for {g} found within {max_states} parser steps "
+                        f"({limit} words at most)")
+                steps += 1
+                nxt = state.advance(w, speaker, unknown="fail")
+                if not nxt.last_ok:
+                    continue
+                key = nxt.first
+                if key in seen:  # the word added nothing, or the parse was reached already
+                    continue
+                seen.add(key)
+                mn, hn = score(nxt)
+                heapq.heappush(frontier, (n + 1 + weight * hn, n + 1, next(tick), nxt, said + (w,), mn))
+        raise NoSentence(f"no sentence of at most {limit} words has the semantics {g}")
+
+
+_Q = EL.Feature("+Q")
+# marks that only a further dialogue move takes back (a question needs an answer, a
+# negation a correction): a state carrying one the goal lacks is far from it
+_STICKY = {"question": 3, "neg": 3}
+
+
+def _formula_shapes(t: Any) -> frozenset[tuple[str, ...]]:
+    hit = _SHAPES.get(t)
+    if hit is not None:
+        return hit
+    out: set[tuple[str, ...]] = set()
+    _walk_shapes(t, out)
+    res = frozenset(out)
+    if len(_SHAPES) > 200000:
+        _SHAPES.clear()
+    _SHAPES[t] = res
+    return res
+
+
+_SHAPES: dict[Any, frozenset[tuple[str, ...]]] = {}
+
+
+def _walk_shapes(t: Any, out: set[tuple[str, ...]]) -> None:
+    if isinstance(t, RecordType):
+        for f in t.fields:
+            if f.label != "head":
+                out.add(_shape(f.type))
+            if isinstance(f.type, RecordType):
+                _walk_shapes(f.type, out)
+        return
+    if attrs.has(type(t)):
+        for a in attrs.fields(type(t)):
+            v = getattr(t, a.name)
+            if attrs.has(type(v)):
+                _walk_shapes(v, out)
+
+
+def _word_vocabulary(parser: Parser) -> tuple[dict[str, tuple[frozenset[str] | None, ...]], list[str]]:
+    """Per word, per lexical entry: its content names (None when the entry reads who
+    speaks); and the words in lexicon order, one per group of identical actions."""
+    g = parser.grammar
+    names: dict[tuple[str, int], frozenset[str]] = {}
+    by_template: dict[str, list[frozenset[str]]] = {}
+    for w, las in g.lexicon.items():
+        for i, la in enumerate(las):
+            ns = _formula_names(str(la.action))
+            names[(w, i)] = ns
+            by_template.setdefault(la.name, []).append(ns)
+    shared = {t: frozenset.intersection(*ns) for t, ns in by_template.items()}
+    vocab: dict[str, tuple[frozenset[str] | None, ...]] = {}
+    order: list[str] = []
+    seen_actions: set[tuple[str, ...]] = set()
+    for w, las in g.lexicon.items():
+        entries: list[frozenset[str] | None] = []
+        for i, la in enumerate(las):
+            text = str(la.action)
+            content = names[(w, i)] - shared[la.name]
+            if _SPEAKER_VALUE.search(text):
+                # the individual is whoever speaks / is addressed ("i", "you", imperatives):
+                # its literal fallback (``x==i``) is not a name the goal will hold
+                content -= frozenset(_INDIVIDUAL.findall(text))
+            entries.append(content)
+        vocab[w] = tuple(entries)
+        sig = tuple(str(la.action) + str(la.left_adjust) for la in las)
+        if sig not in seen_actions:
+            seen_actions.add(sig)
+            order.append(w)
+    return vocab, order
+
+
+def _formula_names(text: str) -> frozenset[str]:
+    """Constants put as manifest values in the record types of an action's text
+    (``[e1==know : es|...]`` gives ``know``, ``[x==this : e]`` gives ``this``)."""
+    out: set[str] = set()
+    for m in re.finditer(r"\[[^\[\]]*\]", text):
+        for part in m.group(0)[1:-1].split("|"):
+            if ":" not in part:
+                continue
+            lhs = part.rsplit(":", 1)[0]
+            if "==" in lhs:
+                mm = _NAME.match(lhs.split("==", 1)[1].strip())
+                if mm and not _is_var(mm.group(0)):
+                    out.add(mm.group(0))
+    return frozenset(out)
+
+
+_SPEAKER_VALUE = re.compile(r"\[[^\[\]]*==[A-Z]\s*:\s*e\b")
+_INDIVIDUAL = re.compile(r"\[x==([a-z][A-Za-z0-9_]*)\s*:\s*e\b")
+
+
+def _is_var(name: str) -> bool:
+    return bool(re.fullmatch(r"[A-Z][0-9]*", name)) or name == "head"
+
+
+_GENERATORS: dict[int, Generator] = {}
+
+
+def generator_for(parser: Parser) -> Generator:
+    g = _GENERATORS.get(id(parser))
+    if g is None or g.parser is not parser:
+        g = _GENERATORS[id(parser)] = Generator(parser)
+    return g
+
+
+def generate(goal: Type | str, context: Any = None, grammar: str | os.PathLike[str] = DEFAULT_GRAMMAR,
+             speaker: str | None = None, **options: Any) -> Generation:
+    """Generate ``goal`` (a record type or its DyLan notation) in ``context`` (a
+    :class:`ds_grammar.context.DialogueContext`, a :class:`ParseState`, or None for a
+    fresh start). ``options``: ``max_words``, ``max_states``, ``full_sentences``. A
+    -CD context (``cd=False``) generates full sentences from a fresh clause."""
+    from ds_grammar.context import DialogueContext, parser_for
+
+    if isinstance(context, DialogueContext):
+        gen = generator_for(context.parser)
+        who = speaker or context.participants[-1]
+        if not context.cd:
+            options.setdefault("full_sentences", True)
+            return gen.generate(goal, context.parser.start(), who, **options)
+        return gen.generate(goal, context.state, who, **options)
+    if isinstance(context, ParseState):
+        return generator_for(context.parser).generate(goal, context, speaker or "usr", **options)
+    p = parser_for(grammar, ("usr", "sys"))
+    return generator_for(p).generate(goal, None, speaker or "usr", **options)
+
+
+def generate_many(goals: Iterable[Type | str], **kw: Any) -> list[Generation | NoSentence]:
+    """Generate each goal; a failure is returned as its :class:`NoSentence`."""
+    out: list[Generation | NoSentence] = []
+    for g in goals:
+        try:
+            out.append(generate(g, **kw))
+        except NoSentence as e:
+            out.append(e)
+    return out
+
+
+def words_of(gen: Generation | NoSentence) -> Sequence[str]:
+    return gen.words if isinstance(gen, Generation) else ()
