@@ -479,18 +479,18 @@ def _match_node_label(pattern: L.Label, have: Any, b: Bindings) -> Bindings | No
         case L.Pred(f, args):
             if not isinstance(have, L.Pred) or have.functor != f or len(have.args) != len(args):
                 return None
-            nb: dict[str, Any] | None = None
+            pb: dict[str, Any] | None = None
             for pa, ha in zip(args, have.args):
                 if isinstance(pa, L.Meta):
-                    bound = (nb or b).get(pa.name)
+                    bound = (pb or b).get(pa.name)
                     if bound is None:
-                        nb = dict(nb or b)
-                        nb[pa.name] = ha
+                        pb = dict(pb or b)
+                        pb[pa.name] = ha
                     elif bound != ha:
                         return None
                 elif pa != ha:
                     return None
-            return nb if nb is not None else b
+            return pb if pb is not None else b
         case L.Meta(name):
             bound = b.get(name)
             if bound is None:
@@ -561,16 +561,16 @@ def _check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> I
                    "Addressee": env.addressee}[f]
             if who is None or len(args) != 1:
                 return
-            a = args[0]
-            if isinstance(a, L.Meta):
-                bound = b.get(a.name)
+            who_arg = args[0]
+            if isinstance(who_arg, L.Meta):
+                bound = b.get(who_arg.name)
                 if bound is None:
                     nb = dict(b)
-                    nb[a.name] = who
+                    nb[who_arg.name] = who
                     yield nb
                 elif bound == who:
                     yield b
-            elif a == who:
+            elif who_arg == who:
                 yield b
             return
         case L.Meta(name) if name in b and not isinstance(b[name], (str, Modality)):
@@ -579,12 +579,12 @@ def _check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> I
         case L.Pred("tn", args):
             if node is None or len(args) != 1:
                 return
-            a = args[0]
-            if isinstance(a, L.Meta):
+            arg = args[0]
+            if isinstance(arg, L.Meta):
                 nb = dict(b)
-                nb[a.name] = addr
+                nb[arg.name] = addr
                 yield nb
-            elif a == addr:
+            elif arg == addr:
                 yield b
             return
         case _:
@@ -624,10 +624,10 @@ def _check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> I
     # generic: match against each decoration (deterministic order)
     seen: list[Bindings] = []
     for have in _ordered(node):
-        nb = _match_node_label(label, have, b)
-        if nb is not None and nb not in seen:
-            seen.append(nb)
-            yield nb
+        mb = _match_node_label(label, have, b)
+        if mb is not None and mb not in seen:
+            seen.append(mb)
+            yield mb
 
 
 def _label_key(x: Any) -> tuple[str, str]:
@@ -814,7 +814,8 @@ def _subst_metas(formula: Type, b: Bindings) -> Type:
     consts = {k: v for k, v in b.items() if isinstance(v, str)}
     if not consts:
         return formula
-    return _map_consts(formula, consts)
+    out: Type = _map_consts(formula, consts)
+    return out
 
 
 def _map_term(t: Any, m: Mapping[str, str]) -> Any:

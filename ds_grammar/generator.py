@@ -16,7 +16,11 @@ lexicon with three safeguards DyLan's generator lacks:
 - *bounds*: at most ``max_words`` words and ``max_states`` parser steps; when they run out
   :class:`NoSentence` (a :class:`~ds_grammar.errors.GrammarError`) says so.
 
-States are ordered by ``words + heuristic`` so the shortest sentences come first.
+The search is a beam search by length (so the first solution found is among the
+shortest): each state after one more word is scored by the goal's content fields that the
+closest of its first readings still lacks, states that say something the goal does not
+are dropped, one state per kind of partial tree is kept, and the best ``width`` go on; if
+no sentence is found the search is rerun with a 4x and a 16x wider beam.
 
 >>> r = generate("[x1==this : e|x2==red : e|p4==color(x2) : t|e1==eq : es|head==e1 : es|"
 ...              "p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")
@@ -30,8 +34,6 @@ ds_grammar.generator.NoSentence: no sentence ...
 
 from __future__ import annotations
 
-import heapq
-import itertools
 import os
 import re
 from collections import Counter
@@ -54,6 +56,13 @@ __all__ = ["generate", "Generation", "NoSentence", "Generator", "equivalent"]
 
 class NoSentence(GrammarError):
     """No word sequence of the grammar reaches the goal within the bounds."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+        self.reason = message
+
+    def __str__(self) -> str:
+        return self.reason
 
 
 @attrs.frozen
@@ -170,10 +179,13 @@ class Generator:
             self._sem[key] = s
         return s
 
-    def _shapes(self, state: ParseState) -> frozenset[tuple[str, ...]]:
-        """Field shapes of every formula on the first parse's tree (cheap: no reduction),
-        plus ``question`` when a node is marked ``+Q``."""
-        tree = state.first.tree
+    def _shapes(self, state: ParseState, i: int = 0) -> frozenset[tuple[str, ...]] | None:
+        """Field shapes of every formula on the ``i``-th parse's tree (cheap: no
+        reduction), plus ``question`` when a node is marked ``+Q``; None if there is none."""
+        h = state.level.get(i)
+        if h is None:
+            return None
+        tree = h.tree
         hit = self._proxy.get(tree)
         if hit is not None:
             return hit
@@ -191,56 +203,101 @@ class Generator:
         return res
 
     def generate(self, goal: Type | str, start: ParseState | None = None, speaker: str = "usr",
-                 max_words: int | None = None, max_states: int = 3000,
-                 full_sentences: bool = False, weight: float = 1.0) -> Generation:
+                 max_words: int | None = None, max_states: int = 8000,
+                 full_sentences: bool = False, width: int = 6,
+                 lookahead: int = 3) -> Generation:
         """Words whose semantics from ``start`` (default: a fresh state) is equivalent to
         ``goal``; raises :class:`NoSentence` when none is found within the bounds. With
         ``full_sentences`` the final tree must also be complete (the -CD condition)."""
         g = parse_rt(goal) if isinstance(goal, str) else goal
         state0 = start if start is not None else self.parser.start()
-        gshapes = frozenset(fingerprint(g))
+        # content shapes only: a bare ``x : e`` / ``e : es`` is structure the maximal
+        # semantics adds for empty nodes, never found in a node's formula
+        gshapes = frozenset(x for x in fingerprint(g) if x[0] in "map")
         size = len(gshapes)
         limit = max_words if max_words is not None else max(4, 2 + size)
         words = self.candidates(g)
-        tick = itertools.count()
 
-        def score(st: ParseState) -> tuple[int, int]:
-            have = self._shapes(st)
-            missing = len(gshapes - have)
-            extra = sum(_STICKY.get(x[1], 1) for x in have - gshapes if x[0] in "map")
-            return missing, missing + extra
+        def score(st: ParseState) -> tuple[int, int | None]:
+            """(fields of the goal the first parse lacks, the distance of the closest of
+            the first ``lookahead`` parses: the reading reported first is not always the
+            one the next words settle on, "this" as a determiner or a pronoun)."""
+            first = 0
+            best: int | None = None
+            for i in range(lookahead):
+                have = self._shapes(st, i)
+                if have is None:
+                    break
+                missing = len(gshapes - have)
+                if i == 0:
+                    first = missing
+                if any(x[0] in "map" for x in have - gshapes):
+                    continue  # says something the goal does not: no way back by parsing on
+                best = missing if best is None else min(best, missing)
+                if i == 0:
+                    break  # the reported reading is clean: no need to look further
+            return first, best
 
-        m0, h0 = score(state0)
-        frontier: list[tuple[float, int, int, ParseState, tuple[str, ...], int]] = [
-            (weight * h0, 0, next(tick), state0, (), m0)]
+        steps = 0
+        widths = [w for w in (width, width * 4, width * 16)]
+        for k, wd in enumerate(widths):
+            found, steps = self._beam(g, gshapes, state0, words, speaker, limit, wd,
+                                      max_states, steps, score, full_sentences)
+            if found is not None:
+                return found
+        raise NoSentence(f"no sentence of at most {limit} words has the semantics {g} "
+                         f"(beam widths {widths}, {steps} parser steps)")
+
+    def _beam(self, g: Type, gshapes: frozenset[tuple[str, ...]], state0: ParseState,
+              words: Sequence[str], speaker: str, limit: int, width: int, max_states: int,
+              steps: int, score: Any, full_sentences: bool) -> tuple[Generation | None, int]:
+        """One beam search of ``width``: (the first solution, at the smallest depth, or
+        None; the parser steps used so far)."""
+        beam: list[tuple[ParseState, tuple[str, ...]]] = [(state0, ())]
         seen = {state0.first}
         tested: set[Any] = set()
-        steps = 0
-        while frontier:
-            _, n, _, state, said, missing = heapq.heappop(frontier)
-            if n and missing == 0 and state.first not in tested:
-                tested.add(state.first)
-                sem = self._semantics(state)
-                if equivalent(sem, g) and (not full_sentences or state.complete):
-                    return Generation(g, said, sem, state, steps)
-            if n >= limit:
-                continue
-            for w in words:
-                if steps >= max_states:
-                    raise NoSentence(
-                        f"no sentence for {g} found within {max_states} parser steps "
-                        f"({limit} words at most)")
-                steps += 1
-                nxt = state.advance(w, speaker, unknown="fail")
-                if not nxt.last_ok:
+        for depth in range(1, limit + 1):
+            scored: list[tuple[int, int, ParseState, tuple[str, ...]]] = []
+            for state, said in beam:
+                for w in words:
+                    if steps >= max_states:
+                        raise NoSentence(
+                            f"no sentence for {g} found within {max_states} parser steps "
+                            f"({limit} words at most)")
+                    steps += 1
+                    nxt = state.advance(w, speaker, unknown="fail")
+                    if not nxt.last_ok:
+                        continue
+                    key = nxt.first
+                    if key in seen:  # the word added nothing, or this parse was reached already
+                        continue
+                    seen.add(key)
+                    first, best = score(nxt)
+                    if best is None:
+                        continue
+                    scored.append((best, len(scored), nxt, said + (w,)))
+                    if first == 0 and key not in tested:
+                        tested.add(key)
+                        sem = self._semantics(nxt)
+                        if equivalent(sem, g) and (not full_sentences or nxt.complete):
+                            return Generation(g, said + (w,), sem, nxt, steps), steps
+            if not scored:
+                break
+            scored.sort(key=lambda x: (x[0], x[1]))
+            beam = []
+            kinds: set[Any] = set()
+            for _, _, st, ws in scored:
+                # one state per kind of content and pointer: "this"/"it", "do"/"did"/"can"
+                # say the same for the goal, and the beam keeps room for other readings
+                t = st.first.tree
+                kind = (self._shapes(st), t.pointer, len(t), t.pointed.labels)
+                if kind in kinds:
                     continue
-                key = nxt.first
-                if key in seen:  # the word added nothing, or the parse was reached already
-                    continue
-                seen.add(key)
-                mn, hn = score(nxt)
-                heapq.heappush(frontier, (n + 1 + weight * hn, n + 1, next(tick), nxt, said + (w,), mn))
-        raise NoSentence(f"no sentence of at most {limit} words has the semantics {g}")
+                kinds.add(kind)
+                beam.append((st, ws))
+                if len(beam) >= width:
+                    break
+        return None, steps
 
 
 _Q = EL.Feature("+Q")

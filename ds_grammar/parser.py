@@ -75,6 +75,7 @@ ACKNOWLEDGEMENTS = frozenset({"uhu"})
 PASS_THROUGH_WORDS = REPAIR_MARKERS | DISFLUENCIES | ACKNOWLEDGEMENTS
 
 AXIOM_REQUIREMENT = L.Req(L.Ty("t"))
+MAX_PARENTS = 5000  # earlier parses tried for one word before it is declared failed
 
 
 class UnknownWord(GrammarError):
@@ -529,7 +530,9 @@ class Parser:
         parents = state.level
 
         def children_of_all() -> Iterator[Hypothesis]:
-            for hyp in parents:
+            for n, hyp in enumerate(parents):
+                if n >= MAX_PARENTS:  # bounded search: a word that needs more fails
+                    return
                 yield from self._children(hyp, actions, env)
 
         level = _Lazy(children_of_all())
@@ -656,6 +659,3 @@ def _load(folder: str) -> EngineGrammar:
         _CACHE[key] = g
     return g
 
-
-def parse_words(parser: Parser, words: Iterable[str]) -> ParseResult:
-    return parser.parse(list(words))

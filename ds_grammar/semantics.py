@@ -161,5 +161,5 @@ def maximal_semantics(tree: Tree, root: str = "0") -> Type:
     nodes = dict(tree.by_address)
     nodes = _merge_unfixed(nodes)
     _add_underspecified(nodes, fresh)
-    out = _sem(nodes, root, fresh)
+    out: Type = _sem(nodes, root, fresh)
     return out

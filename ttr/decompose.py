@@ -224,7 +224,13 @@ def atomic_types(t: Type) -> tuple[AtomicJudgement, ...]:
 
 
 def ptype_judgements(t: Type) -> tuple[AtomicJudgement, ...]:
-    """Only the ptype judgements of :func:`atomic_types` (what classifiers are trained on)."""
+    """Only the ptype judgements of :func:`atomic_types` (what classifiers are trained on).
+
+    >>> from ttr.types import *
+    >>> rt = RecordType.of(("x", Singleton(E, Const("o2"))), ("p", PType("circle", (Path.of("x"),))))
+    >>> ptype_judgements(rt)
+    (AtomicJudgement(pred='circle', args=(Const(name='o2'),), sort='ptype'),)
+    """
     return tuple(j for j in atomic_types(t) if j.sort == PTYPE)
 
 

@@ -501,9 +501,8 @@ _IR: TypeAlias = tuple[object, ...]
 
 
 class _Compiled:
-    def __init__(self, offset: int, fixed: frozenset[str]) -> None:
+    def __init__(self, offset: int) -> None:
         self.next_id = offset
-        self.fixed = fixed
         self.label: dict[int, str] = {}
         self.field_ir: dict[int, _IR] = {}
         self.parent: dict[int, int | None] = {}
@@ -544,8 +543,9 @@ class _CLam:
     domain_ids: Mapping[str, int] | None
 
 
-def _compile(t: Type, offset: int, fixed: frozenset[str]) -> _Compiled:
-    c = _Compiled(offset, fixed)
+def _compile(t: Type, offset: int) -> _Compiled:
+    """``t`` with labels as binder ids (from ``offset``), lambda variables as indices."""
+    c = _Compiled(offset)
     children: dict[int, dict[str, int]] = {}
 
     def term(x: Term, scopes: tuple[_CRec | _CLam, ...], owner: int | None) -> _IR:
@@ -620,7 +620,7 @@ def _compile(t: Type, offset: int, fixed: frozenset[str]) -> _Compiled:
                 if domain is not None:
                     dom_ir = typ(domain, scopes, owner, None)
                     if isinstance(domain, RecordType):
-                        dom_ids = {label: b for label, b in _ids_of(dom_ir, domain)}
+                        dom_ids = _ids_of(dom_ir)
                 lam = _CLam(var, dom_ids)
                 return ("L", dom_ir, typ(body, scopes + (lam,), owner, None))
             case Var(name):
@@ -648,10 +648,10 @@ def _compile(t: Type, offset: int, fixed: frozenset[str]) -> _Compiled:
             case _:
                 assert_never(x)
 
-    def _ids_of(ir: _IR, domain: RecordType) -> list[tuple[str, int]]:
+    def _ids_of(ir: _IR) -> dict[str, int]:
         bs = ir[1]
         assert isinstance(bs, tuple)
-        return [(c.label[b], b) for b in bs]
+        return {c.label[b]: b for b in bs}
 
     c.root = typ(t, (), None, None)
     return c
@@ -859,8 +859,8 @@ def alpha_equivalent(a: Type, b: Type, fixed: frozenset[str] = DEFAULT_FIXED) ->
     """
     if a == b:
         return True
-    ca = _compile(a, 0, fixed)
-    cb = _compile(b, ca.next_id, fixed)
+    ca = _compile(a, 0)
+    cb = _compile(b, ca.next_id)
     if len(ca.label) != len(cb.label):
         return False
     table: dict[object, int] = {}

@@ -416,23 +416,33 @@ def is_subtype(left: Type, right: Type, relabel: bool = False) -> bool:
     to a constant or to the first unrestricted field of its chain. A record type with a
     field of type Bottom is uninhabited and below everything. Function types are
     contravariant in the domain, lists covariant; lambda abstracts compare bodies up to the
-    renaming of their variable (domains contravariantly); ``MergeType`` nodes are evaluated
-    first (:func:`ttr.merge.evaluate_merges`). A join on the left and a meet on the right
-    are split (both parts must hold), then a join on the right or a meet on the left (one
-    part must hold, or, on the left, the computed meet).
+    renaming of their variable (domains contravariantly); ``MergeType`` and
+    ``Application`` nodes are evaluated first (:func:`ttr.merge.evaluate_merges`, which
+    beta-reduces), and compared structurally if they stay unevaluated. A join on the left
+    and a meet on the right are split (both parts must hold), then a join on the right or
+    a meet on the left (one part must hold, or, on the left, the computed meet; a meet is
+    a singleton of ``v`` when one conjunct is). The check is label-indexed: ``O(|right|)``
+    field look-ups plus the manifest chains followed (memoised per call).
 
     With ``relabel=True`` and two record types, ``right``'s top-level labels may be renamed
-    one-to-one into ``left``'s (see :func:`find_relabelling`); in any other case
-    ``relabel`` changes nothing.
+    one-to-one into ``left``'s (see :func:`find_relabelling`; a search that exceeds its
+    node budget raises :class:`RelabellingBudgetExceeded`, a :class:`TTRError`); in any
+    other case ``relabel`` changes nothing.
 
-    Complete for: record types (nested to any depth) whose fields are basic types, ptypes,
-    singletons over those, record types, lists and functions of these, with manifest
-    values that are constants, paths or functor applications compared syntactically after
-    canonicalisation; ``Top``/``Bottom``; joins on the left and meets on the right. It is
-    sound but not complete for a meet on the left whose parts are not record types, and
-    for a join on the right that only distributive reasoning would prove (e.g.
-    ``[a : (A||B)] <= ([a : A] || [a : B])``). Basic types form a flat order (no declared
-    basic subtypes). Dependent function domains are compared as closed types.
+    Complete for this fragment, read with a flat order of basic types (no declared basic
+    subtypes), distinct constants naming distinct objects, and no equations between
+    objects other than those manifest fields state: record types nested to any depth whose
+    fields are basic types, ptypes, singletons over basic or record types, record types,
+    lists and non-dependent function types of these, ``Top`` and ``Bottom``, with a join
+    on the left or a meet on the right at any depth; manifest values and ptype arguments
+    are constants, paths or functor applications, compared after canonicalisation. Sound
+    but not complete beyond it: a meet on the left is below a type when one conjunct is
+    (or, for two record types, their computed meet), so meets of other types that only
+    together fall below a type are missed, as are equations a meet of two singletons
+    implies; a join on the right is met by one disjunct, so distributive facts such as
+    ``[a : (A||B)] <= ([a : A] || [a : B])`` are missed; function domains that read
+    enclosing labels are compared as closed types; lambdas and unevaluated merges or
+    applications only up to the renaming of bound variables.
 
     Laws (each with a Hypothesis test of the same name in ``tests/ttr/test_subtype.py``):
 

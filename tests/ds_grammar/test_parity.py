@@ -46,3 +46,17 @@ def test_alpha_equivalence_is_used_for_comparison(shared_dir: Path) -> None:
     h = _harness()
     assert h.same_semantics(h.parse_formula("[x1:e|head==x1:e]"), "[x9 : e|head==x9 : e]")
     assert not h.same_semantics(h.parse_formula("[x1:e|head==x1:e]"), "[e9 : es|head==e9 : es]")
+
+
+def test_deliberate_difference_word_after_repair_marker(shared_dir: Path) -> None:
+    """Java DyLan rejects ``i`` and ``do`` right after the repair marker ``sorry``
+    (golden utt-256-0: "sorry i don't know this"), then accepts ``n't`` with a subject it
+    never saw. We treat ``sorry`` as leaving the state unchanged, so ``i do n't know this``
+    parses as it would without it. Pinned: we differ on purpose."""
+    h = _harness()
+    parser = Parser(h.grammar_dir(str(shared_dir), "2017"), order="newest-first")
+    s = parser.start().advance("sorry", speaker="sys")
+    assert s.last_ok
+    s = s.advance("i", speaker="sys")
+    assert s.last_ok  # DyLan: False
+    assert "sys" in str(s.semantics())

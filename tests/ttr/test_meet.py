@@ -5,7 +5,14 @@ from __future__ import annotations
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import record_types, related_pairs, subtypes_of, supertypes_of
+from tests.ttr.strategies import (
+    BASIC_TYPES,
+    CONSTS,
+    record_types,
+    related_pairs,
+    subtypes_of,
+    supertypes_of,
+)
 from ttr.meet import meet
 from ttr.subtype import is_equivalent, is_subtype
 from ttr.types import (
@@ -13,6 +20,7 @@ from ttr.types import (
     TOP,
     Const,
     E,
+    Field,
     MeetType,
     Path,
     PType,
@@ -27,11 +35,18 @@ AUXILIARY = settings(max_examples=40)
 
 @st.composite
 def clashing_pairs(draw: st.DrawFn) -> tuple[RecordType, RecordType]:
-    """Pairs that share labels, often with different manifest values."""
+    """Two narrowings of one record type, often giving a shared basic field two different
+    manifest constants (so that the meet is Bottom)."""
     base = draw(record_types(min_fields=1))
-    a = draw(subtypes_of(base))
-    b = draw(subtypes_of(base))
-    return a, b
+    plain = [f.label for f in base if f.type in BASIC_TYPES]
+    if plain and draw(st.booleans()):
+        label = draw(st.sampled_from(plain))
+        c1, c2 = draw(st.lists(st.sampled_from(CONSTS), min_size=2, max_size=2, unique=True))
+        ty = base.index[label]
+        pin = [Field(f.label, Singleton(ty, c1) if f.label == label else f.type) for f in base]
+        pin2 = [Field(f.label, Singleton(ty, c2) if f.label == label else f.type) for f in base]
+        return draw(subtypes_of(RecordType(tuple(pin)))), draw(subtypes_of(RecordType(tuple(pin2))))
+    return draw(subtypes_of(base)), draw(subtypes_of(base))
 
 
 pairs = st.one_of(related_pairs(), clashing_pairs())
@@ -63,8 +78,8 @@ def test_meet_commutative(pair: tuple[RecordType, RecordType]) -> None:
 
 @given(st.data())
 def test_meet_associative(data: st.DataObject) -> None:
-    base = data.draw(record_types(min_fields=1))
-    a, b, c = (data.draw(st.one_of(subtypes_of(base), supertypes_of(base))) for _ in range(3))
+    a, b = data.draw(clashing_pairs())
+    c = data.draw(st.one_of(subtypes_of(a), supertypes_of(b), record_types()))
     left, right = meet(meet(a, b), c), meet(a, meet(b, c))
     event("bottom" if left == BOTTOM else "record")
     assert is_equivalent(left, right)

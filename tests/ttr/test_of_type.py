@@ -151,8 +151,13 @@ def test_witnesses_of_generates_witnesses(data: st.DataObject, t: RecordType) ->
 def test_soundness_against_witnesses(data: st.DataObject, t: RecordType) -> None:
     from ttr.subtype import is_subtype
 
-    a = data.draw(subtypes_of(t))
-    b = data.draw(supertypes_of(t))
+    a: Type = data.draw(subtypes_of(t))
+    b: Type = data.draw(supertypes_of(t))
+    other = data.draw(record_types(max_fields=3, max_depth=0))
+    if data.draw(st.booleans()):
+        a = MeetType(a, other)  # a meet is below each side
+    if data.draw(st.booleans()):
+        b = JoinType(other, b)  # a join is above each side
     assert is_subtype(a, t) and is_subtype(t, b) and is_subtype(a, b)
     r, m = data.draw(witnesses_of(a))
     assert of_type(r, a, m)

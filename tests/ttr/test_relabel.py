@@ -194,10 +194,31 @@ def _brute_force(a: RecordType, b: RecordType, fixed: frozenset[str]) -> bool:
     return False
 
 
+@st.composite
+def near_misses(draw: st.DrawFn, rt: RecordType) -> RecordType:
+    """An alpha-variant of ``rt`` with one path retargeted: usually not equivalent."""
+    b = draw(alpha_variants(rt))
+    fields = list(b.fields)
+    spots = [i for i, f in enumerate(fields) if isinstance(f.type, (PType, Singleton))]
+    if not spots:
+        return b
+    i = draw(st.sampled_from(spots))
+    f = fields[i]
+    target = Path((draw(st.sampled_from(b.labels)),))
+    if isinstance(f.type, PType) and f.type.args:
+        k = draw(st.integers(0, len(f.type.args) - 1))
+        args = f.type.args[:k] + (target,) + f.type.args[k + 1 :]
+        fields[i] = Field(f.label, PType(f.type.pred, args))
+    elif isinstance(f.type, Singleton):
+        fields[i] = Field(f.label, Singleton(f.type.base, target))
+    return RecordType(tuple(fields))
+
+
 @given(st.data(), record_types(max_fields=5, max_depth=0))
 def test_alpha_equivalent_matches_brute_force(data: st.DataObject, a: RecordType) -> None:
     pool = st.one_of(
         alpha_variants(a),
+        near_misses(a),
         data.draw(st.just(record_types(max_fields=5, max_depth=0))),
         supertypes_of(a, steps=1).flatmap(lambda s: relabellings(s).map(lambda p: p[0])),
     )
