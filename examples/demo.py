@@ -75,21 +75,44 @@ def ds_tour() -> None:
 
 
 def grounding_tour(quick: bool) -> None:
-    banner("3. Grounding: features, classifiers, judgements")
-    try:
-        from grounding.evaluate import supervised_evaluation
-    except ImportError as exc:  # pragma: no cover
-        print("(grounding not available:", exc, ")")
-        return
-    n = 120 if quick else 600
-    with tempfile.TemporaryDirectory() as tmp:
-        start = time.perf_counter()
-        report = supervised_evaluation(n_images=n, n_train=int(n * 5 / 6), seed=0,
-                                       cache_dir=Path(tmp) / "cache")
-        print(f"  {n} rendered images, trained on {report.n_train}, tested on {report.n_test}")
-        for group, acc in report.accuracy.items():
-            print(f"  {group:>6} accuracy: {acc:.3f}")
-        print(f"  ({time.perf_counter() - start:.1f} s including rendering and features)")
+    banner("3. Grounding: features, classifiers, judgements, question answering")
+    import numpy as np
+
+    from ds_grammar.parser import Parser
+    from grounding import ClassifierJudge, ClassifierSet, FeatureExtractor, answer, describe
+    from grounding.dataset import builtin_dataset, split
+    from grounding.evaluate import group_accuracy, train_supervised
+
+    n = 180 if quick else 600
+    start = time.perf_counter()
+    data = builtin_dataset(n=n, seed=0)
+    features = FeatureExtractor().features(data.paths)
+    print(f"  {n} rendered images -> {features.shape[1]}-d features"
+          f" ({time.perf_counter() - start:.1f} s; cached for the next run)")
+    train, test = split(len(data), n * 5 // 6, seed=0)
+    classifiers = ClassifierSet()
+    train_supervised(classifiers, features, data.labels, data.groups, train)
+    for group, acc in group_accuracy(classifiers, features, data.labels, data.groups,
+                                     test).items():
+        print(f"  fully supervised on {len(train)}, tested on {len(test)}:"
+              f" {group} accuracy {acc:.2f}")
+
+    obj = test[0]
+    print(f"\n  held-out image {data.files[obj]} (truly {' '.join(data.labels[obj])}):")
+    judge = ClassifierJudge(classifiers, {"o1": features[obj]})
+    for concept in sorted(classifiers.concepts):
+        print(f"    {concept + '(o1)':>14}  p = {judge.degree(concept, ('o1',)):.2f}")
+    scene = describe({"x": "o1"}, judge, classifiers.concepts,
+                     categories=classifiers.category, threshold=0.5)
+    print("  scene record type:", scene)
+    root = Path(__file__).resolve().parent.parent
+    parser = Parser.from_folder(str(root / "lexicon" / "english"))
+    for question in ["what color is this ?", "what shape is this ?"]:
+        q = parser.parse(question).final
+        a = answer(q, scene, focus="o1") if q is not None else None
+        print(f"  {question!r}: parsed as {q}")
+        print(f"    answer by unification with the scene: {a.values if a else None}")
+    del np
 
 
 def main(argv: list[str] | None = None) -> int:
