@@ -74,7 +74,7 @@ def _folder(args: argparse.Namespace, cmd: str) -> str | None:
 
 
 def run_generate(args: argparse.Namespace) -> int:
-    from ds_grammar.context import DialogueContext
+    from ds_grammar.context import parser_for
     from ds_grammar.errors import GrammarError
     from ds_grammar.generator import NoSentence, generate
     from ttr.errors import TTRError
@@ -83,7 +83,7 @@ def run_generate(args: argparse.Namespace) -> int:
     if folder is None:
         return 2
     try:
-        ctx = DialogueContext.new(folder, ("usr", "sys"), cd=not args.minus_cd)
+        parser_for(folder, ("usr", "sys"))
     except GrammarError as e:
         print(e, file=sys.stderr)
         return 1
@@ -94,7 +94,8 @@ def run_generate(args: argparse.Namespace) -> int:
         out: dict[str, Any] = {"goal": text, "ok": False, "words": [], "text": None,
                                "semantics": None}
         try:
-            r = generate(text, ctx, speaker="usr", max_states=args.max_states)
+            r = generate(text, None, grammar=folder, speaker="usr", max_states=args.max_states,
+                         full_sentences=args.minus_cd)
             out.update(ok=True, words=list(r.words), text=r.text, semantics=str(r.semantics))
         except (NoSentence, TTRError, ValueError) as e:
             print(f"dsttr generate: {e}", file=sys.stderr)

@@ -205,10 +205,12 @@ class Generator:
     def generate(self, goal: Type | str, start: ParseState | None = None, speaker: str = "usr",
                  max_words: int | None = None, max_states: int = 8000,
                  full_sentences: bool = False, width: int = 6,
-                 lookahead: int = 3) -> Generation:
+                 lookahead: int = 3, judge: Any = None) -> Generation:
         """Words whose semantics from ``start`` (default: a fresh state) is equivalent to
         ``goal``; raises :class:`NoSentence` when none is found within the bounds. With
-        ``full_sentences`` the final tree must also be complete (the -CD condition)."""
+        ``full_sentences`` the final tree must also be complete (the -CD condition).
+        ``judge(state)`` gives the record type compared with the goal (default: the
+        state's maximal semantics; a dialogue context passes what it would establish)."""
         g = parse_rt(goal) if isinstance(goal, str) else goal
         state0 = start if start is not None else self.parser.start()
         # content shapes only: a bare ``x : e`` / ``e : es`` is structure the maximal
@@ -217,6 +219,7 @@ class Generator:
         size = len(gshapes)
         limit = max_words if max_words is not None else max(4, 2 + size)
         words = self.candidates(g)
+        before = self._shapes(state0) or frozenset()  # the context's own content is allowed
 
         def score(st: ParseState) -> tuple[int, int | None]:
             """(fields of the goal the first parse lacks, the distance of the closest of
@@ -231,7 +234,7 @@ class Generator:
                 missing = len(gshapes - have)
                 if i == 0:
                     first = missing
-                if any(x[0] in "map" for x in have - gshapes):
+                if any(x[0] in "map" for x in have - gshapes - before):
                     continue  # says something the goal does not: no way back by parsing on
                 best = missing if best is None else min(best, missing)
                 if i == 0:
@@ -242,7 +245,8 @@ class Generator:
         widths = [w for w in (width, width * 4, width * 16)]
         for k, wd in enumerate(widths):
             found, steps = self._beam(g, gshapes, state0, words, speaker, limit, wd,
-                                      max_states, steps, score, full_sentences)
+                                      max_states, steps, score, full_sentences,
+                                      judge or self._semantics)
             if found is not None:
                 return found
         raise NoSentence(f"no sentence of at most {limit} words has the semantics {g} "
@@ -250,15 +254,16 @@ class Generator:
 
     def _beam(self, g: Type, gshapes: frozenset[tuple[str, ...]], state0: ParseState,
               words: Sequence[str], speaker: str, limit: int, width: int, max_states: int,
-              steps: int, score: Any, full_sentences: bool) -> tuple[Generation | None, int]:
+              steps: int, score: Any, full_sentences: bool,
+              judge: Any) -> tuple[Generation | None, int]:
         """One beam search of ``width``: (the first solution, at the smallest depth, or
         None; the parser steps used so far)."""
-        beam: list[tuple[ParseState, tuple[str, ...]]] = [(state0, ())]
+        beam: list[tuple[ParseState, tuple[str, ...], int]] = [(state0, (), 10**6)]
         seen = {state0.first}
         tested: set[Any] = set()
         for depth in range(1, limit + 1):
-            scored: list[tuple[int, int, ParseState, tuple[str, ...]]] = []
-            for state, said in beam:
+            scored: list[tuple[int, int, ParseState, tuple[str, ...], bool]] = []
+            for state, said, parent in beam:
                 for w in words:
                     if steps >= max_states:
                         raise NoSentence(
@@ -275,10 +280,12 @@ class Generator:
                     first, best = score(nxt)
                     if best is None:
                         continue
-                    scored.append((best, len(scored), nxt, said + (w,)))
+                    # a structural step: the tree moved on but no goal content came in
+                    # ("do" in "i do not know", "the" before its noun)
+                    scored.append((best, len(scored), nxt, said + (w,), best >= parent))
                     if first == 0 and key not in tested:
                         tested.add(key)
-                        sem = self._semantics(nxt)
+                        sem = judge(nxt)
                         if equivalent(sem, g) and (not full_sentences or nxt.complete):
                             return Generation(g, said + (w,), sem, nxt, steps), steps
             if not scored:
@@ -286,17 +293,25 @@ class Generator:
             scored.sort(key=lambda x: (x[0], x[1]))
             beam = []
             kinds: set[Any] = set()
-            for _, _, st, ws in scored:
-                # one state per kind of content and pointer: "this"/"it", "do"/"did"/"can"
-                # say the same for the goal, and the beam keeps room for other readings
-                t = st.first.tree
-                kind = (self._shapes(st), t.pointer, len(t), t.pointed.labels)
-                if kind in kinds:
-                    continue
-                kinds.add(kind)
-                beam.append((st, ws))
-                if len(beam) >= width:
-                    break
+
+            def take(pool: Iterable[tuple[int, int, ParseState, tuple[str, ...], bool]],
+                     room: int) -> None:
+                for best, _, st, ws, _ in pool:
+                    if room <= 0:
+                        return
+                    # one state per kind of content and tree shape: "this"/"it",
+                    # "do"/"did"/"can" say the same for the goal; the beam keeps room
+                    # for other readings
+                    t = st.first.tree
+                    kind = (self._shapes(st), t.pointer, len(t), t.pointed.labels)
+                    if kind in kinds:
+                        continue
+                    kinds.add(kind)
+                    beam.append((st, ws, best))
+                    room -= 1
+
+            take(scored, width)
+            take((x for x in scored if x[4]), max(1, width // 2))
         return None, steps
 
 
@@ -418,6 +433,11 @@ def generate(goal: Type | str, context: Any = None, grammar: str | os.PathLike[s
         if not context.cd:
             options.setdefault("full_sentences", True)
             return gen.generate(goal, context.parser.start(), who, **options)
+
+        def established(st: ParseState) -> Type:
+            return attrs.evolve(context, state=st).agreed()
+
+        options.setdefault("judge", established)
         return gen.generate(goal, context.state, who, **options)
     if isinstance(context, ParseState):
         return generator_for(context.parser).generate(goal, context, speaker or "usr", **options)

@@ -59,6 +59,7 @@ DEFAULT_GRAMMAR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(_
 
 _META = re.compile(r"^[A-Z]$")
 _EOC = EL.Feature("+eoc")
+RELEASE = "<rt>"
 
 
 @attrs.frozen
@@ -261,8 +262,15 @@ class SpeechActs:
                         out.append(a)
         return out
 
-    def of_state(self, state: Any) -> list[SpeechAct]:
-        """The acts of a parse state: its first hypothesis's clauses (context + current)."""
+    def of_state(self, state: Any, release: bool = True) -> list[SpeechAct]:
+        """The acts of a parse state: its first hypothesis's clauses (context + current).
+        With ``release`` the end of the words is a turn end: the grammar's release-turn
+        word ``<rt>`` is parsed first (on a copy; it closes a finished clause or fragment
+        and fails, changing nothing, on an unfinished one)."""
+        if release and RELEASE in state.parser.grammar.lexicon:
+            released = state.advance(RELEASE, state.prev_speaker or "usr", unknown="fail")
+            if released.last_ok:
+                state = released
         h = state.first
         return self.of_trees(h.context + (h.tree,))
 
@@ -389,7 +397,11 @@ def acts_of_state(state: Any) -> list[str] | None:
     from ds_grammar import parser as P
 
     g = state.parser.grammar
+    folder = getattr(g, "folder", None)  # should EngineGrammar learn its folder
+    if folder:
+        return [str(a) for a in SpeechActs.for_folder(folder).of_state(state)]
     for folder, eg in P._CACHE.items():
-        if eg is g:
+        # the parser may hold a re-ordered copy (attrs.evolve): same lexicon object
+        if eg is g or eg.lexicon is g.lexicon:
             return [str(a) for a in SpeechActs.for_folder(folder).of_state(state)]
     return None

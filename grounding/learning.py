@@ -9,7 +9,15 @@ atomic judgement are understood:
 - DyLan's attribute-learning form, where the concept is a manifest ``cn`` value:
   ``[head==o1 : e|pred==red : cn|p1==subj(pred, head) : t|p2==color(pred) : t]`` is
   ``red(o1)``, and ``color(pred)`` (a ptype over a concept, not over an object) says that
-  ``red`` is a colour: a *category* fact, recorded in the classifier set's ontology.
+  ``red`` is a colour: a *category* fact, recorded in the classifier set's ontology;
+- our grammar ``lexicon/english``, read in its predicative form
+  (:func:`grounding.scene.predicative`: the copula ``eq`` identifies its subject and
+  object, ``this`` is the object in focus): "this is a red square",
+  ``[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|
+  x1==this : e|e1==eq : es|...|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]``, with ``o1`` in
+  focus is ``red(o1)`` and ``square(o1)``; ``shape(pred1)`` and ``color(p4)`` (a ptype
+  over the proof of a property) say that ``square`` is a shape and ``red`` a colour.
+  A negated statement ("this is not red") is learned as a rejection.
 
 The decomposition is :func:`ttr.decompose.atomic_types`; this module only sorts its
 atomic types into perceptual judgements and category facts. The object a judgement is
@@ -54,6 +62,14 @@ nothing about shapes).
 (Update(concept='blue', positive=True), Update(concept='red', positive=False))
 >>> learn(cs, np.ones(4), blue, positive=False)
 (Update(concept='blue', positive=False),)
+>>> from ttr import parse
+>>> this_is_a_red_square = parse("[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|"
+...     "p4==red(x2) : t|p5==color(p4) : t|x1==this : e|e1==eq : es|head==e1 : es|"
+...     "p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")
+>>> atomic_judgements(this_is_a_red_square, focus="o1")
+(Judgement(concept='square', obj='o1'), Judgement(concept='red', obj='o1'))
+>>> categories(this_is_a_red_square)
+{'square': 'shape', 'red': 'color'}
 """
 
 from __future__ import annotations
@@ -65,9 +81,10 @@ import numpy as np
 
 from grounding.classifiers import ClassifierSet
 from grounding.errors import GroundingError
+from grounding.scene import predicative
 from ttr.decompose import BASIC, PTYPE, AtomicJudgement, atomic_types
 from ttr.errors import TTRError
-from ttr.types import Const, Path, RecordType, Singleton, Term
+from ttr.types import Const, Path, PType, RecordType, Singleton, Term
 
 __all__ = ["Judgement", "Update", "atomic_judgements", "categories", "learn", "update"]
 
@@ -103,11 +120,14 @@ def _obj_name(term: Term) -> Hashable:
             return str(term)
 
 
-def _analyse(rt: RecordType) -> tuple[tuple[AtomicJudgement, ...], dict[Term, str]]:
-    """``rt``'s atomic types (:func:`ttr.decompose.atomic_types`) and the basic sort of each
-    term they mention (``o1 -> e``, ``red -> cn``)."""
+def _analyse(
+    rt: RecordType, focus: Hashable | None = None
+) -> tuple[tuple[AtomicJudgement, ...], dict[Term, str]]:
+    """The atomic types (:func:`ttr.decompose.atomic_types`) of ``rt`` in predicative form
+    (``this`` bound to ``focus``) and the basic sort of each term they mention
+    (``o1 -> e``, ``red -> cn``)."""
     try:
-        js = atomic_types(rt)
+        js = atomic_types(predicative(rt, focus=focus).record_type)
     except TTRError as exc:
         raise GroundingError(f"cannot learn from {rt}: {exc}") from None
     sorts = {j.args[0]: j.pred for j in js if j.sort == BASIC and j.args}
@@ -123,16 +143,17 @@ def _is_concept(term: Term, sorts: Mapping[Term, str]) -> bool:
     return isinstance(term, Const) and sorts.get(term) == "cn"
 
 
-def atomic_judgements(rt: RecordType) -> tuple[Judgement, ...]:
+def atomic_judgements(rt: RecordType, *, focus: Hashable | None = None) -> tuple[Judgement, ...]:
     """The perceptual atomic judgements ``concept(obj)`` in ``rt``, in field order.
 
     Built on :func:`ttr.decompose.atomic_types`. A unary ptype over an object
     (``red(x)``), DyLan's ``subj(pred, x)`` with a manifest concept ``pred==red : cn`` and
     DyLan 2017's functional ``pred==square(x) : cn`` all count; ptypes over concepts
     (``color(pred)``) and the grammar's bookkeeping (``question``, ``class``) do not.
-    Duplicates are dropped.
+    ``lexicon/english``'s copula is read predicatively first, with ``this`` bound to
+    ``focus`` (:func:`grounding.scene.predicative`). Duplicates are dropped.
     """
-    js, sorts = _analyse(rt)
+    js, sorts = _analyse(rt, focus)
     out: list[Judgement] = []
     for j in js:
         found: Judgement | None = None
@@ -151,14 +172,25 @@ def atomic_judgements(rt: RecordType) -> tuple[Judgement, ...]:
 
 
 def categories(rt: RecordType) -> dict[str, str]:
-    """Category facts in ``rt``: ``color(pred)`` with ``pred==red : cn`` gives ``red -> color``."""
+    """Category facts in ``rt``: ``color(pred)`` with ``pred==red : cn`` gives
+    ``red -> color``, and so does ``lexicon/english``'s ``color(p)`` with ``p==red(x) : t``
+    (a class over the proof of a property)."""
     js, sorts = _analyse(rt)
-    return {
-        str(_obj_name(j.args[0])): j.pred
-        for j in js
-        if j.sort == PTYPE and j.pred not in _STRUCTURAL and len(j.args) == 1
-        and _is_concept(j.args[0], sorts)
+    props = {
+        f.label: f.type.pred
+        for f in predicative(rt).record_type.fields
+        if isinstance(f.type, PType) and len(f.type.args) == 1 and f.type.pred not in _STRUCTURAL
     }
+    out: dict[str, str] = {}
+    for j in js:
+        if j.sort != PTYPE or j.pred in _STRUCTURAL or len(j.args) != 1:
+            continue
+        arg = j.args[0]
+        if _is_concept(arg, sorts):
+            out[str(_obj_name(arg))] = j.pred
+        elif isinstance(arg, Path) and len(arg.labels) == 1 and arg.labels[0] in props:
+            out[props[arg.labels[0]]] = j.pred
+    return out
 
 
 def _head(rt: RecordType) -> Hashable | None:
@@ -220,19 +252,27 @@ def learn(
     *,
     positive: bool = True,
     obj: Hashable | None = None,
+    focus: Hashable | None = None,
 ) -> tuple[Update, ...]:
     """Learn from the training instance ``(x, rt)``: ``x`` is the object's feature vector,
     ``rt`` the record type established for it (``positive=False``: it was rejected).
 
-    The judgements used are those about ``obj`` (default: ``rt``'s ``head``, else its only
-    object); category facts in ``rt`` are recorded first. Returns the updates made.
+    ``rt`` is read predicatively with ``this`` bound to ``focus``
+    (:func:`grounding.scene.predicative`); a negated reading ("this is not red") counts as
+    rejected. The judgements used are those about ``obj`` (default: ``focus``, else
+    ``rt``'s ``head``, else its only object); category facts in ``rt`` are recorded first.
+    Returns the updates made.
     """
     if not isinstance(rt, RecordType):
         raise GroundingError(f"a training instance needs a record type, got {type(rt).__name__}")
-    for concept, cat in categories(rt).items():
+    reading = predicative(rt, focus=focus)
+    if reading.negated:
+        positive = not positive
+    nrt = reading.record_type
+    for concept, cat in categories(nrt).items():
         classifiers.set_category(concept, cat)
-    subject = obj if obj is not None else _subject(rt)
-    concepts = [j.concept for j in atomic_judgements(rt) if subject is None or j.obj == subject]
+    subject = obj if obj is not None else focus if focus is not None else _subject(nrt)
+    concepts = [j.concept for j in atomic_judgements(nrt) if subject is None or j.obj == subject]
     if positive:
         return update(classifiers, x, positives=concepts)
     if len(concepts) != 1:

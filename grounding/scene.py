@@ -3,13 +3,53 @@ question answering against it by unification (paper, "Integration" and Fig. 4).
 
 :func:`describe` turns a scene - the individuated objects, a record ``label -> object`` -
 into the record type that maximally characterises it with the atomic types judged (by the
-``ttr`` judge protocol, see :mod:`grounding.judge`) at or above a threshold. Two notations:
+``ttr`` judge protocol, see :mod:`grounding.judge`) at or above a threshold. Three notations:
 
-- ``style="dylan"`` (default), the attribute-learning grammar's own form, which a DS parse
+- ``style="dylan"``, DyLan 2016's attribute-learning grammar's own form, which its parse
   of a question unifies with: ``[x==o1 : e|pred==red : cn|p==subj(pred, x) : t|
   p1==color(pred) : t|...]``, the category field present when the concept's category is
   known;
-- ``style="ptype"``: ``[x==o1 : e|p==red(x) : t|...]``.
+- ``style="ptype"``: ``[x==o1 : e|p==red(x) : t|...]``;
+- ``style="english"`` (default), the conventions of our grammar ``lexicon/english`` (the
+  default grammar of ``dsttr parse``) in its
+  *predicative form* (see :func:`predicative`): for each concept judged of an object, the
+  property with its class, as "a red square" states it, and the object's value of that
+  class, as "it is red" states it:
+  ``[x==o1 : e|p==red(x) : t|p1==color(p) : t|x1==red : e|p2==color(x1) : t|
+  e==eq : es|p3==subj(e, x) : t|p4==obj(e, x1) : t|...]``. Categories are written in the
+  grammar's vocabulary, :data:`ENGLISH_CATEGORIES` (a data set's ``colour`` column is the
+  grammar's class ``color``: it maps both words to ``color``).
+
+**The grammar's copula, read predicatively.** ``lexicon/english`` states "this is a red
+square" as an equality event between two individuals, ``x1==this : e|e1==eq : es|
+subj(e1, x1)|obj(e1, x2)`` with ``x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|
+p4==red(x2) : t|p5==color(p4) : t``. Grounding does not import the grammar; it knows the
+shape of its record types (``lexicon/english/README.md``) and :func:`predicative`
+rewrites them, at the TTR level, into the form scenes are described in:
+
+1. deixis: ``x==this : e`` / ``x==that : e`` becomes the object in focus, and so does an
+   individual ``x : e`` with ``here(x)`` / ``there(x)`` ("this object");
+2. a ``cn`` predicate over an individual is read as a ptype: ``pred1==square(x2) : cn``
+   becomes the ptype field ``pred1==square(x2) : t`` (being a square is a property of
+   ``x2``, as being red is), and ``pred1==color(x1) : cn`` of an attribute noun becomes
+   ``pred1==color(x1) : t`` (``x1`` is a colour);
+3. an ``eq`` event with ``subj(e, s)`` and ``obj(e, o)`` identifies its subject and its
+   object: if ``o`` is an individual described by a noun phrase (``a red square``) its
+   label is replaced by ``s`` everywhere and the event's fields go; if ``o`` is a named
+   attribute value ``o==red : e|p==color(o) : t`` ("this is red") the value becomes the
+   property of the subject, ``o==red(s) : t|p==color(o) : t``, the adjective's form; a questioned
+   ``o`` ("what colour is this?") keeps its clause, since its value is what is asked;
+4. ``neg(e)`` on a rewritten event marks the reading negated; the utterance's bookkeeping
+   (``question``, ``class``, ``attr``, ``def``, ``here``, ``there``, tense ``pres`` /
+   ``past``) is set aside.
+
+So "this is a red square" with ``o1`` in focus reads ``[pred1==square(x1) : t|
+p6==shape(pred1) : t|p4==red(x1) : t|p5==color(p4) : t|x1==o1 : e]``, whose atomic types
+are ``red(o1)`` and ``square(o1)``; "is this red?" reads ``[x2==red(x1) : t|
+p4==color(x2) : t|x1==o1 : e]`` and holds iff the scene has it; "what colour is this?"
+keeps the clause ``[x1 : e|pred1==color(x1) : t|x2==o1 : e|e1==eq : es|
+p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]``, which unifies only with the scene's value
+clause of a colour of ``o1``, and the answer is that clause's value.
 
 :func:`answer` answers a question's record type against a scene's: the deictic ``this`` is
 bound to the object in focus, the grammar's bookkeeping fields (``question(...)``,
@@ -33,7 +73,8 @@ finds ``red`` because ``color(pred1)`` in the question can only unify with a fie
 >>> for _ in range(30):
 ...     _ = update(cs, red_square, ["red", "square"]); _ = update(cs, blue_circle, ["blue", "circle"])
 >>> judge = ClassifierJudge(cs, {"o1": red_square})
->>> scene = describe({"x": "o1"}, judge, cs.concepts, categories=cs.category, threshold=0.9)
+>>> scene = describe({"x": "o1"}, judge, cs.concepts, categories=cs.category, threshold=0.9,
+...                  style="dylan")
 >>> print(scene)
 [x==o1 : e|pred==red : cn|p==subj(pred, x) : t|p1==color(pred) : t|pred1==square : cn|p2==subj(pred1, x) : t|p3==shape(pred1) : t]
 >>> print(describe({"x": "o1"}, judge, cs.concepts, threshold=0.9, style="ptype"))
@@ -52,6 +93,27 @@ p15==question(pred1) : t|p9==subj(pred1, x5) : t]``
 (True, {'pred1': 'red'})
 >>> print(a.record_type)
 [x5==o1 : e|pred1==red : cn|p6==color(pred1) : t|p9==subj(pred1, x5) : t]
+
+Our grammar's "what color is this?" against a scene in its conventions:
+
+>>> from ttr import parse
+>>> english = describe({"x": "o1"}, judge, cs.concepts, categories=cs.category, threshold=0.9)
+>>> print(english)
+[x==o1 : e|p==red(x) : t|p1==color(p) : t|x1==red : e|p2==color(x1) : t|e==eq : es|p3==subj(e, x) : t|p4==obj(e, x1) : t|p5==square(x) : t|p6==shape(p5) : t|x2==square : e|p7==shape(x2) : t|e1==eq : es|p8==subj(e1, x) : t|p9==obj(e1, x2) : t]
+>>> what_color = parse("[p5==question(x1) : t|x1 : e|pred1==color(x1) : cn|p1==attr(pred1) : t|"
+...     "x2==this : e|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]")
+>>> answer(what_color, english, focus="o1").values
+{'x1': 'red'}
+>>> is_it_blue_en = parse("[p5==question(e1) : t|x2==blue : e|p4==color(x2) : t|x1==this : e|"
+...     "e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")
+>>> r = predicative(is_it_blue_en, focus="o1")
+>>> print(r.record_type)
+[x2==blue(x1) : t|p4==color(x2) : t|x1==o1 : e]
+>>> r.polar, r.asked
+(True, ())
+>>> answer(is_it_blue_en, english, focus="o1").holds
+False
+
 >>> shape_q = RecordType(tuple(f if f.label != "p6" else Field("p6", PType("shape", (Path.of("pred1"),)))
 ...                            for f in q.fields))
 >>> answer(shape_q, scene, focus="o1").values
@@ -75,6 +137,7 @@ from ttr.subtype import find_relabelling
 from ttr.types import (
     CN,
     Apply,
+    ES,
     Const,
     E,
     Field,
@@ -86,16 +149,36 @@ from ttr.types import (
     Type,
 )
 
-__all__ = ["BOOKKEEPING", "DEIXIS", "QUESTION", "Answer", "answer", "describe"]
+__all__ = [
+    "BOOKKEEPING",
+    "DEIXIS",
+    "ENGLISH_CATEGORIES",
+    "EQ",
+    "LOCATIVE",
+    "QUESTION",
+    "Answer",
+    "Reading",
+    "answer",
+    "describe",
+    "predicative",
+]
 
-Style = Literal["dylan", "ptype"]
+Style = Literal["dylan", "ptype", "english"]
 
 DEIXIS = ("this", "that")
 """Constants that denote the object in focus (bound by :func:`answer`'s ``focus``)."""
 QUESTION = "question"
 """DyLan's marker of a wh-question's variable: ``question(pred1)``."""
-BOOKKEEPING = frozenset({QUESTION, "class"})
+LOCATIVE = frozenset({"here", "there"})
+"""``lexicon/english``'s demonstrative determiners: ``this object`` is ``x : e|def(x)|here(x)``."""
+BOOKKEEPING = frozenset({QUESTION, "class", "attr", "def", "pres", "past"}) | LOCATIVE
 """The question's fields that are about the utterance, not the scene: set aside."""
+ENGLISH_CATEGORIES: Mapping[str, str] = {"colour": "color"}
+"""Category names as ``lexicon/english`` writes them (``colour`` and ``color`` are both the
+class ``color`` there); other names are written as they are."""
+EQ = "eq"
+"""``lexicon/english``'s copula event: ``e==eq : es`` with ``subj(e, s)`` and ``obj(e, o)``."""
+_SUBJ, _OBJ, _NEG = "subj", "obj", "neg"
 
 
 class _Labels:
@@ -133,11 +216,16 @@ def describe(
     *,
     threshold: float = 0.5,
     categories: Callable[[str], str | None] | Mapping[str, str] | None = None,
-    style: Style = "dylan",
+    style: Style = "english",
 ) -> RecordType:
     """The record type that maximally characterises ``scene`` (label -> object): one
     manifest ``e`` field per object and, for each of ``concepts`` that ``judge`` judges at
     or above ``threshold`` of it, its atomic type (and its category, if known).
+
+    ``style="english"`` states each judged concept ``c`` of category ``g`` as the property
+    ``p==c(x) : t|p1==g(p) : t`` and the value clause ``v==c : e|p2==g(v) : t|e==eq : es|
+    p3==subj(e, x) : t|p4==obj(e, v) : t`` (the predicative form of "it is c", see
+    :func:`predicative`); a concept of unknown category gets the property only.
 
     Law (``test_scene_type_holds_exactly_the_atomic_types_above_threshold``): the atomic
     judgements of the result are exactly the concepts judged at or above ``threshold``
@@ -151,6 +239,8 @@ def describe(
         cat_of = categories.get
     else:
         cat_of = categories
+    if style not in ("dylan", "ptype", "english"):
+        raise GroundingError(f"unknown scene style {style!r}")
     objects = _objects(scene)
     names = list(dict.fromkeys(concepts))
     fresh = _Labels(label for label, _ in objects)
@@ -164,6 +254,11 @@ def describe(
             if style == "ptype":
                 fields.append(Field(fresh("p"), PType(c, (Path.of(label),))))
                 continue
+            if style == "english":
+                cat = cat_of(c)
+                cat = ENGLISH_CATEGORIES.get(cat, cat) if cat else None
+                fields.extend(_english_fields(label, c, cat, fresh))
+                continue
             pred = fresh("pred")
             fields.append(Field(pred, Singleton(CN, Const(c))))
             fields.append(Field(fresh("p"), PType("subj", (Path.of(pred), Path.of(label)))))
@@ -171,6 +266,160 @@ def describe(
             if cat:
                 fields.append(Field(fresh("p"), PType(cat, (Path.of(pred),))))
     return RecordType(tuple(fields))
+
+
+def _english_fields(
+    label: str, concept: str, category: str | None, fresh: Callable[[str], str]
+) -> list[Field]:
+    prop = fresh("p")
+    out = [Field(prop, PType(concept, (Path.of(label),)))]
+    if not category:
+        return out
+    out.append(Field(fresh("p"), PType(category, (Path.of(prop),))))
+    value, event = fresh("x"), fresh("e")
+    out.extend([
+        Field(value, Singleton(E, Const(concept))),
+        Field(fresh("p"), PType(category, (Path.of(value),))),
+        Field(event, Singleton(ES, Const(EQ))),
+        Field(fresh("p"), PType(_SUBJ, (Path.of(event), Path.of(label)))),
+        Field(fresh("p"), PType(_OBJ, (Path.of(event), Path.of(value)))),
+    ])
+    return out
+
+
+@attrs.frozen
+class Reading:
+    """A record type in predicative form (:func:`predicative`).
+
+    ``record_type``: the rewritten record type, bookkeeping set aside; ``asked``: its
+    questioned labels (``question(l)``) that are still there (a wh-question's variable);
+    ``polar``: a clause was questioned (``question(e)`` on an event); ``negated``: a
+    rewritten copula carried ``neg(e)`` ("this is not red").
+    """
+
+    record_type: RecordType
+    asked: tuple[str, ...]
+    polar: bool
+    negated: bool
+
+
+def _arg_label(t: Term) -> str | None:
+    return t.labels[0] if isinstance(t, Path) and len(t.labels) == 1 else None
+
+
+def _unary_over(f: Field, preds: frozenset[str] | None = None) -> str | None:
+    """The label a unary ptype field is about (``here(x)`` -> ``x``)."""
+    if isinstance(f.type, PType) and len(f.type.args) == 1 and (preds is None or f.type.pred in preds):
+        return _arg_label(f.type.args[0])
+    return None
+
+
+def _reads_event(f: Field, event: str) -> bool:
+    """``f`` is one of the event's own fields: ``pres(e)``, ``subj(e, x)``, ``head==e``."""
+    match f.type:
+        case PType(_, args):
+            return bool(args) and _arg_label(args[0]) == event
+        case Singleton(_, Path(labels)):
+            return labels == (event,)
+        case _:
+            return False
+
+
+def _fix_paths(ty: Type, alias: Mapping[str, str]) -> Type:
+    match ty:
+        case Singleton(base, value):
+            return Singleton(base, _rename_term(value, alias))
+        case PType(pred, args):
+            return PType(pred, tuple(_rename_term(a, alias) for a in args))
+        case _:
+            return ty
+
+
+def predicative(rt: RecordType, *, focus: Hashable | None = None) -> Reading:
+    """``rt`` (a DS parse) in predicative form, with ``this`` bound to ``focus``: the
+    rewrite of ``lexicon/english``'s copula and deixis described in the module docstring.
+
+    Record types without ``eq`` events or ``cn`` predicates over individuals (DyLan 2016's
+    attribute-learning form, ``style="ptype"`` scenes) only lose their bookkeeping.
+
+    Law (``test_predicative_form_is_idempotent``): rewriting the predicative form again
+    changes nothing.
+
+    >>> from ttr import parse
+    >>> r = predicative(parse("[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|"
+    ...     "p5==color(p4) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
+    ...     "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]"), focus="o1")
+    >>> print(r.record_type)
+    [pred1==square(x1) : t|p6==shape(pred1) : t|p4==red(x1) : t|p5==color(p4) : t|x1==o1 : e]
+    >>> r.polar, r.negated
+    (False, False)
+    """
+    if not isinstance(rt, RecordType):
+        raise GroundingError(f"a reading needs a record type, got {type(rt).__name__}")
+    q = rt
+    if focus is not None:
+        q = _subst(q, {d: str(focus) for d in DEIXIS})  # type: ignore[assignment]
+        assert isinstance(q, RecordType)
+    fields = list(q.fields)
+    questioned = list(dict.fromkeys(
+        label for f in fields
+        if isinstance(f.type, PType) and f.type.pred == QUESTION
+        for label in (_arg_label(a) for a in f.type.args) if label is not None
+    ))
+    # 1. "this object": an unrestricted individual with here(x) / there(x) is the focus
+    if focus is not None:
+        located = {_unary_over(f, LOCATIVE) for f in fields} - {None}
+        fields = [Field(f.label, Singleton(E, Const(str(focus))))
+                  if f.label in located and f.type == E else f for f in fields]
+    # 2. a cn predicate over an individual is a property of it
+    fields = [Field(f.label, PType(f.type.value.functor, f.type.value.args))
+              if isinstance(f.type, Singleton) and f.type.base == CN
+              and isinstance(f.type.value, Apply) else f for f in fields]
+    # 3. the copula identifies its subject and its object
+    index = {f.label: f.type for f in fields}
+    drop: set[str] = set()
+    alias: dict[str, str] = {}
+    replace: dict[str, Type] = {}
+    negated = polar = False
+    for event in [f.label for f in fields if f.type == Singleton(ES, Const(EQ))]:
+        roles: dict[str, str] = {}
+        for f in fields:
+            if isinstance(f.type, PType) and f.type.pred in (_SUBJ, _OBJ) and len(f.type.args) == 2:
+                a, b = (_arg_label(x) for x in f.type.args)
+                if a == event and b is not None and b in index:
+                    roles.setdefault(f.type.pred, b)
+        s, o = roles.get(_SUBJ), roles.get(_OBJ)
+        if s is None or o is None or s == o or o in questioned:
+            continue  # not a copula we can read, or a wh-question's value: kept
+        own = {f.label for f in fields if _reads_event(f, event)} | {event}
+        o_type = index[o]
+        if isinstance(o_type, Singleton) and o_type.base == E and isinstance(o_type.value, Const):
+            replace[o] = PType(o_type.value.name, (Path.of(s),))  # "this is red"
+        elif o_type == E:
+            alias[o] = s  # "this is a red square"
+            drop.add(o)
+        else:
+            continue
+        negated = negated or any(
+            isinstance(f.type, PType) and f.type.pred == _NEG for f in fields if f.label in own)
+        polar = polar or event in questioned
+        drop |= own
+    for k in list(alias):  # follow chains (x3 is x2, x2 is x1)
+        while alias[k] in alias:
+            alias[k] = alias[alias[k]]
+    kept = [
+        Field(f.label, _fix_paths(replace.get(f.label, f.type), alias))
+        for f in fields
+        if f.label not in drop and not (isinstance(f.type, PType) and f.type.pred in BOOKKEEPING)
+    ]
+    out = RecordType(tuple(kept))
+    asked = tuple(dict.fromkeys(alias.get(q_, q_) for q_ in questioned if alias.get(q_, q_) in out))
+    polar = polar or any(_is_event(out.get(label)) for label in asked)
+    return Reading(out, tuple(a for a in asked if not _is_event(out.get(a))), polar, negated)
+
+
+def _is_event(t: Type | None) -> bool:
+    return t == ES or (isinstance(t, Singleton) and t.base == ES)
 
 
 @attrs.frozen
@@ -267,28 +516,24 @@ def answer(
     question: RecordType, scene: RecordType, *, focus: Hashable | None = None
 ) -> Answer:
     """Answer ``question`` (a record type, e.g. a DS parse) against a ``scene`` record type
-    by unification modulo relabelling; see the module docstring."""
+    by unification modulo relabelling; see the module docstring.
+
+    The question is first read predicatively (:func:`predicative`, ``this`` bound to
+    ``focus``), alias fields are set aside, and a relabelling ``sigma`` with
+    ``scene <= sigma(question)`` is searched. A negated clause ("is this not red?") holds
+    iff its content does not unify (and then there is no answered record type).
+    """
     if not isinstance(question, RecordType) or not isinstance(scene, RecordType):
         raise GroundingError("question answering needs two record types")
-    q = question
-    if focus is not None:
-        q = _subst(q, {d: str(focus) for d in DEIXIS})  # type: ignore[assignment]
-        assert isinstance(q, RecordType)
-    asked = [
-        a.labels[0]
-        for f in q.fields
-        if isinstance(f.type, PType) and f.type.pred == QUESTION
-        for a in f.type.args
-        if isinstance(a, Path)
-    ]
-    core = _drop_aliases(RecordType(
-        tuple(f for f in q.fields if not (isinstance(f.type, PType) and f.type.pred in BOOKKEEPING))
-    ))
+    reading = predicative(question, focus=focus)
+    core = _drop_aliases(reading.record_type)
     sigma = find_relabelling(scene, core, on_budget="none")
+    if reading.negated:
+        return Answer(sigma is None, {}, None, {})
     if sigma is None:
         return Answer(False, {}, None, {})
     values: dict[str, str] = {}
-    for label in asked:
+    for label in reading.asked:
         v = _scene_value(scene, sigma.get(label, label))
         if v is not None:
             values[label] = v

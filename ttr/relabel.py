@@ -55,6 +55,7 @@ from ttr.types import (
 )
 
 __all__ = [
+    "ALPHA_SEARCH_BUDGET",
     "DEFAULT_FIXED",
     "FreshLabels",
     "alpha_equivalent",
@@ -67,6 +68,8 @@ __all__ = [
 ]
 
 DEFAULT_FIXED: frozenset[str] = frozenset({"head"})
+ALPHA_SEARCH_BUDGET = 100_000
+"""Individualisation steps :func:`alpha_equivalent` may take before it gives up."""
 
 # ------------------------------------------------------------------------------- scopes
 
@@ -751,6 +754,7 @@ class _Matcher:
         self.readers = {**ca.readers, **cb.readers}
         self.skeletons: dict[object, int] = {}
         self.tpl = {u: _template(ir, self.skeletons) for u, ir in self.comp.items()}
+        self.budget = ALPHA_SEARCH_BUDGET
 
     def refine(self, binders: list[int], colour: dict[int, int]) -> dict[int, int]:
         return _refine(self.tpl, self.parent, self.readers, binders, colour, self.table)
@@ -768,6 +772,12 @@ class _Matcher:
         ``colour`` is stable on entry at level 0 (refined globally); deeper levels refine
         after individualising a pair."""
         if level:
+            self.budget -= 1
+            if self.budget < 0:
+                raise TTRError(
+                    f"alpha-equivalence search exceeded its budget of {ALPHA_SEARCH_BUDGET} "
+                    "individualisations (a highly symmetric type)"
+                )
             colour = self.refine(us + vs, colour)
         cells: dict[int, tuple[list[int], list[int]]] = {}
         for u in us:
@@ -841,7 +851,9 @@ def alpha_equivalent(a: Type, b: Type, fixed: frozenset[str] = DEFAULT_FIXED) ->
     individualisation-refinement restricted to it, and the whole bijection is verified.
     Cost: O(r * n log n) refinement for n fields and r rounds (r is about the longest
     dependency chain), plus, per component of size c, O(c) refinements only when the
-    component has symmetries refinement cannot split.
+    component has symmetries refinement cannot split. Only pathological, highly symmetric
+    dependency graphs could need more; after :data:`ALPHA_SEARCH_BUDGET` individualisation
+    steps the search raises :class:`~ttr.errors.TTRError` rather than run on.
 
     Laws: ``alpha_equivalent_is_reflexive``, ``alpha_equivalent_is_symmetric``,
     ``alpha_equivalent_is_transitive`` (an equivalence relation), and it contains ``==``

@@ -52,7 +52,7 @@ class _Stuck(TTRError):
     """A path ``R.l`` cannot be evaluated against the value substituted for ``R``."""
 
 
-def path_value(tail: tuple[str, ...], value: RecordType) -> Term:
+def path_value(tail: tuple[str, ...], value: RecordType, *, to_label: bool = False) -> Term:
     """The term ``R.l1...lk`` denotes once the record type ``value`` is bound to ``R``.
 
     The labels are followed through ``value`` (and its nested record types). If the field
@@ -65,6 +65,15 @@ def path_value(tail: tuple[str, ...], value: RecordType) -> Term:
     >>> v = RecordType.of(("x", E), ("head", Singleton(E, Path.of("x"))), ("y", Singleton(E, Const("o2"))))
     >>> path_value(("head",), v), path_value(("y",), v)
     (Path(labels=('x',)), Const(name='o2'))
+
+    With ``to_label=True`` the answer is always a path: the label the chain of manifest
+    paths ends at, even when that field is manifest (``R.y`` is ``y``, not ``o2``). This is
+    what DyLan's grammars need: the result stays linked to the argument's field, so a
+    later asymmetric merge that updates that field (``++``, right side wins) updates the
+    reference too, where a copied constant would go stale.
+
+    >>> path_value(("y",), v, to_label=True)
+    Path(labels=('y',))
     """
     if not tail:
         raise _Stuck("a record-type variable used as a term needs a label path")
@@ -90,15 +99,16 @@ def path_value(tail: tuple[str, ...], value: RecordType) -> Term:
             label = v.labels[0]
             seen.add(label)
             continue
-        if isinstance(v, Path):
+        if isinstance(v, Path) or to_label:
             return Path(prefix + (label,))
         return v
 
 
 class _Substitution:
-    def __init__(self, var: str, value: Type) -> None:
+    def __init__(self, var: str, value: Type, to_label: bool = False) -> None:
         self.var = var
         self.value = value
+        self.to_label = to_label
         self.value_names = names(value) | {var}
 
     def term(self, term: Term, shadowed: bool) -> Term:
@@ -112,7 +122,7 @@ class _Substitution:
                 if isinstance(value, Var):
                     return Path((value.name,) + labels[1:])
                 if isinstance(value, RecordType):
-                    return path_value(labels[1:], value)
+                    return path_value(labels[1:], value, to_label=self.to_label)
                 raise _Stuck(f"cannot evaluate the path {'.'.join(labels)!r} against {value}")
             case Apply(functor, args):
                 return Apply(functor, tuple(self.term(a, shadowed) for a in args))
@@ -159,14 +169,17 @@ class _Substitution:
                 assert_never(t)
 
 
-def substitute(t: Type, var: str, value: Type) -> Type:
+def substitute(t: Type, var: str, value: Type, *, to_label: bool = False) -> Type:
     """``t`` with the free occurrences of the variable ``var`` replaced by ``value``.
 
     ``Var(var)`` becomes ``value``; a path ``var.l1...lk`` becomes, for a record type
-    ``value``, the term it denotes there (:func:`path_value`), and for a variable ``S`` the
+    ``value``, the term it denotes there (:func:`path_value`, with ``to_label`` passed on:
+    ``True`` keeps such a term a path to the argument's field), and for a variable ``S`` the
     path ``S.l1...lk``. Occurrences under a lambda binding ``var`` again are not free; a path
     whose head is a label of an enclosing record type refers to that field, not to ``var``.
-    An inner lambda whose variable ``value`` uses is renamed first (no capture).
+    An inner lambda whose variable ``value`` uses is renamed first (no capture). Free paths
+    *inside* a record-type ``value`` are not protected from the labels of ``t``'s record
+    types around the variable; rename apart first (:func:`ttr.relabel.relabel_apart`).
 
     Raises :class:`~ttr.errors.TTRError` when a path ``var.l`` cannot be evaluated against
     ``value`` (no such label, or ``value`` is neither a record type nor a variable).
@@ -182,7 +195,7 @@ def substitute(t: Type, var: str, value: Type) -> Type:
     >>> print(Lambda("S", None, substitute(Lambda("S", None, MergeType(Var("R"), Var("S"))), "R", Var("S"))))
     S^S1^(S ++ S1)
     """
-    return _Substitution(var, value).type(t, False)
+    return _Substitution(var, value, to_label).type(t, False)
 
 
 def beta_reduce(app: Application) -> Type:

@@ -51,7 +51,14 @@ def test_acts_of_utterances(parser: Parser, text: str, expected: list[str]) -> N
 
 
 def test_unfinished_clause_has_no_act(parser: Parser) -> None:
-    assert _acts(parser, "this is a red square") == []
+    assert _acts(parser, "this is a") == []
+    assert _acts(parser, "so this one is") == []
+
+
+def test_end_of_words_is_a_turn_end(parser: Parser) -> None:
+    """The release-turn word closes a finished clause or fragment: "red" is an answer."""
+    assert _acts(parser, "this is a red square") == ["info(colour=red, shape=square)"]
+    assert _acts(parser, "red square") == ["info(colour=red, shape=square)"]
 
 
 def test_rules_come_from_the_grammar_folder(tmp_path: Path) -> None:

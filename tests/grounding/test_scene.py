@@ -40,11 +40,12 @@ def learned() -> tuple[ClassifierSet, dict[str, np.ndarray]]:
     return cs, objs
 
 
-def test_scene_type_holds_exactly_the_atomic_types_above_threshold(learned) -> None:
+@pytest.mark.parametrize("style", ["dylan", "ptype", "english"])
+def test_scene_type_holds_exactly_the_atomic_types_above_threshold(learned, style) -> None:
     cs, objs = learned
     judge = ClassifierJudge(cs, objs)
     scene = describe({"x": "o1", "y": "o2"}, judge, cs.concepts, categories=cs.category,
-                     threshold=0.7)
+                     threshold=0.7, style=style)
     found = set(atomic_judgements(scene))
     expected = {(c, o) for o in ("o1", "o2") for c in cs.concepts
                 if judge.degree(c, (o,)) >= 0.7}
@@ -52,7 +53,7 @@ def test_scene_type_holds_exactly_the_atomic_types_above_threshold(learned) -> N
     assert {("red", "o1"), ("square", "o1"), ("blue", "o2"), ("circle", "o2")} <= expected
     # A lower threshold can only add atomic types: the scene type gets more specific.
     richer = describe({"x": "o1", "y": "o2"}, judge, cs.concepts, categories=cs.category,
-                      threshold=0.0)
+                      threshold=0.0, style=style)
     assert is_subtype(richer, scene, relabel=True)
 
 
@@ -70,7 +71,8 @@ def test_ptype_style_is_witnessed_through_the_judge(learned) -> None:
     witness = scene.set("p", "e1").set("p1", "e2")  # the scene with proofs of its ptypes
     assert of_type(witness, t, model)
     assert not of_type(Record.of(x="o2", p="e1", p1="e2"), t, model)  # o2 is no red square
-    dylan = describe(scene, judge, cs.concepts, categories=cs.category, threshold=0.9)
+    dylan = describe(scene, judge, cs.concepts, categories=cs.category, threshold=0.9,
+                     style="dylan")
     labels = {f.label: "w" for f in dylan.fields if f.label not in ("x", "pred", "pred1")}
     assert of_type(Record.of(x="o1", pred="red", pred1="square", **labels), dylan, model)
 
@@ -79,7 +81,7 @@ def test_what_colour_and_what_shape_are_answered_by_unification(learned) -> None
     cs, objs = learned
     judge = ClassifierJudge(cs, objs)
     scene = describe({"x": "o1", "y": "o2"}, judge, cs.concepts, categories=cs.category,
-                     threshold=0.9)
+                     threshold=0.9, style="dylan")
     assert answer(_what("color"), scene, focus="o1").values == {"pred1": "red"}
     assert answer(_what("shape"), scene, focus="o1").values == {"pred1": "square"}
     assert answer(_what("color"), scene, focus="o2").values == {"pred1": "blue"}
@@ -91,7 +93,7 @@ def test_what_colour_and_what_shape_are_answered_by_unification(learned) -> None
 def test_polar_questions(learned) -> None:
     cs, objs = learned
     scene = describe({"x": "o1"}, ClassifierJudge(cs, objs), cs.concepts,
-                     categories=cs.category, threshold=0.9)
+                     categories=cs.category, threshold=0.9, style="dylan")
     def is_it(c: str) -> object:
         return rt(("x", manifest("o1")), ("pred", concept(c)), ("p", ptype("subj", "pred", "x")))
     assert answer(is_it("red"), scene).holds and not answer(is_it("blue"), scene).holds
@@ -109,5 +111,6 @@ def test_qa_on_real_features(extractor: FeatureExtractor, small_set: Path) -> No
     for i in range(4):
         colours = cs.in_category("colour")
         best = colours[int(np.argmax(cs.degrees(X[i], colours)))]
-        scene = describe({"x": f"o{i}"}, judge, [best], categories=cs.category, threshold=0.0)
+        scene = describe({"x": f"o{i}"}, judge, [best], categories=cs.category, threshold=0.0,
+                         style="dylan")
         assert answer(_what("colour"), scene, focus=f"o{i}").values == {"pred1": best}

@@ -357,3 +357,16 @@ def test_relabel_apart_of_a_word_into_context() -> None:
         None,
         MergeType(Var("R"), RecordType.of(("x1", E), ("p", PType("red", (Path.of("x1"),))))),
     )
+
+
+def test_alpha_equivalent_search_is_bounded(monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+
+    module = sys.modules["ttr.relabel"]  # ``ttr.relabel`` the attribute is the function
+    prism = _graph([(0, 1), (1, 2), (2, 0), (3, 4), (4, 5), (5, 3), (0, 3), (1, 4), (2, 5)])
+    twin = relabel(prism, {f"x{i}": f"y{i}" for i in range(6)})
+    monkeypatch.setattr(module, "ALPHA_SEARCH_BUDGET", 0)
+    with pytest.raises(TTRError, match="budget"):
+        alpha_equivalent(prism, twin)
+    monkeypatch.setattr(module, "ALPHA_SEARCH_BUDGET", 100)
+    assert alpha_equivalent(prism, twin)

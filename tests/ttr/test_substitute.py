@@ -136,6 +136,23 @@ def test_path_value_follows_manifest_fields() -> None:
         path_value(("nope",), v)
 
 
+def test_path_value_to_label_stays_a_path() -> None:
+    """``to_label=True``: the label a chain of manifest paths ends at, never its value."""
+    v = RecordType.of(
+        ("x", Singleton(E, Const("o1"))),
+        ("head", Singleton(E, Path.of("x"))),
+        ("r", RecordType.of(("z", Singleton(E, Const("o9"))),)),
+    )
+    assert path_value(("head",), v, to_label=True) == Path.of("x")
+    assert path_value(("x",), v, to_label=True) == Path.of("x")
+    assert path_value(("r", "z"), v, to_label=True) == Path.of("r.z")
+    body = MergeType(Var("R"), RecordType.of(("p", PType("red", (Path.of("R.head"),)))))
+    out = substitute(body, "R", v, to_label=True)
+    assert out == MergeType(v, RecordType.of(("p", PType("red", (Path.of("x"),)))))
+    with pytest.raises(TTRError):
+        path_value(("nope",), v, to_label=True)
+
+
 # ----------------------------------------------------------------------- beta, normalise
 
 

@@ -1,0 +1,129 @@
+"""Generation benchmark: round trip and speed of ``ds_grammar.generator`` on our grammar.
+
+Utterances: every utterance our grammar (lexicon/english/) parses among the tutoring
+tests (the sentences, fragments and speech-act examples of
+tests/ds_grammar/test_english_grammar.py and the test modules of ds_grammar's context,
+speech acts and generator) and the BURCHAK templates (one filling per template, filled as
+bench/burchak_coverage.py does). For each: the goal is the final semantics of its parse;
+generate from a fresh state; the round trip holds when the generated words parse back to
+a record type equivalent to the goal (subtype both ways up to relabelling). Prints the
+round-trip rate (target 100%), how often the sentence is no longer than the original,
+median / p90 generation ms per utterance (target median <= 20 ms) and, as the peer
+measured in the same run, the median ms to parse the original utterance (the ratio says
+how many parses one generation costs).
+
+Run: ``.venv/bin/python bench/ds_generate.py [--limit N] [--failures N] [--corpus DIR]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import statistics
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from ds_grammar.context import parser_for
+from ds_grammar.generator import NoSentence, equivalent, generator_for
+from ds_grammar.speech_acts import DEFAULT_GRAMMAR
+from ds_grammar.tokenize import tokenize
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _module(name: str, path: Path) -> Any:
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_utterances() -> list[str]:
+    """The single utterances of the tutoring tests (H7's grammar tests)."""
+    t = _module("test_english_grammar", ROOT / "tests" / "ds_grammar" / "test_english_grammar.py")
+    out: list[str] = []
+    for name in ("SENTENCES", "CONTAINS", "ACTS"):
+        for row in getattr(t, name, []):
+            out.append(row[0])
+    for turns, _ in getattr(t, "DIALOGUES", []):
+        out.extend(text for _, text in turns)
+    return out
+
+
+def burchak_utterances(corpus: Path) -> list[str]:
+    b = _module("burchak_coverage", ROOT / "bench" / "burchak_coverage.py")
+    values = b.read_slot_values(corpus / "slot-values.txt")
+    return [f.text for t in b.read_templates(corpus / "dialogues.txt") for f in b.fill(t, values, 1)]
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--corpus", type=Path, default=ROOT.parent / "shared" / "corpora" / "burchak")
+    ap.add_argument("--limit", type=int, default=None)
+    ap.add_argument("--failures", type=int, default=20)
+    args = ap.parse_args(argv)
+    texts = test_utterances()
+    if (args.corpus / "dialogues.txt").is_file():
+        texts += burchak_utterances(args.corpus)
+    else:
+        print(f"(BURCHAK corpus not found at {args.corpus}: tests only)")
+    seen: set[tuple[str, ...]] = set()
+    utts: list[tuple[str, ...]] = []
+    for t in texts:
+        toks = tuple(tokenize(t))
+        if toks and toks not in seen:
+            seen.add(toks)
+            utts.append(toks)
+    utts = utts[: args.limit]
+    parser = parser_for(DEFAULT_GRAMMAR, ("usr", "sys"))
+    gen = generator_for(parser)
+    parse_ms: list[float] = []
+    gen_ms: list[float] = []
+    rows = []
+    for toks in utts:
+        t0 = time.perf_counter()
+        r = parser.parse(list(toks), unknown="fail")
+        goal = r.state.semantics()
+        parse_ms.append((time.perf_counter() - t0) * 1000)
+        if not r.ok:
+            continue
+        t0 = time.perf_counter()
+        try:
+            g = gen.generate(goal)
+            words: tuple[str, ...] | None = g.words
+        except NoSentence:
+            words = None
+        ms = (time.perf_counter() - t0) * 1000
+        gen_ms.append(ms)
+        back = parser.parse(list(words)).state.semantics() if words else None
+        ok = back is not None and equivalent(back, goal)
+        rows.append((toks, words, ok, ms))
+    n = len(rows)
+    good = sum(r[2] for r in rows)
+    short = sum(1 for r in rows if r[2] and r[1] is not None and len(r[1]) <= len(r[0]))
+    med = statistics.median(gen_ms) if gen_ms else 0.0
+    p90 = sorted(gen_ms)[int(0.9 * (len(gen_ms) - 1))] if gen_ms else 0.0
+    pmed = statistics.median(parse_ms) if parse_ms else 0.0
+    print(f"utterances: {len(utts)} distinct; parsed by our grammar: {n}")
+    print(f"round trip: {good}/{n} = {good / max(n, 1):.1%}; no longer than the original: "
+          f"{short}/{n} = {short / max(n, 1):.1%}")
+    print(f"generation: median {med:.1f} ms, p90 {p90:.1f} ms, mean {statistics.fmean(gen_ms):.1f} ms "
+          f"per utterance; peer (parsing the original): median {pmed:.2f} ms; ratio "
+          f"{med / pmed if pmed else float('nan'):.1f}")
+    bad = [r for r in rows if not r[2]]
+    if bad:
+        print(f"\nround-trip failures ({len(bad)}):")
+        for toks, words, _, ms in bad[: args.failures]:
+            got = " ".join(words) if words else "(no sentence)"
+            print(f"  {' '.join(toks)!r} -> {got!r} ({ms:.0f} ms)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,107 @@
+"""Generation from record types (ds_grammar/generator.py) with our English grammar."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ds_grammar.context import DialogueContext, parser_for
+from ds_grammar.errors import GrammarError
+from ds_grammar.generator import Generator, NoSentence, equivalent, generate, generator_for
+from ds_grammar.speech_acts import DEFAULT_GRAMMAR
+from ds_grammar.tokenize import tokenize
+from ttr.parse import parse as rt
+
+COLOURS = ("black", "blue", "green", "orange", "purple", "red")
+SHAPES = ("circle", "square", "triangle")
+
+
+@pytest.fixture(scope="module")
+def gen() -> Generator:
+    return generator_for(parser_for(DEFAULT_GRAMMAR, ("usr", "sys")))
+
+
+def _goal(gen: Generator, text: str):
+    return gen.parser.parse(tokenize(text)).state.semantics()
+
+
+def _round_trip(gen: Generator, text: str) -> list[str]:
+    goal = _goal(gen, text)
+    r = gen.generate(goal)
+    back = gen.parser.parse(list(r.words)).state.semantics()
+    assert equivalent(back, goal), (r.words, str(back), str(goal))
+    return list(r.words)
+
+
+@pytest.mark.parametrize("text, words", [
+    ("this is red.", ["this", "is", "red"]),
+    ("the shape is square.", ["the", "shape", "is", "square"]),
+    ("this is not red.", ["this", "is", "not", "red"]),
+    ("a square.", ["a", "square"]),
+    ("yes.", ["yes"]),
+])
+def test_round_trip_shortest(gen: Generator, text: str, words: list[str]) -> None:
+    assert _round_trip(gen, text) == words
+
+
+@pytest.mark.parametrize("text", ["this is a red square.", "is this red?", "i don't know."])
+def test_round_trip_equivalent(gen: Generator, text: str) -> None:
+    words = _round_trip(gen, text)
+    assert len(words) <= len(tokenize(text))
+
+
+def test_words_that_add_nothing_are_pruned(gen: Generator) -> None:
+    """"also", "uh", "please" leave the tree as it was: never part of a generated sentence."""
+    r = gen.generate(_goal(gen, "this is green."))
+    assert not {"also", "uh", "please", "so", "and"} & set(r.words)
+
+
+def test_vocabulary_excludes_other_values(gen: Generator) -> None:
+    cands = gen.candidates(_goal(gen, "this is red."))
+    assert "red" in cands and "is" in cands and "this" in cands
+    assert not {"blue", "square", "circle", "know"} & set(cands)
+
+
+def test_no_sentence_is_a_grammar_error_and_terminates(gen: Generator) -> None:
+    with pytest.raises(NoSentence) as e:
+        gen.generate(rt("[x1==blorp : e|head==x1 : e]"))
+    assert isinstance(e.value, GrammarError)
+    assert "no sentence" in str(e.value)
+    with pytest.raises(NoSentence):
+        gen.generate(_goal(gen, "this is a red square."), max_states=50)
+
+
+def test_generation_in_context_gives_the_short_answer() -> None:
+    ctx = DialogueContext.new().turn("T", "what colour is this?")
+    goal = ctx.turn("L", "red.").agreed()  # what the learner wants established
+    r = generate(goal, ctx, speaker="L")
+    assert r.words in (("red",), ("red", "."))
+    assert equivalent(ctx.turn("L", list(r.words)).agreed(), goal)
+
+
+def test_minus_cd_generates_a_full_sentence() -> None:
+    ctx = DialogueContext.new(cd=False).turn("T", "what colour is this?")
+    goal = DialogueContext.new().turn("L", "this is red.").agreed()
+    r = generate(goal, ctx, speaker="L")
+    assert r.words == ("this", "is", "red", ".")  # a complete clause
+    assert r.state.complete
+
+
+def test_json_contract(gen: Generator) -> None:
+    r = gen.generate(_goal(gen, "a square."))
+    j = r.to_json()
+    assert set(j) == {"goal", "ok", "words", "text", "semantics"}
+    assert j["ok"] and j["text"] == "a square"
+
+
+@settings(max_examples=6)
+@given(st.sampled_from(COLOURS), st.sampled_from(SHAPES))
+def test_generate_round_trip(colour: str, shape: str) -> None:
+    """Law ``generate_round_trip``: the generated words parse back to a record type
+    equivalent to the goal (subtype both ways up to relabelling), no longer than the
+    sentence the goal came from."""
+    g = generator_for(parser_for(DEFAULT_GRAMMAR, ("usr", "sys")))
+    text = f"the colour is {colour}." if shape == "circle" else f"this is a {shape}."
+    words = _round_trip(g, text)
+    assert len(words) <= len(tokenize(text))
