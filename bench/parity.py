@@ -21,7 +21,9 @@ from collections.abc import Iterable, Iterator
 from typing import Any
 
 from ds_grammar.parser import Parser
-from ds_grammar.ttr_ops import alpha_equivalent, parse_formula
+from ttr.errors import TTRError
+from ttr.parse import parse as parse_formula
+from ttr.relabel import alpha_equivalent
 
 SHARED = os.environ.get("DSTTR_SHARED", os.path.join(os.path.dirname(__file__), "..", "..", "shared"))
 
@@ -47,7 +49,7 @@ def same_semantics(ours: Any, theirs: str | None) -> bool:
         return (theirs is None) == (ours is None)
     try:
         return alpha_equivalent(ours, parse_formula(theirs))
-    except ValueError:
+    except (ValueError, TTRError):
         return False
 
 

@@ -35,7 +35,9 @@ from ds_grammar import labels as L
 from ds_grammar.modality import Modality, path_to, reach
 from ds_grammar.modality import go as modal_go
 from ds_grammar.tree import Node, Tree
-from ds_grammar.ttr_ops import beta_reduce, conjoin, freshen, parse_formula
+from ds_grammar.formulas import apply, conjoin, freshen
+from ttr.errors import TTRError
+from ttr.parse import parse as parse_formula
 from ttr.types import (
     Apply,
     Const,
@@ -265,7 +267,7 @@ def parse_effect(text: str) -> Effect:
             case "conjoin":
                 a = arg.strip()
                 return Conjoin(L.Meta(a) if L.is_meta_name(a) else parse_formula(a))
-    except (L.LabelSyntaxError, ValueError) as e:
+    except (L.LabelSyntaxError, ValueError, TTRError) as e:
         if isinstance(e, ActionSyntaxError):
             raise
         raise ActionSyntaxError(f"{e} in action {text!r}") from e
@@ -875,7 +877,7 @@ def _beta(tree: Tree) -> _Result:
     if f is None or a is None or not isinstance(ft, L.Fn):
         return None
     try:
-        r = beta_reduce(f, a)
+        r = apply(f, a)
     except TypeError:
         return None
     return tree.put(L.Ty(ft.res)).put(L.Fo(r))

@@ -43,7 +43,7 @@ from ds_grammar.tree import Tree
 from ttr.relabel import relabel_apart
 from ttr.types import BasicType, Field, Path, RecordType, Singleton, Type
 
-__all__ = ["DialogueContext", "Turn", "Clause", "DEFAULT_GRAMMAR", "parser_for"]
+__all__ = ["DEFAULT_GRAMMAR", "Clause", "DialogueContext", "Turn", "parser_for"]
 
 _EOC = EL.Feature("+eoc")
 RELEASE = "<rt>"
@@ -284,9 +284,9 @@ def combine(parts: Sequence[Type]) -> RecordType:
             continue
         kept = RecordType(tuple(f for f in p.fields if f.label != "head"
                                 and not _mentions_head(f.type)))
-        kept = relabel_apart(kept, acc)
-        assert isinstance(kept, RecordType)
-        acc = RecordType(acc.fields + tuple(f for f in kept.fields if f not in acc.fields))
+        apart = relabel_apart(kept, acc)
+        assert isinstance(apart, RecordType)
+        acc = RecordType(acc.fields + tuple(f for f in apart.fields if f not in acc.fields))
     return acc
 
 

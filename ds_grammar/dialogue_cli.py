@@ -24,7 +24,7 @@ import sys
 from collections.abc import Iterable, Iterator
 from typing import Any, TextIO
 
-__all__ = ["register", "run_generate", "run_dialogue", "dialogue_records", "split_turn"]
+__all__ = ["dialogue_records", "register", "run_dialogue", "run_generate", "split_turn"]
 
 
 def register(subparsers: Any) -> None:

@@ -14,8 +14,8 @@ are the ``ttr`` package's. What is left here is what DyLan does and general TTR 
 - :func:`merge` - DyLan's ``++`` on record types: before TTR's asymmetric merge, a right
   label clashing with a different left field is renamed apart (DyLan keeps both), a right
   proposition equal to a left one is identified with it; afterwards a repeated
-  proposition is kept once and references to ``head`` are dereferenced to what ``head``
-  is (DyLan's head-aware merge: a later merge may rebind ``head``);
+  proposition is kept once (after references to ``head`` are dereferenced to what ``head``
+  is: DyLan's head-aware merge, as a later merge may rebind ``head``);
 - :func:`evaluate` - every merge whose sides are record types, with :func:`merge`,
   distributing over disjunctions;
 - :func:`conjoin` - DyLan's conjunction of two contents, identifying their heads (LINK
@@ -196,7 +196,7 @@ def merge(left: RecordType, right: RecordType) -> RecordType:
         right = _identify(right, same)
     merged = ttr_merge(left, right)
     assert isinstance(merged, RecordType)
-    return _deref_head(_dedup_props(merged))
+    return _dedup_props(_deref_head(merged))
 
 
 def evaluate(t: Type) -> Type:

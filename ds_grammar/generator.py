@@ -51,7 +51,7 @@ from ttr.relabel import alpha_equivalent
 from ttr.subtype import is_subtype
 from ttr.types import Apply, BasicType, Const, PType, RecordType, Singleton, Type
 
-__all__ = ["generate", "Generation", "NoSentence", "Generator", "equivalent"]
+__all__ = ["Generation", "Generator", "NoSentence", "equivalent", "generate"]
 
 
 class NoSentence(GrammarError):
@@ -246,7 +246,7 @@ class Generator:
         for k, wd in enumerate(widths):
             found, steps = self._beam(g, gshapes, state0, words, speaker, limit, wd,
                                       max_states, steps, score, full_sentences,
-                                      judge or self._semantics)
+                                      judge or self._semantics, wd // 2 if k else 0)
             if found is not None:
                 return found
         raise NoSentence(f"no sentence of at most {limit} words has the semantics {g} "
@@ -255,7 +255,7 @@ class Generator:
     def _beam(self, g: Type, gshapes: frozenset[tuple[str, ...]], state0: ParseState,
               words: Sequence[str], speaker: str, limit: int, width: int, max_states: int,
               steps: int, score: Any, full_sentences: bool,
-              judge: Any) -> tuple[Generation | None, int]:
+              judge: Any, reserve: int = 0) -> tuple[Generation | None, int]:
         """One beam search of ``width``: (the first solution, at the smallest depth, or
         None; the parser steps used so far)."""
         beam: list[tuple[ParseState, tuple[str, ...], int]] = [(state0, (), 10**6)]
@@ -295,7 +295,7 @@ class Generator:
             kinds: set[Any] = set()
 
             def take(pool: Iterable[tuple[int, int, ParseState, tuple[str, ...], bool]],
-                     room: int) -> None:
+                     room: int, beam: list[Any] = beam, kinds: set[Any] = kinds) -> None:
                 for best, _, st, ws, _ in pool:
                     if room <= 0:
                         return
@@ -310,8 +310,11 @@ class Generator:
                     beam.append((st, ws, best))
                     room -= 1
 
-            take(scored, width)
-            take((x for x in scored if x[4]), max(1, width // 2))
+            # the first words choose the frame of the sentence (subject, question word,
+            # auxiliary): the beam is wider there
+            take(scored, width * 3 if depth <= 2 else width)
+            if reserve:  # the wider reruns keep room for structural steps too
+                take((x for x in scored if x[4]), reserve)
         return None, steps
 
 

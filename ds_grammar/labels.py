@@ -28,7 +28,8 @@ from typing import TypeAlias
 import attrs
 
 from ds_grammar.modality import Modality
-from ds_grammar.ttr_ops import parse_formula
+from ttr.errors import TTRError
+from ttr.parse import parse as parse_formula
 from ttr.types import Type
 
 __all__ = [
@@ -384,7 +385,7 @@ def parse_label(text: str) -> Label:
             return Fo(Meta(arg))
         try:
             return Fo(parse_formula(arg))
-        except ValueError as e:
+        except (ValueError, TTRError) as e:
             raise LabelSyntaxError(f"bad formula in {text!r}: {e}") from e
     if low == "subsumes":
         if not is_meta_name(arg):

@@ -25,12 +25,13 @@ from typing import Any
 
 from ds_grammar import labels as L
 from ds_grammar.tree import Node, Tree
-from ds_grammar.ttr_ops import beta_reduce, conjoin, freshen, parse_formula, remove_head
+from ds_grammar.formulas import apply, conjoin, freshen, remove_head
+from ttr.parse import parse
 from ttr.types import JoinType, Lambda, RecordType, Type
 
 __all__ = ["UNDERSPECIFIED", "maximal_semantics"]
 
-_P = parse_formula
+_P = parse
 
 UNDERSPECIFIED: dict[str, Type] = {
     "e": _P("[x:e|head==x:e]"),
@@ -130,14 +131,14 @@ def _sem(nodes: dict[str, Node], addr: str, fresh: Callable[[str], str]) -> Any:
         if addr + suffix in nodes:
             u = _sem(nodes, addr + suffix, fresh)
             if isinstance(u, Lambda):
-                u = beta_reduce(u, freshen(_IMAGINARY_E, fresh))
+                u = apply(u, freshen(_IMAGINARY_E, fresh))
             unfixed = u if unfixed is None else conjoin(unfixed, remove_head(u))
     f = _formula(root)
     result: Any = f if f is not None else RecordType(())
     if nfixed == 2:
         arg = _sem(nodes, addr + "0", fresh)
         fn = _sem(nodes, addr + "1", fresh)
-        result = beta_reduce(fn, arg) if isinstance(fn, (Lambda, JoinType)) else conjoin(arg, fn)
+        result = apply(fn, arg) if isinstance(fn, (Lambda, JoinType)) else conjoin(arg, fn)
         if unfixed is not None:
             result = conjoin(result, remove_head(unfixed))
     elif unfixed is not None:

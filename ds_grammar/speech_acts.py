@@ -52,7 +52,7 @@ from ttr.types import (
     Type,
 )
 
-__all__ = ["SpeechAct", "SpeechActs", "DEFAULT_GRAMMAR", "acts_of_state", "format_act"]
+__all__ = ["DEFAULT_GRAMMAR", "SpeechAct", "SpeechActs", "acts_of_state", "format_act"]
 
 DEFAULT_GRAMMAR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                "lexicon", "english")
@@ -114,7 +114,7 @@ def _term(p: Any, w: Any, lab: dict[str, str], meta: Binds) -> bool:
             if have is None:
                 meta[n] = val
                 return True
-            return have == val
+            return bool(have == val)
         case Const(name=n):
             return isinstance(w, Const) and w.name == n
         case Apply(functor=f, args=args):
@@ -133,7 +133,7 @@ def _name(p: str, w: str, meta: Binds) -> bool:
         if have is None:
             meta[p] = w
             return True
-        return have == w
+        return bool(have == w)
     return p == w
 
 
@@ -207,6 +207,9 @@ def match_pattern(pattern: RecordType, w: Type, meta: Binds) -> Iterator[Binds]:
 # ------------------------------------------------------------------ running the rules
 
 
+_RULES: dict[str, SpeechActs] = {}
+
+
 @attrs.frozen
 class _Site:
     tree: Tree
@@ -217,8 +220,6 @@ class _Site:
 class SpeechActs:
     """The speech-act rules of one grammar folder, ready to run on trees."""
 
-    _cache: dict[str, SpeechActs] = {}
-
     def __init__(self, rules: Sequence[S.ComputationalAction]) -> None:
         self.rules = tuple(rules)
         self._patterns: dict[str, RecordType] = {}
@@ -228,12 +229,12 @@ class SpeechActs:
     def for_folder(cls, folder: str | os.PathLike[str]) -> SpeechActs:
         """The rules of ``folder`` (loaded once per process)."""
         key = os.path.abspath(os.fspath(folder))
-        hit = cls._cache.get(key)
+        hit = _RULES.get(key)
         if hit is None:
             from ds_grammar.loader import load_grammar
 
             hit = cls(load_grammar(key).speech_act_rules)
-            cls._cache[key] = hit
+            _RULES[key] = hit
         return hit
 
     # ------------------------------------------------------------ public
@@ -387,7 +388,7 @@ def _site_semantics(tree: Tree) -> Type:
             return lab.formula
     try:
         return maximal_semantics(tree, tree.pointer)
-    except Exception:  # an odd fragment: read the whole tree
+    except (KeyError, ValueError, TypeError, AttributeError):  # an odd fragment: whole tree
         return maximal_semantics(tree)
 
 

@@ -81,7 +81,7 @@ import numpy as np
 
 from grounding.classifiers import ClassifierSet
 from grounding.errors import GroundingError
-from grounding.scene import predicative
+from grounding.scene import EQ, predicative
 from ttr.decompose import BASIC, PTYPE, AtomicJudgement, atomic_types
 from ttr.errors import TTRError
 from ttr.types import Const, Path, PType, RecordType, Singleton, Term
@@ -151,9 +151,14 @@ def atomic_judgements(rt: RecordType, *, focus: Hashable | None = None) -> tuple
     DyLan 2017's functional ``pred==square(x) : cn`` all count; ptypes over concepts
     (``color(pred)``) and the grammar's bookkeeping (``question``, ``class``) do not.
     ``lexicon/english``'s copula is read predicatively first, with ``this`` bound to
-    ``focus`` (:func:`grounding.scene.predicative`). Duplicates are dropped.
+    ``focus`` (:func:`grounding.scene.predicative`); the value side ``o`` of its
+    ``eq(s, o)`` (a wh-question's colour ``x1``) is an attribute value, not an object, so
+    its class ``color(x1)`` is no perceptual judgement. Duplicates are dropped.
     """
     js, sorts = _analyse(rt, focus)
+    values = {j.args[1] for j in js if j.sort == PTYPE and j.pred == EQ and len(j.args) == 2}
+    sorts = {t: s for t, s in sorts.items() if t not in values}
+    sorts.update({v: "value" for v in values})
     out: list[Judgement] = []
     for j in js:
         found: Judgement | None = None

@@ -16,7 +16,7 @@ into the record type that maximally characterises it with the atomic types judge
   property with its class, as "a red square" states it, and the object's value of that
   class, as "it is red" states it:
   ``[x==o1 : e|p==red(x) : t|p1==color(p) : t|x1==red : e|p2==color(x1) : t|
-  e==eq : es|p3==subj(e, x) : t|p4==obj(e, x1) : t|...]``. Categories are written in the
+  p3==eq(x, x1) : t|...]``. Categories are written in the
   grammar's vocabulary, :data:`ENGLISH_CATEGORIES` (a data set's ``colour`` column is the
   grammar's class ``color``: it maps both words to ``color``).
 
@@ -33,23 +33,29 @@ rewrites them, at the TTR level, into the form scenes are described in:
    becomes the ptype field ``pred1==square(x2) : t`` (being a square is a property of
    ``x2``, as being red is), and ``pred1==color(x1) : cn`` of an attribute noun becomes
    ``pred1==color(x1) : t`` (``x1`` is a colour);
-3. an ``eq`` event with ``subj(e, s)`` and ``obj(e, o)`` identifies its subject and its
-   object: if ``o`` is an individual described by a noun phrase (``a red square``) its
-   label is replaced by ``s`` everywhere and the event's fields go; if ``o`` is a named
+3. an ``eq`` event with ``subj(e, s)`` and ``obj(e, o)`` is the relation
+   ``eq(s, o) : t`` (under the ``subj`` field's label); the event's own fields (``e==eq :
+   es``, ``head==e``, tense, ``subj``, ``obj``, ``question(e)``, ``neg(e)``) go. The
+   event cannot stay: DyLan's ``e==eq : es`` makes every copula event the same value
+   ``eq``, so two clauses of a scene would share their roles;
+4. ``eq(s, o)`` identifies ``s`` and ``o``: if ``o`` is an individual described by a noun
+   phrase (``a red square``) its label is replaced by ``s`` everywhere; if ``o`` is a named
    attribute value ``o==red : e|p==color(o) : t`` ("this is red") the value becomes the
-   property of the subject, ``o==red(s) : t|p==color(o) : t``, the adjective's form; a questioned
-   ``o`` ("what colour is this?") keeps its clause, since its value is what is asked;
-4. ``neg(e)`` on a rewritten event marks the reading negated; the utterance's bookkeeping
-   (``question``, ``class``, ``attr``, ``def``, ``here``, ``there``, tense ``pres`` /
-   ``past``) is set aside.
+   property of the subject, ``o==red(s) : t|p==color(o) : t``, the adjective's form; a
+   questioned ``o`` ("what colour is this?") keeps ``eq(s, o)``, since its value is what is
+   asked;
+5. ``neg(e)`` on a rewritten event marks the reading negated, ``question(e)`` polar; the
+   utterance's bookkeeping (``class``, ``attr``, ``def``, ``here``, ``there``, tense
+   ``pres`` / ``past``) is set aside (``question(x)`` of a wh-variable is kept, and set
+   aside by :func:`answer`).
 
 So "this is a red square" with ``o1`` in focus reads ``[pred1==square(x1) : t|
 p6==shape(pred1) : t|p4==red(x1) : t|p5==color(p4) : t|x1==o1 : e]``, whose atomic types
 are ``red(o1)`` and ``square(o1)``; "is this red?" reads ``[x2==red(x1) : t|
 p4==color(x2) : t|x1==o1 : e]`` and holds iff the scene has it; "what colour is this?"
-keeps the clause ``[x1 : e|pred1==color(x1) : t|x2==o1 : e|e1==eq : es|
-p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]``, which unifies only with the scene's value
-clause of a colour of ``o1``, and the answer is that clause's value.
+reads ``[p5==question(x1) : t|x1 : e|pred1==color(x1) : t|x2==o1 : e|p3==eq(x2, x1) : t]``,
+which unifies only with the scene's value clause of a colour of ``o1``, and the answer is
+that clause's value.
 
 :func:`answer` answers a question's record type against a scene's: the deictic ``this`` is
 bound to the object in focus, the grammar's bookkeeping fields (``question(...)``,
@@ -99,7 +105,7 @@ Our grammar's "what color is this?" against a scene in its conventions:
 >>> from ttr import parse
 >>> english = describe({"x": "o1"}, judge, cs.concepts, categories=cs.category, threshold=0.9)
 >>> print(english)
-[x==o1 : e|p==red(x) : t|p1==color(p) : t|x1==red : e|p2==color(x1) : t|e==eq : es|p3==subj(e, x) : t|p4==obj(e, x1) : t|p5==square(x) : t|p6==shape(p5) : t|x2==square : e|p7==shape(x2) : t|e1==eq : es|p8==subj(e1, x) : t|p9==obj(e1, x2) : t]
+[x==o1 : e|p==red(x) : t|p1==color(p) : t|x1==red : e|p2==color(x1) : t|p3==eq(x, x1) : t|p4==square(x) : t|p5==shape(p4) : t|x2==square : e|p6==shape(x2) : t|p7==eq(x, x2) : t]
 >>> what_color = parse("[p5==question(x1) : t|x1 : e|pred1==color(x1) : cn|p1==attr(pred1) : t|"
 ...     "x2==this : e|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]")
 >>> answer(what_color, english, focus="o1").values
@@ -223,9 +229,10 @@ def describe(
     or above ``threshold`` of it, its atomic type (and its category, if known).
 
     ``style="english"`` states each judged concept ``c`` of category ``g`` as the property
-    ``p==c(x) : t|p1==g(p) : t`` and the value clause ``v==c : e|p2==g(v) : t|e==eq : es|
-    p3==subj(e, x) : t|p4==obj(e, v) : t`` (the predicative form of "it is c", see
-    :func:`predicative`); a concept of unknown category gets the property only.
+    ``p==c(x) : t|p1==g(p) : t`` and the value clause ``v==c : e|p2==g(v) : t|
+    p3==eq(x, v) : t`` ("it is c" before step 4 of :func:`predicative`, which a
+    wh-question about ``g`` unifies with); a concept of unknown category gets the property
+    only.
 
     Law (``test_scene_type_holds_exactly_the_atomic_types_above_threshold``): the atomic
     judgements of the result are exactly the concepts judged at or above ``threshold``
@@ -276,13 +283,11 @@ def _english_fields(
     if not category:
         return out
     out.append(Field(fresh("p"), PType(category, (Path.of(prop),))))
-    value, event = fresh("x"), fresh("e")
+    value = fresh("x")
     out.extend([
         Field(value, Singleton(E, Const(concept))),
         Field(fresh("p"), PType(category, (Path.of(value),))),
-        Field(event, Singleton(ES, Const(EQ))),
-        Field(fresh("p"), PType(_SUBJ, (Path.of(event), Path.of(label)))),
-        Field(fresh("p"), PType(_OBJ, (Path.of(event), Path.of(value)))),
+        Field(fresh("p"), PType(EQ, (Path.of(label), Path.of(value)))),
     ])
     return out
 
@@ -291,8 +296,8 @@ def _english_fields(
 class Reading:
     """A record type in predicative form (:func:`predicative`).
 
-    ``record_type``: the rewritten record type, bookkeeping set aside; ``asked``: its
-    questioned labels (``question(l)``) that are still there (a wh-question's variable);
+    ``record_type``: the rewritten record type, bookkeeping set aside (``question(l)`` on a
+    wh-variable kept); ``asked``: those questioned labels (a wh-question's variables);
     ``polar``: a clause was questioned (``question(e)`` on an event); ``negated``: a
     rewritten copula carried ``neg(e)`` ("this is not red").
     """
@@ -375,42 +380,60 @@ def predicative(rt: RecordType, *, focus: Hashable | None = None) -> Reading:
     fields = [Field(f.label, PType(f.type.value.functor, f.type.value.args))
               if isinstance(f.type, Singleton) and f.type.base == CN
               and isinstance(f.type.value, Apply) else f for f in fields]
-    # 3. the copula identifies its subject and its object
+    # 3. a copula event is the relation eq(s, o) between its subject and its object
     index = {f.label: f.type for f in fields}
     drop: set[str] = set()
-    alias: dict[str, str] = {}
     replace: dict[str, Type] = {}
     negated = polar = False
     for event in [f.label for f in fields if f.type == Singleton(ES, Const(EQ))]:
-        roles: dict[str, str] = {}
+        roles: dict[str, tuple[str, str]] = {}
         for f in fields:
             if isinstance(f.type, PType) and f.type.pred in (_SUBJ, _OBJ) and len(f.type.args) == 2:
                 a, b = (_arg_label(x) for x in f.type.args)
                 if a == event and b is not None and b in index:
-                    roles.setdefault(f.type.pred, b)
-        s, o = roles.get(_SUBJ), roles.get(_OBJ)
-        if s is None or o is None or s == o or o in questioned:
-            continue  # not a copula we can read, or a wh-question's value: kept
+                    roles.setdefault(f.type.pred, (f.label, b))
+        if _SUBJ not in roles or _OBJ not in roles or roles[_SUBJ][1] == roles[_OBJ][1]:
+            continue  # not a copula clause we can read: kept as it is
+        (where, s), (_, o) = roles[_SUBJ], roles[_OBJ]
         own = {f.label for f in fields if _reads_event(f, event)} | {event}
-        o_type = index[o]
-        if isinstance(o_type, Singleton) and o_type.base == E and isinstance(o_type.value, Const):
-            replace[o] = PType(o_type.value.name, (Path.of(s),))  # "this is red"
-        elif o_type == E:
-            alias[o] = s  # "this is a red square"
-            drop.add(o)
-        else:
-            continue
         negated = negated or any(
             isinstance(f.type, PType) and f.type.pred == _NEG for f in fields if f.label in own)
         polar = polar or event in questioned
-        drop |= own
+        drop |= own - {where}
+        replace[where] = PType(EQ, (Path.of(s), Path.of(o)))
+    fields = [Field(f.label, replace.get(f.label, f.type)) for f in fields if f.label not in drop]
+    # 4. eq(s, o) identifies its two sides, unless o is what a wh-question asks for
+    index = {f.label: f.type for f in fields}
+    drop = set()
+    replace = {}
+    alias: dict[str, str] = {}
+    for f in fields:
+        if not (isinstance(f.type, PType) and f.type.pred == EQ and len(f.type.args) == 2):
+            continue
+        s_, o_ = (_arg_label(x) for x in f.type.args)
+        if s_ is None or o_ is None or s_ == o_ or s_ not in index or o_ not in index:
+            continue
+        o_type = index[o_]
+        if o_ in questioned or o_ in alias or o_ in replace:
+            continue
+        if isinstance(o_type, Singleton) and o_type.base == E and isinstance(o_type.value, Const):
+            replace[o_] = PType(o_type.value.name, (Path.of(s_),))  # "this is red"
+        elif o_type == E:
+            alias[o_] = s_  # "this is a red square"
+            drop.add(o_)
+        else:
+            continue
+        drop.add(f.label)
     for k in list(alias):  # follow chains (x3 is x2, x2 is x1)
-        while alias[k] in alias:
+        seen = {k}
+        while alias[k] in alias and alias[alias[k]] not in seen:
+            seen.add(alias[k])
             alias[k] = alias[alias[k]]
     kept = [
         Field(f.label, _fix_paths(replace.get(f.label, f.type), alias))
         for f in fields
-        if f.label not in drop and not (isinstance(f.type, PType) and f.type.pred in BOOKKEEPING)
+        if f.label not in drop
+        and not (isinstance(f.type, PType) and f.type.pred in BOOKKEEPING - {QUESTION})
     ]
     out = RecordType(tuple(kept))
     asked = tuple(dict.fromkeys(alias.get(q_, q_) for q_ in questioned if alias.get(q_, q_) in out))
@@ -526,7 +549,9 @@ def answer(
     if not isinstance(question, RecordType) or not isinstance(scene, RecordType):
         raise GroundingError("question answering needs two record types")
     reading = predicative(question, focus=focus)
-    core = _drop_aliases(reading.record_type)
+    core = _drop_aliases(RecordType(tuple(
+        f for f in reading.record_type.fields
+        if not (isinstance(f.type, PType) and f.type.pred == QUESTION))))
     sigma = find_relabelling(scene, core, on_budget="none")
     if reading.negated:
         return Answer(sigma is None, {}, None, {})

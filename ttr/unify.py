@@ -35,6 +35,10 @@ from ttr.types import (
     Apply,
     Const,
     Field,
+    JoinType,
+    ListType,
+    MeetType,
+    MergeType,
     Path,
     PType,
     RecordType,
@@ -221,13 +225,17 @@ def _rename_type(t: Type, mapping: Mapping[str, str], bound: frozenset[str]) -> 
     if isinstance(t, RecordType):
         inner = bound | frozenset(t.labels)
         return RecordType(tuple(Field(f.label, _rename_type(f.type, mapping, inner)) for f in t))
+    if isinstance(t, JoinType | MeetType | MergeType):
+        return type(t)(_rename_type(t.left, mapping, bound), _rename_type(t.right, mapping, bound))
+    if isinstance(t, ListType):
+        return ListType(_rename_type(t.element, mapping, bound))
     return t
 
 
 def rename_top_labels(t: RecordType, mapping: Mapping[str, str]) -> RecordType:
     """Rename the top-level labels of ``t`` (paths to them follow; a path captured by a
-    nested field of the same label does not). Types other than record types, ptypes and
-    singletons inside fields are kept as they are.
+    nested field of the same label does not), through ptypes, singletons, nested record
+    types, joins, meets, merges and lists; function types and lambdas are kept as they are.
 
     >>> from ttr.types import *
     >>> print(rename_top_labels(RecordType.of(("x", E), ("p", PType("red", (Path.of("x"),)))), {"x": "y"}))

@@ -9,7 +9,7 @@ from ds_grammar import labels as L
 from ds_grammar.actions import ActionSyntaxError, Env, execute, parse_action, parse_effect
 from ds_grammar.labels import parse_label
 from ds_grammar.tree import Tree
-from ds_grammar.ttr_ops import parse_formula
+from ttr.parse import parse as parse_formula
 
 ENV = Env()
 

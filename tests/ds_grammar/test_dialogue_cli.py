@@ -10,9 +10,9 @@ import pytest
 
 from ds_grammar.dialogue_cli import dialogue_records, split_turn
 from ds_grammar.speech_acts import DEFAULT_GRAMMAR
-from tutoring.cli import main
 from ttr.parse import parse as rt
 from ttr.subtype import is_subtype
+from tutoring.cli import main
 
 KEYS = {"dialogue", "speaker", "text", "ok", "semantics", "context", "acts"}
 

@@ -9,7 +9,8 @@ from hypothesis.stateful import RuleBasedStateMachine, invariant, rule
 
 from ds_grammar.errors import GrammarError
 from ds_grammar.parser import Parser, UnknownWord, read_texts
-from ds_grammar.ttr_ops import alpha_equivalent, parse_formula
+from ttr.parse import parse as parse_formula
+from ttr.relabel import alpha_equivalent
 
 LEXICON = """\
 john proper john

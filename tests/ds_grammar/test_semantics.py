@@ -6,7 +6,8 @@ from ds_grammar import labels as L
 from ds_grammar.labels import parse_label
 from ds_grammar.semantics import maximal_semantics
 from ds_grammar.tree import Tree
-from ds_grammar.ttr_ops import alpha_equivalent, parse_formula
+from ttr.parse import parse as parse_formula
+from ttr.relabel import alpha_equivalent
 
 
 def fo(text: str) -> L.Fo:

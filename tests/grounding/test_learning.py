@@ -92,3 +92,48 @@ def test_supervised_training_equals_one_update_per_image() -> None:
     names = sorted(fast.concepts)
     assert sorted(slow.concepts) == names
     assert np.allclose(fast.degrees(X, names), slow.degrees(X, names))
+
+
+# ---- lexicon/english's statements (the grammar's literal output, see test_scene.EN) ----
+
+
+def _en(utterance: str) -> object:
+    from tests.grounding.test_scene import en
+
+    return en(utterance)
+
+
+def test_english_statement_decomposes_with_this_bound_to_the_focus() -> None:
+    t = _en("this is a red square .")
+    assert set(atomic_judgements(t, focus="o1")) == {Judgement("red", "o1"), Judgement("square", "o1")}
+    assert categories(t) == {"red": "color", "square": "shape"}
+    # without a focus the demonstrative is the object
+    assert set(atomic_judgements(t)) == {Judgement("red", "this"), Judgement("square", "this")}
+    assert set(atomic_judgements(_en("this is red ."), focus="o1")) == {Judgement("red", "o1")}
+    assert categories(_en("this is red .")) == {"red": "color"}
+    assert set(atomic_judgements(_en("this square is red ."), focus="o1")) == {
+        Judgement("red", "o1"), Judgement("square", "o1")}
+
+
+def test_english_statement_trains_the_classifiers_of_the_focus() -> None:
+    cs = ClassifierSet()
+    ups = learn(cs, np.ones(3), _en("this is a red square ."), focus="o1")
+    assert set(ups) == {Update("red", True), Update("square", True)}
+    assert cs.category("red") == "color" and cs.category("square") == "shape"
+    ups = learn(cs, np.zeros(3), _en("this is red ."), focus="o2")
+    assert ups == (Update("red", True),)
+
+
+def test_english_negated_statement_is_a_rejection() -> None:
+    cs = ClassifierSet()
+    learn(cs, np.ones(3), _en("this is red ."), focus="o1")
+    assert learn(cs, np.zeros(3), _en("this is not red ."), focus="o2") == (Update("red", False),)
+    assert cs.counts("red") == (1, 1)
+    # rejecting "this is not red" is learning that it is
+    assert learn(cs, np.ones(3), _en("this is not red ."), focus="o1", positive=False) == (
+        Update("red", True),)
+
+
+def test_questions_are_not_taken_for_statements() -> None:
+    # a wh-question's variable is no object with a property: nothing to learn about o1
+    assert atomic_judgements(_en("what color is this ?"), focus="o1") == ()

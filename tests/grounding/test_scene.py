@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from grounding.classifiers import ClassifierSet
 from grounding.dataset import load_dataset
@@ -13,7 +15,7 @@ from grounding.evaluate import train_supervised
 from grounding.features import FeatureExtractor
 from grounding.judge import ClassifierJudge
 from grounding.learning import atomic_judgements, update
-from grounding.scene import answer, describe
+from grounding.scene import Reading, answer, describe, predicative
 from tests.grounding.conftest import concept, manifest, ptype, rt
 from ttr.subtype import is_subtype
 from ttr.types import CN, Const, E, Singleton
@@ -114,3 +116,112 @@ def test_qa_on_real_features(extractor: FeatureExtractor, small_set: Path) -> No
         scene = describe({"x": f"o{i}"}, judge, [best], categories=cs.category, threshold=0.0,
                          style="dylan")
         assert answer(_what("colour"), scene, focus=f"o{i}").values == {"pred1": best}
+
+
+# ---- lexicon/english's conventions (the parses are the grammar's literal output; the
+# grounding tests do not import ds_grammar, tests/tutoring/test_exchange.py parses them) ----
+
+EN = {
+    "what color is this ?": "[p5==question(x1) : t|x1 : e|pred1==color(x1) : cn|p1==attr(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]",
+    "what shape is this ?": "[p5==question(x1) : t|x1 : e|pred1==shape(x1) : cn|p1==attr(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]",
+    "what colour is this object ?": "[p7==question(x1) : t|x1 : e|pred1==color(x1) : cn|p1==attr(pred1) : t|x2 : e|p5==def(x2) : t|p6==here(x2) : t|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]",
+    "is this red ?": "[p5==question(e1) : t|x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
+    "is this blue ?": "[p5==question(e1) : t|x2==blue : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
+    "is this a square ?": "[p5==question(e1) : t|x2 : e|pred1==square(x2) : cn|p4==shape(pred1) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
+    "is this a red square ?": "[p7==question(e1) : t|x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
+    "is this not red ?": "[p6==question(e1) : t|x2==red : e|p5==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t|p4==neg(e1) : t]",
+    "this is a red square .": "[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
+    "this is red .": "[x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
+    "this is not red .": "[x2==red : e|p5==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t|p4==neg(e1) : t]",
+    "this square is red .": "[x2==red : e|p7==color(x2) : t|x1 : e|pred1==square(x1) : cn|p3==shape(pred1) : t|p1==def(x1) : t|p2==here(x1) : t|e1==eq : es|head==e1 : es|p4==pres(e1) : t|p5==subj(e1, x1) : t|p6==obj(e1, x2) : t]",
+}
+
+
+def en(utterance: str) -> object:
+    from ttr import parse
+
+    return parse(EN[utterance])
+
+
+@pytest.fixture(scope="module")
+def english_scene(learned):
+    cs, objs = learned
+    return describe({"x": "o1", "y": "o2"}, ClassifierJudge(cs, objs), cs.concepts,
+                     categories=cs.category, threshold=0.9, style="english")
+
+
+def test_english_wh_questions_are_answered_by_unification(english_scene) -> None:
+    assert answer(en("what color is this ?"), english_scene, focus="o1").values == {"x1": "red"}
+    assert answer(en("what shape is this ?"), english_scene, focus="o1").values == {"x1": "square"}
+    assert answer(en("what color is this ?"), english_scene, focus="o2").values == {"x1": "blue"}
+    assert answer(en("what shape is this ?"), english_scene, focus="o2").values == {"x1": "circle"}
+    # "this object" (def + here) is the object in focus too
+    assert answer(en("what colour is this object ?"), english_scene, focus="o2").values == {"x1": "blue"}
+    size = en("what shape is this ?")
+    size = type(size)(tuple(f if f.label != "pred1" else type(f)("pred1", concept_of("size", "x1"))
+                            for f in size.fields))
+    assert not answer(size, english_scene, focus="o1").holds
+
+
+def concept_of(pred: str, label: str) -> object:
+    from ttr.types import Apply
+
+    return Singleton(CN, Apply(pred, (TPath.of(label),)))
+
+
+def test_english_answer_is_the_answered_clause(english_scene) -> None:
+    a = answer(en("what color is this ?"), english_scene, focus="o1")
+    assert str(a.record_type) == (
+        "[x1==red : e|pred1==color(x1) : t|x2==o1 : e|p3==eq(x2, x1) : t]")
+    # the scene's clause it unified with: o1's colour, not o2's
+    assert a.relabelling["x2"] == "x"
+
+
+@pytest.mark.parametrize(("utterance", "focus", "holds"), [
+    ("is this red ?", "o1", True), ("is this red ?", "o2", False),
+    ("is this blue ?", "o1", False), ("is this blue ?", "o2", True),
+    ("is this a square ?", "o1", True), ("is this a square ?", "o2", False),
+    ("is this a red square ?", "o1", True), ("is this a red square ?", "o2", False),
+    ("is this not red ?", "o1", False), ("is this not red ?", "o2", True),
+])
+def test_english_polar_questions(english_scene, utterance: str, focus: str, holds: bool) -> None:
+    assert predicative(en(utterance), focus=focus).polar
+    assert answer(en(utterance), english_scene, focus=focus).holds is holds
+
+
+def test_english_scene_writes_a_colour_column_as_the_grammars_color(learned) -> None:
+    cs, objs = learned
+    cats = {c: ("colour" if cs.category(c) == "color" else cs.category(c)) for c in cs.concepts}
+    scene = describe({"x": "o1"}, ClassifierJudge(cs, objs), cs.concepts, categories=cats,
+                     threshold=0.9)
+    assert answer(en("what color is this ?"), scene, focus="o1").values == {"x1": "red"}
+
+
+def test_copula_identifies_subject_and_object() -> None:
+    r = predicative(en("this is a red square ."), focus="o1")
+    assert r == Reading(rt(("pred1", ptype("square", "x1")), ("p6", ptype("shape", "pred1")),
+                           ("p4", ptype("red", "x1")), ("p5", ptype("color", "p4")),
+                           ("x1", manifest("o1"))), (), False, False)
+    # a named value becomes the subject's property, in the adjective's form
+    assert predicative(en("this is red ."), focus="o1").record_type == rt(
+        ("x2", ptype("red", "x1")), ("p4", ptype("color", "x2")), ("x1", manifest("o1")))
+    assert predicative(en("this is not red ."), focus="o1").negated
+    # without a focus 'this' stays as it is; a wh-question's value keeps its clause
+    assert predicative(en("this is red .")).record_type.get("x1") == manifest("this")
+    wh = predicative(en("what color is this ?"), focus="o1")
+    assert wh.asked == ("x1",) and not wh.polar and "e1" not in wh.record_type
+    assert wh.record_type.get("p3") == ptype("eq", "x2", "x1")
+
+
+def test_dylan_questions_read_as_before() -> None:
+    q = _what("color")
+    r = predicative(q, focus="o1")
+    assert r.asked == ("pred1",) and not r.polar and not r.negated
+    assert [f.label for f in r.record_type.fields] == ["x5", "pred1", "head", "p6", "p15", "p9"]
+
+
+@given(st.sampled_from(sorted(EN)), st.sampled_from([None, "o1"]))
+def test_predicative_form_is_idempotent(utterance: str, focus: str | None) -> None:
+    once = predicative(en(utterance), focus=focus)
+    twice = predicative(once.record_type, focus=focus)
+    assert twice.record_type == once.record_type
