@@ -12,7 +12,8 @@ median / p90 generation ms per utterance (target median <= 20 ms) and, as the pe
 measured in the same run, the median ms to parse the original utterance (the ratio says
 how many parses one generation costs).
 
-Run: ``.venv/bin/python bench/ds_generate.py [--limit N] [--failures N] [--corpus DIR]``.
+Run: ``.venv/bin/python bench/ds_generate.py [--limit N] [--failures N] [--corpus DIR]
+[--warm]``.
 """
 
 from __future__ import annotations
@@ -67,6 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--corpus", type=Path, default=ROOT.parent / "shared" / "corpora" / "burchak")
     ap.add_argument("--limit", type=int, default=None)
     ap.add_argument("--failures", type=int, default=20)
+    ap.add_argument("--warm", action="store_true", help="time a second pass as well")
     args = ap.parse_args(argv)
     texts = test_utterances()
     if (args.corpus / "dialogues.txt").is_file():
@@ -104,6 +106,16 @@ def main(argv: list[str] | None = None) -> int:
         back = parser.parse(list(words)).state.semantics() if words else None
         ok = back is not None and equivalent(back, goal)
         rows.append((toks, words, ok, ms))
+    warm: list[float] = []
+    if args.warm:
+        for toks, _, _, _ in rows:
+            goal = parser.parse(list(toks)).state.semantics()
+            t0 = time.perf_counter()
+            try:
+                gen.generate(goal)
+            except NoSentence:
+                pass
+            warm.append((time.perf_counter() - t0) * 1000)
     n = len(rows)
     good = sum(r[2] for r in rows)
     short = sum(1 for r in rows if r[2] and r[1] is not None and len(r[1]) <= len(r[0]))
@@ -116,6 +128,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"generation: median {med:.1f} ms, p90 {p90:.1f} ms, mean {statistics.fmean(gen_ms):.1f} ms "
           f"per utterance; peer (parsing the original): median {pmed:.2f} ms; ratio "
           f"{med / pmed if pmed else float('nan'):.1f}")
+    if warm:
+        print(f"second pass over the same goals (the parser's memo warm, as in a study that "
+              f"repeats its goals): median {statistics.median(warm):.1f} ms")
     bad = [r for r in rows if not r[2]]
     if bad:
         print(f"\nround-trip failures ({len(bad)}):")

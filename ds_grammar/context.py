@@ -16,6 +16,10 @@ this module only keeps the books:
   (a clause with no content but the particle, act ``reject``: "no.") withdraws the clause
   established before it, and later content is simply added ("no, it is a circle").
 
+Law (a Hypothesis test of the same name): ``answer_establishes_the_value``: after "what
+is this?" / "a C S." the agreed record type is a subtype of "this is a C S" and of no
+other colour's value.
+
 The -CD condition (``cd=False``): every turn is parsed on its own, from a fresh clause, and a
 turn that is not a sequence of full clauses (a fragment such as "a square" or "red", a
 split utterance) is not accepted: its ``ok`` is False and the context is left as it was.

@@ -3,24 +3,31 @@ r"""Generation from a goal record type, word by word, with the parser's own gram
 DS generation is parsing with a goal: a word is a candidate when the parser can take it
 from the current state, and a sequence is a solution when the semantics of the state
 after it (in the dialogue context it started from) is equivalent to the goal: subtype
-both ways, up to relabelling. :func:`generate` runs a best-first search over the
+both ways, up to relabelling. :func:`generate` runs a bounded beam search over the
 lexicon with three safeguards DyLan's generator lacks:
 
 - *progress by subsumption*: a word after which the first parse is the same tree as
   before ("also", "uh", "please") adds nothing and is pruned, and so is a state whose
-  parse was already reached by another word sequence; every state is scored by how far
-  its semantics is from the goal (the fields of either that the other lacks, by their
-  type shape), so words that head away from the goal sink;
-- *vocabulary*: only words whose lexical entries introduce no content name absent from
-  the goal are tried (a colour not in the goal is never said);
-- *bounds*: at most ``max_words`` words and ``max_states`` parser steps; when they run out
-  :class:`NoSentence` (a :class:`~ds_grammar.errors.GrammarError`) says so.
+  parse was already reached by another word sequence; a state whose readings all say
+  something the goal does not (a content field, by its type with labels forgotten, that
+  no field of the goal has) is pruned too, since parsing on never takes content back;
+- *vocabulary*: only words with an entry that introduces no content name absent from the
+  goal are tried (a colour not in the goal is never said), one word per group of words
+  with identical lexical actions ("is" for "'s", "are");
+- *bounds*: at most ``max_words`` words and ``max_states`` parser steps; when they run
+  out, :class:`NoSentence` (a :class:`~ds_grammar.errors.GrammarError`) says so: the
+  search always terminates.
 
-The search is a beam search by length (so the first solution found is among the
-shortest): each state after one more word is scored by the goal's content fields that the
-closest of its first readings still lacks, states that say something the goal does not
-are dropped, one state per kind of partial tree is kept, and the best ``width`` go on; if
-no sentence is found the search is rerun with a 4x and a 16x wider beam.
+The beam goes by length, so the first solution found is among the shortest: the states
+after one more word are ranked by how many of the goal's content fields the closest of
+their first readings still lacks ("this" is first read as a determiner, then as a
+pronoun), one state per kind of partial tree is kept, and the best ``width`` go on. If no
+sentence is found the search is rerun with a 4x and a 16x wider beam, keeping room for
+steps that build structure without adding content ("do" in "i do not know").
+
+Law (a Hypothesis test of the same name): ``generate_round_trip``: the generated words
+parse back to a record type equivalent to the goal, and are no more than the words of the
+sentence the goal came from.
 
 >>> r = generate("[x1==this : e|x2==red : e|p4==color(x2) : t|e1==eq : es|head==e1 : es|"
 ...              "p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")
@@ -116,11 +123,6 @@ def fingerprint(t: Type) -> Counter[tuple[str, ...]]:
     if not isinstance(t, RecordType):
         return Counter({("o", type(t).__name__): 1})
     return Counter(_shape(f.type) for f in t.fields if f.label != "head")
-
-
-def distance(goal: Counter[tuple[str, ...]], sem: Counter[tuple[str, ...]]) -> int:
-    """Fields of either side the other lacks (0 for equivalent record types)."""
-    return sum((goal - sem).values()) + sum((sem - goal).values())
 
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
@@ -310,18 +312,13 @@ class Generator:
                     beam.append((st, ws, best))
                     room -= 1
 
-            # the first words choose the frame of the sentence (subject, question word,
-            # auxiliary): the beam is wider there
-            take(scored, width * 3 if depth <= 2 else width)
+            take(scored, width)
             if reserve:  # the wider reruns keep room for structural steps too
                 take((x for x in scored if x[4]), reserve)
         return None, steps
 
 
 _Q = EL.Feature("+Q")
-# marks that only a further dialogue move takes back (a question needs an answer, a
-# negation a correction): a state carrying one the goal lacks is far from it
-_STICKY = {"question": 3, "neg": 3}
 
 
 def _formula_shapes(t: Any) -> frozenset[tuple[str, ...]]:
@@ -446,18 +443,3 @@ def generate(goal: Type | str, context: Any = None, grammar: str | os.PathLike[s
         return generator_for(context.parser).generate(goal, context, speaker or "usr", **options)
     p = parser_for(grammar, ("usr", "sys"))
     return generator_for(p).generate(goal, None, speaker or "usr", **options)
-
-
-def generate_many(goals: Iterable[Type | str], **kw: Any) -> list[Generation | NoSentence]:
-    """Generate each goal; a failure is returned as its :class:`NoSentence`."""
-    out: list[Generation | NoSentence] = []
-    for g in goals:
-        try:
-            out.append(generate(g, **kw))
-        except NoSentence as e:
-            out.append(e)
-    return out
-
-
-def words_of(gen: Generation | NoSentence) -> Sequence[str]:
-    return gen.words if isinstance(gen, Generation) else ()

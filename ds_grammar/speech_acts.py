@@ -7,6 +7,10 @@ closed clause (the node ``infer-sa`` ran at: it carries ``+eoc``), and each rule
 succeeds contributes the ``sa:NAME(slot:VALUE, ...)`` labels its THEN/ELSE branch puts.
 Nothing about particular acts is written here.
 
+Law (a Hypothesis test of the same name), for our English grammar: ``info_names_the_values``:
+"this is a C S." is ``info(colour=C, shape=S)`` and "is this a C S?" is
+``polar(colour=C, shape=S)`` for every colour C and shape S.
+
 Conditions are read as the engine reads them, except the two kinds the engine does not
 evaluate (yet): ``Fo(W)`` binds ``W`` to the clause's maximal semantics, and
 ``W << [record type]`` holds when that semantics is a subtype of the pattern, where a lone
@@ -18,7 +22,7 @@ metavariable bound to the matching value or predicate name. Every other conditio
 >>> sa = SpeechActs.for_folder(DEFAULT_GRAMMAR)
 >>> from ds_grammar.parser import Parser
 >>> p = Parser(DEFAULT_GRAMMAR)
->>> [str(a) for a in sa.of_state(p.parse("this is a red square.".split()[:0] + ["this", "is", "a", "red", "square", "."]).state)]
+>>> [str(a) for a in sa.of_state(p.parse(["this", "is", "a", "red", "square", "."]).state)]
 ['info(colour=red, shape=square)']
 >>> str(SpeechAct("ask", ((None, "shape"),)))
 'ask(shape)'

@@ -223,6 +223,7 @@ def describe(
     threshold: float = 0.5,
     categories: Callable[[str], str | None] | Mapping[str, str] | None = None,
     style: Style = "english",
+    exclusive: bool = False,
 ) -> RecordType:
     """The record type that maximally characterises ``scene`` (label -> object): one
     manifest ``e`` field per object and, for each of ``concepts`` that ``judge`` judges at
@@ -233,6 +234,11 @@ def describe(
     p3==eq(x, v) : t`` ("it is c" before step 4 of :func:`predicative`, which a
     wh-question about ``g`` unifies with); a concept of unknown category gets the property
     only.
+
+    ``exclusive=True``: an object has one value per category (one colour, one shape, the
+    assumption :mod:`grounding.learning` draws its negatives from), so of the concepts of a
+    known category judged at or above ``threshold`` only the most probable is stated; a
+    question about the colour is then answered with the learner's best guess.
 
     Law (``test_scene_type_holds_exactly_the_atomic_types_above_threshold``): the atomic
     judgements of the result are exactly the concepts judged at or above ``threshold``
@@ -254,9 +260,17 @@ def describe(
     fields: list[Field] = []
     for label, obj in objects:
         fields.append(Field(label, Singleton(E, Const(str(obj)))))
+        degrees = {c: judge.degree(c, (obj,)) for c in names}
+        above = {c: d for c, d in degrees.items() if d is not None and d >= threshold}
+        if exclusive:
+            best: dict[str, str] = {}
+            for c, d in above.items():
+                cat = cat_of(c)
+                if cat and (cat not in best or d > above[best[cat]]):
+                    best[cat] = c
+            above = {c: d for c, d in above.items() if not cat_of(c) or best[cat_of(c)] == c}  # type: ignore[index]
         for c in names:
-            d = judge.degree(c, (obj,))
-            if d is None or d < threshold:
+            if c not in above:
                 continue
             if style == "ptype":
                 fields.append(Field(fresh("p"), PType(c, (Path.of(label),))))

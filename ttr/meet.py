@@ -120,8 +120,17 @@ def _singleton(base: Type, value: object) -> Type:
     return Singleton(base, value)  # type: ignore[arg-type]
 
 
+def _ground(a: CTerm) -> bool:
+    if a[0] == "c":
+        return True
+    return a[0] == "a" and all(_ground(x) for x in a[2])  # type: ignore[attr-defined]
+
+
 def _distinct_constants(a: CTerm, b: CTerm) -> bool:
-    return a[0] == "c" and b[0] == "c" and a != b
+    """Two ground terms (constants, or functors applied to ground terms) that differ denote
+    different objects: terms are read as a free term algebra (unique names), so
+    ``shape(john)`` and ``mary`` clash just as ``john`` and ``mary`` do."""
+    return a != b and _ground(a) and _ground(b)
 
 
 def _records(s: RecordType, t: RecordType) -> Type:

@@ -83,14 +83,17 @@ def parse_turn(parser: Parser, text: str | Sequence[str], speaker: str = "usr") 
 
 
 def scene(
-    classifiers: ClassifierSet, objects: Mapping[str, np.ndarray], *, threshold: float = 0.5
+    classifiers: ClassifierSet, objects: Mapping[str, np.ndarray], *,
+    threshold: float = 0.5, exclusive: bool = True,
 ) -> RecordType:
     """The record type of a scene of ``objects`` (name -> feature vector) as the
-    classifiers judge them, in the grammar's conventions (labels ``x0``, ``x1``...)."""
+    classifiers judge them, in the grammar's conventions (labels ``x0``, ``x1``...); by
+    default each object gets its most probable value per category at or above
+    ``threshold`` (:func:`grounding.scene.describe`, ``exclusive``)."""
     judge = ClassifierJudge(classifiers, dict(objects))
     return describe({f"x{i}": name for i, name in enumerate(objects)}, judge,
                     classifiers.concepts, categories=classifiers.category,
-                    threshold=threshold, style="english")
+                    threshold=threshold, style="english", exclusive=exclusive)
 
 
 @attrs.frozen

@@ -225,3 +225,25 @@ def test_predicative_form_is_idempotent(utterance: str, focus: str | None) -> No
     once = predicative(en(utterance), focus=focus)
     twice = predicative(once.record_type, focus=focus)
     assert twice.record_type == once.record_type
+
+
+class _Fixed:
+    """A judge with fixed degrees (the classifiers of a confused learner)."""
+
+    def __init__(self, degrees: dict[str, float]) -> None:
+        self.degrees = degrees
+
+    def degree(self, pred: str, args: tuple[object, ...]) -> float | None:
+        return self.degrees.get(pred)
+
+
+def test_exclusive_scene_states_the_most_probable_value_per_category() -> None:
+    judge = _Fixed({"black": 0.62, "purple": 0.83, "square": 0.61, "triangle": 0.49, "big": 0.7})
+    cats = {"black": "colour", "purple": "colour", "square": "shape", "triangle": "shape"}
+    concepts = ["black", "purple", "square", "triangle", "big"]
+    both = describe({"x": "o1"}, judge, concepts, categories=cats, threshold=0.5)
+    one = describe({"x": "o1"}, judge, concepts, categories=cats, threshold=0.5, exclusive=True)
+    assert {j.concept for j in atomic_judgements(both)} == {"black", "purple", "square", "big"}
+    assert {j.concept for j in atomic_judgements(one)} == {"purple", "square", "big"}
+    assert answer(en("what color is this ?"), one, focus="o1").values == {"x1": "purple"}
+    assert is_subtype(both, one, relabel=True)
