@@ -218,7 +218,10 @@ def evaluate(t: Type) -> Type:
                 return JoinType(evaluate(MergeType(el, er.left)), evaluate(MergeType(el, er.right)))
             return MergeType(el, er)
         case RecordType():
-            return _deref_head(RecordType(tuple(Field(f.label, evaluate(f.type)) for f in t.fields)))
+            types = [evaluate(f.type) for f in t.fields]
+            if any(n is not f.type for n, f in zip(types, t.fields)):
+                t = RecordType(tuple(Field(f.label, n) for n, f in zip(types, t.fields)))
+            return _deref_head(t)
         case Lambda(var, domain, body):
             return Lambda(var, domain, evaluate(body))
         case JoinType(left, right):

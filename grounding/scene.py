@@ -11,14 +11,13 @@ into the record type that maximally characterises it with the atomic types judge
   known;
 - ``style="ptype"``: ``[x==o1 : e|p==red(x) : t|...]``;
 - ``style="english"`` (default), the conventions of our grammar ``lexicon/english`` (the
-  default grammar of ``dsttr parse``) in its
-  *predicative form* (see :func:`predicative`): for each concept judged of an object, the
-  property with its class, as "a red square" states it, and the object's value of that
-  class, as "it is red" states it:
+  default grammar of ``dsttr parse``) in its *predicative form* (see :func:`predicative`):
+  for each concept judged of an object, the property with its class, as "a red square"
+  states it, and the object's value of that class, as "it is red" states it:
   ``[x==o1 : e|p==red(x) : t|p1==color(p) : t|x1==red : e|p2==color(x1) : t|
-  p3==eq(x, x1) : t|...]``. Categories are written in the
-  grammar's vocabulary, :data:`ENGLISH_CATEGORIES` (a data set's ``colour`` column is the
-  grammar's class ``color``: it maps both words to ``color``).
+  p3==eq(x, x1) : t|...]``. Categories are written in the grammar's vocabulary,
+  :data:`ENGLISH_CATEGORIES` (a data set's ``colour`` column is the grammar's class
+  ``color``: the grammar maps both words to ``color``).
 
 **The grammar's copula, read predicatively.** ``lexicon/english`` states "this is a red
 square" as an equality event between two individuals, ``x1==this : e|e1==eq : es|
@@ -58,8 +57,9 @@ which unifies only with the scene's value clause of a colour of ``o1``, and the 
 that clause's value.
 
 :func:`answer` answers a question's record type against a scene's: the deictic ``this`` is
-bound to the object in focus, the grammar's bookkeeping fields (``question(...)``,
-``class(...)``) and alias fields (``head==x5 : e``) are set aside, and the rest is unified with the scene, i.e. a relabelling
+bound to the object in focus, the question is read predicatively, the grammar's
+bookkeeping fields (``question(...)``, ``class(...)``, ...) and alias fields
+(``head==x5 : e``) are set aside, and the rest is unified with the scene, i.e. a relabelling
 ``sigma`` of the question's labels is searched for such that ``scene <= sigma(question)``
 (``ttr.subtype.find_relabelling``, the TTR subtype check modulo relabelling). The answer to
 a wh-question is what the scene's record type says at the questioned label; a polar
@@ -100,6 +100,15 @@ p15==question(pred1) : t|p9==subj(pred1, x5) : t]``
 >>> print(a.record_type)
 [x5==o1 : e|pred1==red : cn|p6==color(pred1) : t|p9==subj(pred1, x5) : t]
 
+>>> shape_q = RecordType(tuple(f if f.label != "p6" else Field("p6", PType("shape", (Path.of("pred1"),)))
+...                            for f in q.fields))
+>>> answer(shape_q, scene, focus="o1").values
+{'pred1': 'square'}
+>>> is_it_blue = RecordType.of(("x", Singleton(E, Const("o1"))), ("pred", Singleton(CN, Const("blue"))),
+...                            ("p", PType("subj", (Path.of("pred"), Path.of("x")))))
+>>> answer(is_it_blue, scene).holds
+False
+
 Our grammar's "what color is this?" against a scene in its conventions:
 
 >>> from ttr import parse
@@ -119,15 +128,6 @@ Our grammar's "what color is this?" against a scene in its conventions:
 (True, ())
 >>> answer(is_it_blue_en, english, focus="o1").holds
 False
-
->>> shape_q = RecordType(tuple(f if f.label != "p6" else Field("p6", PType("shape", (Path.of("pred1"),)))
-...                            for f in q.fields))
->>> answer(shape_q, scene, focus="o1").values
-{'pred1': 'square'}
->>> is_it_blue = RecordType.of(("x", Singleton(E, Const("o1"))), ("pred", Singleton(CN, Const("blue"))),
-...                            ("p", PType("subj", (Path.of("pred"), Path.of("x")))))
->>> answer(is_it_blue, scene).holds
-False
 """
 
 from __future__ import annotations
@@ -142,8 +142,8 @@ from ttr.judgement import Judge
 from ttr.subtype import find_relabelling
 from ttr.types import (
     CN,
-    Apply,
     ES,
+    Apply,
     Const,
     E,
     Field,
@@ -268,7 +268,8 @@ def describe(
                 cat = cat_of(c)
                 if cat and (cat not in best or d > above[best[cat]]):
                     best[cat] = c
-            above = {c: d for c, d in above.items() if not cat_of(c) or best[cat_of(c)] == c}  # type: ignore[index]
+            keep = set(best.values())
+            above = {c: d for c, d in above.items() if not cat_of(c) or c in keep}
         for c in names:
             if c not in above:
                 continue

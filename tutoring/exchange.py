@@ -37,7 +37,7 @@ False
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Hashable, Mapping, Sequence
 from pathlib import Path
 from typing import Literal
 
@@ -90,7 +90,8 @@ def scene(
     classifiers judge them, in the grammar's conventions (labels ``x0``, ``x1``...); by
     default each object gets its most probable value per category at or above
     ``threshold`` (:func:`grounding.scene.describe`, ``exclusive``)."""
-    judge = ClassifierJudge(classifiers, dict(objects))
+    features: dict[Hashable, np.ndarray] = {name: x for name, x in objects.items()}
+    judge = ClassifierJudge(classifiers, features)
     return describe({f"x{i}": name for i, name in enumerate(objects)}, judge,
                     classifiers.concepts, categories=classifiers.category,
                     threshold=threshold, style="english", exclusive=exclusive)
