@@ -76,12 +76,10 @@ def ds_tour() -> None:
 
 def grounding_tour(quick: bool) -> None:
     banner("3. Grounding: features, classifiers, judgements, question answering")
-    import numpy as np
-
-    from ds_grammar.parser import Parser
-    from grounding import ClassifierJudge, ClassifierSet, FeatureExtractor, answer, describe
+    from grounding import ClassifierJudge, ClassifierSet, FeatureExtractor
     from grounding.dataset import builtin_dataset, split
     from grounding.evaluate import group_accuracy, train_supervised
+    from tutoring.exchange import answer_question, english_parser, learning_instance, scene
 
     n = 180 if quick else 600
     start = time.perf_counter()
@@ -92,27 +90,27 @@ def grounding_tour(quick: bool) -> None:
     train, test = split(len(data), n * 5 // 6, seed=0)
     classifiers = ClassifierSet()
     train_supervised(classifiers, features, data.labels, data.groups, train)
-    for group, acc in group_accuracy(classifiers, features, data.labels, data.groups,
-                                     test).items():
-        print(f"  fully supervised on {len(train)}, tested on {len(test)}:"
-              f" {group} accuracy {acc:.2f}")
+    accuracy = group_accuracy(classifiers, features, data.labels, data.groups, test)
+    print(f"  fully supervised on {len(train)}, tested on {len(test)}: "
+          + ", ".join(f"{g} accuracy {a:.2f}" for g, a in accuracy.items()))
 
-    obj = test[0]
-    print(f"\n  held-out image {data.files[obj]} (truly {' '.join(data.labels[obj])}):")
-    judge = ClassifierJudge(classifiers, {"o1": features[obj]})
-    for concept in sorted(classifiers.concepts):
-        print(f"    {concept + '(o1)':>14}  p = {judge.degree(concept, ('o1',)):.2f}")
-    scene = describe({"x": "o1"}, judge, classifiers.concepts,
-                     categories=classifiers.category, threshold=0.5)
-    print("  scene record type:", scene)
-    root = Path(__file__).resolve().parent.parent
-    parser = Parser.from_folder(str(root / "lexicon" / "english"))
-    for question in ["what color is this ?", "what shape is this ?"]:
-        q = parser.parse(question).final
-        a = answer(q, scene, focus="o1") if q is not None else None
-        print(f"  {question!r}: parsed as {q}")
-        print(f"    answer by unification with the scene: {a.values if a else None}")
-    del np
+    parser = english_parser()
+    for obj in test[:2]:
+        print(f"\n  held-out image {data.files[obj]} (truly {' '.join(data.labels[obj])}):")
+        judge = ClassifierJudge(classifiers, {"o1": features[obj]})
+        print("   ", "  ".join(f"{c}(o1)={judge.degree(c, ('o1',)):.2f}"
+                              for c in sorted(classifiers.concepts)))
+        seen = scene(classifiers, {"o1": features[obj]}, threshold=0.5)
+        print("    scene record type:", seen)
+        for question in ["what colour is this ?", "what shape is this ?", "is this red ?"]:
+            reply = answer_question(parser.parse(question).final, seen, focus="o1")
+            said = ", ".join(reply.values) if reply.kind == "wh" else str(reply.holds)
+            print(f"    {question!r:26} -> {said}   (by unification with the scene)")
+        colour, shape = data.labels[obj]
+        truth = f"this is {'an' if colour[0] in 'aeiou' else 'a'} {colour} {shape} ."
+        taught = learning_instance(parser.parse(truth).final, focus="o1")
+        print(f"    the tutor says {truth!r}: the learner trains on "
+              + ", ".join(f"{j.concept}({j.obj})" for j in taught.judgements))
 
 
 def main(argv: list[str] | None = None) -> int:
