@@ -21,9 +21,21 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -q -p no:cacheprovider
 
-bench: $(STAMP)
+BENCH_STAMP := $(VENV)/.bench-installed
+
+$(BENCH_STAMP): $(STAMP)
 	$(PY) -m pip install --quiet -e '.[test,bench]'
+	touch $(BENCH_STAMP)
+
+# Every benchmark prints its figures and its ratio against the peer measured in the same run.
+bench: $(BENCH_STAMP)
 	$(PY) bench/ttr_subtype.py
+	$(PY) bench/ds_parse.py --grammar 2017
+	$(PY) bench/parity.py --grammar 2017 --order newest-first
+	$(PY) bench/burchak_coverage.py
+	$(PY) bench/ds_generate.py
+	$(PY) bench/dialogue_parity.py
+	$(PY) bench/features.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -32,10 +32,10 @@ from typing import Any, TypeAlias
 import attrs
 
 from ds_grammar import labels as L
+from ds_grammar.formulas import apply, conjoin, freshen
 from ds_grammar.modality import Modality, path_to, reach
 from ds_grammar.modality import go as modal_go
 from ds_grammar.tree import Node, Tree
-from ds_grammar.formulas import apply, conjoin, freshen
 from ttr.errors import TTRError
 from ttr.parse import parse as parse_formula
 from ttr.types import (

@@ -290,10 +290,10 @@ def conjoin(left: Type, right: Type) -> Type:
         target: Term = lh.value if isinstance(lh, Singleton) and isinstance(lh.value, Path) \
             else Path((HEAD,))
         return merge(left, _identify(right, {HEAD: target}))
-    if lh is None and rh is not None:
-        if isinstance(rh, Singleton) and isinstance(rh.value, Path) and rh.value.labels != (HEAD,):
-            # left's (free) references to head denote what the right's head is
-            left = _identify(left.extend(Field(HEAD, rh)), {HEAD: rh.value})
+    if (lh is None and isinstance(rh, Singleton) and isinstance(rh.value, Path)
+            and rh.value.labels != (HEAD,)):
+        # left's (free) references to head denote what the right's head is
+        left = _identify(left.extend(Field(HEAD, rh)), {HEAD: rh.value})
     return merge(left, right)
 
 

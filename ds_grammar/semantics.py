@@ -24,8 +24,8 @@ from collections.abc import Callable
 from typing import Any
 
 from ds_grammar import labels as L
-from ds_grammar.tree import Node, Tree
 from ds_grammar.formulas import apply, conjoin, freshen, remove_head
+from ds_grammar.tree import Node, Tree
 from ttr.parse import parse
 from ttr.types import JoinType, Lambda, RecordType, Type
 
