@@ -10,7 +10,8 @@ a record type equivalent to the goal (subtype both ways up to relabelling). Prin
 round-trip rate (target 100%), how often the sentence is no longer than the original,
 median / p90 generation ms per utterance (target median <= 20 ms) and, as the peer
 measured in the same run, the median ms to parse the original utterance (the ratio says
-how many parses one generation costs).
+how many parses one generation costs). Times are CPU time (``time.process_time``: the
+machine is shared); the wall-clock median is printed beside it.
 
 Run: ``.venv/bin/python bench/ds_generate.py [--limit N] [--failures N] [--corpus DIR]
 [--warm]``.
@@ -86,22 +87,24 @@ def main(argv: list[str] | None = None) -> int:
     parser = parser_for(DEFAULT_GRAMMAR, ("usr", "sys"))
     gen = generator_for(parser)
     parse_ms: list[float] = []
-    gen_ms: list[float] = []
+    gen_ms: list[float] = []  # CPU time: the machine is shared
+    wall_ms: list[float] = []
     rows = []
     for toks in utts:
-        t0 = time.perf_counter()
+        c0 = time.process_time()
         r = parser.parse(list(toks), unknown="fail")
         goal = r.state.semantics()
-        parse_ms.append((time.perf_counter() - t0) * 1000)
+        parse_ms.append((time.process_time() - c0) * 1000)
         if not r.ok:
             continue
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         try:
             g = gen.generate(goal)
             words: tuple[str, ...] | None = g.words
         except NoSentence:
             words = None
-        ms = (time.perf_counter() - t0) * 1000
+        ms = (time.process_time() - c0) * 1000
+        wall_ms.append((time.perf_counter() - t0) * 1000)
         gen_ms.append(ms)
         back = parser.parse(list(words)).state.semantics() if words else None
         ok = back is not None and equivalent(back, goal)
@@ -110,12 +113,12 @@ def main(argv: list[str] | None = None) -> int:
     if args.warm:
         for toks, _, _, _ in rows:
             goal = parser.parse(list(toks)).state.semantics()
-            t0 = time.perf_counter()
+            c0 = time.process_time()
             try:
                 gen.generate(goal)
             except NoSentence:
                 pass
-            warm.append((time.perf_counter() - t0) * 1000)
+            warm.append((time.process_time() - c0) * 1000)
     n = len(rows)
     good = sum(r[2] for r in rows)
     short = sum(1 for r in rows if r[2] and r[1] is not None and len(r[1]) <= len(r[0]))
@@ -125,8 +128,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"utterances: {len(utts)} distinct; parsed by our grammar: {n}")
     print(f"round trip: {good}/{n} = {good / max(n, 1):.1%}; no longer than the original: "
           f"{short}/{n} = {short / max(n, 1):.1%}")
-    print(f"generation: median {med:.1f} ms, p90 {p90:.1f} ms, mean {statistics.fmean(gen_ms):.1f} ms "
-          f"per utterance; peer (parsing the original): median {pmed:.2f} ms; ratio "
+    wmed = statistics.median(wall_ms) if wall_ms else 0.0
+    print(f"generation (CPU time): median {med:.1f} ms, p90 {p90:.1f} ms, mean "
+          f"{statistics.fmean(gen_ms):.1f} ms per utterance (wall median {wmed:.1f} ms); peer (parsing the original): median {pmed:.2f} ms; ratio "
           f"{med / pmed if pmed else float('nan'):.1f}")
     if warm:
         print(f"second pass over the same goals (the parser's memo warm, as in a study that "

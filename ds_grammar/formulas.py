@@ -39,6 +39,7 @@ from ttr.restrict import remove
 from ttr.substitute import substitute
 from ttr.types import (
     Apply,
+    E,
     Field,
     JoinType,
     Lambda,
@@ -75,24 +76,46 @@ def _labels_in_order(t: Type, out: list[str]) -> None:
             pass
 
 
+_MEMO_SIZE = 20_000
+# freshen is called again and again on the same grammar formulas with the same new labels
+# (one lexical entry or underspecified formula, the same tree counters): memoised by the
+# formula's identity (the entry keeps the formula alive, so its id is not reused).
+_ORDER: dict[int, tuple[Type, tuple[str, ...]]] = {}
+_FRESHENED: dict[tuple[int, tuple[str, ...]], tuple[Type, Type]] = {}
+
+
 def freshen(t: Type, fresh: Callable[[str], str]) -> Type:
     """Rename every field label except ``head`` to ``fresh(prefix)`` (DyLan freshenVars).
 
     Labels are numbered in the order they occur; one label name gets one new name at
-    every depth. The result is alpha-equivalent to ``t``.
+    every depth. The result is alpha-equivalent to ``t``. ``fresh`` is called once per
+    distinct label, in that order.
 
     >>> from ttr.parse import parse
     >>> n = iter(range(5, 99))
     >>> print(freshen(parse("[x:e|head==x:e|p==red(x):t]"), lambda r: f"{r}{next(n)}"))
     [x5 : e|head==x5 : e|p6==red(x5) : t]
     """
-    order: list[str] = []
-    _labels_in_order(t, order)
-    mapping: dict[str, str] = {}
-    for label in order:
-        if label != HEAD and label not in mapping:
-            mapping[label] = fresh(prefix_of(label))
-    return relabel(t, mapping, deep=True)
+    known = _ORDER.get(id(t))
+    if known is not None and known[0] is t:
+        order = known[1]
+    else:
+        found: list[str] = []
+        _labels_in_order(t, found)
+        order = tuple(dict.fromkeys(label for label in found if label != HEAD))
+        if len(_ORDER) >= _MEMO_SIZE:
+            _ORDER.clear()
+        _ORDER[id(t)] = (t, order)
+    mapping = {label: fresh(prefix_of(label)) for label in order}
+    key = (id(t), tuple(mapping.values()))
+    hit = _FRESHENED.get(key)
+    if hit is not None and hit[0] is t:
+        return hit[1]
+    out = relabel(t, mapping, deep=True)
+    if len(_FRESHENED) >= _MEMO_SIZE:
+        _FRESHENED.clear()
+    _FRESHENED[key] = (t, out)
+    return out
 
 
 # ------------------------------------------------------------------ identifying fields
@@ -115,40 +138,47 @@ def _identify(rt: RecordType, same: Mapping[str, Term]) -> RecordType:
     return remove(marked, same.keys(), on_dependents="inline")
 
 
+def _inline_head(rt: RecordType, target: Term, keep_head: bool) -> RecordType:
+    """``rt`` with its references to ``head`` replaced by ``target`` (its ``head`` field
+    kept or dropped; ``rt`` need not have one). Only the fields reading ``head`` go
+    through :func:`_identify`."""
+    readers = tuple(f for f in rt.fields if f.label != HEAD and _mentions_head(f.type))
+    new: Mapping[str, Type] = {}
+    if readers and target != Path((HEAD,)):
+        new = _identify(RecordType((Field(HEAD, Singleton(E, target)),) + readers),
+                        {HEAD: target}).index
+    if not new and keep_head:
+        return rt
+    return RecordType(tuple(Field(f.label, new[f.label]) if f.label in new else f
+                            for f in rt.fields if keep_head or f.label != HEAD))
+
+
 def _deref_head(rt: RecordType) -> RecordType:
     """References to ``head`` replaced by the path ``head`` is equal to (``head`` kept)."""
     h = rt.get(HEAD)
-    if not (isinstance(h, Singleton) and isinstance(h.value, Path)) or h.value.labels == (HEAD,):
+    if type(h) is not Singleton or type(h.value) is not Path:
         return rt
-    if not _mentions_head(rt):
-        return rt
-    rest = _identify(rt, {HEAD: h.value}).index
-    return RecordType(tuple(f if f.label == HEAD else Field(f.label, rest[f.label])
-                            for f in rt.fields))
+    return _inline_head(rt, h.value, keep_head=True)
 
 
 def _term_mentions_head(term: Term) -> bool:
-    match term:
-        case Path(labels):
-            return labels == (HEAD,)
-        case Apply(_, args):
-            return any(_term_mentions_head(a) for a in args)
-        case _:
-            return False
+    cls = type(term)
+    if cls is Path:
+        return term.labels == (HEAD,)  # type: ignore[union-attr]
+    if cls is Apply:
+        return any(_term_mentions_head(a) for a in term.args)  # type: ignore[union-attr]
+    return False
 
 
-def _mentions_head(rt: RecordType) -> bool:
-    """Does a field other than ``head`` read ``head`` (a quick, shallow test)?"""
-    for f in rt.fields:
-        if f.label == HEAD:
-            continue
-        t = f.type
-        if isinstance(t, Singleton) and _term_mentions_head(t.value):
-            return True
-        if isinstance(t, PType) and any(_term_mentions_head(a) for a in t.args):
-            return True
-        if isinstance(t, RecordType) and HEAD not in t and _mentions_head(t):
-            return True
+def _mentions_head(t: Type) -> bool:
+    """Does the field type ``t`` read the enclosing ``head`` (a quick, shallow test)?"""
+    cls = type(t)
+    if cls is Singleton:
+        return _term_mentions_head(t.value)  # type: ignore[union-attr]
+    if cls is PType:
+        return any(_term_mentions_head(a) for a in t.args)  # type: ignore[union-attr]
+    if cls is RecordType:
+        return HEAD not in t and any(_mentions_head(f.type) for f in t.fields)  # type: ignore[union-attr, operator]
     return False
 
 
@@ -289,11 +319,11 @@ def conjoin(left: Type, right: Type) -> Type:
     if lh is not None and rh is not None:
         target: Term = lh.value if isinstance(lh, Singleton) and isinstance(lh.value, Path) \
             else Path((HEAD,))
-        return merge(left, _identify(right, {HEAD: target}))
+        return merge(left, _inline_head(right, target, keep_head=False))
     if (lh is None and isinstance(rh, Singleton) and isinstance(rh.value, Path)
             and rh.value.labels != (HEAD,)):
         # left's (free) references to head denote what the right's head is
-        left = _identify(left.extend(Field(HEAD, rh)), {HEAD: rh.value})
+        left = _inline_head(left, rh.value, keep_head=False)
     return merge(left, right)
 
 
@@ -309,6 +339,5 @@ def remove_head(t: Type) -> Type:
     if not isinstance(t, RecordType) or HEAD not in t:
         return t
     h = t.index[HEAD]
-    if isinstance(h, Singleton) and isinstance(h.value, Path) and h.value.labels != (HEAD,):
-        return _identify(t, {HEAD: h.value})
-    return RecordType(tuple(f for f in t.fields if f.label != HEAD))
+    target = h.value if type(h) is Singleton and type(h.value) is Path else Path((HEAD,))
+    return _inline_head(t, target, keep_head=False)

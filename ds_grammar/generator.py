@@ -160,14 +160,20 @@ class Generator:
     def candidates(self, goal: Type) -> list[str]:
         """The words worth trying for ``goal``, in lexicon order, one per group of words
         with the same lexical actions ("is" for "'s", "are", "'re"): some entry of the
-        word says nothing the goal does not contain (its content names, the names it puts
-        into formulas beyond those every entry of its template shares), or its content
-        depends on who speaks (``Speaker(X)``: "i", "you")."""
+        word (a) changes the tree (entries whose every branch is ``do_nothing`` or
+        ``abort``, "so", "called", "job", are left out), (b) says nothing the goal does
+        not contain (its content names: the names it puts into formulas beyond those
+        every entry of its template shares, or, for a template with one set of names,
+        beyond the structural names many templates use: ``x``, ``e1``, ``subj``, ...),
+        (c) marks a question (``+Q``, ``+wh``: "what", "?") only when the goal has a
+        ``question`` predicate, and (d) when its individual is whoever speaks or is
+        addressed ("i", "you"), only when the goal names a participant."""
         have = content_names(goal)
+        question = "question" in have
+        speaker = bool(have & frozenset(self.parser.participants))
         out = []
         for w in self._order:
-            entries = self._vocab[w]
-            if any(names is None or names <= have for names in entries):
+            if any(_usable(e, have, question, speaker) for e in self._vocab[w]):
                 out.append(w)
         return out
 
@@ -244,11 +250,12 @@ class Generator:
             return first, best
 
         steps = 0
+        memo: dict[Any, ParseState] = {}
         widths = [w for w in (width, width * 4, width * 16)]
         for k, wd in enumerate(widths):
             found, steps = self._beam(g, gshapes, state0, words, speaker, limit, wd,
                                       max_states, steps, score, full_sentences,
-                                      judge or self._semantics, wd // 2 if k else 0)
+                                      judge or self._semantics, wd // 2 if k else 0, memo)
             if found is not None:
                 return found
         raise NoSentence(f"no sentence of at most {limit} words has the semantics {g} "
@@ -257,22 +264,27 @@ class Generator:
     def _beam(self, g: Type, gshapes: frozenset[tuple[str, ...]], state0: ParseState,
               words: Sequence[str], speaker: str, limit: int, width: int, max_states: int,
               steps: int, score: Any, full_sentences: bool,
-              judge: Any, reserve: int = 0) -> tuple[Generation | None, int]:
+              judge: Any, reserve: int = 0,
+              memo: dict[Any, ParseState] | None = None) -> tuple[Generation | None, int]:
         """One beam search of ``width``: (the first solution, at the smallest depth, or
         None; the parser steps used so far)."""
-        beam: list[tuple[ParseState, tuple[str, ...], int]] = [(state0, (), 10**6)]
+        memo = {} if memo is None else memo
+        beam: list[tuple[ParseState, tuple[str, ...], int, int]] = [(state0, (), 10**6, 0)]
         seen = {state0.first}
         tested: set[Any] = set()
         for depth in range(1, limit + 1):
-            scored: list[tuple[int, int, ParseState, tuple[str, ...], bool]] = []
-            for state, said, parent in beam:
+            scored: list[tuple[int, int, ParseState, tuple[str, ...], bool, int]] = []
+            for state, said, parent, stall in beam:
                 for w in words:
                     if steps >= max_states:
                         raise NoSentence(
                             f"no sentence for {g} found within {max_states} parser steps "
                             f"({limit} words at most)")
-                    steps += 1
-                    nxt = state.advance(w, speaker, unknown="fail")
+                    mk = (state.level, w)
+                    nxt = memo.get(mk)
+                    if nxt is None:  # a wider rerun asks again: parse each step once
+                        steps += 1
+                        nxt = memo[mk] = state.advance(w, speaker, unknown="fail")
                     if not nxt.last_ok:
                         continue
                     key = nxt.first
@@ -284,21 +296,27 @@ class Generator:
                         continue
                     # a structural step: the tree moved on but no goal content came in
                     # ("do" in "i do not know", "the" before its noun)
-                    scored.append((best, len(scored), nxt, said + (w,), best >= parent))
+                    structural = best >= parent
                     if first == 0 and key not in tested:
                         tested.add(key)
                         sem = judge(nxt)
                         if equivalent(sem, g) and (not full_sentences or nxt.complete):
                             return Generation(g, said + (w,), sem, nxt, steps), steps
+                    # no progress for more than MAX_STALL words in a row: a dead end
+                    # ("is color this square square ...": each word changes the tree,
+                    # none brings the goal closer)
+                    lag = stall + 1 if structural else 0
+                    if lag <= MAX_STALL:
+                        scored.append((best, len(scored), nxt, said + (w,), structural, lag))
             if not scored:
                 break
             scored.sort(key=lambda x: (x[0], x[1]))
             beam = []
             kinds: set[Any] = set()
 
-            def take(pool: Iterable[tuple[int, int, ParseState, tuple[str, ...], bool]],
+            def take(pool: Iterable[tuple[int, int, ParseState, tuple[str, ...], bool, int]],
                      room: int, beam: list[Any] = beam, kinds: set[Any] = kinds) -> None:
-                for best, _, st, ws, _ in pool:
+                for best, _, st, ws, _, lag in pool:
                     if room <= 0:
                         return
                     # one state per kind of content and tree shape: "this"/"it",
@@ -309,7 +327,7 @@ class Generator:
                     if kind in kinds:
                         continue
                     kinds.add(kind)
-                    beam.append((st, ws, best))
+                    beam.append((st, ws, best, lag))
                     room -= 1
 
             take(scored, width)
@@ -319,6 +337,8 @@ class Generator:
 
 
 _Q = EL.Feature("+Q")
+#: words in a row that bring no goal content before a search path is given up
+MAX_STALL = 2
 
 
 def _formula_shapes(t: Any) -> frozenset[tuple[str, ...]]:
@@ -352,9 +372,24 @@ def _walk_shapes(t: Any, out: set[tuple[str, ...]]) -> None:
                 _walk_shapes(v, out)
 
 
-def _word_vocabulary(parser: Parser) -> tuple[dict[str, tuple[frozenset[str] | None, ...]], list[str]]:
-    """Per word, per lexical entry: its content names (None when the entry reads who
-    speaks); and the words in lexicon order, one per group of identical actions."""
+@attrs.frozen
+class _Entry:
+    """What one lexical entry of a word can contribute (see :meth:`Generator.candidates`)."""
+
+    content: frozenset[str]
+    question: bool = False  # marks a question: +Q / +wh, and is no copula or auxiliary
+    personal: bool = False  # its individual is whoever speaks or is addressed
+    idle: bool = False  # every branch is do_nothing or abort: the tree never changes
+
+
+def _usable(e: _Entry, have: frozenset[str], question: bool, speaker: bool) -> bool:
+    return (not e.idle and e.content <= have and (question or not e.question)
+            and (speaker or not e.personal))
+
+
+def _word_vocabulary(parser: Parser) -> tuple[dict[str, tuple[_Entry, ...]], list[str]]:
+    """Per word, per lexical entry: what it can contribute; and the words in lexicon
+    order, one per group of identical actions."""
     g = parser.grammar
     names: dict[tuple[str, int], frozenset[str]] = {}
     by_template: dict[str, list[frozenset[str]]] = {}
@@ -363,26 +398,50 @@ def _word_vocabulary(parser: Parser) -> tuple[dict[str, tuple[frozenset[str] | N
             ns = _formula_names(str(la.action))
             names[(w, i)] = ns
             by_template.setdefault(la.name, []).append(ns)
+    # structural names: put by many templates (``x``, ``e1``, ``subj``, ``obj``, tense)
+    uses = Counter(n for ns in by_template.values() for n in frozenset.union(*ns))
+    structural = frozenset(n for n, k in uses.items() if k >= _STRUCTURAL_USES)
     shared = {t: frozenset.intersection(*ns) for t, ns in by_template.items()}
-    vocab: dict[str, tuple[frozenset[str] | None, ...]] = {}
+    single = {t for t, ns in by_template.items() if len(set(ns)) == 1}
+    vocab: dict[str, tuple[_Entry, ...]] = {}
     order: list[str] = []
     seen_actions: set[tuple[str, ...]] = set()
     for w, las in g.lexicon.items():
-        entries: list[frozenset[str] | None] = []
+        entries: list[_Entry] = []
         for i, la in enumerate(las):
             text = str(la.action)
-            content = names[(w, i)] - shared[la.name]
-            if _SPEAKER_VALUE.search(text):
+            content = names[(w, i)] - (structural if la.name in single else shared[la.name])
+            personal = bool(_SPEAKER_VALUE.search(text))
+            if personal:
                 # the individual is whoever speaks / is addressed ("i", "you", imperatives):
                 # its literal fallback (``x==i``) is not a name the goal will hold
                 content -= frozenset(_INDIVIDUAL.findall(text))
-            entries.append(content)
+            question = bool(_PUTS_QUESTION.search(text)) and not _PUTS_VERBAL.search(text)
+            entries.append(_Entry(content, question, personal, _is_idle(text)))
         vocab[w] = tuple(entries)
         sig = tuple(str(la.action) + str(la.left_adjust) for la in las)
         if sig not in seen_actions:
             seen_actions.add(sig)
             order.append(w)
     return vocab, order
+
+
+_STRUCTURAL_USES = 5
+_PUTS_QUESTION = re.compile(r"put\(\+(?:Q|wh|wq)\)")
+_PUTS_VERBAL = re.compile(r"put\(\+(?:BE|aux)\)")
+_KEYWORD = re.compile(r"\b(IF|THEN|ELSE)\b")
+
+
+def _is_idle(text: str) -> bool:
+    """Every action of every branch is ``do_nothing`` or ``abort``."""
+    parts = _KEYWORD.split(text)
+    for kw, body in zip(parts[1::2], parts[2::2]):
+        if kw == "IF":
+            continue
+        for act in body.split(";"):
+            if act.strip() not in ("do_nothing", "abort", ""):
+                return False
+    return True
 
 
 def _formula_names(text: str) -> frozenset[str]:

@@ -109,7 +109,13 @@ class _Substitution:
         self.var = var
         self.value = value
         self.to_label = to_label
-        self.value_names = names(value) | {var}
+        self._value_names: frozenset[str] | None = None  # computed when a lambda needs it
+
+    @property
+    def value_names(self) -> frozenset[str]:
+        if self._value_names is None:
+            self._value_names = names(self.value) | {self.var}
+        return self._value_names
 
     def term(self, term: Term, shadowed: bool) -> Term:
         match term:
