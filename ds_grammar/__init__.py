@@ -30,7 +30,18 @@ _EXPORTS = {
     "tokenize": "ds_grammar.tokenize",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = [
+    "Grammar",
+    "GrammarError",
+    "ParseResult",
+    "ParseState",
+    "Parser",
+    "Tree",
+    "UnknownWord",
+    "lint",
+    "load_grammar",
+    "tokenize",
+]
 
 
 def __getattr__(name: str) -> Any:

@@ -156,6 +156,7 @@ class Generator:
         self._vocab, self._order = _word_vocabulary(parser)
         self._sem: dict[Any, Type] = {}
         self._proxy: dict[Any, frozenset[tuple[str, ...]]] = {}
+        self._trees: dict[Any, frozenset[tuple[str, ...]]] = {}
 
     def candidates(self, goal: Type) -> list[str]:
         """The words worth trying for ``goal``, in lexicon order, one per group of words
@@ -188,13 +189,25 @@ class Generator:
         return s
 
     def _shapes(self, state: ParseState, i: int = 0) -> frozenset[tuple[str, ...]] | None:
-        """Field shapes of every formula on the ``i``-th parse's tree (cheap: no
-        reduction), plus ``question`` when a node is marked ``+Q``; None if there is none."""
+        """Field shapes of every formula on the ``i``-th parse's tree and on the trees of
+        its earlier clauses (cheap: no reduction), plus ``question`` when a node is marked
+        ``+Q``; None if there is no ``i``-th parse."""
         h = state.level.get(i)
         if h is None:
             return None
-        tree = h.tree
-        hit = self._proxy.get(tree)
+        hit = self._proxy.get(h)
+        if hit is not None:
+            return hit
+        res = self._tree_shapes(h.tree)
+        for t in h.context:
+            res |= self._tree_shapes(t)
+        if len(self._proxy) > 100000:
+            self._proxy.clear()
+        self._proxy[h] = res
+        return res
+
+    def _tree_shapes(self, tree: Any) -> frozenset[tuple[str, ...]]:
+        hit = self._trees.get(tree)
         if hit is not None:
             return hit
         out: set[tuple[str, ...]] = set()
@@ -205,9 +218,9 @@ class Generator:
                 elif lab == _Q:
                     out.add(("p", "question", "1"))
         res = frozenset(out)
-        if len(self._proxy) > 100000:
-            self._proxy.clear()
-        self._proxy[tree] = res
+        if len(self._trees) > 100000:
+            self._trees.clear()
+        self._trees[tree] = res
         return res
 
     def generate(self, goal: Type | str, start: ParseState | None = None, speaker: str = "usr",

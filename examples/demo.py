@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -58,8 +57,8 @@ def ttr_tour() -> None:
 def ds_tour() -> None:
     banner("2. Dynamic Syntax: word-by-word parsing with our English grammar")
     try:
-        from ds_grammar.parser import Parser
         from ds_grammar.loader import load_grammar
+        from ds_grammar.parser import Parser
     except ImportError as exc:  # pragma: no cover - only while the engine is absent
         print("(DS parser not available:", exc, ")")
         return

@@ -7,6 +7,7 @@ lazy import cannot sneak a dependency past the test.
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -19,6 +20,9 @@ ALLOWED: dict[str, set[str]] = {
     "grounding": {"ttr", "grounding"},
     "tutoring": set(OURS),
 }
+# A string that is exactly a module path of ours, as lazy-export tables hold them
+# ({"Parser": "ds_grammar.parser"} resolved with importlib at attribute access).
+MODULE_PATH = re.compile(r"(ttr|ds_grammar|grounding|tutoring)(\.[a-z_][a-z0-9_]*)+")
 
 
 def _imported_packages(path: Path) -> set[tuple[str, int]]:
@@ -30,9 +34,19 @@ def _imported_packages(path: Path) -> set[tuple[str, int]]:
                 found.add((alias.name.split(".")[0], node.lineno))
         elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
             found.add((node.module.split(".")[0], node.lineno))
-        elif isinstance(node, ast.Call) and getattr(node.func, "attr", None) == "import_module":
-            if node.args and isinstance(node.args[0], ast.Constant):
-                found.add((str(node.args[0].value).split(".")[0], node.lineno))
+        elif (
+            isinstance(node, ast.Call)
+            and getattr(node.func, "attr", None) == "import_module"
+            and node.args
+            and isinstance(node.args[0], ast.Constant)
+        ):
+            found.add((str(node.args[0].value).split(".")[0], node.lineno))
+        elif (
+            isinstance(node, ast.Constant)
+            and isinstance(node.value, str)
+            and MODULE_PATH.fullmatch(node.value)
+        ):
+            found.add((node.value.split(".")[0], node.lineno))
     return found
 
 
@@ -60,3 +74,10 @@ def test_checker_sees_lazy_and_from_imports(tmp_path: Path) -> None:
     source = tmp_path / "m.py"
     source.write_text("def f():\n    from ds_grammar.parser import Parser\n    import grounding\n")
     assert {name for name, _ in _imported_packages(source)} == {"ds_grammar", "grounding"}
+
+
+def test_checker_sees_module_paths_in_lazy_export_tables(tmp_path: Path) -> None:
+    source = tmp_path / "m.py"
+    source.write_text('"""Mentions ds_grammar.parser in prose."""\n'
+                      '_EXPORTS = {"Parser": "ds_grammar.parser", "x": "not a module"}\n')
+    assert {name for name, _ in _imported_packages(source)} == {"ds_grammar"}

@@ -4,8 +4,8 @@ Standalone: this package imports nothing else of dsttr.
 """
 
 from ttr.errors import TTRError, TTRSyntaxError
-from ttr.judgement import Judge, Model
 from ttr.join import join
+from ttr.judgement import Judge, Model
 from ttr.meet import meet
 from ttr.merge import merge, symmetric_merge
 from ttr.of_type import of_type
@@ -43,44 +43,44 @@ from ttr.types import (
 )
 
 __all__ = [
-    "parse",
-    "to_dylan",
-    "is_subtype",
-    "meet",
-    "merge",
-    "symmetric_merge",
-    "join",
-    "of_type",
-    "Record",
-    "relabel",
-    "alpha_equivalent",
-    "TTRError",
-    "TTRSyntaxError",
-    "Judge",
-    "Model",
+    "BOTTOM",
+    "CN",
+    "ES",
+    "TOP",
     "Apply",
     "BasicType",
     "Bottom",
-    "BOTTOM",
-    "CN",
     "Const",
     "E",
-    "ES",
     "Field",
     "FunctionType",
     "JoinType",
+    "Judge",
     "Lambda",
     "ListType",
     "MeetType",
     "MergeType",
-    "Path",
+    "Model",
     "PType",
+    "Path",
+    "Record",
     "RecordType",
     "Singleton",
     "T",
+    "TTRError",
+    "TTRSyntaxError",
     "Term",
     "Top",
-    "TOP",
     "Type",
     "Var",
+    "alpha_equivalent",
+    "is_subtype",
+    "join",
+    "meet",
+    "merge",
+    "of_type",
+    "parse",
+    "relabel",
+    "symmetric_merge",
+    "to_dylan",
 ]
