@@ -41,30 +41,71 @@ import attrs
 
 from ds_grammar import labels as EL
 from ds_grammar.actions import Env
-from ds_grammar.parser import Parser, ParseState
+from ds_grammar.parser import Order, Parser, ParseState
+from ds_grammar.semantics import _add_underspecified, _merge_unfixed, _sem, maximal_semantics
 from ds_grammar.speech_acts import DEFAULT_GRAMMAR, SpeechActs
 from ds_grammar.tree import Tree
 from ttr.relabel import relabel_apart
-from ttr.types import BasicType, Field, Path, RecordType, Singleton, Type
+from ttr.types import BasicType, Field, JoinType, Path, RecordType, Singleton, Type
 
-__all__ = ["DEFAULT_GRAMMAR", "Clause", "DialogueContext", "Turn", "parser_for"]
+__all__ = ["DEFAULT_GRAMMAR", "Clause", "DialogueContext", "Turn", "parser_for",
+           "reported_semantics"]
 
 _EOC = EL.Feature("+eoc")
 RELEASE = "<rt>"
 _QUESTION = (EL.Feature("+Q"), EL.Feature("+wq"))
 _REQ = EL.Req
 
-_PARSERS: dict[tuple[str, tuple[str, ...]], Parser] = {}
+_PARSERS: dict[tuple[str, tuple[str, ...], str], Parser] = {}
 
 
-def parser_for(grammar: str | os.PathLike[str], participants: Sequence[str]) -> Parser:
-    """One shared :class:`Parser` per (folder, participants): its closure memo then serves
-    every dialogue of a study."""
-    key = (os.path.abspath(os.fspath(grammar)), tuple(participants))
+def parser_for(grammar: str | os.PathLike[str], participants: Sequence[str],
+               order: Order = "oldest-first") -> Parser:
+    """One shared :class:`Parser` per (folder, participants, search order): its closure
+    memo then serves every dialogue of a study."""
+    key = (os.path.abspath(os.fspath(grammar)), tuple(participants), order)
     p = _PARSERS.get(key)
     if p is None:
-        p = _PARSERS[key] = Parser(key[0], participants=key[1])
+        p = _PARSERS[key] = Parser(key[0], participants=key[1], order=order)
     return p
+
+
+def reported_semantics(tree: Tree) -> Type:
+    """The semantics DyLan reports for a parse state whose tree is ``tree``.
+
+    This is :func:`ds_grammar.semantics.maximal_semantics` except in one case, taken from
+    DyLan's ``Tree.getMaximalSemantics``: a tree with exactly one unfixed node that can be
+    merged (into a fixed daughterless node of its type other than the predicate node
+    ``01``) stands for two readings, the tree as it is and the tree with the node merged,
+    and DyLan reports their disjunction ``( unmerged || merged )``. With no unfixed node,
+    with several, or when the only merge point is ``01``, there is one reading.
+
+    >>> from ds_grammar.labels import parse_label
+    >>> axiom = Tree.axiom(parse_label("?ty(t)"))
+    >>> reported_semantics(axiom) == maximal_semantics(axiom)
+    True
+    """
+    nodes = dict(tree.by_address)
+    unfixed = [a for a in nodes if a.endswith(("*", "U"))]
+    merged_sem = maximal_semantics(tree)
+    if len(unfixed) != 1:
+        return merged_sem
+    merged = _merge_unfixed(dict(nodes))
+    if unfixed[0] in merged:  # nowhere to merge it
+        return merged_sem
+    points = [a for a in merged if a in nodes and merged[a] != nodes[a]]
+    if points[:1] == ["01"]:
+        return merged_sem
+    counter = dict(tree.counters)
+
+    def fresh(r: str) -> str:
+        n = counter.get(r, 0) + 1
+        counter[r] = n
+        return f"{r}{n}"
+
+    _add_underspecified(nodes, fresh)
+    return JoinType(_sem(nodes, tree.root_address if hasattr(tree, "root_address") else "0",
+                         fresh), merged_sem)
 
 
 @attrs.frozen
@@ -115,8 +156,10 @@ class Turn:
 
     @property
     def semantics(self) -> Type:
-        """The maximal semantics of the parse state after the turn (as DyLan reports it)."""
-        return self.states[-1].semantics()
+        """The maximal semantics of the parse state after the turn, as DyLan reports it
+        (:func:`reported_semantics`: a disjunction when an unfixed node may or may not be
+        merged)."""
+        return reported_semantics(self.states[-1].tree)
 
     def word_semantics(self) -> list[Type]:
         return [s.semantics() for s in self.states]

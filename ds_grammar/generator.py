@@ -41,6 +41,7 @@ ds_grammar.generator.NoSentence: no sentence ...
 
 from __future__ import annotations
 
+import heapq
 import os
 import re
 from collections import Counter
@@ -264,15 +265,66 @@ class Generator:
 
         steps = 0
         memo: dict[Any, ParseState] = {}
-        widths = [w for w in (width, width * 4, width * 16)]
+        widths = [w for w in (width, width * 4)]
         for k, wd in enumerate(widths):
             found, steps = self._beam(g, gshapes, state0, words, speaker, limit, wd,
                                       max_states, steps, score, full_sentences,
                                       judge or self._semantics, wd // 2 if k else 0, memo)
             if found is not None:
                 return found
+        found, steps = self._best_first(g, state0, words, speaker, limit, max_states, steps,
+                                        score, full_sentences, judge or self._semantics, memo)
+        if found is not None:
+            return found
         raise NoSentence(f"no sentence of at most {limit} words has the semantics {g} "
-                         f"(beam widths {widths}, {steps} parser steps)")
+                         f"(beam widths {widths}, then best-first; {steps} parser steps)")
+
+    def _best_first(self, g: Type, state0: ParseState, words: Sequence[str], speaker: str,
+                    limit: int, max_states: int, steps: int, score: Any,
+                    full_sentences: bool, judge: Any,
+                    memo: dict[Any, ParseState]) -> tuple[Generation | None, int]:
+        """The last resort when the beams fail: best-first over (words said + goal fields
+        still missing), the same pruning (no repeated parse, no foreign content, at most
+        MAX_STALL words in a row without progress), one state per kind. Not shortest-first:
+        it finds a sentence the greedy beams lose ("what colour is this square?", whose
+        wh-word is read as the subject until "?" settles it)."""
+        heap: list[tuple[int, int, int, ParseState, tuple[str, ...], int, int]] = [
+            (0, 0, 0, state0, (), 10**6, 0)]
+        seen = {state0.first}
+        kinds: set[Any] = set()
+        tie = 0
+        while heap:
+            _, depth, _, state, said, parent, stall = heapq.heappop(heap)
+            if depth >= limit:
+                continue
+            for w in words:
+                if steps >= max_states:
+                    return None, steps
+                mk = (state.level, w)
+                nxt = memo.get(mk)
+                if nxt is None:
+                    steps += 1
+                    nxt = memo[mk] = state.advance(w, speaker, unknown="fail")
+                if not nxt.last_ok or nxt.first in seen:
+                    continue
+                seen.add(nxt.first)
+                first, best = score(nxt)
+                if best is None:
+                    continue
+                if first == 0:
+                    sem = judge(nxt)
+                    if equivalent(sem, g) and (not full_sentences or nxt.complete):
+                        return Generation(g, said + (w,), sem, nxt, steps), steps
+                lag = stall + 1 if best >= parent else 0
+                t = nxt.first.tree
+                kind = (self._shapes(nxt), t.pointer, len(t), t.pointed.labels)
+                if lag > MAX_STALL or kind in kinds:
+                    continue
+                kinds.add(kind)
+                tie += 1
+                heapq.heappush(heap, (best + depth + 1, depth + 1, tie, nxt, said + (w,),
+                                      best, lag))
+        return None, steps
 
     def _beam(self, g: Type, gshapes: frozenset[tuple[str, ...]], state0: ParseState,
               words: Sequence[str], speaker: str, limit: int, width: int, max_states: int,
