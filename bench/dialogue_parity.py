@@ -6,7 +6,9 @@ is the maximal semantics after the turn the same up to relabelling and field ord
 turn agrees when both hold. Prints the share (target >= 90%), per-turn cost (ms per turn,
 ms per word, with the peer figure: DyLan's own recorded ms for the same words) and the
 first disagreements. The context runs as DyLan does: no release-turn word after a turn
-(``release_turns=False``), speakers as recorded.
+(``release_turns=False``), speakers as recorded, DyLan's search order (``newest-first``);
+the semantics compared is ``Turn.semantics`` (DyLan's report, a disjunction when an unfixed
+node may or may not be merged: :func:`ds_grammar.context.reported_semantics`).
 
 Run: ``.venv/bin/python bench/dialogue_parity.py [--grammar DIR] [--limit N] [-v]``.
 """
@@ -23,11 +25,14 @@ from pathlib import Path
 from typing import Any
 
 from ds_grammar.context import DialogueContext
-from ds_grammar.ttr_ops import alpha_equivalent, parse_formula
+from ttr.errors import TTRError
+from ttr.parse import parse as parse_formula
+from ttr.relabel import alpha_equivalent
 
 SHARED = Path(os.environ.get("DSTTR_SHARED", Path(__file__).resolve().parents[1].parent / "shared"))
 GOLDEN = SHARED / "golden" / "golden_2017.jsonl"
 GRAMMAR = SHARED / "dylan-grammars" / "2017-english-ttr"
+ORDER = "newest-first"  # DyLan's search order (ds_grammar.parser.Parser)
 
 
 def same(ours: Any, theirs: str | None) -> bool:
@@ -35,7 +40,7 @@ def same(ours: Any, theirs: str | None) -> bool:
         return False
     try:
         return bool(alpha_equivalent(ours, parse_formula(theirs)))
-    except ValueError:
+    except (ValueError, TTRError):
         return False
 
 
@@ -47,7 +52,7 @@ def same_or_disjunct(ours: Any, theirs: str | None) -> bool:
         return False
     try:
         t = parse_formula(theirs)
-    except ValueError:
+    except (ValueError, TTRError):
         return False
     parts = []
     stack = [t]
@@ -68,7 +73,7 @@ def dialogues(path: Path) -> list[dict[str, Any]]:
 
 def compare(rec: dict[str, Any], grammar: Path) -> list[dict[str, Any]]:
     participants = tuple(rec.get("participants") or ("usr", "sys"))
-    ctx = DialogueContext.new(grammar, participants, release_turns=False)
+    ctx = DialogueContext.new(grammar, participants, release_turns=False, order=ORDER)
     out = []
     for i, turn in enumerate(rec["turns"]):
         t0 = time.perf_counter()
@@ -154,7 +159,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"golden file or grammar not found ({args.golden}, {args.grammar})", file=sys.stderr)
         return 1
     recs = dialogues(args.golden)[: args.limit]
-    DialogueContext.new(args.grammar, ("usr", "sys"))  # load the grammar outside the timing
+    DialogueContext.new(args.grammar, ("usr", "sys"), order=ORDER)  # load the grammar outside the timing
     turns = [t for r in recs for t in compare(r, args.grammar)]
     n = len(turns)
     agree = sum(t["agree"] for t in turns)

@@ -104,8 +104,7 @@ def reported_semantics(tree: Tree) -> Type:
         return f"{r}{n}"
 
     _add_underspecified(nodes, fresh)
-    return JoinType(_sem(nodes, tree.root_address if hasattr(tree, "root_address") else "0",
-                         fresh), merged_sem)
+    return JoinType(_sem(nodes, "0", fresh), merged_sem)
 
 
 @attrs.frozen
@@ -182,14 +181,16 @@ class DialogueContext:
     @classmethod
     def new(cls, grammar: str | os.PathLike[str] = DEFAULT_GRAMMAR,
             participants: Sequence[str] = ("T", "L"), cd: bool = True,
-            release_turns: bool = True) -> DialogueContext:
+            release_turns: bool = True, order: Order = "oldest-first") -> DialogueContext:
         """An empty dialogue between ``participants`` (the addressee of a word is the other
         one); ``cd=False`` is the -CD condition (full sentences only). With
         ``release_turns`` the grammar's release-turn word ``<rt>`` is parsed after every
         turn (it closes a finished clause or fragment and fails, changing nothing, on an
         unfinished one, which stays open for a completion); DyLan's golden turns do not
-        have it, so the parity bench switches it off."""
-        p = parser_for(grammar, participants)
+        have it, so the parity bench switches it off. ``order`` is the parser's search
+        order (:class:`~ds_grammar.parser.Parser`; the parity bench uses DyLan's,
+        ``"newest-first"``)."""
+        p = parser_for(grammar, participants, order)
         return cls(p, p.start(), SpeechActs.for_folder(grammar), (), cd, release_turns)
 
     @property
