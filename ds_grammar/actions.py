@@ -397,12 +397,18 @@ class Env:
 # ------------------------------------------------------------------ checking
 
 
+def _type_key(name: str) -> str:
+    """Type metavariables have their own namespace, as in DyLan (its ``MetaType`` pool is
+    apart from the formula/label ones): in ``ty(X) & Assert(X)`` the two ``X`` differ."""
+    return "ty:" + name
+
+
 def _match_type(pattern: L.DSType, value: L.DSType, b: Bindings) -> Bindings | None:
     if isinstance(pattern, L.Meta):
-        bound = b.get(pattern.name)
+        bound = b.get(_type_key(pattern.name))
         if bound is None:
             nb = dict(b)
-            nb[pattern.name] = value
+            nb[_type_key(pattern.name)] = value
             return nb
         return b if bound == value else None
     if isinstance(pattern, L.Fn):
@@ -440,7 +446,7 @@ def _instantiate(label: L.Label, b: Bindings) -> L.Label:
 
 def _inst_type(t: L.DSType, b: Bindings) -> L.DSType:
     if isinstance(t, L.Meta):
-        v = b.get(t.name)
+        v = b.get(_type_key(t.name))
         return v if v is not None else t
     if isinstance(t, L.Fn):
         return L.Fn(_inst_type(t.arg, b), _inst_type(t.res, b))

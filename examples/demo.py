@@ -73,6 +73,24 @@ def ds_tour() -> None:
             print(f"    {word:>8}  {state.semantics()}")
 
 
+def dialogue_tour() -> None:
+    banner("2b. Dialogue: a shared context across turns, speech acts, generation")
+    from ds_grammar.context import DialogueContext
+    from ds_grammar.generator import generate
+
+    ctx = DialogueContext.new(participants=("T", "L"))
+    for speaker, text in [("T", "what is this ?"), ("L", "a square ."),
+                          ("T", "no , it is a circle ."), ("L", "ok .")]:
+        ctx = ctx.turn(speaker, text)
+        print(f"  {speaker}: {text:24} acts {list(ctx.turns[-1].acts)}")
+    print("  agreed so far:", ctx.agreed())
+    question = DialogueContext.new(participants=("T", "L")).turn("T", "what colour is this ?")
+    goal = question.turn("L", "red .").agreed()
+    reply = generate(goal, question, speaker="L")
+    print(f"  the learner generates its answer to 'what colour is this ?' from the goal:"
+          f" {reply.text!r}")
+
+
 def grounding_tour(quick: bool) -> None:
     banner("3. Grounding: features, classifiers, judgements, question answering")
     from grounding import ClassifierJudge, ClassifierSet, FeatureExtractor
@@ -118,6 +136,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     ttr_tour()
     ds_tour()
+    dialogue_tour()
     grounding_tour(args.quick)
     return 0
 
