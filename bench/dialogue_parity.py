@@ -22,17 +22,18 @@ import statistics
 import sys
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Final
 
 from ds_grammar.context import DialogueContext
 from ttr.errors import TTRError
 from ttr.parse import parse as parse_formula
 from ttr.relabel import alpha_equivalent
+from ttr.types import JoinType
 
 SHARED = Path(os.environ.get("DSTTR_SHARED", Path(__file__).resolve().parents[1].parent / "shared"))
 GOLDEN = SHARED / "golden" / "golden_2017.jsonl"
 GRAMMAR = SHARED / "dylan-grammars" / "2017-english-ttr"
-ORDER = "newest-first"  # DyLan's search order (ds_grammar.parser.Parser)
+ORDER: Final = "newest-first"  # DyLan's search order (ds_grammar.parser.Parser)
 
 
 def same(ours: Any, theirs: str | None) -> bool:
@@ -44,8 +45,20 @@ def same(ours: Any, theirs: str | None) -> bool:
         return False
 
 
+def _disjuncts(t: Any) -> list[Any]:
+    parts, stack = [], [t]
+    while stack:
+        x = stack.pop()
+        if isinstance(x, JoinType):
+            stack += [x.left, x.right]
+        else:
+            parts.append(x)
+    return parts
+
+
 def same_or_disjunct(ours: Any, theirs: str | None) -> bool:
-    """Lenient: equal to DyLan's semantics or to one disjunct of its ``( A || B )``."""
+    """Lenient: equal to DyLan's semantics, or one disjunct of a ``( A || B )`` (ours or
+    DyLan's) equal to the other side or to one of its disjuncts."""
     if same(ours, theirs):
         return True
     if theirs is None:
@@ -54,15 +67,8 @@ def same_or_disjunct(ours: Any, theirs: str | None) -> bool:
         t = parse_formula(theirs)
     except (ValueError, TTRError):
         return False
-    parts = []
-    stack = [t]
-    while stack:
-        x = stack.pop()
-        if type(x).__name__ == "JoinType":
-            stack += [x.left, x.right]
-        else:
-            parts.append(x)
-    return len(parts) > 1 and any(alpha_equivalent(ours, p) for p in parts)
+    a, b = _disjuncts(ours), _disjuncts(t)
+    return (len(a) > 1 or len(b) > 1) and any(alpha_equivalent(x, y) for x in a for y in b)
 
 
 def dialogues(path: Path) -> list[dict[str, Any]]:

@@ -4,7 +4,7 @@ An :class:`Action` is a named :class:`IfThenElse` (or a bare sequence of effects
 effects: :class:`Make`, :class:`Go`, :class:`Put`, :class:`Delete`, :class:`TTRPut`,
 :class:`BetaReduce`, :class:`Conjoin`, :class:`Merge`, :class:`Abort`, :class:`DoNothing`,
 :class:`AddAxiom`, :class:`Unreduce` and the no-op dialogue effects (``ground``,
-``complete`` as an effect).
+``infer-sa``).
 
 Executing an action is a function ``Tree -> Tree | None`` (``None``: the action aborted).
 The conditions of an ``IF`` are checked in order; each check yields every way of binding
@@ -25,7 +25,6 @@ True
 from __future__ import annotations
 
 import functools
-import re
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any, TypeAlias
 
@@ -36,8 +35,6 @@ from ds_grammar.formulas import apply, conjoin, freshen
 from ds_grammar.modality import Modality, path_to, reach
 from ds_grammar.modality import go as modal_go
 from ds_grammar.tree import Node, Tree
-from ttr.errors import TTRError
-from ttr.parse import parse as parse_formula
 from ttr.types import (
     Apply,
     Const,
@@ -175,7 +172,7 @@ class Unreduce:
 
 @attrs.frozen
 class NoOp:
-    """Dialogue bookkeeping effects with no effect on the tree (``ground``, ``complete``)."""
+    """Dialogue bookkeeping effects with no effect on the tree (``ground``, ``infer-sa``)."""
 
     name: str
 
@@ -205,177 +202,49 @@ Effect: TypeAlias = (
 
 # ------------------------------------------------------------------ parsing
 
-_CALL = re.compile(r"^([A-Za-z_][A-Za-z0-9_\-]*)\s*(?:\((.*)\))?$", re.DOTALL)
-
-
-def _target(arg: str) -> Modality | L.Meta:
-    a = arg.strip()
-    if L.is_meta_name(a):
-        return L.Meta(a)
-    if a.startswith("<") and a.endswith(">") and L.is_meta_name(a[1:-1]):
-        return L.Meta(a[1:-1])
-    try:
-        return Modality.parse(a)
-    except ValueError as e:
-        raise ActionSyntaxError(f"bad modality {arg!r}") from e
-
 
 def parse_effect(text: str) -> Effect:
     """Read one atomic action: ``make(\\/1)``, ``put(?ty(e))``, ``ttrput([x:e])``...
 
+    The grammar loader reads it (:func:`ds_grammar.loader.parse_action`) and
+    :func:`ds_grammar.compile.engine_effect` gives the engine's value; any problem is an
+    :class:`ActionSyntaxError`.
+
     >>> parse_effect("go(/\\\\1)")
     Go(target=Modality(ops=(Op(up=True, path='1'),)))
     """
-    s = text.strip()
-    m = _CALL.match(s)
-    if m is None:
-        raise ActionSyntaxError(f"unrecognised action {text!r}")
-    name, arg = m.group(1), m.group(2)
-    low = name.lower()
+    from ds_grammar.compile import engine_effect
+    from ds_grammar.errors import GrammarError
+    from ds_grammar.loader import parse_action as read_action
+
     try:
-        if arg is None:
-            match low:
-                case "abort":
-                    return Abort()
-                case "do_nothing" | "do-nothing":
-                    return DoNothing()
-                case "beta-reduce" | "beta_reduce" | "betareduce":
-                    return BetaReduce()
-                case "addaxiom":
-                    return AddAxiom()
-                case "unreduce":
-                    return Unreduce()
-                case "ground" | "complete" | "groundtoroot" | "openfloor" | "unassert" | "infer-sa":
-                    return NoOp(low)
-            raise ActionSyntaxError(f"unknown action {text!r}")
-        match low:
-            case "make":
-                mod = Modality.parse(arg)
-                if len(mod.ops) != 1 or mod.ops[0].up:
-                    raise ActionSyntaxError(f"make needs one downward step: {text!r}")
-                return Make(mod.ops[0].path)
-            case "go":
-                return Go(_target(arg))
-            case "merge":
-                return Merge(_target(arg))
-            case "put":
-                return Put(L.parse_label(arg))
-            case "delete":
-                return Delete(L.parse_label(arg))
-            case "ttrput" | "freshput":
-                return TTRPut(parse_formula(arg))
-            case "conjoin":
-                a = arg.strip()
-                return Conjoin(L.Meta(a) if L.is_meta_name(a) else parse_formula(a))
-    except (L.LabelSyntaxError, ValueError, TTRError) as e:
-        if isinstance(e, ActionSyntaxError):
-            raise
+        return engine_effect(read_action(text))
+    except ActionSyntaxError:
+        raise
+    except (GrammarError, L.LabelSyntaxError) as e:
         raise ActionSyntaxError(f"{e} in action {text!r}") from e
-    raise ActionSyntaxError(f"unknown action {text!r}")
 
 
-_KEYWORD = re.compile(r"^(IF|THEN|ELSE)\b\s*(.*)$", re.DOTALL)
-
-
-def _split(line: str) -> tuple[str | None, str]:
-    m = _KEYWORD.match(line.strip())
-    if m:
-        return m.group(1), m.group(2).strip()
-    return None, line.strip()
-
-
-def _end_of_embedded(lines: Sequence[str], start: int) -> int:
-    """DyLan's rule: an embedded IF runs until the ELSE that closes its parent."""
-    level = 1
-    j = start + 1
-    while j < len(lines):
-        kw, _ = _split(lines[j])
-        if kw == "ELSE":
-            level -= 1
-        if level < 0:
-            break
-        if kw == "IF" or (kw in ("THEN", "ELSE") and _split(lines[j])[1].startswith("IF")):
-            level += 1
-        j += 1
-    return j
-
-
-def _parse_ite(lines: Sequence[str], effect: Callable[[str], Effect], top: bool = False
-               ) -> tuple[IfThenElse, int]:
-    """Read one IF/THEN/ELSE from ``lines``; return it and how many lines it used.
-
-    At the top level a lone ``IF`` line after the ELSE branch has begun starts the next
-    action of a sequence (DyLan runs them in order; any abort aborts the whole).
-    """
-    conds: list[L.Label] = []
-    then: list[Effect] = []
-    else_: list[Effect] = []
-    state = "IF"
-    i = 0
-    else_nested = False
-    while i < len(lines):
-        kw, rest = _split(lines[i])
-        if top and kw == "IF" and state == "ELSE" and not else_nested:
-            break
-        if kw == "THEN" and state == "IF":
-            state = "THEN"
-        elif kw == "ELSE" and state == "THEN":
-            state = "ELSE"
-        elif kw == "IF" and i == 0:
-            pass
-        elif kw is not None and not (kw == "IF" and state in ("THEN", "ELSE")):
-            raise ActionSyntaxError(f"unexpected {kw} in {lines[i].strip()!r}")
-        if not rest:
-            i += 1
-            continue
-        if state == "IF":
-            if kw == "IF" and i > 0:
-                raise ActionSyntaxError(f"unexpected IF in conditions: {lines[i].strip()!r}")
-            try:
-                conds.append(L.parse_label(rest))
-            except L.LabelSyntaxError as e:
-                raise ActionSyntaxError(str(e)) from e
-            i += 1
-            continue
-        target = then if state == "THEN" else else_
-        nested = "IF " + rest if kw == "IF" else (rest if _split(rest)[0] == "IF" else None)
-        if nested is not None:
-            j = _end_of_embedded(lines, i)
-            sub = [nested] + list(lines[i + 1 : j])
-            target.append(_parse_ite(sub, effect)[0])
-            if state == "ELSE":
-                else_nested = True
-            i = j
-            continue
-        target.append(effect(rest))
-        i += 1
-    if state != "ELSE" and state != "THEN":
-        raise ActionSyntaxError("IF without THEN")
-    return IfThenElse(tuple(conds), tuple(then), tuple(else_)), i
-
-
-def parse_action(
-    lines: Sequence[str], effect: Callable[[str], Effect] = parse_effect
-) -> IfThenElse:
-    """Read an action body (lines, comments already removed).
+def parse_action(lines: Sequence[str]) -> IfThenElse:
+    """Read an action body (lines, comments already removed), as the grammar loader does
+    (:func:`ds_grammar.loader.parse_actions`, :func:`ds_grammar.compile.compile_action`).
 
     A body that does not start with ``IF`` is a plain effect sequence (a macro body),
-    read as ``IF THEN effects``. ``effect`` reads one effect line (the loader passes one
-    that also expands macros).
+    read as ``IF THEN effects``.
     """
+    from ds_grammar.compile import compile_action
+    from ds_grammar.errors import GrammarError
+    from ds_grammar.loader import parse_actions as read_actions
+
     ls = [ln for ln in lines if ln.strip()]
     if not ls:
         raise ActionSyntaxError("empty action")
-    if _split(ls[0])[0] != "IF":
-        return IfThenElse((), tuple(effect(x) for x in ls), ())
-    seq: list[IfThenElse] = []
-    while ls:
-        ite, used = _parse_ite(ls, effect, top=True)
-        seq.append(ite)
-        ls = ls[used:]
-    if len(seq) == 1:
-        return seq[0]
-    return IfThenElse((), tuple(seq), ())
+    if not ls[0].lstrip().startswith("IF"):
+        return IfThenElse((), tuple(parse_effect(x) for x in ls), ())
+    try:
+        return compile_action(read_actions("\n".join(ls)))
+    except (GrammarError, L.LabelSyntaxError) as e:
+        raise ActionSyntaxError(str(e)) from e
 
 
 # ------------------------------------------------------------------ environment

@@ -8,8 +8,9 @@ learner can try answers from the same point). Short answers, polar answers, corr
 split utterances, ellipsis and self-repair are all done by the grammar on that one state;
 this module only keeps the books:
 
-- ``Turn.semantics``: the maximal semantics of the parse state after the turn (what DyLan
-  reports); ``Turn.acts``: the speech acts the grammar's rules infer for the clauses the
+- ``Turn.semantics``: the maximal semantics of the parse state after the turn as DyLan
+  reports it (:func:`reported_semantics`: ``( unmerged || merged )`` when the tree has one
+  unfixed node that may or may not be merged); ``Turn.acts``: the speech acts the grammar's rules infer for the clauses the
   turn closed (:mod:`ds_grammar.speech_acts`);
 - ``DialogueContext.agreed()``: the record type jointly established so far: the content of
   every finished clause that is not an open question, in order; a bare rejection
@@ -70,6 +71,13 @@ def parser_for(grammar: str | os.PathLike[str], participants: Sequence[str],
     return p
 
 
+def _late(unfixed: str) -> bool:
+    """An unfixed node below a non-root node (late ``*``-adjunction, as in short answers
+    to wh-questions): DyLan reports only its merged reading."""
+    mother = unfixed[:-1]
+    return mother != "0" and not mother.endswith("L")
+
+
 def reported_semantics(tree: Tree) -> Type:
     """The semantics DyLan reports for a parse state whose tree is ``tree``.
 
@@ -78,7 +86,8 @@ def reported_semantics(tree: Tree) -> Type:
     merged (into a fixed daughterless node of its type other than the predicate node
     ``01``) stands for two readings, the tree as it is and the tree with the node merged,
     and DyLan reports their disjunction ``( unmerged || merged )``. With no unfixed node,
-    with several, or when the only merge point is ``01``, there is one reading.
+    with several, when the merge point is ``01`` or when the node hangs from a non-root
+    node (late ``*``-adjunction), there is one reading.
 
     >>> from ds_grammar.labels import parse_label
     >>> axiom = Tree.axiom(parse_label("?ty(t)"))
@@ -94,7 +103,7 @@ def reported_semantics(tree: Tree) -> Type:
     if unfixed[0] in merged:  # nowhere to merge it
         return merged_sem
     points = [a for a in merged if a in nodes and merged[a] != nodes[a]]
-    if points[:1] == ["01"]:
+    if points[:1] == ["01"] or _late(unfixed[0]):
         return merged_sem
     counter = dict(tree.counters)
 

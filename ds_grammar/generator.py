@@ -12,18 +12,29 @@ lexicon with three safeguards DyLan's generator lacks:
   something the goal does not (a content field, by its type with labels forgotten, that
   no field of the goal has) is pruned too, since parsing on never takes content back;
 - *vocabulary*: only words with an entry that introduces no content name absent from the
-  goal are tried (a colour not in the goal is never said), one word per group of words
-  with identical lexical actions ("is" for "'s", "are");
-- *bounds*: at most ``max_words`` words and ``max_states`` parser steps; when they run
-  out, :class:`NoSentence` (a :class:`~ds_grammar.errors.GrammarError`) says so: the
-  search always terminates.
+  goal are tried (a colour not in the goal is never said; "not" only for a ``neg`` goal),
+  that changes the tree at all ("so", "called" never do), that marks a question ("what",
+  "?") only for a goal with a ``question`` predicate, and whose individual is the
+  speaker or addressee ("i", "you") only for a goal naming a participant; one word per
+  group of words with identical lexical actions up to their word-class mark ("is" for
+  "'s", "are"; "of" for "for", "with"; "what" for "who", "how");
+- *stalls*: a path on which ``MAX_STALL`` + 1 words in a row bring no goal content
+  closer is given up ("is colour this square square ...");
+- *bounds*: at most ``max_words`` words and ``max_states`` parser steps (a step already
+  parsed in this call is looked up, not counted again); when they run out,
+  :class:`NoSentence` (a :class:`~ds_grammar.errors.GrammarError`) says so: the search
+  always terminates.
 
-The beam goes by length, so the first solution found is among the shortest: the states
-after one more word are ranked by how many of the goal's content fields the closest of
-their first readings still lacks ("this" is first read as a determiner, then as a
-pronoun), one state per kind of partial tree is kept, and the best ``width`` go on. If no
-sentence is found the search is rerun with a 4x and a 16x wider beam, keeping room for
-steps that build structure without adding content ("do" in "i do not know").
+The beam goes by length, so the first solution the beams find is among the shortest the
+beam keeps: the states after one more word are ranked by how many of the goal's content
+fields the closest of their first readings still lacks ("this" is first read as a
+determiner, then as a pronoun; the shapes of the earlier clauses count too), one state
+per kind of partial tree is kept, and the best ``width`` go on. If no sentence is found
+the search is rerun with a 4x and a 16x wider beam, keeping room for steps that build structure
+without adding content ("do" in "i do not know"), and last by a best-first search over
+(words said + fields missing), which is *not* shortest-first: it reaches sentences whose
+partial readings mislead the ranking (a wh-word read as the subject until "?"), at the
+price of longer sentences.
 
 Law (a Hypothesis test of the same name): ``generate_round_trip``: the generated words
 parse back to a record type equivalent to the goal, and are no more than the words of the
@@ -265,7 +276,7 @@ class Generator:
 
         steps = 0
         memo: dict[Any, ParseState] = {}
-        widths = [w for w in (width, width * 4)]
+        widths = [w for w in (width, width * 4, width * 16)]
         for k, wd in enumerate(widths):
             found, steps = self._beam(g, gshapes, state0, words, speaker, limit, wd,
                                       max_states, steps, score, full_sentences,
@@ -484,7 +495,7 @@ def _word_vocabulary(parser: Parser) -> tuple[dict[str, tuple[_Entry, ...]], lis
             question = bool(_PUTS_QUESTION.search(text)) and not _PUTS_VERBAL.search(text)
             entries.append(_Entry(content, question, personal, _is_idle(text)))
         vocab[w] = tuple(entries)
-        sig = tuple(str(la.action) + str(la.left_adjust) for la in las)
+        sig = tuple(_CLASS.sub("class(_)", str(la.action)) + str(la.left_adjust) for la in las)
         if sig not in seen_actions:
             seen_actions.add(sig)
             order.append(w)
@@ -492,6 +503,8 @@ def _word_vocabulary(parser: Parser) -> tuple[dict[str, tuple[_Entry, ...]], lis
 
 
 _STRUCTURAL_USES = 5
+#: a word-class mark: a label, never a formula, so "of"/"for"/"with" are one group
+_CLASS = re.compile(r"class\([a-z][A-Za-z0-9_]*\)")
 _PUTS_QUESTION = re.compile(r"put\(\+(?:Q|wh|wq)\)")
 _PUTS_VERBAL = re.compile(r"put\(\+(?:BE|aux)\)")
 _KEYWORD = re.compile(r"\b(IF|THEN|ELSE)\b")

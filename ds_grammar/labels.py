@@ -28,8 +28,6 @@ from typing import TypeAlias
 import attrs
 
 from ds_grammar.modality import Modality
-from ttr.errors import TTRError
-from ttr.parse import parse as parse_formula
 from ttr.types import Type
 
 __all__ = [
@@ -248,154 +246,24 @@ def parse_dstype(text: str) -> DSType:
     >>> str(parse_dstype("e>e>t")), str(parse_dstype("(e>t)>t"))
     ('e>(e>t)', '(e>t)>t')
     """
-    s = text.strip()
-    parts = _split_top(s, ">")
-    if len(parts) == 1:
-        p = parts[0].strip()
-        if p.startswith("(") and p.endswith(")") and _balanced_outer(p):
-            return parse_dstype(p[1:-1])
-        if not p or not re.match(r"^[A-Za-z][A-Za-z0-9_]*$", p):
-            raise LabelSyntaxError(f"bad DS type {text!r}")
-        return Meta(p) if is_meta_name(p) else p
-    out = parse_dstype(parts[-1])
-    for p in reversed(parts[:-1]):
-        out = Fn(parse_dstype(p), out)
-    return out
-
-
-def _balanced_outer(s: str) -> bool:
-    depth = 0
-    for i, c in enumerate(s):
-        if c in "([":
-            depth += 1
-        elif c in ")]":
-            depth -= 1
-            if depth == 0 and i != len(s) - 1:
-                return False
-    return depth == 0
-
-
-def _split_top(s: str, sep: str) -> list[str]:
-    out = []
-    depth = 0
-    cur = 0
-    i = 0
-    n = len(s)
-    while i < n:
-        c = s[i]
-        if c in "([<":
-            if c == "<" and sep != ">" or c != "<":
-                depth += 1
-        elif c in ")]" or c == ">" and sep != ">" and depth > 0:
-            depth -= 1
-        if depth == 0 and s.startswith(sep, i):
-            out.append(s[cur:i])
-            i += len(sep)
-            cur = i
-            continue
-        i += 1
-    out.append(s[cur:])
-    return out
-
-
-def _split_conj(s: str, sep: str) -> list[str]:
-    """Split at top-level ``sep`` (``||`` or ``&``), ignoring brackets."""
-    out = []
-    depth = 0
-    cur = 0
-    i = 0
-    while i < len(s):
-        c = s[i]
-        if c in "([":
-            depth += 1
-        elif c in ")]":
-            depth -= 1
-        if depth == 0 and s.startswith(sep, i) and not (sep == "&" and s.startswith("&&", i)):
-            out.append(s[cur:i])
-            i += len(sep)
-            cur = i
-            continue
-        i += 1
-    out.append(s[cur:])
-    return out
-
-
-_MODALITY = re.compile(r"^<((?:/\\|\\/)[01L*UC]?)*>|^<[A-Z][0-9]*>")
+    label = parse_label(f"ty({text})")
+    if not isinstance(label, Ty):
+        raise LabelSyntaxError(f"bad DS type {text!r}")
+    return label.type
 
 
 def parse_label(text: str) -> Label:
-    """Read one DyLan label (a node decoration or a condition)."""
-    s = text.strip()
-    if not s:
-        raise LabelSyntaxError("empty label")
-    if s[0] == "¬" or s[0] == "~":
-        return Not(parse_label(s[1:]))
-    if s.startswith("<"):
-        m = _MODALITY.match(s)
-        if m is None:
-            raise LabelSyntaxError(f"bad modality in {text!r}")
-        inner = m.group(0)[1:-1]
-        rest = s[m.end():]
-        if not rest.strip():
-            raise LabelSyntaxError(f"modality without a label in {text!r}")
-        if is_meta_name(inner):
-            return MetaModal(Meta(inner), parse_label(rest))
-        return Modal(Modality.parse(m.group(0)), parse_label(rest))
-    if s.startswith("(") and _balanced_outer(s):
-        inner = s[1:-1]
-        opts = _split_conj(inner, "||")
-        if len(opts) > 1:
-            return Or(tuple(parse_label(o) for o in opts))
-        parts = _split_conj(inner, "&")
-        if len(parts) > 1:
-            return And(tuple(parse_label(p) for p in parts))
-        return parse_label(inner)
-    if s.startswith("?"):
-        return Req(parse_label(s[1:]))
-    if s == "Ex.x":
-        return Exists("x")
-    if s in ("Ex.fo(x)", "Ex.Fo(x)"):
-        return Exists("fo")
-    if s in ("Ex.tn(x)", "Ex.Tn(x)"):
-        return Exists("tn")
-    if s == "Ex.?x":
-        return Exists("?")
-    if s == "!":
-        return BOTTOM_LABEL
-    if s.startswith("+"):
-        if not re.match(r"^\+[A-Za-z0-9_]+$", s):
-            raise LabelSyntaxError(f"bad feature label {text!r}")
-        return Feature(s)
-    if s == "complete":
-        return Complete()
-    if is_meta_name(s):
-        return Meta(s)
-    m = re.match(r"^([A-Z][0-9]*)\s*=\s*([A-Z][0-9]*)$", s)
-    if m:
-        return Equals(Meta(m.group(1)), Meta(m.group(2)))
-    m = re.match(r"^([A-Za-z_][A-Za-z0-9_\-]*)\((.*)\)$", s, re.DOTALL)
-    if m is None:
-        raise LabelSyntaxError(f"unknown label {text!r}")
-    functor, arg = m.group(1), m.group(2).strip()
-    low = functor.lower()
-    if low == "ty":
-        return Ty(parse_dstype(arg))
-    if low == "fo":
-        if is_meta_name(arg):
-            return Fo(Meta(arg))
-        try:
-            return Fo(parse_formula(arg))
-        except (ValueError, TTRError) as e:
-            raise LabelSyntaxError(f"bad formula in {text!r}: {e}") from e
-    if low == "subsumes":
-        if not is_meta_name(arg):
-            raise LabelSyntaxError(f"subsumes needs a metavariable: {text!r}")
-        return Subsumes(Meta(arg))
-    args = tuple(a.strip() for a in arg.split(",")) if arg else ()
-    if any(not re.match(r"^[A-Za-z0-9_\-*]+$", a) for a in args):
-        raise LabelSyntaxError(f"bad predicate arguments in {text!r}")
-    name = functor if functor in _CONTEXT_PREDICATES else low
-    return Pred(name, tuple(Meta(a) if is_meta_name(a) else a for a in args))
+    """Read one DyLan label (a node decoration or a condition).
 
+    The grammar loader reads it (:func:`ds_grammar.loader.parse_label`, the one reader of
+    DyLan notation) and :func:`ds_grammar.compile.engine_label` gives the engine's value;
+    any problem is a :class:`LabelSyntaxError`.
+    """
+    from ds_grammar.compile import engine_label
+    from ds_grammar.errors import GrammarError
+    from ds_grammar.loader import parse_label as read_label
 
-_CONTEXT_PREDICATES = frozenset({"Speaker", "PrevSpeaker", "Addressee", "Assert"})
+    try:
+        return engine_label(read_label(text))
+    except GrammarError as e:
+        raise LabelSyntaxError(str(e)) from e

@@ -56,7 +56,7 @@ from __future__ import annotations
 import itertools
 import re
 import threading
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -130,15 +130,18 @@ from ds_grammar.syntax import (
 __all__ = [
     "BASIC_DS_TYPES",
     "COMPUTATIONAL_ACTIONS_FILE",
+    "GRAMMAR_FILES",
     "LEXICAL_ACTIONS_FILE",
     "LEXICAL_MACROS_FILE",
     "LEXICON_FILE",
     "SPEECH_ACT_FILE",
     "load_grammar",
+    "load_grammar_texts",
     "parse_action",
     "parse_actions",
     "parse_label",
     "read_grammar",
+    "read_grammar_texts",
 ]
 
 LEXICON_FILE = "lexicon.txt"
@@ -146,6 +149,8 @@ LEXICAL_ACTIONS_FILE = "lexical-actions.txt"
 LEXICAL_MACROS_FILE = "lexical-macros.txt"
 COMPUTATIONAL_ACTIONS_FILE = "computational-actions.txt"
 SPEECH_ACT_FILE = "speech-act-inference-grammar.txt"
+GRAMMAR_FILES = (LEXICON_FILE, LEXICAL_ACTIONS_FILE, LEXICAL_MACROS_FILE,
+                 COMPUTATIONAL_ACTIONS_FILE, SPEECH_ACT_FILE)
 
 #: DS basic types DyLan knows (``cnev``: event-restrictor nominals of the 2017 grammars).
 BASIC_DS_TYPES = frozenset({"e", "t", "es", "cn", "cnev"})
@@ -666,7 +671,7 @@ def _blank(s: str) -> str:
 
 
 def _read_lines(
-    path: Path, errors: list[GrammarError], comments: list[str] | None = None
+    content: str, file: str, errors: list[GrammarError], comments: list[str] | None = None
 ) -> list[_Line | None]:
     """DyLan's line reading: None for an empty line (ends a block), comment lines dropped.
 
@@ -675,11 +680,7 @@ def _read_lines(
     """
     keep = comments if comments is not None else []
     out: list[_Line | None] = []
-    try:
-        content = path.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        errors.append(GrammarError(f"not UTF-8 text: {exc.reason}", file=str(path)))
-        return out
+    content = content.removeprefix("\ufeff")
     commented = False
     opened_at: tuple[int, int, str] | None = None
     for number, raw in enumerate(content.splitlines(), start=1):
@@ -717,7 +718,7 @@ def _read_lines(
         errors.append(
             GrammarSyntaxError(
                 "block comment '//*' is never closed with '*//'",
-                file=str(path),
+                file=file,
                 line=n,
                 column=c,
                 text=raw,
@@ -766,10 +767,16 @@ def _has_if(text: str) -> bool:
 
 
 class _Reader:
-    """State while reading one folder: macros, a parse cache, and every problem found."""
+    """State while reading one folder: macros, a parse cache, and every problem found.
 
-    def __init__(self, folder: Path, file_prefix: str | None = None) -> None:
+    With ``texts`` the files are read from that mapping (file name -> text) instead of
+    ``folder``, and problems are reported under the file names as given.
+    """
+
+    def __init__(self, folder: Path, file_prefix: str | None = None,
+                 texts: Mapping[str, str] | None = None) -> None:
         self.folder = folder
+        self.texts = texts
         self.errors: list[GrammarError] = []
         self._seen: set[tuple[str, int, int, str]] = set()
         self.macros: dict[str, LexicalMacro] = {}
@@ -784,6 +791,23 @@ class _Reader:
 
     def file(self, name: str) -> str:
         return str(self.folder / name) if self.prefix is None else name
+
+    def exists(self, name: str) -> bool:
+        return name in self.texts if self.texts is not None else (self.folder / name).exists()
+
+    def lines(self, name: str, comments: list[str] | None = None) -> list[_Line | None]:
+        """The lines of grammar file ``name`` (:func:`_read_lines`)."""
+        if self.texts is not None:
+            content = self.texts[name]
+        else:
+            try:
+                content = (self.folder / name).read_text(encoding="utf-8-sig")
+            except UnicodeDecodeError as exc:
+                self.errors.append(
+                    GrammarError(f"not UTF-8 text: {exc.reason}", file=self.file(name))
+                )
+                return []
+        return _read_lines(content, self.file(name), self.errors, comments)
 
     def problem(self, err: GrammarError) -> None:
         key = (err.file, err.line, err.column, err.message)
@@ -910,12 +934,11 @@ class _Reader:
         )
 
     def read_macros(self) -> tuple[LexicalMacro, ...]:
-        path = self.folder / LEXICAL_MACROS_FILE
-        if not path.exists():
+        if not self.exists(LEXICAL_MACROS_FILE):
             return ()
         file = self.file(LEXICAL_MACROS_FILE)
         out: list[LexicalMacro] = []
-        for block in _blocks(_read_lines(path, self.errors)):
+        for block in _blocks(self.lines(LEXICAL_MACROS_FILE)):
             head, body = block[0], block[1:]
             m = re.fullmatch(r"([^()]+?)(\((.*)\))?", head.text)
             if not m:
@@ -1077,13 +1100,12 @@ class _Reader:
 
     def read_templates(self) -> dict[str, LexicalTemplate]:
         file = self.file(LEXICAL_ACTIONS_FILE)
-        path = self.folder / LEXICAL_ACTIONS_FILE
         out: dict[str, LexicalTemplate] = {}
-        if not path.exists():
+        if not self.exists(LEXICAL_ACTIONS_FILE):
             self.problem(GrammarError(f"missing file {LEXICAL_ACTIONS_FILE}", file=file))
             return out
         comments: list[str] = []
-        lines = _read_lines(path, self.errors, comments)
+        lines = self.lines(LEXICAL_ACTIONS_FILE, comments)
         for c in comments:
             m = re.match(r"[\s/*]*([A-Za-z_][\w\-]*)\(", c)
             if m:
@@ -1120,15 +1142,14 @@ class _Reader:
         self, templates: dict[str, LexicalTemplate]
     ) -> tuple[tuple[LexiconEntry, ...], tuple[LexicalAction, ...]]:
         file = self.file(LEXICON_FILE)
-        path = self.folder / LEXICON_FILE
         entries: list[LexiconEntry] = []
         actions: list[LexicalAction] = []
-        if not path.exists():
+        if not self.exists(LEXICON_FILE):
             self.problem(GrammarError(f"missing file {LEXICON_FILE}", file=file))
             return (), ()
         afile = self.file(LEXICAL_ACTIONS_FILE)
         seen: dict[tuple[str, str, tuple[str, ...]], LexiconEntry] = {}
-        for ln in _read_lines(path, self.errors):
+        for ln in self.lines(LEXICON_FILE):
             if ln is None:
                 continue
             fields = ln.text.split()
@@ -1224,14 +1245,13 @@ class _Reader:
 
     def read_computational(self, name: str, required: bool) -> tuple[ComputationalAction, ...]:
         file = self.file(name)
-        path = self.folder / name
-        if not path.exists():
+        if not self.exists(name):
             if required:
                 self.problem(GrammarError(f"missing file {name}", file=file))
             return ()
         out: list[ComputationalAction] = []
         names: dict[str, ComputationalAction] = {}
-        for block in _blocks(_read_lines(path, self.errors)):
+        for block in _blocks(self.lines(name)):
             head, body = block[0], block[1:]
             text = head.text
             optional = not text.startswith("*")
@@ -1374,6 +1394,28 @@ def read_grammar(
     if not root.is_dir():
         err = GrammarError(f"not a grammar folder: {root}", file=str(root))
         return Grammar(root.name, (), ()), [err]
+    return _read(reader, root.name, check_formulas)
+
+
+def read_grammar_texts(
+    texts: Mapping[str, str], name: str = "<texts>", *, check_formulas: bool = True
+) -> tuple[Grammar, list[GrammarError]]:
+    """Like :func:`read_grammar`, from the texts of the files (``{"lexicon.txt": ...}``).
+
+    Problems are reported under the file names as given (``lexicon.txt:3:1``); a key that
+    is not a grammar file name is an error.
+    """
+    reader = _Reader(Path("."), file_prefix="", texts=texts)
+    for key in texts:
+        if key not in GRAMMAR_FILES:
+            reader.problem(GrammarError(
+                f"not a grammar file name: {key!r} (expected one of {', '.join(GRAMMAR_FILES)})",
+                file=key,
+            ))
+    return _read(reader, name, check_formulas)
+
+
+def _read(reader: _Reader, name: str, check_formulas: bool) -> tuple[Grammar, list[GrammarError]]:
     macros = reader.read_macros()
     templates = reader.read_templates()
     entries, lexical = reader.read_lexicon(templates)
@@ -1381,7 +1423,7 @@ def read_grammar(
     computational = reader.read_computational(COMPUTATIONAL_ACTIONS_FILE, required=True)
     speech_acts = reader.read_computational(SPEECH_ACT_FILE, required=False)
     grammar = Grammar(
-        root.name,
+        name,
         lexical,
         computational,
         templates=tuple(templates.values()),
@@ -1405,6 +1447,32 @@ def load_grammar(folder: str | Path, *, check_formulas: bool = True) -> Grammar:
     ds_grammar.errors.GrammarErrors: /dev/null: not a grammar folder: /dev/null
     """
     grammar, errors = read_grammar(folder, check_formulas=check_formulas)
+    if errors:
+        raise GrammarErrors(errors)
+    return grammar
+
+
+def load_grammar_texts(
+    texts: Mapping[str, str], name: str = "<texts>", *, check_formulas: bool = True
+) -> Grammar:
+    r"""A grammar from the texts of its files (keys ``lexicon.txt`` and so on), in memory.
+
+    Same reading and errors as :func:`load_grammar`; locations use the keys as file names.
+
+    >>> g = load_grammar_texts({
+    ...     "lexicon.txt": "john proper john",
+    ...     "lexical-actions.txt": "proper(NAME)\nIF ?ty(e)\nTHEN put(ty(e))\nELSE abort",
+    ...     "computational-actions.txt": ""}, name="tiny")
+    >>> g.name, [la.word for la in g.lexical_actions]
+    ('tiny', ['john'])
+    >>> load_grammar_texts({"lexicon.txt": "john proper john",
+    ...     "lexical-actions.txt": "proper(NAME)\nIF ?ty(e)\nTHEN put(tyy(e))\nELSE abort",
+    ...     "computational-actions.txt": ""})
+    Traceback (most recent call last):
+    ...
+    ds_grammar.errors.GrammarErrors: lexical-actions.txt:3:10: unknown label 'tyy'...
+    """
+    grammar, errors = read_grammar_texts(texts, name, check_formulas=check_formulas)
     if errors:
         raise GrammarErrors(errors)
     return grammar

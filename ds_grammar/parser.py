@@ -1,6 +1,7 @@
 r"""The incremental DS parser: word by word, every live hypothesis kept, DyLan's order.
 
->>> g = read_texts({
+>>> from ds_grammar.loader import load_grammar_texts
+>>> g = load_grammar_texts({
 ...     "lexicon.txt": "john proper john\nsnores v snore",
 ...     "lexical-actions.txt": "proper(NAME)\nIF ?ty(e)\nTHEN put(ty(e))\ndelete(?ty(e))\n"
 ...         "ttrput([x==NAME:e|head==x:e])\nELSE abort\n\n"
@@ -37,7 +38,6 @@ asked to skip it (``unknown="fail"``, as DyLan does: the word fails and parsing 
 from __future__ import annotations
 
 import os
-import re
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from functools import cached_property
 from typing import Any, Literal
@@ -49,7 +49,6 @@ from ds_grammar.actions import (
     Env,
     IfThenElse,
     execute,
-    parse_action,
     wants_new_clause,
 )
 from ds_grammar.computational import CompAction, adjust, closure_iter, dylan_order, first_order
@@ -66,7 +65,6 @@ __all__ = [
     "Parser",
     "UnknownWord",
     "WordResult",
-    "read_folder",
 ]
 
 REPAIR_MARKERS = frozenset({"sorry", "oops", "wait", "erm"})
@@ -111,198 +109,6 @@ class EngineGrammar:
     @property
     def words(self) -> frozenset[str]:
         return frozenset(self.lexicon)
-
-
-# ------------------------------------------------------------------ a plain folder reader
-
-
-def _strip_comments(text: str) -> list[str | None]:
-    """DyLan's comment rules: ``//`` to end of line, ``//* ... *//`` blocks; lines trimmed.
-
-    A line that is all comment is None (skipped); a blank line is "" (ends a block).
-    """
-    out: list[str | None] = []
-    in_block = False
-    for raw in text.splitlines():
-        line = raw.strip()
-        if in_block:
-            if "*//" in line:
-                in_block = False
-                rest = line[line.index("*//") + 3 :].strip()
-                out.append(rest or None)
-            else:
-                out.append(None)
-            continue
-        if line.startswith("//*"):
-            in_block = "*//" not in line[3:]
-            out.append(None)
-            continue
-        i = line.find("//")
-        if i >= 0:
-            line = line[:i].strip()
-            out.append(line or None)
-            continue
-        out.append(line)
-    return out
-
-
-def _blocks(lines: list[str | None]) -> list[tuple[str, list[str]]]:
-    blocks: list[tuple[str, list[str]]] = []
-    name: str | None = None
-    body: list[str] = []
-    for line in lines:
-        if line is None:
-            continue
-        if not line:
-            if name is not None and body:
-                blocks.append((name, body))
-                name, body = None, []
-            continue
-        if name is None:
-            name = line
-        else:
-            body.append(line)
-    if name is not None and body:
-        blocks.append((name, body))
-    return blocks
-
-
-_SPEC = re.compile(r"^(.+?)\((.+)\)$")
-_MACRO_CALL = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)\((.*)\)$")
-
-
-def read_folder(folder: str) -> EngineGrammar:
-    """Read a DyLan grammar folder directly (DyLan's own reading, quirks included).
-
-    Used when the Lark loader (:mod:`ds_grammar.loader`) is not available; the loader is
-    the checked route (every problem a GrammarError with its place).
-    """
-    texts = {}
-    for name in ("lexicon.txt", "lexical-actions.txt", "lexical-macros.txt",
-                 "computational-actions.txt"):
-        path = os.path.join(folder, name)
-        if os.path.exists(path):
-            with open(path, encoding="utf-8") as fh:
-                texts[name] = fh.read()
-    return read_texts(texts, name=os.path.basename(os.path.normpath(folder)))
-
-
-def read_texts(texts: Mapping[str, str], name: str = "") -> EngineGrammar:
-    r"""Read a grammar from the texts of its files (keys: ``lexicon.txt`` and so on).
-
-    >>> g = read_texts({
-    ...     "lexicon.txt": "john proper john",
-    ...     "lexical-actions.txt": "proper(NAME)\nIF ?ty(e)\nTHEN put(ty(e))\n"
-    ...                            "delete(?ty(e))\nttrput([x==NAME:e|head==x:e])\nELSE abort",
-    ...     "computational-actions.txt": "intro\nIF ?ty(t)\n¬<\\/0>Ex.x\nTHEN make(\\/0)\n"
-    ...                                  "go(\\/0)\nput(?ty(e))\nELSE abort"})
-    >>> s = Parser(g).start().advance("john")
-    >>> s.last_ok, str(s.tree.get("00").labels >= {L.Ty("e")})
-    (True, 'True')
-    """
-
-    def read(fname: str) -> str:
-        return texts.get(fname, "")
-
-    macros: dict[str, list[tuple[list[str], list[str]]]] = {}
-    for head, body in _blocks(_strip_comments(read("lexical-macros.txt"))):
-        m = _SPEC.match(head)
-        if m:
-            macros.setdefault(m.group(1), []).append(([a.strip() for a in m.group(2).split(",")], body))
-        else:
-            macros.setdefault(head, []).append(([], body))
-
-    def find_macro(name: str, vals: list[str]) -> tuple[list[str], list[str]] | None:
-        """A macro whose literal arguments match the call (``aux_content(can)``)."""
-        generic = None
-        for params, body in macros.get(name, []):
-            if len(params) != len(vals):
-                continue
-            if all(p == v for p, v in zip(params, vals)):
-                return params, body
-            if generic is None and all(p == v or p.isupper() for p, v in zip(params, vals)):
-                generic = (params, body)
-        return generic
-
-    def expand(line: str, depth: int = 0) -> list[str]:
-        s = re.sub(r"^(THEN|ELSE)\s+", "", line).strip()
-        prefix = line[: len(line) - len(line.lstrip())] + line.strip()[: len(line.strip()) - len(s)]
-        m = _MACRO_CALL.match(s)
-        vals = [v.strip() for v in m.group(2).split(",")] if m and m.group(2) else []
-        found = find_macro(m.group(1), vals) if m else None
-        if m and found is not None and depth < 10:
-            params, body = found
-            out: list[str] = []
-            for bl in body:
-                for p, v in zip(params, vals):
-                    bl = bl.replace(p, v)
-                out.extend(expand(bl, depth + 1))
-            if out and prefix.strip():
-                out[0] = prefix.strip() + " " + out[0]
-            return out
-        return [line]
-
-    templates: dict[str, tuple[list[str], list[str]]] = {}
-    no_left: set[str] = set()
-    for head, body in _blocks(_strip_comments(read("lexical-actions.txt"))):
-        m = _SPEC.match(head)
-        tname, params = (m.group(1), m.group(2).split(",")) if m else (head, [])
-        if tname.startswith("*"):  # applied without computational actions before it
-            tname = tname[1:]
-            no_left.add(tname)
-        else:
-            no_left.discard(tname)
-        templates[tname] = (params, body)
-
-    lexicon: dict[str, list[LexAction]] = {}
-    skipped: list[str] = []
-    for line in _strip_comments(read("lexicon.txt")):
-        if not line:
-            continue
-        fields = line.split()
-        if len(fields) < 2 or fields[1] not in templates:
-            continue
-        word, tname = fields[0], fields[1]
-        params, body = templates[tname]
-        vals = fields[2:]
-        lines = []
-        for bl in body:
-            for p, v in zip(params, vals):
-                bl = re.sub(p, v, bl)
-            lines.extend(expand(bl))
-        try:
-            action = parse_action(lines)
-        except ValueError as e:  # DyLan skips an entry it cannot instantiate
-            skipped.append(f"lexicon.txt: {word} {tname}: {e}")
-            continue
-        lexicon.setdefault(word, []).append(LexAction(word, tname, action, tname not in no_left))
-
-    comp: dict[str, CompAction] = {}
-    order: list[str] = []
-    for head, body in _blocks(_strip_comments(read("computational-actions.txt"))):
-        name = head
-        optional = True
-        if name.startswith("*"):
-            optional = False
-            name = name[1:]
-        name = name.removeprefix("+")
-        lines = []
-        for bl in body:
-            lines.extend(expand(bl))
-        try:
-            comp[name] = CompAction(name, parse_action(lines), optional)
-        except ValueError as e:
-            skipped.append(f"computational-actions.txt: {name}: {e}")
-            continue
-        order.append(name)
-    ordered = dylan_order(order)
-    return EngineGrammar(
-        {w: tuple(v) for w, v in lexicon.items()},
-        tuple(comp[n] for n in ordered if comp[n].optional),
-        tuple(comp[n] for n in ordered if not comp[n].optional),
-        name=name,
-        skipped=tuple(skipped),
-    )
 
 
 # ------------------------------------------------------------------ hypotheses & states
@@ -602,7 +408,12 @@ class Parser:
                 r = self._execute(la.action, src.tree, henv)
                 if r is None:
                     continue
-                nh = Hypothesis(r, src.context)
+                if wants_new_clause(r):  # a word's addaxiom ("and", "no"): a new clause
+                    fresh = Tree.axiom(AXIOM_REQUIREMENT).with_counters(
+                        tuple((k, v) for k, v in r.counters if k != "__addaxiom__"))
+                    nh = Hypothesis(fresh, src.context + (r.with_counters(fresh.counters),))
+                else:
+                    nh = Hypothesis(r, src.context)
                 if nh not in seen:
                     seen.add(nh)
                     yield nh

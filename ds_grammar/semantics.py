@@ -26,7 +26,9 @@ from typing import Any
 from ds_grammar import labels as L
 from ds_grammar.formulas import apply, conjoin, freshen, remove_head
 from ds_grammar.tree import Node, Tree
+from ttr.errors import TTRError
 from ttr.parse import parse
+from ttr.subtype import is_subtype
 from ttr.types import JoinType, Lambda, RecordType, Type
 
 __all__ = ["UNDERSPECIFIED", "maximal_semantics"]
@@ -77,10 +79,27 @@ def _fixed_daughters(nodes: dict[str, Node], addr: str) -> int:
 
 
 def _unifiable(point: Node, unfixed: Node) -> bool:
+    """DyLan's ``Node.isUnifiable``: no clashing types, and the merge point's formula (if
+    both have one) subsumes the unfixed node's."""
     a, b = _type(point), _type(unfixed)
-    if a is None or b is None:
+    if a is not None and b is not None and a != b:
         return False
-    return a == b
+    pf, uf = _formula(point), _formula(unfixed)
+    if pf is not None and uf is not None and pf != uf:
+        try:
+            return is_subtype(uf, pf, relabel=True)
+        except TTRError:
+            return False
+    return True
+
+
+def _reachable(unfixed: str, address: str) -> bool:
+    """Can the unfixed node at ``unfixed`` be fixed at ``address``? (DyLan's
+    ``NodeAddress.subsumes``: ``*`` stands for any ``[01]*`` path, ``U`` for ``1*0``.)"""
+    mother, rest = unfixed[:-1], address[len(unfixed) - 1:]
+    if not address.startswith(mother) or any(c not in "01" for c in rest):
+        return False
+    return unfixed.endswith("*") or (rest.endswith("0") and set(rest[:-1]) <= {"1"})
 
 
 def _merge_unfixed(nodes: dict[str, Node]) -> dict[str, Node]:
@@ -89,7 +108,7 @@ def _merge_unfixed(nodes: dict[str, Node]) -> dict[str, Node]:
             continue
         un = nodes[u]
         for a in sorted(nodes):
-            if a.startswith(u) or a.endswith(("*", "U")):
+            if a.startswith(u) or a.endswith(("*", "U")) or not _reachable(u, a):
                 continue
             if _fixed_daughters(nodes, a) == 0 and _unifiable(nodes[a], un):
                 point = nodes[a]

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import importlib.util
 from pathlib import Path
+from types import ModuleType
 
 import pytest
 
@@ -10,9 +12,18 @@ from ds_grammar import actions as A
 from ds_grammar.compile import compile_action, compile_grammar
 from ds_grammar.computational import dylan_order
 from ds_grammar.loader import load_grammar, parse_actions
-from ds_grammar.parser import Parser, read_folder
+from ds_grammar.parser import Parser
 
 G2016 = "2016-english-ttr-attribute-learning"
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _harness() -> ModuleType:
+    spec = importlib.util.spec_from_file_location("parity", ROOT / "bench" / "parity.py")
+    assert spec and spec.loader
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
 
 
 def test_compile_action_sequences_top_level_ifs() -> None:
@@ -22,25 +33,29 @@ def test_compile_action_sequences_top_level_ifs() -> None:
     assert all(isinstance(x, A.IfThenElse) for x in ite.then)
 
 
-def test_compiled_grammar_matches_the_engine_reader(shared_dir: Path) -> None:
-    folder = shared_dir / "dylan-grammars" / G2016
-    ours = compile_grammar(load_grammar(folder, check_formulas=False))
-    theirs = read_folder(str(folder))
-    assert set(ours.lexicon) == set(theirs.lexicon)
-    assert {c.name for c in ours.optional} == {c.name for c in theirs.optional}
-    assert {c.name for c in ours.nonoptional} == {c.name for c in theirs.nonoptional}
-    names = [c.name for c in ours.optional + ours.nonoptional]
-    order = dylan_order(names)
-    assert [c.name for c in ours.optional] == [n for n in order if n in {c.name for c in ours.optional}]
+def test_compiled_grammar_keeps_every_entry_in_dylan_order(shared_dir: Path) -> None:
+    ast = load_grammar(shared_dir / "dylan-grammars" / G2016, check_formulas=False)
+    ours = compile_grammar(ast)
+    assert ours.name == G2016
+    assert sorted((w, la.name, la.left_adjust) for w, las in ours.lexicon.items() for la in las) == \
+        sorted((la.word, la.name, la.left_adjustment) for la in ast.lexical_actions)
+    optional = [c.name for c in ast.computational_actions if c.optional]
+    nonoptional = [c.name for c in ast.computational_actions if not c.optional]
+    order = dylan_order([c.name for c in ast.computational_actions])
+    assert [c.name for c in ours.optional] == [n for n in order if n in optional]
+    assert [c.name for c in ours.nonoptional] == [n for n in order if n in nonoptional]
     # macros without placeholders are keyed by their whole head (DyLan): 'can' gets
     # aux_content(can), not aux_content(be)
     (can,) = ours.lexicon["can"]
     assert "put(+BE)" not in str(can.action) and "put(ty(e>t))" in str(can.action)
 
 
-@pytest.mark.parametrize("words", [["this", "is", "red", "."], ["what", "color", "is", "this", "?"]])
-def test_parses_agree_with_the_engine_reader(shared_dir: Path, words: list[str]) -> None:
-    folder = shared_dir / "dylan-grammars" / G2016
-    ours = Parser(compile_grammar(load_grammar(folder, check_formulas=False))).parse(words)
-    theirs = Parser(read_folder(str(folder))).parse(words)
-    assert (ours.ok, ours.complete, str(ours.final)) == (theirs.ok, theirs.complete, str(theirs.final))
+@pytest.mark.parametrize("rec_id", ["utt-150-0", "ext-002", "utt-197-0"])
+def test_compiled_grammar_parses_as_dylan(shared_dir: Path, rec_id: str) -> None:
+    """The compiled route against DyLan's golden output ('this is red .', 'what color is
+    this ?', and the rejected 'what color ?')."""
+    h = _harness()
+    (rec,) = [r for r in h.load_golden(str(shared_dir), "2016") if r["id"] == rec_id]
+    grammar = compile_grammar(load_grammar(shared_dir / "dylan-grammars" / G2016, check_formulas=False))
+    result = h.compare(Parser(grammar, order="newest-first"), rec)
+    assert result["input_pass"] and result["word_ok"] == result["n_words"], result["first_bad"]

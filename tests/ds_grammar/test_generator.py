@@ -63,6 +63,20 @@ def test_vocabulary_excludes_other_values(gen: Generator) -> None:
     assert not {"blue", "square", "circle", "know"} & set(cands)
 
 
+def test_vocabulary_leaves_out_idle_words(gen: Generator) -> None:
+    """"so", "called", "job" never change the tree (every branch do_nothing or abort)."""
+    for text in ("this is red.", "what colour is this?", "good job."):
+        assert not {"so", "called", "job"} & set(gen.candidates(_goal(gen, text)))
+
+
+def test_vocabulary_question_negation_and_persons(gen: Generator) -> None:
+    plain = set(gen.candidates(_goal(gen, "this is red.")))
+    assert not {"what", "which", "?", "not", "i", "you"} & plain
+    assert {"?"} <= set(gen.candidates(_goal(gen, "is this red?")))
+    assert {"what", "?"} <= set(gen.candidates(_goal(gen, "what colour is this?")))
+    assert {"i", "not", "do", "know"} <= set(gen.candidates(_goal(gen, "i don't know.")))
+
+
 def test_no_sentence_is_a_grammar_error_and_terminates(gen: Generator) -> None:
     with pytest.raises(NoSentence) as e:
         gen.generate(rt("[x1==blorp : e|head==x1 : e]"))

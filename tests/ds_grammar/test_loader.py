@@ -8,7 +8,14 @@ from pathlib import Path
 import pytest
 
 from ds_grammar.errors import GrammarError, GrammarErrors
-from ds_grammar.loader import load_grammar, parse_actions, parse_label, read_grammar
+from ds_grammar.loader import (
+    load_grammar,
+    load_grammar_texts,
+    parse_actions,
+    parse_label,
+    read_grammar,
+    read_grammar_texts,
+)
 from ds_grammar.syntax import (
     Abort,
     ComputationalAction,
@@ -418,3 +425,51 @@ def test_indented_if_split_is_warned(tmp_path: Path) -> None:
     assert first.orelse == () and len(second.orelse) == 2  # do_nothing, then the outer abort
     (w,) = [w for w in g.warnings if "indented IF" in w.message]
     assert w.line == 9 and "ELSE at line 12" in w.message
+
+
+# --------------------------------------------------------------------------- in memory
+
+TEXT_FILES = {"lexicon": "lexicon.txt", "actions": "lexical-actions.txt",
+              "macros": "lexical-macros.txt", "computational": "computational-actions.txt"}
+
+
+def texts(**files: str) -> dict[str, str]:
+    contents = {"lexicon": LEXICON, "actions": ACTIONS, "macros": MACROS,
+                "computational": COMPUTATIONAL}
+    contents.update(files)
+    return {TEXT_FILES[k]: v for k, v in contents.items()}
+
+
+@pytest.mark.parametrize("change", [
+    {},
+    {"actions": ACTIONS.replace("put(ty(e))", "put(tyy(e))")},
+    {"computational": COMPUTATIONAL.replace("make(\\/1)", "make(\\/9)") + "\n*thinning\nIF X\nTHEN abort\n"},
+    {"computational": COMPUTATIONAL + "\n//* never closed\n", "lexicon": LEXICON + "x proper a b c d\n"},
+])
+def test_texts_read_like_a_folder(tmp_path: Path, change: dict[str, str]) -> None:
+    """Same grammar, same problems at the same places, file names as given."""
+    g1, e1 = read_grammar(write(tmp_path / "g", **change))
+    g2, e2 = read_grammar_texts(texts(**change), name="g")
+    assert g2.name == "g" and g1.words == g2.words
+    assert [str(a.body) for a in g1.lexical_actions] == [str(a.body) for a in g2.lexical_actions]
+    assert [str(c) for c in g1.computational_actions] == [str(c) for c in g2.computational_actions]
+    assert [(Path(e.file).name, e.line, e.column, e.message) for e in e1] == \
+        [(e.file, e.line, e.column, e.message) for e in e2]
+    assert all(e.file in TEXT_FILES.values() for e in e2)
+
+
+def test_texts_errors_name_the_given_file() -> None:
+    with pytest.raises(GrammarErrors) as info:
+        load_grammar_texts(texts(actions=ACTIONS.replace("put(ty(e))", "put(tyy(e))")))
+    (err,) = info.value.errors
+    assert str(err).startswith("lexical-actions.txt:7:13: unknown label 'tyy'")
+
+
+def test_texts_unknown_file_name_and_missing_files() -> None:
+    errs = read_grammar_texts({"lexicon.text": ""})[1]
+    assert sorted(e.message.split(" (")[0] for e in errs) == [
+        "missing file computational-actions.txt",
+        "missing file lexical-actions.txt",
+        "missing file lexicon.txt",
+        "not a grammar file name: 'lexicon.text'",
+    ]

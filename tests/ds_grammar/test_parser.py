@@ -7,8 +7,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, rule
 
+from ds_grammar.compile import compile_grammar
 from ds_grammar.errors import GrammarError
-from ds_grammar.parser import Parser, UnknownWord, read_texts
+from ds_grammar.loader import load_grammar_texts
+from ds_grammar.parser import Parser, UnknownWord
 from ttr.parse import parse as parse_formula
 from ttr.relabel import alpha_equivalent
 
@@ -134,8 +136,8 @@ THEN    conjoin(X)
 ELSE    abort
 """
 
-GRAMMAR = read_texts({"lexicon.txt": LEXICON, "lexical-actions.txt": ACTIONS,
-                      "computational-actions.txt": COMPUTATIONAL}, name="mini")
+GRAMMAR = compile_grammar(load_grammar_texts({"lexicon.txt": LEXICON, "lexical-actions.txt": ACTIONS,
+                                               "computational-actions.txt": COMPUTATIONAL}, name="mini"))
 WORDS = sorted(GRAMMAR.words)
 
 

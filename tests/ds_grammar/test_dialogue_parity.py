@@ -1,0 +1,81 @@
+"""Dialogue parity with Java DyLan on the ``dlg-*`` records of golden_2017.jsonl.
+
+Every golden dialogue is parsed turn by turn, with its speakers, in one
+:class:`ds_grammar.context.DialogueContext`, by ``bench/dialogue_parity.py``'s harness; the
+test fails if the share of turns that agree with DyLan (same success, same semantics up to
+relabelling) drops below the floor measured when the harness was last improved.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+from types import ModuleType
+
+from ds_grammar.context import DialogueContext, reported_semantics
+from ttr.types import JoinType
+
+ROOT = Path(__file__).resolve().parents[2]
+
+# measured 146/173 = 84.4% (H12); the floor leaves no slack for regressions
+FLOOR_AGREE = 146
+FLOOR_OK = 172
+
+
+def _harness() -> ModuleType:
+    spec = importlib.util.spec_from_file_location("dialogue_parity",
+                                                  ROOT / "bench" / "dialogue_parity.py")
+    assert spec and spec.loader
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _turns(shared_dir: Path) -> list[dict[str, object]]:
+    h = _harness()
+    grammar = shared_dir / "dylan-grammars" / "2017-english-ttr"
+    recs = h.dialogues(shared_dir / "golden" / "golden_2017.jsonl")
+    return [t for r in recs for t in h.compare(r, grammar)]
+
+
+def test_dialogue_parity_floor(shared_dir: Path) -> None:
+    turns = _turns(shared_dir)
+    assert len(turns) == 173
+    agree = sum(bool(t["agree"]) for t in turns)
+    ok = sum(bool(t["ok_match"]) for t in turns)
+    bad = [f"{t['id']} turn {t['turn']}: {' '.join(t['tokens'])!r}"  # type: ignore[arg-type]
+           for t in turns if not t["agree"]][:5]
+    assert ok >= FLOOR_OK, bad
+    assert agree >= FLOOR_AGREE, bad
+
+
+def test_disjunction_after_an_unmerged_unfixed_node(shared_dir: Path) -> None:
+    """"good ." after "orange circle": DyLan reports the turn as ``( A || B )``: the unfixed
+    node left as it is (the praise about some other x) or merged (about the circle)."""
+    grammar = shared_dir / "dylan-grammars" / "2017-english-ttr"
+    ctx = DialogueContext.new(grammar, ("usr", "sys"), release_turns=False,
+                              order="newest-first")
+    for who, words in [("usr", ["what", "is", "this", "?"]), ("sys", ["orange", "circle"]),
+                       ("usr", ["good", "."])]:
+        ctx = ctx.turn(who, words)
+    sem = ctx.turns[-1].semantics
+    assert isinstance(sem, JoinType)
+    left, right = sem.left, sem.right
+    assert "good(" in str(left) and "good(" in str(right)
+    assert str(left).count(" : e|") + str(left).count(" : e]") > \
+        str(right).count(" : e|") + str(right).count(" : e]")  # unmerged has one more entity
+
+
+def test_accept_after_a_finished_assertion(shared_dir: Path) -> None:
+    """"ok" by the other speaker after "this is a purple triangle ." parses (DyLan's
+    ``accept``: ``ty(X)`` and ``Assert(X)`` bind different metavariables) and leaves the
+    semantics unchanged."""
+    grammar = shared_dir / "dylan-grammars" / "2017-english-ttr"
+    ctx = DialogueContext.new(grammar, ("usr", "sys"), release_turns=False,
+                              order="newest-first")
+    ctx = ctx.turn("usr", ["this", "is", "a", "purple", "triangle", "."])
+    before = ctx.turns[-1].semantics
+    ctx = ctx.turn("sys", ["ok"])
+    assert ctx.turns[-1].ok
+    assert str(ctx.turns[-1].semantics) == str(before)
+    assert reported_semantics(ctx.state.tree) == ctx.turns[-1].semantics
