@@ -63,6 +63,7 @@ def compile_grammar(grammar: S.Grammar) -> EngineGrammar:
         tuple(comp[n] for n in ordered if not comp[n].optional),
         name=grammar.name,
         skipped=tuple(str(w) for w in grammar.warnings),
+        speech_act_rules=grammar.speech_act_rules,
     )
 
 

@@ -10,8 +10,8 @@ this module only keeps the books:
 
 - ``Turn.semantics``: the maximal semantics of the parse state after the turn as DyLan
   reports it (:func:`reported_semantics`: ``( unmerged || merged )`` when the tree has one
-  unfixed node that may or may not be merged); ``Turn.acts``: the speech acts the grammar's rules infer for the clauses the
-  turn closed (:mod:`ds_grammar.speech_acts`);
+  unfixed node that may or may not be merged); ``Turn.acts``: the speech acts the
+  grammar's rules infer for the clauses the turn closed (:mod:`ds_grammar.speech_acts`);
 - ``DialogueContext.agreed()``: the record type jointly established so far: the content of
   every finished clause that is not an open question, in order; a bare rejection
   (a clause with no content but the particle, act ``reject``: "no.") withdraws the clause

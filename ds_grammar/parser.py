@@ -105,6 +105,9 @@ class EngineGrammar:
     nonoptional: tuple[CompAction, ...]
     name: str = ""
     skipped: tuple[str, ...] = ()
+    speech_act_rules: tuple[Any, ...] = ()
+    """The folder's speech-act inference rules (``syntax.ComputationalAction`` values), run
+    by :mod:`ds_grammar.speech_acts`."""
 
     @property
     def words(self) -> frozenset[str]:
@@ -219,7 +222,7 @@ class ParseState:
     def can_advance(self, word: str, speaker: str = "usr") -> bool:
         return self.advance(word, speaker, unknown="fail").last_ok
 
-    def acts(self) -> list[str] | None:
+    def acts(self) -> list[str]:
         """The speech acts inferred for the clauses so far, by the grammar folder's
         speech-act rules (:mod:`ds_grammar.speech_acts`; H8 hook)."""
         from ds_grammar.speech_acts import acts_of_state

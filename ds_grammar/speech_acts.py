@@ -396,17 +396,14 @@ def _site_semantics(tree: Tree) -> Type:
         return maximal_semantics(tree)
 
 
-def acts_of_state(state: Any) -> list[str] | None:
-    """The act strings of a parser state, with the rules of the folder its grammar came
-    from (found through the parser's grammar cache); None when that folder is unknown."""
-    from ds_grammar import parser as P
+def acts_of_state(state: Any) -> list[str]:
+    """The act strings of a parser state, by the speech-act rules its grammar was compiled
+    with (none for a grammar folder without a speech-act inference file)."""
+    rules = state.parser.grammar.speech_act_rules
+    hit = _BY_RULES.get(id(rules))
+    if hit is None or hit[0] is not rules:
+        hit = _BY_RULES[id(rules)] = (rules, SpeechActs(rules))
+    return [str(a) for a in hit[1].of_state(state)]
 
-    g = state.parser.grammar
-    folder = getattr(g, "folder", None)  # should EngineGrammar learn its folder
-    if folder:
-        return [str(a) for a in SpeechActs.for_folder(folder).of_state(state)]
-    for folder, eg in P._CACHE.items():
-        # the parser may hold a re-ordered copy (attrs.evolve): same lexicon object
-        if eg is g or eg.lexicon is g.lexicon:
-            return [str(a) for a in SpeechActs.for_folder(folder).of_state(state)]
-    return None
+
+_BY_RULES: dict[int, tuple[tuple[Any, ...], SpeechActs]] = {}
