@@ -227,7 +227,7 @@ class SpeechActs:
     def __init__(self, rules: Sequence[S.ComputationalAction]) -> None:
         self.rules = tuple(rules)
         self._patterns: dict[str, RecordType] = {}
-        self._engine_labels: dict[str, Any] = {}
+        self._engine_labels: dict[S.Label, Any] = {}
 
     @classmethod
     def for_folder(cls, folder: str | os.PathLike[str]) -> SpeechActs:
@@ -346,7 +346,7 @@ class SpeechActs:
                 if EL.Feature("+" + name) in site.tree.pointed.labels:
                     yield b
             case _:
-                lab = self._engine_label(str(c))
+                lab = self._engine_label(c)
                 for _ in check(lab, site.tree, site.env):
                     yield b
                     return
@@ -354,21 +354,18 @@ class SpeechActs:
     def _pattern(self, text: str) -> RecordType:
         p = self._patterns.get(text)
         if p is None:
-            t = parse_rt(_meta_values(text))
+            t = parse_rt(text)
             assert isinstance(t, RecordType), text
             p = self._patterns[text] = t
         return p
 
-    def _engine_label(self, text: str) -> Any:
-        lab = self._engine_labels.get(text)
+    def _engine_label(self, label: S.Label) -> Any:
+        lab = self._engine_labels.get(label)
         if lab is None:
-            lab = self._engine_labels[text] = EL.parse_label(text)
+            from ds_grammar.compile import engine_label
+
+            lab = self._engine_labels[label] = engine_label(label)
         return lab
-
-
-def _meta_values(text: str) -> str:
-    """``ttr.parse`` reads a lone capital after ``==`` as a constant: keep it so."""
-    return text
 
 
 def _value(v: Any, b: Binds) -> str:
