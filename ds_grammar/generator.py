@@ -30,11 +30,11 @@ beam keeps: the states after one more word are ranked by how many of the goal's 
 fields the closest of their first readings still lacks ("this" is first read as a
 determiner, then as a pronoun; the shapes of the earlier clauses count too), one state
 per kind of partial tree is kept, and the best ``width`` go on. If no sentence is found
-the search is rerun with a 4x and a 16x wider beam, keeping room for steps that build structure
-without adding content ("do" in "i do not know"), and last by a best-first search over
-(words said + fields missing), which is *not* shortest-first: it reaches sentences whose
-partial readings mislead the ranking (a wh-word read as the subject until "?"), at the
-price of longer sentences.
+the search is rerun with a 4x and a 16x wider beam, keeping room for steps that build
+structure without adding content ("do" in "i do not know"), and last, with whatever is
+left of ``max_states``, by a best-first search over (words said + fields missing), which
+is *not* shortest-first: it can reach sentences whose partial readings mislead the
+ranking (a wh-word read as the subject until "?"), at the price of longer sentences.
 
 Law (a Hypothesis test of the same name): ``generate_round_trip``: the generated words
 parse back to a record type equivalent to the goal, and are no more than the words of the
