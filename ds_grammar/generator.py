@@ -350,7 +350,8 @@ class Generator:
         tested: set[Any] = set()
         for depth in range(1, limit + 1):
             scored: list[tuple[int, int, ParseState, tuple[str, ...], bool, int]] = []
-            for state, said, parent, stall in beam:
+            lineage: list[int] = []  # the beam index of each scored state's parent
+            for pidx, (state, said, parent, stall) in enumerate(beam):
                 for w in words:
                     if steps >= max_states:
                         raise NoSentence(
@@ -384,6 +385,7 @@ class Generator:
                     lag = stall + 1 if structural else 0
                     if lag <= MAX_STALL:
                         scored.append((best, len(scored), nxt, said + (w,), structural, lag))
+                        lineage.append(pidx)
             if not scored:
                 break
             scored.sort(key=lambda x: (x[0], x[1]))
@@ -407,7 +409,16 @@ class Generator:
                     room -= 1
 
             take(scored, width)
-            if reserve:  # the wider reruns keep room for structural steps too
+            if reserve:
+                # the wider reruns also keep lines of the beam alive by their best child
+                # ("i do" -> "i do not": progress, but behind "i know the colour"), and
+                # keep room for structural steps
+                bests: dict[int, Any] = {}
+                for x in scored:
+                    p = lineage[x[1]]
+                    if p not in bests:
+                        bests[p] = x
+                take(sorted(bests.values(), key=lambda x: (x[0], x[1])), reserve)
                 take((x for x in scored if x[4]), reserve)
         return None, steps
 

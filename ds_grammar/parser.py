@@ -399,7 +399,13 @@ class Parser:
         seen: set[Hypothesis] = set()
         closure_items: Iterable[tuple[int, Hypothesis]] = enumerate(self._closure(hyp, env))
         if self.order == "newest-first":
-            closure_items = reversed(list(closure_items))
+            # DyLan's edge order (dag/DAGEdge.compareTo: weight, then id) puts a word edge
+            # whose computational actions started a new clause (trp; a NewClauseEdge, weight
+            # 0.0 against 0.5) after every other edge out of the tuple.
+            items = list(closure_items)
+            depth = len(hyp.context)
+            closure_items = [*(i for i in reversed(items) if len(i[1].context) == depth),
+                             *(i for i in reversed(items) if len(i[1].context) != depth)]
         for k, h in closure_items:
             henv = attrs.evolve(env, context=h.context) if h.context else env
             for la in actions:

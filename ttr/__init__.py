@@ -1,6 +1,25 @@
 """Type Theory with Records: record types, records, judgement and the type algebra.
 
 Standalone: this package imports nothing else of dsttr.
+
+>>> from ttr import parse, is_subtype, meet
+>>> red_square = parse("[x==o1 : e|p2==red(x) : t|p3==square(x) : t]")
+>>> is_subtype(red_square, parse("[x : e|p2==red(x) : t]"))
+True
+>>> print(meet(parse("[x : e|p==red(x) : t]"), parse("[x : e|q==square(x) : t]")))
+[x : e|p==red(x) : t|q==square(x) : t]
+
+The public API: :func:`parse` (DyLan's notation or the readable one), ``str(T)`` (DyLan
+notation, round-trips through ``parse``), :func:`is_subtype` (``relabel=True`` for
+subtyping up to relabelling), :func:`meet`, :func:`join`, :func:`merge` (DyLan's
+asymmetric ``++``) and :func:`symmetric_merge`, :func:`of_type` with :class:`Model` and the
+:class:`Judge` protocol, :class:`Record`, :func:`relabel` and :func:`alpha_equivalent`, the
+type classes, :class:`TTRError` and :class:`TTRSyntaxError`. One module per operation holds
+the rest (``ttr.unify``, ``ttr.antiunify``, ``ttr.flatten``, ``ttr.restrict``,
+``ttr.substitute``, ``ttr.decompose``, ``ttr.pretty``, ``ttr.latex``, ``ttr.json_form``).
+Several of those modules share their name with the function they define, which this
+package re-exports, so ``ttr.meet`` is the function: import from a module with
+``from ttr.meet import meet``.
 """
 
 from ttr.errors import TTRError, TTRSyntaxError

@@ -17,8 +17,8 @@ from ttr.types import JoinType
 
 ROOT = Path(__file__).resolve().parents[2]
 
-# measured 146/173 = 84.4% (H12); the floor leaves no slack for regressions
-FLOOR_AGREE = 146
+# measured 147/173 = 85.0% (H14; H12: 146); the floor leaves no slack for regressions
+FLOOR_AGREE = 147
 FLOOR_OK = 172
 
 
