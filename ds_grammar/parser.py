@@ -274,8 +274,10 @@ class Parser:
 
     - ``"newest-first"``: DyLan's. Computational actions in DyLan's Java ``HashMap``
       order; out of one tuple the newest edge first (closure trees from the last found to
-      the first, the word's lexical entries in lexicon order for each). Input parity with
-      the golden files 99.6% / 95.8% / 99.6% (2016 / 2017 / 2017 attribute learning).
+      the first, the word's lexical entries in lexicon order for each), except that edges
+      whose closure started a new clause (``trp``) come after all the others, as DyLan's
+      ``NewClauseEdge`` (weight 0.0 against 0.5) sorts last. Input parity with the golden
+      files 100% / 96.2% / 99.6% (2016 / 2017 / 2017 attribute learning).
     - ``"oldest-first"`` (default, what ``lexicon/english`` is written against): a
       16-bucket ``HashMap`` order, the oldest edge first, lazily (fastest). Input parity
       99.6% / 93.1% / 99.6%, better per-word semantics (95% / 71% / 92% against
