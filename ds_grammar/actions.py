@@ -10,7 +10,8 @@ Executing an action is a function ``Tree -> Tree | None`` (``None``: the action 
 The conditions of an ``IF`` are checked in order; each check yields every way of binding
 the metavariables it mentions (``X``, ``Y``...), and when an effect sequence aborts under
 one binding the next binding is tried (DyLan's backtracker). When a condition fails the
-``ELSE`` branch runs.
+``ELSE`` branch runs. A branch with no effects fails (DyLan's ``IfThenElse.exec``), so an
+``IF`` without ``ELSE`` aborts when its condition fails.
 
 >>> from ds_grammar.tree import Tree
 >>> from ds_grammar.labels import parse_label
@@ -817,15 +818,17 @@ def _leaves(conds: Sequence[L.Label], tree: Tree, b: Bindings, env: Env) -> Iter
 
 
 def _ite(ite: IfThenElse, tree: Tree, b: Bindings, env: Env) -> _Result:
+    # DyLan's IfThenElse.exec: the result starts as null and is the last effect's, so a
+    # branch with no effects (an IF without ELSE whose condition fails) fails.
     tried_else = False
     for ok, nb in _leaves(ite.conditions, tree, b, env):
         if ok:
-            r = _seq(ite.then, tree, nb, env)
+            r = _seq(ite.then, tree, nb, env) if ite.then else None
         else:
             if tried_else:
                 continue
             tried_else = True
-            r = _seq(ite.else_, tree, b, env)
+            r = _seq(ite.else_, tree, b, env) if ite.else_ else None
         if r is not None:
             return r
     return None

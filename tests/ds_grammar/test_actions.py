@@ -54,6 +54,18 @@ def test_else_branch_and_abort() -> None:
     assert t is not None and L.Feature("+Q") in t.pointed
 
 
+def test_an_empty_branch_fails_as_in_dylan() -> None:
+    # DyLan's IfThenElse.exec returns the last effect's result, null when the branch taken
+    # has no effects: an IF with no ELSE whose condition fails aborts, even inside a THEN.
+    assert run("IF ty(e)\nTHEN put(+Q)", axiom()) is None
+    t = run("IF ?ty(t)\nTHEN IF ty(e)\nTHEN put(+Q)\nELSE put(+R)", axiom())
+    assert t is not None and L.Feature("+R") in t.pointed
+    body = "IF ?ty(t)\nTHEN put(+A)\nIF ty(e)\nTHEN put(+B)"
+    assert run(body, axiom()) is None
+    t = run("IF ?ty(t)\nTHEN put(+A)", axiom())
+    assert t is not None and L.Feature("+A") in t.pointed
+
+
 def test_go_to_missing_node_aborts() -> None:
     assert run("IF ?ty(t)\nTHEN go(\\/0)\nELSE abort", axiom()) is None
 

@@ -17,9 +17,9 @@ from ttr.types import JoinType
 
 ROOT = Path(__file__).resolve().parents[2]
 
-# measured 147/173 = 85.0% (H14; H12: 146); the floor leaves no slack for regressions
-FLOOR_AGREE = 147
-FLOOR_OK = 172
+# measured 153/173 = 88.4%, success 173/173 (H14; H12: 146, 172); no slack for regressions
+FLOOR_AGREE = 153
+FLOOR_OK = 173
 
 
 def _harness() -> ModuleType:
