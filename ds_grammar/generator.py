@@ -18,6 +18,10 @@ lexicon with three safeguards DyLan's generator lacks:
   speaker or addressee ("i", "you") only for a goal naming a participant; one word per
   group of words with identical lexical actions up to their word-class mark ("is" for
   "'s", "are"; "of" for "for", "with"; "what" for "who", "how");
+- *no self-repair*: a word is never said twice in a row. The grammar reads a second
+  value of the same class at the same place as a self-repair that replaces the first
+  ("the shape shape is square square" means "the shape is square"), so such a sentence
+  parses to the goal, but a speaker who means the goal does not say it;
 - *stalls*: a path on which ``MAX_STALL`` + 1 words in a row bring no goal content
   closer is given up ("is colour this square square ...");
 - *bounds*: at most ``max_words`` words and ``max_states`` parser steps (a step already
@@ -311,6 +315,8 @@ class Generator:
             for w in words:
                 if steps >= max_states:
                     return None, steps
+                if said and w == said[-1]:
+                    continue  # no self-repair: never the same word twice in a row
                 mk = (state.level, w)
                 nxt = memo.get(mk)
                 if nxt is None:
@@ -357,6 +363,8 @@ class Generator:
                         raise NoSentence(
                             f"no sentence for {g} found within {max_states} parser steps "
                             f"({limit} words at most)")
+                    if said and w == said[-1]:
+                        continue  # no self-repair: never the same word twice in a row
                     mk = (state.level, w)
                     nxt = memo.get(mk)
                     if nxt is None:  # a wider rerun asks again: parse each step once

@@ -119,3 +119,48 @@ def test_generate_round_trip(colour: str, shape: str) -> None:
     text = f"the colour is {colour}." if shape == "circle" else f"this is a {shape}."
     words = _round_trip(g, text)
     assert len(words) <= len(tokenize(text))
+
+
+# H15: generated sentences are sentences a speaker would say. The grammar reads a second
+# value of the same class at the same place as a self-repair ("the shape shape is square
+# square" parses to the semantics of "the shape is square"), so the round trip alone does
+# not rule such strings out; the generator never says a word twice in a row, and a
+# pronoun takes no prepositional phrase ("this of square is shape").
+FLUENCY_GOALS = [
+    "the shape is square.", "the colour is red.", "this is red.", "this is a red square.",
+    "this square is red.", "a square.", "red square.", "is this red?",
+    "what colour is this?", "what is this?", "the shape?", "this is not red.",
+    "i don't know.", "it is a shape of square.", "yes.", "good job.",
+]
+PREPOSITIONS = {"of", "for", "with"}
+PRONOUNS = {"this", "that", "it"}
+
+
+@pytest.mark.parametrize("text", FLUENCY_GOALS)
+def test_generated_sentence_is_fluent(gen: Generator, text: str) -> None:
+    """No word said twice in a row, no preposition right after a pronoun, and the words
+    parse back to a record type equivalent to the goal."""
+    goal = _goal(gen, text)
+    r = gen.generate(goal)
+    words = list(r.words)
+    assert all(a != b for a, b in zip(words, words[1:])), words
+    assert not any(a in PRONOUNS and b in PREPOSITIONS for a, b in zip(words, words[1:])), words
+    back = gen.parser.parse(words).state.semantics()
+    assert equivalent(back, goal), (words, str(back), str(goal))
+
+
+def test_self_repair_string_is_equivalent_but_not_generated(gen: Generator) -> None:
+    """Why the round trip is not enough: the word salad parses to the goal itself."""
+    goal = _goal(gen, "the shape is square.")
+    salad = gen.parser.parse(["the", "shape", "shape", "is", "square", "square"])
+    assert salad.ok and equivalent(salad.state.semantics(), goal)
+    assert gen.generate(goal).words == ("the", "shape", "is", "square")
+
+
+def test_a_pronoun_takes_no_preposition(gen: Generator) -> None:
+    p = gen.parser
+    assert not p.parse(["this", "of", "square", "is", "shape"], unknown="fail").ok
+    assert not p.parse(["it", "for", "the", "shape"], unknown="fail").ok
+    for text in ("the shape of this is square .", "square for the shape .",
+                 "what is the color of this ?", "lets try again with the shape ."):
+        assert p.parse(text.split(), unknown="fail").ok, text
