@@ -18,10 +18,13 @@ lexicon with three safeguards DyLan's generator lacks:
   speaker or addressee ("i", "you") only for a goal naming a participant; one word per
   group of words with identical lexical actions up to their word-class mark ("is" for
   "'s", "are"; "of" for "for", "with"; "what" for "who", "how");
-- *no self-repair*: a word is never said twice in a row. The grammar reads a second
-  value of the same class at the same place as a self-repair that replaces the first
-  ("the shape shape is square square" means "the shape is square"), so such a sentence
-  parses to the goal, but a speaker who means the goal does not say it;
+- *no self-repair, no wasted clause*: a word is never said twice in a row, and a content
+  word (a noun, a value, an adjective, a verb, a name: :data:`CONTENT_TEMPLATES`) at most
+  once, counting word forms that say the same ("color", "colors") as one. The grammar reads a second value of the same class at the same place as a
+  self-repair that replaces the first ("the shape shape is square square" means "the
+  shape is square"), and the semantics judged is that of the last clause, so "square of
+  square is shape . the shape of this is square" parses to the goal too; a speaker who
+  means the goal says neither;
 - *stalls*: a path on which ``MAX_STALL`` + 1 words in a row bring no goal content
   closer is given up ("is colour this square square ...");
 - *bounds*: at most ``max_words`` words and ``max_states`` parser steps (a step already
@@ -173,6 +176,22 @@ class Generator:
         self._sem: dict[Any, Type] = {}
         self._proxy: dict[Any, frozenset[tuple[str, ...]]] = {}
         self._trees: dict[Any, frozenset[tuple[str, ...]]] = {}
+        # content word -> what it says (the names of its entries: "color" and "colors"
+        # both say color, attr)
+        self._content = {
+            w: frozenset().union(*(e.content for e in self._vocab[w]))
+            for w, las in parser.grammar.lexicon.items()
+            if any(la.name in CONTENT_TEMPLATES or la.name.startswith("v_") for la in las)}
+
+    def _repeats(self, said: tuple[str, ...], w: str) -> bool:
+        """``w`` would say again what ``said`` said: the same word twice in a row, or a
+        content word whose content a content word of ``said`` has already said."""
+        if not said:
+            return False
+        if w == said[-1]:
+            return True
+        key = self._content.get(w)
+        return bool(key) and any(self._content.get(x) == key for x in said)
 
     def candidates(self, goal: Type) -> list[str]:
         """The words worth trying for ``goal``, in lexicon order, one per group of words
@@ -315,8 +334,8 @@ class Generator:
             for w in words:
                 if steps >= max_states:
                     return None, steps
-                if said and w == said[-1]:
-                    continue  # no self-repair: never the same word twice in a row
+                if self._repeats(said, w):
+                    continue  # no self-repair, no wasted clause: see the module doc
                 mk = (state.level, w)
                 nxt = memo.get(mk)
                 if nxt is None:
@@ -363,8 +382,8 @@ class Generator:
                         raise NoSentence(
                             f"no sentence for {g} found within {max_states} parser steps "
                             f"({limit} words at most)")
-                    if said and w == said[-1]:
-                        continue  # no self-repair: never the same word twice in a row
+                    if self._repeats(said, w):
+                        continue  # no self-repair, no wasted clause: see the module doc
                     mk = (state.level, w)
                     nxt = memo.get(mk)
                     if nxt is None:  # a wider rerun asks again: parse each step once
@@ -432,6 +451,8 @@ class Generator:
 
 
 _Q = EL.Feature("+Q")
+#: templates of content words, said at most once in a generated sentence (and ``v_*``)
+CONTENT_TEMPLATES = frozenset({"noun", "noun_bare", "concept", "attr_adj", "adj", "name"})
 #: words in a row that bring no goal content before a search path is given up
 MAX_STALL = 2
 

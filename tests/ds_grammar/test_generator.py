@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -143,8 +145,9 @@ def test_generated_sentence_is_fluent(gen: Generator, text: str) -> None:
     goal = _goal(gen, text)
     r = gen.generate(goal)
     words = list(r.words)
-    assert all(a != b for a, b in zip(words, words[1:])), words
-    assert not any(a in PRONOUNS and b in PREPOSITIONS for a, b in zip(words, words[1:])), words
+    assert all(a != b for a, b in pairwise(words)), words
+    assert not any(a.rstrip("s") == b.rstrip("s") for a, b in pairwise(words)), words
+    assert not any(a in PRONOUNS and b in PREPOSITIONS for a, b in pairwise(words)), words
     back = gen.parser.parse(words).state.semantics()
     assert equivalent(back, goal), (words, str(back), str(goal))
 
@@ -161,6 +164,17 @@ def test_a_pronoun_takes_no_preposition(gen: Generator) -> None:
     p = gen.parser
     assert not p.parse(["this", "of", "square", "is", "shape"], unknown="fail").ok
     assert not p.parse(["it", "for", "the", "shape"], unknown="fail").ok
+    assert not p.parse(["the", "shape", "is", "square", "of", "it"], unknown="fail").ok
     for text in ("the shape of this is square .", "square for the shape .",
-                 "what is the color of this ?", "lets try again with the shape ."):
+                 "what is the color of this ?", "lets try again with the shape .",
+                 "it is a shape of square ."):
         assert p.parse(text.split(), unknown="fail").ok, text
+
+
+def test_no_wasted_clause_or_bare_value_pp(gen: Generator) -> None:
+    """The goal of "the shape of this is square" was once reached by "square of square is
+    shape . the shape of this is square" (the first clause is lost to the context) and
+    "the shape shape is square square of it": now the plain sentence."""
+    goal = _goal(gen, "the shape of this is square.")
+    r = gen.generate(goal, max_words=6, max_states=40000)
+    assert r.words == ("the", "shape", "of", "this", "is", "square")
