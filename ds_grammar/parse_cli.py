@@ -17,10 +17,10 @@ import sys
 import time
 from typing import Any
 
+from ds_grammar import DEFAULT_GRAMMAR
+
 __all__ = ["DEFAULT_GRAMMAR", "register", "run_parse"]
 
-DEFAULT_GRAMMAR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                               "lexicon", "english")
 
 
 def register(subparsers: Any) -> None:

@@ -37,6 +37,7 @@ from typing import Any
 
 import attrs
 
+from ds_grammar import DEFAULT_GRAMMAR
 from ds_grammar import labels as EL
 from ds_grammar import syntax as S
 from ds_grammar.actions import Env, check
@@ -58,8 +59,6 @@ from ttr.types import (
 
 __all__ = ["DEFAULT_GRAMMAR", "SpeechAct", "SpeechActs", "acts_of_state", "format_act"]
 
-DEFAULT_GRAMMAR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                               "lexicon", "english")
 
 _META = re.compile(r"^[A-Z]$")
 _EOC = EL.Feature("+eoc")

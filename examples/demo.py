@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from pathlib import Path
 
 from ttr import is_subtype, join, meet, merge, parse
 from ttr.antiunify import most_specific_common_supertype
@@ -56,19 +55,14 @@ def ttr_tour() -> None:
 
 def ds_tour() -> None:
     banner("2. Dynamic Syntax: word-by-word parsing with our English grammar")
-    try:
-        from ds_grammar.loader import load_grammar
-        from ds_grammar.parser import Parser
-    except ImportError as exc:  # pragma: no cover - only while the engine is absent
-        print("(DS parser not available:", exc, ")")
-        return
-    root = Path(__file__).resolve().parent.parent
-    grammar = load_grammar(root / "lexicon" / "english")
-    parser = Parser(grammar)
+    from ds_grammar import DEFAULT_GRAMMAR, Parser
+    from ds_grammar.tokenize import tokenize
+
+    parser = Parser(DEFAULT_GRAMMAR)
     for sentence in ["this is a red square", "what colour is this ?"]:
         print(f"\n  {sentence!r}")
         state = parser.start()
-        for word in sentence.replace("colour", "color").split():
+        for word in tokenize(sentence):
             state = state.advance(word)
             print(f"    {word:>8}  {state.semantics()}")
 

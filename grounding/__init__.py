@@ -13,7 +13,8 @@ and scikit-learn). What a tutoring layer calls:
 - scenes: ``describe(scene, judge, concepts, threshold=...)`` and ``answer(question,
   scene_type, focus=obj)``;
 - data: ``load_dataset(folder)``, ``builtin_dataset()``, ``render_dataset(out)``;
-  ``evaluate(...)`` is ``dsttr grounding eval``.
+  ``grounding.evaluate.evaluate(...)`` is ``dsttr grounding eval`` (not re-exported: it
+  shares its module's name, and a loaded submodule would shadow it).
 """
 
 from __future__ import annotations
@@ -46,7 +47,6 @@ _EXPORTS = {
     "describe": "grounding.scene",
     "answer": "grounding.scene",
     "Answer": "grounding.scene",
-    "evaluate": "grounding.evaluate",
     "EvalResult": "grounding.evaluate",
 }
 
@@ -70,7 +70,6 @@ __all__ = [
     "builtin_dataset",
     "default_cache_dir",
     "describe",
-    "evaluate",
     "learn",
     "load_dataset",
     "read_image",

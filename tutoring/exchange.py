@@ -44,6 +44,7 @@ from typing import Literal
 import attrs
 import numpy as np
 
+from ds_grammar import DEFAULT_GRAMMAR
 from ds_grammar.parser import Parser
 from grounding.classifiers import ClassifierSet
 from grounding.errors import GroundingError
@@ -64,7 +65,7 @@ __all__ = [
     "teach",
 ]
 
-ENGLISH = Path(__file__).resolve().parent.parent / "lexicon" / "english"
+ENGLISH = Path(DEFAULT_GRAMMAR)
 """Our English tutoring grammar, the default grammar."""
 
 
