@@ -239,15 +239,9 @@ def update(
         cat = classifiers.category(c)
         if cat is not None:
             neg.extend(o for o in classifiers.in_category(cat) if o not in pos and o not in neg)
-    row = np.atleast_2d(x)
-    done: list[Update] = []
-    for c in pos:
-        classifiers.learn(c, row, [True])
-        done.append(Update(c, True))
-    for c in neg:
-        classifiers.learn(c, row, [False])
-        done.append(Update(c, False))
-    return tuple(done)
+    labels = {c: True for c in pos} | {c: False for c in neg}
+    classifiers.learn_many(np.atleast_2d(x)[0], labels)
+    return tuple(Update(c, y) for c, y in labels.items())
 
 
 def learn(
