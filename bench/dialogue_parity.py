@@ -6,7 +6,7 @@ is the maximal semantics after the turn the same up to relabelling and field ord
 turn agrees when both hold. Prints the share (target >= 90%), per-turn cost (ms per turn,
 ms per word, with the peer figure: DyLan's own recorded ms for the same words) and the
 first disagreements. The context runs as DyLan does: no release-turn word after a turn
-(``release_turns=False``), speakers as recorded, DyLan's search order (``newest-first``);
+(``release_turns=False``), speakers as recorded, DyLan's search order (``"dylan"``);
 the semantics compared is ``Turn.semantics`` (DyLan's report, a disjunction when an unfixed
 node may or may not be merged: :func:`ds_grammar.context.reported_semantics`).
 
@@ -33,7 +33,7 @@ from ttr.types import JoinType
 SHARED = Path(os.environ.get("DSTTR_SHARED", Path(__file__).resolve().parents[1].parent / "shared"))
 GOLDEN = SHARED / "golden" / "golden_2017.jsonl"
 GRAMMAR = SHARED / "dylan-grammars" / "2017-english-ttr"
-ORDER: Final = "newest-first"  # DyLan's search order (ds_grammar.parser.Parser)
+ORDER: Final = "dylan"  # DyLan's search order (ds_grammar.parser.Parser)
 
 
 def same(ours: Any, theirs: str | None) -> bool:

@@ -553,10 +553,19 @@ def _address_subsumes(unfixed: str, fixed: str) -> bool:
 
 def _check_context(mod: Modality, inner: L.Label, tree: Tree, addr: str, b: Bindings,
                    env: Env) -> Iterator[Bindings]:
-    """``</\\C>L``: L holds at some node of a context tree (earlier clauses/turns)."""
+    """``</\\C>L``: L holds at some node of the context tree DyLan looks at.
+
+    DyLan (``ModalLabel.check``) walks back from the current tuple of its context DAG and
+    checks only the first *complete* tree it meets (search depth 1; incomplete trees are
+    skipped): here the most recent earlier clause whose tree is complete. Nodes are tried
+    in address order.
+    """
     for ctx_tree in reversed(env.context):
+        if not ctx_tree.is_complete(_is_requirement):
+            continue
         for a in ctx_tree.addresses:
             yield from _check_at(inner, ctx_tree, a, b, env)
+        return
 
 
 def _check_all(labels: Sequence[L.Label], tree: Tree, addr: str, b: Bindings,

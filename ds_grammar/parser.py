@@ -65,6 +65,8 @@ __all__ = [
     "Parser",
     "UnknownWord",
     "WordResult",
+    "dylan_edge_key",
+    "incompleteness",
 ]
 
 REPAIR_MARKERS = frozenset({"sorry", "oops", "wait", "erm"})
@@ -260,7 +262,7 @@ class ParseResult:
         }
 
 
-Order = Literal["newest-first", "oldest-first"]
+Order = Literal["dylan", "newest-first", "oldest-first"]
 
 
 class Parser:
@@ -272,24 +274,24 @@ class Parser:
     ``order`` is the search order among the parses of a word (it decides which parse is
     reported first, never whether a word parses):
 
-    - ``"newest-first"``: DyLan's. Computational actions in DyLan's Java ``HashMap``
-      order; out of one tuple the newest edge first (closure trees from the last found to
-      the first, the word's lexical entries in lexicon order for each), except that edges
-      whose closure started a new clause (``trp``) come after all the others, as DyLan's
-      ``NewClauseEdge`` (weight 0.0 against 0.5) sorts last. Input parity with the golden
-      files 100% / 96.2% / 99.6% (2016 / 2017 / 2017 attribute learning).
+    - ``"dylan"`` (also accepted under its old name ``"newest-first"``): DyLan's.
+      Computational actions in DyLan's Java ``HashMap`` order; the word edges out of one
+      tuple sorted as DyLan's DAG traverses them (:func:`dylan_edge_key`): the edge to the
+      least incomplete tree first, ties in creation order, an edge whose closure started a
+      new clause (``trp``) after its equals. Input parity with the golden files 100% /
+      98.8% / 99.6% (2016 / 2017 / 2017 attribute learning), word semantics 95.6% / 95.3% /
+      93.2%; dialogue turns 99.4% (``bench/dialogue_parity.py``).
     - ``"oldest-first"`` (default, what ``lexicon/english`` is written against): a
       16-bucket ``HashMap`` order, the oldest edge first, lazily (fastest). Input parity
-      99.6% / 93.1% / 99.6%, better per-word semantics (95% / 71% / 92% against
-      90% / 75% / 86%).
+      100% / 94.2% / 99.6%, word semantics 95.6% / 72.8% / 92.7%.
     """
 
     def __init__(self, grammar: Any, participants: Sequence[str] = ("usr", "sys"),
                  order: Order = "oldest-first") -> None:
-        if order not in ("newest-first", "oldest-first"):
+        if order not in ("dylan", "newest-first", "oldest-first"):
             raise ValueError(f"unknown search order {order!r}")
         self.participants = tuple(participants)
-        self.order = order
+        self.order: Literal["dylan", "oldest-first"] = "oldest-first" if order == "oldest-first" else "dylan"
         self._closures: dict[tuple[Hypothesis, Env], _Memo] = {}
         self._runs: dict[tuple[int, Tree, Env], Tree | None] = {}
         if isinstance(grammar, EngineGrammar):
@@ -397,18 +399,31 @@ class Parser:
         return r
 
     def _children(self, hyp: Hypothesis, actions: Sequence[LexAction], env: Env) -> Iterator[Hypothesis]:
-        """Every tree one word's edge leads to from ``hyp``, in the parser's order."""
+        """Every tree one word's edge leads to from ``hyp``, in the parser's order.
+
+        Edges are made as DyLan's ``applyAllPermutations`` makes them: for each closure tree
+        in order, each lexical entry of the word in order (the creation order, DyLan's edge
+        ids). ``"oldest-first"`` yields them in that order, lazily. DyLan's order
+        (``"dylan"``) sorts them first, see :func:`dylan_edge_key`.
+        """
         seen: set[Hypothesis] = set()
-        closure_items: Iterable[tuple[int, Hypothesis]] = enumerate(self._closure(hyp, env))
-        if self.order == "newest-first":
-            # DyLan's edge order (dag/DAGEdge.compareTo: weight, then id) puts a word edge
-            # whose computational actions started a new clause (trp; a NewClauseEdge, weight
-            # 0.0 against 0.5) after every other edge out of the tuple.
-            items = list(closure_items)
+        edges = self._edges(hyp, actions, env)
+        if self.order == "dylan":
             depth = len(hyp.context)
-            closure_items = [*(i for i in reversed(items) if len(i[1].context) == depth),
-                             *(i for i in reversed(items) if len(i[1].context) != depth)]
-        for k, h in closure_items:
+            made = list(edges)
+            order = sorted(range(len(made)), key=lambda i: dylan_edge_key(
+                made[i][1].tree, made[i][0] != depth, i))
+            edges = (made[i] for i in order)
+        for _, nh in edges:
+            if nh not in seen:
+                seen.add(nh)
+                yield nh
+
+    def _edges(self, hyp: Hypothesis, actions: Sequence[LexAction],
+               env: Env) -> Iterator[tuple[int, Hypothesis]]:
+        """The word edges out of ``hyp`` in creation order: (context depth of the closure
+        tree the word was parsed on, the hypothesis the edge leads to)."""
+        for k, h in enumerate(self._closure(hyp, env)):
             henv = attrs.evolve(env, context=h.context) if h.context else env
             for la in actions:
                 src = h
@@ -425,9 +440,39 @@ class Parser:
                     nh = Hypothesis(fresh, src.context + (r.with_counters(fresh.counters),))
                 else:
                     nh = Hypothesis(r, src.context)
-                if nh not in seen:
-                    seen.add(nh)
-                    yield nh
+                yield len(h.context), nh
+
+
+def incompleteness(tree: Tree) -> float:
+    """DyLan's ``Tree.getIncompletenessMeasure``: the share of the tree's nodes that still
+    carry a requirement (``Node.isComplete`` is "no :class:`~ds_grammar.labels.Req`").
+
+    >>> incompleteness(Tree.axiom(AXIOM_REQUIREMENT))
+    1.0
+    """
+    nodes = tree.by_address.values()
+    open_ = sum(1 for n in nodes if any(isinstance(x, L.Req) for x in n.labels))
+    return open_ / len(nodes)
+
+
+def dylan_edge_key(tree: Tree, new_clause: bool, made: int) -> tuple[float, bool, int]:
+    """The order in which DyLan's DAG explores the word edges out of one tuple
+    (``WordLevelContextDAG.getOutEdgesForTraversal``: a ``TreeSet`` sorted by
+    ``EdgeComparatorByEndPointCompleteness``): the edge whose resulting ``tree`` is least
+    incomplete (:func:`incompleteness`) first; among equals the natural edge order
+    (``DAGEdge.compareTo``): an edge that started a new clause (``trp``, a
+    ``NewClauseEdge`` of weight 0.0 against 0.5) last, then the edge made first (lowest id).
+
+    Law ``less_incomplete_edges_first``: an edge to a less incomplete tree comes first,
+    whatever its creation order and clause.
+
+    >>> axiom, done = Tree.axiom(AXIOM_REQUIREMENT), Tree.axiom()
+    >>> dylan_edge_key(done, True, 7) < dylan_edge_key(axiom, False, 0)
+    True
+    >>> dylan_edge_key(axiom, False, 0) < dylan_edge_key(axiom, True, 0) < dylan_edge_key(axiom, True, 1)
+    True
+    """
+    return incompleteness(tree), new_clause, made
 
 
 class _Memo:
@@ -458,10 +503,10 @@ class _Memo:
 _CACHE: dict[str, EngineGrammar] = {}
 
 
-def in_order(g: EngineGrammar, order: Order = "newest-first") -> EngineGrammar:
+def in_order(g: EngineGrammar, order: Order = "dylan") -> EngineGrammar:
     """The grammar with its computational actions in the order ``order`` tries them."""
     by_name = {c.name: c for c in g.optional + g.nonoptional}
-    names = dylan_order(list(by_name)) if order == "newest-first" else first_order(list(by_name))
+    names = first_order(list(by_name)) if order == "oldest-first" else dylan_order(list(by_name))
     return attrs.evolve(
         g,
         optional=tuple(by_name[n] for n in names if by_name[n].optional),

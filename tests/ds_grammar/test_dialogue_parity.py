@@ -17,8 +17,8 @@ from ttr.types import JoinType
 
 ROOT = Path(__file__).resolve().parents[2]
 
-# measured 153/173 = 88.4%, success 173/173 (H14; H12: 146, 172); no slack for regressions
-FLOOR_AGREE = 153
+# measured 172/173 = 99.4%, success 173/173 (H15; H14: 153; H12: 146, 172); no slack
+FLOOR_AGREE = 172
 FLOOR_OK = 173
 
 
@@ -54,7 +54,7 @@ def test_disjunction_after_an_unmerged_unfixed_node(shared_dir: Path) -> None:
     node left as it is (the praise about some other x) or merged (about the circle)."""
     grammar = shared_dir / "dylan-grammars" / "2017-english-ttr"
     ctx = DialogueContext.new(grammar, ("usr", "sys"), release_turns=False,
-                              order="newest-first")
+                              order="dylan")
     for who, words in [("usr", ["what", "is", "this", "?"]), ("sys", ["orange", "circle"]),
                        ("usr", ["good", "."])]:
         ctx = ctx.turn(who, words)
@@ -72,10 +72,41 @@ def test_accept_after_a_finished_assertion(shared_dir: Path) -> None:
     semantics unchanged."""
     grammar = shared_dir / "dylan-grammars" / "2017-english-ttr"
     ctx = DialogueContext.new(grammar, ("usr", "sys"), release_turns=False,
-                              order="newest-first")
+                              order="dylan")
     ctx = ctx.turn("usr", ["this", "is", "a", "purple", "triangle", "."])
     before = ctx.turns[-1].semantics
     ctx = ctx.turn("sys", ["ok"])
     assert ctx.turns[-1].ok
     assert str(ctx.turns[-1].semantics) == str(before)
     assert reported_semantics(ctx.state.tree) == ctx.turns[-1].semantics
+
+
+def _context_after(shared_dir: Path, turns: list[tuple[str, list[str]]]) -> DialogueContext:
+    grammar = shared_dir / "dylan-grammars" / "2017-english-ttr"
+    ctx = DialogueContext.new(grammar, ("usr", "sys"), release_turns=False, order="dylan")
+    for who, words in turns:
+        ctx = ctx.turn(who, words)
+    return ctx
+
+
+def test_bare_shape_fragment_is_a_subject(shared_dir: Path) -> None:
+    """"triangle" alone: DyLan takes the edge to the least incomplete tree, the word as the
+    subject at ``00`` (2 of 3 nodes open) rather than the unfixed ``0*`` one (2 of 2), so
+    its semantics has ``subj(e, x)``; a bare colour adjective stays unfixed (its ``0*`` tree
+    is the least incomplete) and has none."""
+    sem = str(_context_after(shared_dir, [("sys", ["triangle"])]).turns[-1].semantics)
+    assert "x1==triangle" in sem and "subj(" in sem
+    sem = str(_context_after(shared_dir, [("sys", ["green"])]).turns[-1].semantics)
+    assert "green(" in sem and "subj(" not in sem
+
+
+def test_context_substitution_reads_the_last_complete_clause(shared_dir: Path) -> None:
+    """"the color is ?" after "the shape is square ." and the fragment "square" (the next
+    clause, incomplete): DyLan's ``</\\C>`` looks at the most recent *complete* tree only, so
+    the copula's object is "the shape" of the finished clause, not the fragment's square."""
+    ctx = _context_after(shared_dir, [
+        ("usr", ["it", "is", "red", "."]), ("sys", ["red"]),
+        ("usr", ["yes", ".", "and", "the", "shape", "is", "square", "."]), ("sys", ["square"]),
+        ("usr", ["yes", ".", "and", "the", "color", "is", "?"])])
+    sem = str(ctx.turns[-1].semantics)
+    assert "question(" in sem and "shape(" in sem and "==square" not in sem

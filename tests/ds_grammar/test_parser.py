@@ -7,10 +7,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, rule
 
+from ds_grammar import labels as EL
 from ds_grammar.compile import compile_grammar
 from ds_grammar.errors import GrammarError
 from ds_grammar.loader import load_grammar_texts
-from ds_grammar.parser import Parser, UnknownWord
+from ds_grammar.parser import Parser, UnknownWord, dylan_edge_key, incompleteness
+from ds_grammar.tree import Node, Tree
 from ttr.parse import parse as parse_formula
 from ttr.relabel import alpha_equivalent
 
@@ -244,3 +246,49 @@ class WordByWord(RuleBasedStateMachine):
 
 WordByWord.TestCase.settings = settings(max_examples=25, stateful_step_count=6, deadline=None)
 test_word_by_word_stateful = WordByWord.TestCase
+
+
+# ------------------------------------------------------------------ DyLan's edge order
+
+TWO_ENTRIES = compile_grammar(load_grammar_texts({
+    "lexicon.txt": "w open w\nw done w\n",
+    "lexical-actions.txt": "open(PRED)\nIF ?ty(t)\nTHEN make(\\/0)\ngo(\\/0)\nput(?ty(e))\ngo(/\\0)\n"
+                           "ELSE abort\n\n"
+                           "done(PRED)\nIF ?ty(t)\nTHEN put(ty(t))\ndelete(?ty(t))\n"
+                           "ttrput([e==PRED:es|head==e:es])\nELSE abort\n",
+    "computational-actions.txt": COMPUTATIONAL}, name="two-entries"))
+
+
+def test_dylan_order_reports_the_least_incomplete_parse_first() -> None:
+    """The first lexical entry leaves two open nodes, the second none: DyLan's order reports
+    the second (its edge leads to the less incomplete tree), oldest-first the first; both
+    keep both parses ("newest-first" is the old name of DyLan's order)."""
+    dylan = Parser(TWO_ENTRIES, order="dylan").start().advance("w")
+    assert dylan.complete and len(dylan.hypotheses) == 2
+    assert Parser(TWO_ENTRIES, order="newest-first").start().advance("w").complete
+    oldest = Parser(TWO_ENTRIES, order="oldest-first").start().advance("w")
+    assert not oldest.complete and len(oldest.hypotheses) == 2
+    with pytest.raises(ValueError):
+        Parser(TWO_ENTRIES, order="sideways")  # type: ignore[arg-type]
+
+
+_ADDRESSES = ("0", "00", "01", "010", "011", "0L")
+
+
+@st.composite
+def _trees(draw: st.DrawFn) -> Tree:
+    n = draw(st.integers(1, len(_ADDRESSES)))
+    opened = draw(st.lists(st.booleans(), min_size=n, max_size=n))
+    return Tree.of([Node(a, frozenset({EL.Req(EL.Ty("e")) if o else EL.Ty("e")}))
+                    for a, o in zip(_ADDRESSES[:n], opened)])
+
+
+@settings(max_examples=60)
+@given(_trees(), _trees(), st.booleans(), st.booleans(), st.integers(0, 99), st.integers(0, 99))
+def test_less_incomplete_edges_first(a: Tree, b: Tree, new_a: bool, new_b: bool,
+                                     made_a: int, made_b: int) -> None:
+    """Law of :func:`ds_grammar.parser.dylan_edge_key`: an edge to a less incomplete tree
+    comes first, whatever its creation order and clause."""
+    if incompleteness(a) < incompleteness(b):
+        assert dylan_edge_key(a, new_a, made_a) < dylan_edge_key(b, new_b, made_b)
+    assert 0.0 <= incompleteness(a) <= 1.0
