@@ -14,12 +14,21 @@ this module only keeps the books:
   grammar's rules infer for the clauses the turn closed (:mod:`ds_grammar.speech_acts`);
 - ``DialogueContext.agreed()``: the record type jointly established so far: the content of
   every finished clause that is not an open question, in order; a bare rejection
-  (a clause with no content but the particle, act ``reject``: "no.") withdraws the clause
-  established before it, and later content is simply added ("no, it is a circle").
+  (a clause with no content but the particle, act ``reject``: "no." with nothing to
+  negate) withdraws the clause established before it, and later content is simply added
+  ("no, it is a circle"). What the grammar does in context shows up here: "no" answering a
+  polar question or a statement negates that clause, a fragment correction ("no, a
+  circle") is a whole clause built from the rejected one, "i don't know" after a question
+  has that question (or its attribute) as its object, a split utterance is one clause.
 
-Law (a Hypothesis test of the same name): ``answer_establishes_the_value``: after "what
+Three "." tokens in a row (DyLan's tokeniser splits "...") are read as the grammar's one
+word ``...``, a trail-off (:func:`join_trail`); the turn's clause then stays open for the
+other speaker to complete, and an unfinished clause has no act yet.
+
+Laws (Hypothesis tests of the same names): ``answer_establishes_the_value``: after "what
 is this?" / "a C S." the agreed record type is a subtype of "this is a C S" and of no
-other colour's value.
+other colour's value; ``correction_replaces_the_value``: after "is this C?" / "no, D."
+(or "no. D.") it says "this is D" and "this is not C".
 
 The -CD condition (``cd=False``): every turn is parsed on its own, from a fresh clause, and a
 turn that is not a sequence of full clauses (a fragment such as "a square" or "red", a
@@ -49,11 +58,12 @@ from ds_grammar.tree import Tree
 from ttr.relabel import relabel_apart
 from ttr.types import BasicType, Field, JoinType, Path, RecordType, Singleton, Type
 
-__all__ = ["DEFAULT_GRAMMAR", "Clause", "DialogueContext", "Turn", "parser_for",
+__all__ = ["DEFAULT_GRAMMAR", "Clause", "DialogueContext", "Turn", "join_trail", "parser_for",
            "reported_semantics"]
 
 _EOC = EL.Feature("+eoc")
 RELEASE = "<rt>"
+TRAIL = "..."
 _QUESTION = (EL.Feature("+Q"), EL.Feature("+wq"))
 _REQ = EL.Req
 
@@ -221,6 +231,8 @@ class DialogueContext:
         from ds_grammar.tokenize import tokenize
 
         tokens = tuple(tokenize(text)) if isinstance(text, str) else tuple(text)
+        if TRAIL in self.parser.grammar.lexicon:
+            tokens = join_trail(tokens)
         start = self.state if self.cd else self._fresh_clause()
         before = set(self._trees(start))
         state = start
@@ -239,7 +251,10 @@ class DialogueContext:
             states.append(state)
         env = Env(speaker=speaker, addressee=self.addressee(speaker))
         new_trees = [t for t in self._trees(state) if t not in before]
-        acts = tuple(str(a) for a in self.acts_rules.of_trees(new_trees, env, closed_only=False)) \
+        # a clause the release-turn word could not close is unfinished (a split utterance
+        # waiting for its completion): it has no act yet
+        acts = tuple(str(a) for a in self.acts_rules.of_trees(
+            new_trees, env, closed_only=self.release_turns and RELEASE in self.parser.grammar.lexicon)) \
             if new_trees else ()
         accepted = True
         if not self.cd and not self._full_sentences(state):
@@ -316,6 +331,27 @@ class DialogueContext:
             _CLAUSES.clear()
         _CLAUSES[tree] = c
         return c
+
+
+def join_trail(tokens: Sequence[str]) -> tuple[str, ...]:
+    """Three "." tokens in a row (DyLan's tokeniser splits "...") are the one word "...",
+    the trail-off of an unfinished turn ("so this is ..."), which the grammar reads.
+
+    >>> join_trail(["so", "this", "is", ".", ".", "."])
+    ('so', 'this', 'is', '...')
+    >>> join_trail(["yes", ".", "it", "is", "."])
+    ('yes', '.', 'it', 'is', '.')
+    """
+    out: list[str] = []
+    i = 0
+    while i < len(tokens):
+        if tuple(tokens[i:i + 3]) == (".", ".", "."):
+            out.append(TRAIL)
+            i += 3
+        else:
+            out.append(tokens[i])
+            i += 1
+    return tuple(out)
 
 
 def _complete(tree: Tree) -> bool:

@@ -143,6 +143,15 @@ SENTENCES = [
     ("what is it called?",
      ("[p4==question(x1) : t|x1 : e|x2==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
      "p2==subj(e1, x2) : t|p3==obj(e1, x1) : t]")),
+    # a PP joins its object to the noun phrase: the colour of this object
+    ("the color of this is red.",
+     ("[x3==red : e|p7==color(x3) : t|x1 : e|pred1==color(x1) : cn|p2==attr(pred1) : t|p1==def(x1) : t|"
+     "x2==this : e|p3==of(x1, x2) : t|e1==eq : es|head==e1 : es|p4==pres(e1) : t|p5==subj(e1, x1) : t|"
+     "p6==obj(e1, x3) : t]")),
+    # an attribute noun on its own asks for its value: "the shape is what?"
+    ("and the shape?",
+     ("[p6==question(x2) : t|x2 : e|x1 : e|pred1==shape(x1) : cn|p2==attr(pred1) : t|p1==def(x1) : t|"
+     "e1==eq : es|head==e1 : es|p3==pres(e1) : t|p4==subj(e1, x1) : t|p5==obj(e1, x2) : t]")),
     ("ok", "[e1==ok : es|head==e1 : es]"),
     ("good job", "[e1==good : es|head==e1 : es]"),
     ("next", "[e1==next : es|head==e1 : es]"),
@@ -229,6 +238,17 @@ DIALOGUES = [
     ([("L", "this is red."), ("T", "no, it is a circle.")],
      ("[x4 : e|pred1==circle(x4) : cn|p8==shape(pred1) : t|x3==this : e|e3==eq : es|head==e3 : es|"
      "p5==pres(e3) : t|p6==subj(e3, x3) : t|p7==obj(e3, x4) : t]")),
+    # a fragment correction reuses the rejected clause: "no, [this is] a circle"
+    ([("T", "is this a square?"), ("L", "no, a circle.")],
+     ("[x3 : e|pred2==circle(x3) : cn|p6==shape(pred2) : t|x1==this : e|e1==eq : es|head==e1 : es|"
+     "p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x3) : t]")),
+    ([("L", "this is a square."), ("T", "no. a circle.")],
+     ("[x3 : e|pred2==circle(x3) : cn|p6==shape(pred2) : t|x1==this : e|e1==eq : es|head==e1 : es|"
+     "p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x3) : t]")),
+    # the attribute question answered
+    ([("T", "the shape?"), ("L", "square.")],
+     ("[x3==square : e|p6==shape(x3) : t|x1 : e|pred1==shape(x1) : cn|p2==attr(pred1) : t|p1==def(x1) : t|"
+     "e1==eq : es|head==e1 : es|p3==pres(e1) : t|p4==subj(e1, x1) : t|p5==obj(e1, x3) : t]")),
     # split utterances: the other speaker completes the clause
     ([("T", "so this one is"), ("L", "red.")],
      ("[x2==red : e|p6==color(x2) : t|x1 : e|p1==def(x1) : t|p2==here(x1) : t|e1==eq : es|"
