@@ -13,8 +13,12 @@ measured in the same run, the median ms to parse the original utterance (the rat
 how many parses one generation costs). Times are CPU time (``time.process_time``: the
 machine is shared); the wall-clock median is printed beside it.
 
+``--context`` also times generating study moves in a dialogue context (+CD and -CD), cold
+and from the cache (``ds_grammar.generator.generate`` keys its results by the context's
+turns, so a new dialogue reaching the same point pays nothing).
+
 Run: ``.venv/bin/python bench/ds_generate.py [--limit N] [--failures N] [--corpus DIR]
-[--warm]``.
+[--warm] [--context]``.
 """
 
 from __future__ import annotations
@@ -64,12 +68,58 @@ def burchak_utterances(corpus: Path) -> list[str]:
     return [f.text for t in b.read_templates(corpus / "dialogues.txt") for f in b.fill(t, values, 1)]
 
 
+def _context_moves() -> None:
+    """Study-shaped moves in +CD and -CD (an answer to a colour / shape question, a
+    correction, "yes"): CPU ms per move cold, then again in fresh contexts built from the
+    same turns (the cache the study hits), against parsing the move as the peer."""
+    from ds_grammar.context import DialogueContext
+    from ds_grammar.generator import generate
+
+    moves = []
+    for cd in (True, False):
+        for v in ("black", "blue", "green", "orange", "purple", "red"):
+            moves.append((cd, "what colour is this ?", f"it is {v}" if not cd else v))
+            moves.append((cd, f"is this {v} ?", "no , it is blue" if v != "blue" else "no , it is red"))
+            if cd:
+                moves.append((cd, f"is this {v} ?", "yes"))
+        for s in ("circle", "square", "triangle"):
+            moves.append((cd, "what shape is this ?", f"it is a {s}" if not cd else f"a {s}"))
+
+    def run() -> tuple[list[float], list[float], int]:
+        gen_ms, parse_ms, ok = [], [], 0
+        for cd, question, answer in moves:
+            ctx = DialogueContext.new(cd=cd).turn("T", question)
+            c0 = time.process_time()
+            goal = ctx.turn("L", answer).agreed()
+            parse_ms.append((time.process_time() - c0) * 1000)
+            c0 = time.process_time()
+            try:
+                r = generate(goal, ctx, speaker="L")
+            except NoSentence:
+                gen_ms.append((time.process_time() - c0) * 1000)
+                continue
+            gen_ms.append((time.process_time() - c0) * 1000)
+            ok += equivalent(ctx.turn("L", list(r.words)).agreed(), goal)
+        return gen_ms, parse_ms, ok
+
+    cold, peer, ok = run()
+    warm, _, _ = run()
+    print(f"\nin context: {len(moves)} study moves, {ok} realised; generation median "
+          f"{statistics.median(cold):.1f} ms cold, {statistics.median(warm):.3f} ms cached "
+          f"(a new context from the same turns); peer (the move's own turn + agreed): median "
+          f"{statistics.median(peer):.2f} ms; cached / peer "
+          f"{statistics.median(warm) / statistics.median(peer):.3f}")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--corpus", type=Path, default=ROOT.parent / "shared" / "corpora" / "burchak")
     ap.add_argument("--limit", type=int, default=None)
     ap.add_argument("--failures", type=int, default=20)
     ap.add_argument("--warm", action="store_true", help="time a second pass as well")
+    ap.add_argument("--context", action="store_true",
+                    help="also time generation of tutoring moves in dialogue context, cold and "
+                         "cached")
     args = ap.parse_args(argv)
     texts = test_utterances()
     if (args.corpus / "dialogues.txt").is_file():
@@ -135,6 +185,8 @@ def main(argv: list[str] | None = None) -> int:
     if warm:
         print(f"second pass over the same goals (the parser's memo warm, as in a study that "
               f"repeats its goals): median {statistics.median(warm):.1f} ms")
+    if args.context:
+        _context_moves()
     bad = [r for r in rows if not r[2]]
     if bad:
         print(f"\nround-trip failures ({len(bad)}):")

@@ -84,8 +84,8 @@ def test_no_sentence_is_a_grammar_error_and_terminates(gen: Generator) -> None:
         gen.generate(rt("[x1==blorp : e|head==x1 : e]"))
     assert isinstance(e.value, GrammarError)
     assert "no sentence" in str(e.value)
-    with pytest.raises(NoSentence):
-        gen.generate(_goal(gen, "this is a red square."), max_states=50)
+    with pytest.raises(NoSentence):  # four words cannot be found in three parser steps
+        gen.generate(_goal(gen, "this is a red square."), max_states=3)
 
 
 def test_generation_in_context_gives_the_short_answer() -> None:
@@ -100,8 +100,8 @@ def test_minus_cd_generates_a_full_sentence() -> None:
     ctx = DialogueContext.new(cd=False).turn("T", "what colour is this?")
     goal = DialogueContext.new().turn("L", "this is red.").agreed()
     r = generate(goal, ctx, speaker="L")
-    assert r.words == ("this", "is", "red", ".")  # a complete clause
-    assert r.state.complete
+    assert r.words == ("this", "is", "red")  # a complete clause (the turn's end closes it)
+    assert ctx.turn("L", list(r.words)).turns[-1].ok  # -CD accepts it
 
 
 def test_json_contract(gen: Generator) -> None:
@@ -178,3 +178,35 @@ def test_no_wasted_clause_or_bare_value_pp(gen: Generator) -> None:
     goal = _goal(gen, "the shape of this is square.")
     r = gen.generate(goal, max_words=6, max_states=40000)
     assert r.words == ("the", "shape", "of", "this", "is", "square")
+
+
+ADMISSIBLE_SENTENCES = (
+    *FLUENCY_GOALS, "what is the color of this square ?", "do you know the color of this object ?",
+    "what about the color of this object ?", "no , it is a red circle .", "this is not a blue triangle .",
+    "what 's the name of the shape ?", "do you know what color this object is ?",
+)
+
+
+@settings(max_examples=len(ADMISSIBLE_SENTENCES))
+@given(st.sampled_from(ADMISSIBLE_SENTENCES))
+def test_estimate_is_admissible(text: str) -> None:
+    """Law ``estimate_is_admissible``: after every prefix of a sentence the estimate of the
+    words still needed for the sentence's own semantics is at most the words still to come
+    (so the A* search's first solution is a shortest one)."""
+    g = generator_for(parser_for(DEFAULT_GRAMMAR, ("usr", "sys")))
+    toks = tokenize(text)
+    goal = _goal(g, text)
+    state = g.parser.start()
+    for i in range(len(toks) + 1):
+        h = g.estimate(goal, state)
+        assert h is not None and h <= len(toks) - i, (toks[:i], h)
+        if i < len(toks):
+            state = state.advance(toks[i])
+
+
+def test_no_sentence_when_no_word_can_put_a_shape(gen: Generator) -> None:
+    """A goal shape no candidate word can put: NoSentence at once, no search."""
+    with pytest.raises(NoSentence) as e:
+        gen.generate(rt("[x1==blorp : e|head==x1 : e]"), max_states=10**6)
+    assert "no word" in str(e.value)
+    assert gen.estimate(rt("[x1==blorp : e|head==x1 : e]")) is None
