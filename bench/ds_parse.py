@@ -2,8 +2,12 @@
 
 Both parse the same golden inputs (utterances and extras of ../shared/golden) with the same
 DyLan grammar folder, word by word; ours computes the maximal semantics after every word,
-the peer only parses. One warm-up pass each, then a timed pass. Prints median and p90
-ms/word for each and the ratio (peer / ours).
+the peer only parses. One warm-up pass each, then a timed pass (ours starts it cold: a new
+parser and its memos cleared, so nothing learnt in the warm-up is reused). Prints median,
+p90, p99, worst and total ms/word for each (wall clock; ours also in CPU time, steadier on a
+loaded machine) and the ratios (peer / ours) over the words both timed. An input on which
+the peer raises (``RecursionError`` on one 2017 input) counts its words up to the error
+and is reported in ``peer_errors``.
 
 Run: ``.venv/bin/python bench/ds_parse.py [--grammar 2017] [--n 60] [--peer-n 20]``.
 """
@@ -41,45 +45,82 @@ def pct(xs: list[float], q: float) -> float:
     return xs[min(len(xs) - 1, int(q * len(xs)))]
 
 
-def ours(folder: str, sents: list[list[str]]) -> list[float]:
+Key = tuple[int, int]  # (input, word)
+
+
+def clear_memos() -> None:
+    """Forget what the engine's module-level memos learnt (formulas, semantics)."""
+    from ds_grammar import formulas, semantics
+
+    clear = getattr(formulas, "_clear_memos", None)
+    if clear is not None:
+        clear()
+    else:  # older engine: only freshen's memo
+        formulas._ORDER.clear()
+        formulas._FRESHENED.clear()
+    getattr(semantics, "_clear_memo", lambda: None)()
+
+
+def ours(folder: str, sents: list[list[str]]) -> tuple[dict[Key, float], dict[Key, float]]:
+    """Wall and CPU ms per word of the timed pass."""
     from ds_grammar.parser import Parser
 
-    times: list[float] = []
+    wall: dict[Key, float] = {}
+    cpu: dict[Key, float] = {}
     for rep in range(2):
         parser = Parser(folder, order=ORDER)  # grammar cached after the first load
         parser._closures.clear()
         parser._runs.clear()
-        for toks in sents:
+        clear_memos()
+        for i, toks in enumerate(sents):
             state = parser.start()
-            for w in toks:
-                t0 = time.perf_counter()
+            for j, w in enumerate(toks):
+                t0, c0 = time.perf_counter(), time.process_time()
                 state = state.advance(w, unknown="fail")
                 state.semantics()
                 if rep:
-                    times.append((time.perf_counter() - t0) * 1000)
-    return times
+                    wall[i, j] = (time.perf_counter() - t0) * 1000
+                    cpu[i, j] = (time.process_time() - c0) * 1000
+    return wall, cpu
 
 
-def peer(folder: str, sents: list[list[str]], budget_s: float) -> list[float]:
+def peer(folder: str, sents: list[list[str]],
+         budget_s: float) -> tuple[dict[Key, float], dict[Key, float], int]:
+    """Wall and CPU ms per word of the timed pass, and the inputs on which the peer raised."""
     from dylan.nlp.types import utterance_from_text
     from dylan.parser.interactive_context_parser import InteractiveContextParser
 
     parser = InteractiveContextParser(folder, log_level="off")
-    times: list[float] = []
+    times: dict[Key, float] = {}
+    cpu: dict[Key, float] = {}
+    errors = 0
     for rep in range(2):
-        for toks in sents:
+        for i, toks in enumerate(sents):
             parser.init()
             parser.new_sentence()
             utt = utterance_from_text("usr", " ".join(toks))
             start = time.perf_counter()
-            for uw in utt.words:
-                t0 = time.perf_counter()
-                parser.parse_word(uw)
+            for j, uw in enumerate(utt.words):
+                t0, c0 = time.perf_counter(), time.process_time()
+                try:
+                    parser.parse_word(uw)
+                except RecursionError:
+                    errors += rep
+                    break
                 if rep:
-                    times.append((time.perf_counter() - t0) * 1000)
+                    times[i, j] = (time.perf_counter() - t0) * 1000
+                    cpu[i, j] = (time.process_time() - c0) * 1000
                 if time.perf_counter() - start > budget_s:
                     break
-    return times
+    return times, cpu, errors
+
+
+def stats(prefix: str, xs: list[float]) -> dict[str, float]:
+    return {
+        f"{prefix}_median_ms": round(statistics.median(xs), 3), f"{prefix}_p90_ms": round(pct(xs, 0.9), 3),
+        f"{prefix}_p99_ms": round(pct(xs, 0.99), 3), f"{prefix}_worst_ms": round(max(xs), 1),
+        f"{prefix}_total_ms": round(sum(xs), 1),
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -88,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--n", type=int, default=60, help="inputs for our parser")
     ap.add_argument("--peer-n", type=int, default=20, help="inputs for the peer (slow)")
     ap.add_argument("--budget", type=float, default=15.0, help="peer seconds per input")
-    ap.add_argument("--order", choices=["newest-first", "oldest-first"], default="oldest-first")
+    ap.add_argument("--order", choices=["dylan", "newest-first", "oldest-first"], default="oldest-first")
     args = ap.parse_args(argv)
     global ORDER
     ORDER = args.order
@@ -98,23 +139,31 @@ def main(argv: list[str] | None = None) -> int:
     for key in args.grammar or ["2016", "2017"]:
         folder = os.path.join(SHARED, "dylan-grammars", GOLDEN[key][1])
         sents = inputs(key, args.n)
-        a = ours(folder, sents)
+        wall, cpu = ours(folder, sents)
+        worst = max(wall, key=wall.__getitem__)
         line: dict[str, Any] = {
-            "grammar": key, "order": ORDER, "words": len(a),
-            "ours_median_ms": round(statistics.median(a), 3), "ours_p90_ms": round(pct(a, 0.9), 3),
+            "grammar": key, "order": ORDER, "words": len(wall),
+            **stats("ours", list(wall.values())), **stats("ours_cpu", list(cpu.values())),
+            "ours_worst_word": f"{' '.join(sents[worst[0]])!r} word {worst[1]}",
         }
         try:
             if args.peer_n <= 0:
                 raise ImportError("skipped (--peer-n 0)")
             psents = sents[: args.peer_n]
-            b = peer(folder, psents, args.budget)
-            a_same = ours(folder, psents)
+            b, b_cpu, errors = peer(folder, psents, args.budget)
+            a_same, a_cpu = ours(folder, psents)
+            common = [k for k in b if k in a_same]
+            pb, pa = [b[k] for k in common], [a_same[k] for k in common]
+            cb, ca = [b_cpu[k] for k in common], [a_cpu[k] for k in common]
             line.update({
-                "peer_words": len(b),
-                "peer_median_ms": round(statistics.median(b), 3), "peer_p90_ms": round(pct(b, 0.9), 3),
-                "ours_median_ms_same_inputs": round(statistics.median(a_same), 3),
-                "ratio_median": round(statistics.median(b) / statistics.median(a_same), 1),
-                "ratio_total": round(sum(b) / max(1e-9, sum(a_same[: len(b)])), 1),
+                "peer_words": len(b), "peer_errors": errors,
+                **stats("peer", list(b.values())), **stats("peer_cpu", list(b_cpu.values())),
+                "ours_median_ms_same_inputs": round(statistics.median(pa), 3),
+                "ours_total_ms_same_inputs": round(sum(pa), 1),
+                "ratio_median": round(statistics.median(pb) / statistics.median(pa), 1),
+                "ratio_total": round(sum(pb) / max(1e-9, sum(pa)), 1),
+                "ratio_cpu_median": round(statistics.median(cb) / max(1e-9, statistics.median(ca)), 1),
+                "ratio_cpu_total": round(sum(cb) / max(1e-9, sum(ca)), 1),
             })
         except ImportError as e:  # peer not installed
             line["peer"] = f"unavailable: {e}"

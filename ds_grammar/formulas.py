@@ -118,6 +118,37 @@ def freshen(t: Type, fresh: Callable[[str], str]) -> Type:
     return out
 
 
+# Memo of the pure operations below (apply, conjoin, remove_head), keyed by the
+# *identity* of their arguments, which the entry keeps alive (so an id is never reused
+# while its entry lives). Identity, not equality: record types are equal up to field
+# order, and a memo keyed by value could hand back a result in another order. The same
+# formula objects recur (a node's formula stays the same object from word to word, and
+# freshen and these memos return the same object for the same input), so a tree's
+# semantics mostly re-applies what it applied one word before.
+_CALLS: dict[tuple[int, ...], tuple[tuple[Type, ...], Type]] = {}
+
+
+def _recall(key: tuple[int, ...], args: tuple[Type, ...]) -> Type | None:
+    hit = _CALLS.get(key)
+    if hit is not None and all(a is b for a, b in zip(hit[0], args)):
+        return hit[1]
+    return None
+
+
+def _remember(key: tuple[int, ...], args: tuple[Type, ...], out: Type) -> Type:
+    if len(_CALLS) >= _MEMO_SIZE:
+        _CALLS.clear()
+    _CALLS[key] = (args, out)
+    return out
+
+
+def _clear_memos() -> None:
+    """Forget every memoised result (benchmarks time cold parses with it)."""
+    _ORDER.clear()
+    _FRESHENED.clear()
+    _CALLS.clear()
+
+
 # ------------------------------------------------------------------ identifying fields
 
 
@@ -276,6 +307,14 @@ def apply(functor: Type, arg: Type) -> Type:
     ...
     TypeError: cannot apply R^(R ++ [p==red(R.head) : t]) to []: path 'head' does not resolve in []
     """
+    key = (0, id(functor), id(arg))
+    hit = _recall(key, (functor, arg))
+    if hit is not None:
+        return hit
+    return _remember(key, (functor, arg), _apply(functor, arg))
+
+
+def _apply(functor: Type, arg: Type) -> Type:
     if isinstance(arg, JoinType):
         return JoinType(apply(functor, arg.left), apply(functor, arg.right))
     if isinstance(functor, JoinType):
@@ -303,6 +342,14 @@ def conjoin(left: Type, right: Type) -> Type:
     >>> print(conjoin(parse("[pred1:cn|head==pred1:cn]"), parse("[head:cn|p==shape(head):t]")))
     [pred1 : cn|head==pred1 : cn|p==shape(pred1) : t]
     """
+    key = (1, id(left), id(right))
+    hit = _recall(key, (left, right))
+    if hit is not None:
+        return hit
+    return _remember(key, (left, right), _conjoin(left, right))
+
+
+def _conjoin(left: Type, right: Type) -> Type:
     if isinstance(left, JoinType):
         return JoinType(conjoin(left.left, right), conjoin(left.right, right))
     if isinstance(left, Lambda):
@@ -334,6 +381,14 @@ def remove_head(t: Type) -> Type:
     >>> print(remove_head(parse("[x:e|head==x:e|p==red(head):t]")))
     [x : e|p==red(x) : t]
     """
+    key = (2, id(t))
+    hit = _recall(key, (t,))
+    if hit is not None:
+        return hit
+    return _remember(key, (t,), _remove_head(t))
+
+
+def _remove_head(t: Type) -> Type:
     if isinstance(t, JoinType):
         return JoinType(remove_head(t.left), remove_head(t.right))
     if not isinstance(t, RecordType) or HEAD not in t:

@@ -51,7 +51,14 @@ from ds_grammar.actions import (
     execute,
     wants_new_clause,
 )
-from ds_grammar.computational import CompAction, adjust, closure_iter, dylan_order, first_order
+from ds_grammar.computational import (
+    CompAction,
+    adjust,
+    closure_iter,
+    dylan_order,
+    first_order,
+    may_succeed,
+)
 from ds_grammar.errors import GrammarError
 from ds_grammar.semantics import maximal_semantics
 from ds_grammar.tree import Tree
@@ -364,9 +371,18 @@ class Parser:
         if hit is not None:
             return hit
         g = self.grammar
+        envs: dict[int, Env] = {}  # by the identity of the context (kept alive by its Env)
+
+        def env_of(context: tuple[Tree, ...]) -> Env:
+            if not context:
+                return env
+            e = envs.get(id(context))
+            if e is None or e.context is not context:
+                e = envs[id(context)] = attrs.evolve(env, context=context)
+            return e
 
         def run(ca: CompAction, h: Hypothesis) -> Hypothesis | None:
-            r = self._execute(ca.action, h.tree, attrs.evolve(env, context=h.context) if h.context else env)
+            r = self._execute(ca.action, h.tree, env_of(h.context))
             if r is None:
                 return None
             if wants_new_clause(r):
@@ -377,7 +393,7 @@ class Parser:
             return Hypothesis(r, h.context)
 
         def adj(h: Hypothesis) -> Hypothesis:
-            t = adjust(h.tree, g.nonoptional, attrs.evolve(env, context=h.context) if h.context else env)
+            t = adjust(h.tree, g.nonoptional, env_of(h.context))
             return h if t is h.tree else Hypothesis(t, h.context)
 
         out = _Memo(closure_iter(hyp, g.optional, run, adj))
@@ -387,7 +403,10 @@ class Parser:
         return out
 
     def _execute(self, action: IfThenElse, tree: Tree, env: Env) -> Tree | None:
-        """:func:`~ds_grammar.actions.execute`, memoised (actions are pure functions)."""
+        """:func:`~ds_grammar.actions.execute`, memoised (actions are pure functions);
+        a run :func:`~ds_grammar.computational.may_succeed` rules out is not made."""
+        if not may_succeed(action, tree):
+            return None
         key = (id(action), tree, env)
         runs = self._runs
         if key in runs:

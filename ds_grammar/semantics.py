@@ -169,8 +169,33 @@ def _sem(nodes: dict[str, Node], addr: str, fresh: Callable[[str], str]) -> Any:
     return result
 
 
+_MEMO_SIZE = 4096
+# maximal_semantics by the identity of the tree (kept alive by the entry): a state whose
+# word failed or left the tree as it was, a dialogue turn and its last parse state all
+# ask for the same tree object again. (Not by equality: trees are equal whatever their
+# counters, which decide the fresh labels.)
+_MEMO: dict[tuple[int, str], tuple[Tree, Type]] = {}
+
+
+def _clear_memo() -> None:
+    """Forget every memoised semantics (benchmarks time cold parses with it)."""
+    _MEMO.clear()
+
+
 def maximal_semantics(tree: Tree, root: str = "0") -> Type:
     """The record type (or disjunction of record types) a partial tree stands for."""
+    key = (id(tree), root)
+    hit = _MEMO.get(key)
+    if hit is not None and hit[0] is tree:
+        return hit[1]
+    out = _maximal_semantics(tree, root)
+    if len(_MEMO) >= _MEMO_SIZE:
+        _MEMO.clear()
+    _MEMO[key] = (tree, out)
+    return out
+
+
+def _maximal_semantics(tree: Tree, root: str) -> Type:
     counter = dict(tree.counters)
 
     def fresh(r: str) -> str:

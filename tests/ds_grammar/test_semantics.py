@@ -51,3 +51,28 @@ def test_semantics_does_not_change_the_tree() -> None:
     before = t
     maximal_semantics(t)
     assert t == before and t.counters == before.counters
+
+
+def test_memos_are_transparent() -> None:
+    """Law ``memos_are_transparent`` (:func:`maximal_semantics` by tree identity,
+    ``formulas.apply``/``conjoin``/``remove_head`` by argument identity): what a memo hands
+    back is what computing afresh gives, to the printed field order, and one tree asked
+    twice gives the same object."""
+    from ds_grammar import formulas, semantics
+    from ds_grammar.parser import Parser
+
+    from .test_parser import GRAMMAR
+
+    parser = Parser(GRAMMAR)
+    trees = []
+    for text in ("john sees mary .", "it snores", "john red sees it", "mary runs red"):
+        state = parser.start()
+        for w in text.split():
+            state = state.advance(w, unknown="fail")
+            trees.append(state.tree)
+    memo = [str(maximal_semantics(t)) for t in trees]
+    assert all(maximal_semantics(t) is maximal_semantics(t) for t in trees)
+    for t, want in zip(trees, memo):
+        formulas._clear_memos()
+        semantics._clear_memo()
+        assert str(maximal_semantics(t)) == want
