@@ -1,0 +1,171 @@
+"""One tutoring dialogue in each condition, end to end through the grammar: what is
+agreed is learned, the cost is the table's, -CD is full sentences, +UC skips the tutor
+when confident, a wrong confident statement is corrected at C_crt.
+
+The language side is memoised (on disk too: the first run generates, later runs replay)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ds_grammar.context import DialogueContext
+from grounding.learning import update
+from tutoring.conditions import CONDITIONS, Condition, Thresholds
+from tutoring.costs import DEFAULT_COSTS, CostTable
+from tutoring.dialogue import DialogueRecord, tutoring_dialogue
+from tutoring.language import PUNCTUATION, default_language, parse_act
+from tutoring.learner import DEFAULT_THRESHOLDS, Learner
+from tutoring.tutor import Tutor
+
+RS, BC = np.array([1.0, 0, 1, 0]), np.array([0, 1.0, 0, 1])
+RED_SQUARE = {"color": "red", "shape": "square"}
+BLUE_CIRCLE = {"color": "blue", "shape": "circle"}
+
+
+def words(text: str) -> int:
+    return sum(1 for w in text.split() if w not in PUNCTUATION)
+
+
+def acts(record: DialogueRecord, speaker: str) -> list[tuple[str, dict[str, str | None]]]:
+    return [parse_act(a) for t in record.turns if t.speaker == speaker for a in t.acts]
+
+
+def trained(condition: str, thresholds: Thresholds = DEFAULT_THRESHOLDS, n: int = 40,
+            only_red_square: bool = False) -> Learner:
+    learner = Learner(Condition.parse(condition), thresholds)
+    cs = learner.classifiers
+    known = (("red", "color"), ("square", "shape")) if only_red_square else (
+        ("red", "color"), ("blue", "color"), ("square", "shape"), ("circle", "shape"))
+    for c, g in known:
+        cs.set_category(c, g)
+    for _ in range(n):
+        update(cs, RS, ["red", "square"])
+        if not only_red_square:
+            update(cs, BC, ["blue", "circle"])
+    return learner
+
+
+@pytest.fixture(scope="module")
+def lang():
+    return default_language()
+
+
+@pytest.mark.parametrize("condition", CONDITIONS, ids=lambda c: c.name)
+def test_an_untrained_learner_learns_a_red_square_in_every_condition(condition, lang) -> None:
+    learner = Learner(condition)
+    r = tutoring_dialogue(learner, Tutor(), RS, RED_SQUARE, language=lang)
+    cs = learner.classifiers
+    assert cs.counts("red")[0] >= 1 and cs.counts("square")[0] >= 1
+    assert (cs.category("red"), cs.category("square")) == ("color", "shape")
+    assert "red" in r.agreed and "square" in r.agreed
+    assert r.updates >= 2
+    # what the tutor gave: both values, once each; the learner only asked or did not know
+    given = {k: v for n, s in acts(r, "T") if n == "info" for k, v in s.items()}
+    assert given == RED_SQUARE
+    # the cost is Table 1's for this exchange: 2 x C_inf, 1 per tutor word, 0.5 per learner word
+    tutor_words = sum(words(t.text) for t in r.turns if t.speaker == "T")
+    learner_words = sum(words(t.text) for t in r.turns if t.speaker == "L")
+    assert r.cost == pytest.approx(2 * 1.0 + tutor_words + 0.5 * learner_words)
+    assert r.cost == pytest.approx(sum(t.cost for t in r.turns))
+    if condition.initiative == "tutor":
+        assert [n for n, _ in acts(r, "L")] == ["dontknow", "dontknow"]
+    else:
+        assert [n for n, _ in acts(r, "L")] == ["ask"]
+
+
+@pytest.mark.parametrize("condition", [c for c in CONDITIONS if not c.context_dependent],
+                         ids=lambda c: c.name)
+def test_minus_cd_turns_are_full_sentences(condition, lang) -> None:
+    learner = trained(condition.name, Thresholds(0.5, 1.0))
+    for x, truth in ((RS, RED_SQUARE), (BC, BLUE_CIRCLE), (RS, RED_SQUARE)):
+        r = tutoring_dialogue(learner, Tutor(), x, truth, language=lang)
+        for t in r.turns:
+            alone = DialogueContext.new(participants=("T", "L"), cd=False).turn(t.speaker, t.text)
+            assert alone.turns[-1].ok, f"{t.text!r} is no full sentence"
+
+
+def test_plus_cd_answers_are_short(lang) -> None:
+    r = tutoring_dialogue(Learner(Condition.parse("L+UC+CD")), Tutor(), RS, RED_SQUARE,
+                          language=lang)
+    assert [t.speaker for t in r.turns] == ["L", "T"]
+    answer = r.turns[1]
+    assert "this" not in answer.text.split() and "is" not in answer.text.split()
+
+
+def test_a_confident_learner_with_initiative_and_uc_skips_the_tutor(lang) -> None:
+    learner = trained("L+UC+CD")
+    r = tutoring_dialogue(learner, Tutor(), RS, RED_SQUARE, language=lang)
+    assert (r.turns, r.cost, r.updates) == ((), 0.0, 0)
+    # more sure of the colour than of the shape, the positive threshold between the two:
+    # the colour is not discussed, the shape is checked, then it asks for the next object
+    for _ in range(20):
+        update(learner.classifiers, RS, ["red"])
+    dc, ds = (learner.belief(RS, a).degree for a in ("color", "shape"))
+    assert dc is not None and ds is not None and dc > ds
+    learner.thresholds = Thresholds(0.5, (dc + ds) / 2)
+    unsure = "shape"
+    r = tutoring_dialogue(learner, Tutor(), RS, RED_SQUARE, language=lang)
+    mentioned = {k for t in r.turns for a in t.acts for k in parse_act(a)[1]}
+    assert mentioned == {unsure}
+    assert [n for n, _ in acts(r, "L")] == ["polar", "next"]
+    assert [n for n, _ in acts(r, "T")] in (["accept"], ["info"])  # -CD-style restating too
+
+
+@pytest.mark.parametrize("name", ["L-UC+CD", "L-UC-CD", "T-UC+CD", "T-UC-CD"])
+def test_a_wrong_confident_statement_is_corrected_at_c_crt(name, lang) -> None:
+    # only red and square known: the learner is sure a blue circle is a red square
+    learner = trained(name, n=1, only_red_square=True)
+    r = tutoring_dialogue(learner, Tutor(), BC, BLUE_CIRCLE, language=lang)
+    corrections = [t for t in r.turns if t.speaker == "T"
+                   and any(parse_act(a)[0] == "reject" for a in t.acts)
+                   and any(parse_act(a)[0] == "info" for a in t.acts)]
+    assert corrections, r.text
+    for t in corrections:
+        corrected = sum(len(parse_act(a)[1]) for a in t.acts if parse_act(a)[0] == "info")
+        assert t.cost == pytest.approx(words(t.text) + corrected * DEFAULT_COSTS.correct)
+    expensive = CostTable(correct=5.0)
+    learner2 = trained(name, n=1, only_red_square=True)
+    r2 = tutoring_dialogue(learner2, Tutor(), BC, BLUE_CIRCLE, language=lang, costs=expensive)
+    assert r2.cost == pytest.approx(r.cost + 4.0 * 2)
+    assert learner.classifiers.counts("blue")[0] == 1 and learner.classifiers.counts("circle")[0] == 1
+
+
+def test_a_rejected_polar_question_is_a_negative_example(lang) -> None:
+    learner = trained("L+UC+CD", Thresholds(0.0, 1.0), n=1, only_red_square=True)
+    before = learner.classifiers.counts("red")
+    r = tutoring_dialogue(learner, Tutor(), BC, BLUE_CIRCLE, language=lang)
+    names = [n for n, _ in acts(r, "T")]
+    assert "reject" in names
+    assert learner.classifiers.counts("red")[1] > before[1]
+    assert learner.classifiers.counts("blue")[0] == 1
+
+
+def test_dialogues_are_deterministic(lang) -> None:
+    a = tutoring_dialogue(trained("T+UC+CD", Thresholds(0.5, 1.0)), Tutor(), RS, RED_SQUARE,
+                          language=lang, rng=np.random.default_rng(3))
+    b = tutoring_dialogue(trained("T+UC+CD", Thresholds(0.5, 1.0)), Tutor(), RS, RED_SQUARE,
+                          language=lang, rng=np.random.default_rng(3))
+    assert a == b
+
+
+def test_the_truth_may_say_colour(lang) -> None:
+    r = tutoring_dialogue(Learner(Condition.parse("L+UC+CD")), Tutor(), RS,
+                          {"colour": "red", "shape": "square"}, language=lang)
+    assert "red" in r.agreed
+
+
+def test_a_learner_move_the_grammar_cannot_realise_is_replaced_by_a_question(lang) -> None:
+    from tutoring.language import Check, Language, LanguageError
+
+    class NoChecks(Language):
+        def say(self, history, speaker, move, *, cd):
+            if isinstance(move, Check):
+                raise LanguageError("no checks today")
+            return lang.say(history, speaker, move, cd=cd)
+
+    learner = trained("L+UC+CD", Thresholds(0.5, 1.0))
+    r = tutoring_dialogue(learner, Tutor(), RS, RED_SQUARE, language=NoChecks())
+    assert [n for n, _ in acts(r, "L")] == ["ask", "ask"]
+    assert len(r.fallbacks) == 2 and "no checks today" in r.fallbacks[0]
+    assert "red" in r.agreed and "square" in r.agreed

@@ -1,0 +1,206 @@
+"""One tutoring dialogue about one object between the learner and the simulated tutor,
+through DS-TTR, and what the learner learns from it.
+
+Every turn is a move (:mod:`tutoring.language`) realised by the grammar's generator from
+its goal record type in the one shared dialogue context (-CD: full sentences, the context's
+``cd=False``). Under **learner initiative** the learner asks, checks or states
+(:meth:`Learner.initiate`) and the tutor answers; the dialogue ends when colour and shape
+are both agreed or when the learner asks for the next object ("next"); a learner that
+needs nothing from the tutor does not talk at all. Under **tutor initiative** the tutor
+asks about each attribute not agreed yet and responds to the learner's answer. At the end
+the learner trains on the clauses the dialogue established (:attr:`Node.lessons`), and the
+tutor's cost is summed turn by turn from the acts (:func:`tutoring.costs.turn_cost`).
+
+Deterministic: the only variation is the tutor's question order under an explicit ``rng``.
+
+>>> import numpy as np
+>>> from tutoring.conditions import Condition
+>>> learner = Learner(Condition.parse("T+UC+CD"))
+>>> r = tutoring_dialogue(learner, Tutor(), np.array([1.0, 0, 1, 0]), {"color": "red", "shape": "square"})
+>>> from tutoring.language import parse_act
+>>> [(t.speaker, [parse_act(a)[0] for a in t.acts]) for t in r.turns][:3]
+[('T', ['ask']), ('L', ['dontknow']), ('T', ['info'])]
+>>> r.updates
+2
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import attrs
+import numpy as np
+
+from tutoring.costs import DEFAULT_COSTS, CostTable, turn_cost
+from tutoring.language import (
+    ATTRIBUTES,
+    Accept,
+    Ask,
+    Check,
+    Correct,
+    DontKnow,
+    History,
+    Language,
+    LanguageError,
+    Move,
+    Node,
+    Reject,
+    Tell,
+    default_language,
+)
+from tutoring.learner import Learner
+from tutoring.tutor import Tutor
+
+__all__ = ["DialogueRecord", "TurnRecord", "tutoring_dialogue"]
+
+MAX_MOVES = 24
+"""A bound on the moves of one dialogue (never reached by the policies here)."""
+
+
+@attrs.frozen
+class TurnRecord:
+    speaker: str
+    """``"T"`` or ``"L"``."""
+    text: str
+    acts: tuple[str, ...]
+    """As the dialogue context infers them."""
+    cost: float
+    """The tutor cost this turn incurred."""
+
+
+@attrs.frozen
+class DialogueRecord:
+    turns: tuple[TurnRecord, ...]
+    cost: float
+    """Total tutor cost of the dialogue."""
+    agreed: str
+    """The jointly established record type (DyLan notation)."""
+    updates: int
+    """Classifier updates made from it."""
+    fallbacks: tuple[str, ...] = ()
+    """Turns the grammar could not realise from the preferred goal (the next-best goal
+    the grammar could realise was used; see :attr:`tutoring.language.Node.fallback`)."""
+
+    @property
+    def text(self) -> str:
+        return "\n".join(f"{t.speaker}: {t.text}" for t in self.turns)
+
+
+_ALIASES = {"colour": "color"}
+
+
+def _truth(truth: Mapping[str, str]) -> dict[str, str]:
+    out = {_ALIASES.get(k, k): v for k, v in truth.items()}
+    missing = [a for a in ATTRIBUTES if a not in out]
+    if missing:
+        raise KeyError(f"the truth lacks {missing}: {dict(truth)}")
+    return out
+
+
+class _Dialogue:
+    def __init__(self, language: Language, cd: bool, costs: CostTable) -> None:
+        self.language = language
+        self.cd = cd
+        self.costs = costs
+        self.history: History = ()
+        self.node: Node | None = None
+        self.turns: list[TurnRecord] = []
+        self.learner_acts: tuple[str, ...] = ()
+        self.fallbacks: list[str] = []
+
+    def say(self, speaker: str, move: Move) -> Move:
+        """Realise ``move`` (or, for a learner move the grammar cannot realise, the
+        next-best one, :func:`next_best`); returns the move made."""
+        try:
+            node = self.language.say(self.history, speaker, move, cd=self.cd)
+        except LanguageError as exc:
+            alternative = next_best(move) if speaker == "L" else None
+            if alternative is None:
+                raise
+            self.fallbacks.append(f"{speaker}: {move!r} not realised, {alternative!r} instead: "
+                                  f"{str(exc)[:300]}")
+            return self.say(speaker, alternative)
+        cost = turn_cost(speaker, node.acts, node.words,
+                         answering=self.learner_acts if speaker == "T" else (), costs=self.costs)
+        if speaker == "L":
+            self.learner_acts = node.acts
+        self.turns.append(TurnRecord(speaker, node.text, node.acts, cost))
+        if node.fallback:
+            self.fallbacks.append(f"{speaker}: {node.text} [{type(move).__name__}]: {node.fallback}")
+        self.history = node.history
+        self.node = node
+        return move
+
+
+def next_best(move: Move) -> Move | None:
+    """The learner's next-best move when the grammar cannot realise ``move``: a question
+    instead of a check or a statement ("what colour is this ?" for "is this red ?")."""
+    match move:
+        case Check(values=values) | Tell(values=values):
+            return Ask(tuple(a for a, _ in values))
+        case _:
+            return None
+
+
+def _settle(agreed: dict[str, str], excluded: dict[str, set[str]], asked: Move,
+            reply: Move | None) -> None:
+    """What a learner move and the tutor's reply establish about the object."""
+    match asked, reply:
+        case (Ask() | DontKnow(), Tell(values=values)):
+            agreed.update(values)
+        case (Check(values=values) | Tell(values=values), Accept()):
+            agreed.update(values)
+        case (Check(values=values), Reject()):
+            for a, v in values:
+                excluded[a].add(v)
+        case (Check(values=values) | Tell(values=values), Correct(values=true)):
+            for a, v in values:
+                excluded[a].add(v)
+            agreed.update(true)
+        case _:
+            pass
+
+
+def tutoring_dialogue(learner: Learner, tutor: Tutor, x: np.ndarray, truth: Mapping[str, str],
+                      *, costs: CostTable = DEFAULT_COSTS, rng: np.random.Generator | None = None,
+                      language: Language | None = None) -> DialogueRecord:
+    """One dialogue about the object with features ``x`` and labels ``truth``
+    (``{"color": "red", "shape": "square"}``; ``"colour"`` is accepted too); the learner
+    learns from it. ``rng``: the tutor's question order under tutor initiative;
+    ``language``: the realiser and its caches (default: the process's shared one)."""
+    labels = _truth(truth)
+    d = _Dialogue(language or default_language(), learner.condition.context_dependent, costs)
+    agreed: dict[str, str] = {}
+    excluded: dict[str, set[str]] = {a: set() for a in ATTRIBUTES}
+    if learner.condition.initiative == "learner":
+        while len(d.turns) < MAX_MOVES:
+            move = learner.initiate(x, agreed, excluded, talked=bool(d.turns))
+            if move is None:
+                break
+            move = d.say("L", move)
+            reply = tutor.respond(labels, move, initiative="learner")
+            if reply is None:
+                break
+            d.say("T", reply)
+            _settle(agreed, excluded, move, reply)
+            if all(a in agreed for a in ATTRIBUTES):
+                break
+    else:
+        order = tutor.order(rng)
+        while len(d.turns) < MAX_MOVES:
+            question = tutor.initiate(agreed, order)
+            if question is None:
+                break
+            assert isinstance(question, Ask)
+            d.say("T", question)
+            move = d.say("L", learner.respond(x, question.attributes, excluded))
+            reply = tutor.respond(labels, move, initiative="tutor")
+            if reply is None:
+                break
+            d.say("T", reply)
+            _settle(agreed, excluded, move, reply)
+    node = d.node
+    updates = learner.learn(x, node.lessons) if node is not None else 0
+    agreed_rt = node.agreed if node is not None else "[]"
+    return DialogueRecord(tuple(d.turns), sum(t.cost for t in d.turns), agreed_rt, updates,
+                          tuple(d.fallbacks))
