@@ -4,7 +4,10 @@ An :class:`Action` is a named :class:`IfThenElse` (or a bare sequence of effects
 effects: :class:`Make`, :class:`Go`, :class:`Put`, :class:`Delete`, :class:`TTRPut`,
 :class:`BetaReduce`, :class:`Conjoin`, :class:`Merge`, :class:`Abort`, :class:`DoNothing`,
 :class:`AddAxiom`, :class:`Unreduce` and the no-op dialogue effects (``ground``,
-``infer-sa``).
+``infer-sa``). The effects that are the same in a grammar file and in the engine are one
+class, :mod:`ds_grammar.syntax`'s (``Abort``, ``DoNothing``, ``BetaReduce``, ``AddAxiom``,
+``Unreduce``; ``Put``, ``Delete``, ``TTRPut`` and ``Conjoin`` over the engine's labels and
+formulas), re-exported here.
 
 Executing an action is a function ``Tree -> Tree | None`` (``None``: the action aborted).
 The conditions of an ``IF`` are checked in order; each check yields every way of binding
@@ -35,6 +38,17 @@ from ds_grammar import labels as L
 from ds_grammar.formulas import apply, conjoin, freshen
 from ds_grammar.modality import Modality, path_to, reach
 from ds_grammar.modality import go as modal_go
+from ds_grammar.syntax import (
+    Abort,
+    AddAxiom,
+    BetaReduce,
+    Conjoin,
+    Delete,
+    DoNothing,
+    Put,
+    TTRPut,
+    Unreduce,
+)
 from ds_grammar.tree import Node, Tree
 from ttr.types import (
     Apply,
@@ -98,77 +112,11 @@ class Go:
 
 
 @attrs.frozen
-class Put:
-    label: L.Label
-
-    def __str__(self) -> str:
-        return f"put({self.label})"
-
-
-@attrs.frozen
-class Delete:
-    label: L.Label
-
-    def __str__(self) -> str:
-        return f"delete({self.label})"
-
-
-@attrs.frozen
-class TTRPut:
-    formula: Type
-
-    def __str__(self) -> str:
-        return f"ttrput({self.formula})"
-
-
-@attrs.frozen
-class BetaReduce:
-    def __str__(self) -> str:
-        return "beta-reduce"
-
-
-@attrs.frozen
-class Conjoin:
-    formula: Type | L.Meta
-
-    def __str__(self) -> str:
-        return f"conjoin({self.formula})"
-
-
-@attrs.frozen
 class Merge:
     target: Modality | L.Meta
 
     def __str__(self) -> str:
         return f"merge({self.target})"
-
-
-@attrs.frozen
-class Abort:
-    def __str__(self) -> str:
-        return "abort"
-
-
-@attrs.frozen
-class DoNothing:
-    def __str__(self) -> str:
-        return "do_nothing"
-
-
-@attrs.frozen
-class AddAxiom:
-    """Start a new clause: the tree is put into context and a fresh axiom replaces it."""
-
-    def __str__(self) -> str:
-        return "addaxiom"
-
-
-@attrs.frozen
-class Unreduce:
-    """Turn the types above the pointer back into requirements, dropping their formulas."""
-
-    def __str__(self) -> str:
-        return "unreduce"
 
 
 @attrs.frozen
@@ -196,8 +144,9 @@ class IfThenElse:
 
 
 Effect: TypeAlias = (
-    Make | Go | Put | Delete | TTRPut | BetaReduce | Conjoin | Merge | Abort | DoNothing
-    | AddAxiom | Unreduce | NoOp | IfThenElse
+    Make | Go | Put[L.Label] | Delete[L.Label] | TTRPut[Type] | BetaReduce
+    | Conjoin[Type | L.Meta] | Merge | Abort | DoNothing | AddAxiom | Unreduce | NoOp
+    | IfThenElse
 )
 
 
@@ -273,14 +222,20 @@ def _type_key(name: str) -> str:
     return "ty:" + name
 
 
+def _bind(b: Bindings, name: str, value: Any) -> Bindings | None:
+    """``b`` with metavariable ``name`` bound to ``value``: extended when it is unbound,
+    ``b`` itself when it is already bound to ``value``, None when bound to another value."""
+    bound = b.get(name)
+    if bound is None:
+        nb = dict(b)
+        nb[name] = value
+        return nb
+    return b if bound == value else None
+
+
 def _match_type(pattern: L.DSType, value: L.DSType, b: Bindings) -> Bindings | None:
     if isinstance(pattern, L.Meta):
-        bound = b.get(_type_key(pattern.name))
-        if bound is None:
-            nb = dict(b)
-            nb[_type_key(pattern.name)] = value
-            return nb
-        return b if bound == value else None
+        return _bind(b, _type_key(pattern.name), value)
     if isinstance(pattern, L.Fn):
         if not isinstance(value, L.Fn):
             return None
@@ -332,23 +287,13 @@ def _match_node_label(pattern: L.Label, have: Any, b: Bindings) -> Bindings | No
             if not isinstance(have, L.Fo):
                 return None
             if isinstance(f, L.Meta):
-                bound = b.get(f.name)
-                if bound is None:
-                    nb = dict(b)
-                    nb[f.name] = have.formula
-                    return nb
-                return b if bound == have.formula else None
+                return _bind(b, f.name, have.formula)
             return b if f == have.formula else None
         case L.Req(inner):
             if not isinstance(have, L.Req):
                 return None
             if isinstance(inner, L.Meta):
-                bound = b.get(inner.name)
-                if bound is None:
-                    nb = dict(b)
-                    nb[inner.name] = have.label
-                    return nb
-                return b if bound == have.label else None
+                return _bind(b, inner.name, have.label)
             return _match_node_label(inner, have.label, b)
         case L.Feature(_):
             return b if have == pattern else None
@@ -357,25 +302,18 @@ def _match_node_label(pattern: L.Label, have: Any, b: Bindings) -> Bindings | No
         case L.Pred(f, args):
             if not isinstance(have, L.Pred) or have.functor != f or len(have.args) != len(args):
                 return None
-            pb: dict[str, Any] | None = None
+            pb = b
             for pa, ha in zip(args, have.args):
                 if isinstance(pa, L.Meta):
-                    bound = (pb or b).get(pa.name)
-                    if bound is None:
-                        pb = dict(pb or b)
-                        pb[pa.name] = ha
-                    elif bound != ha:
+                    nb = _bind(pb, pa.name, ha)
+                    if nb is None:
                         return None
+                    pb = nb
                 elif pa != ha:
                     return None
-            return pb if pb is not None else b
+            return pb
         case L.Meta(name):
-            bound = b.get(name)
-            if bound is None:
-                nb2 = dict(b)
-                nb2[name] = have
-                return nb2
-            return b if bound == have else None
+            return _bind(b, name, have)
         case _:
             return None
 
@@ -441,13 +379,9 @@ def _check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> I
                 return
             who_arg = args[0]
             if isinstance(who_arg, L.Meta):
-                bound = b.get(who_arg.name)
-                if bound is None:
-                    nb = dict(b)
-                    nb[who_arg.name] = who
-                    yield nb
-                elif bound == who:
-                    yield b
+                wb = _bind(b, who_arg.name, who)
+                if wb is not None:
+                    yield wb
             elif who_arg == who:
                 yield b
             return
@@ -615,21 +549,26 @@ def _type_of(node: Node) -> L.DSType | None:
     return None
 
 
+def _target_address(target: Modality | L.Meta, tree: Tree, b: Bindings) -> str | None:
+    """The address of an existing node that ``go``/``merge``'s target leads to from the
+    pointer (a metavariable target must be bound to a modality), or None."""
+    if isinstance(target, L.Meta):
+        mod = b.get(target.name)
+        if not isinstance(mod, Modality):
+            return None
+    else:
+        mod = target
+    a = modal_go(tree, tree.pointer, mod)
+    return a if a is not None and a in tree else None
+
+
 def _effect(e: Effect, tree: Tree, b: Bindings, env: Env) -> _Result:
     match e:
         case Make(op):
             return tree.make(op)
         case Go(target):
-            if isinstance(target, L.Meta):
-                mod = b.get(target.name)
-                if not isinstance(mod, Modality):
-                    return None
-            else:
-                mod = target
-            a = modal_go(tree, tree.pointer, mod)
-            if a is None or a not in tree:
-                return None
-            return tree.go_to(a)
+            a = _target_address(target, tree, b)
+            return None if a is None else tree.go_to(a)
         case Put(label):
             lab = _instantiate(label, b)
             if _has_meta(lab):
@@ -660,14 +599,8 @@ def _effect(e: Effect, tree: Tree, b: Bindings, env: Env) -> _Result:
             t2 = tree.delete(L.Fo(old))
             return t2.put(L.Fo(conjoin(old, x)))
         case Merge(target):
-            if isinstance(target, L.Meta):
-                mod = b.get(target.name)
-                if not isinstance(mod, Modality):
-                    return None
-            else:
-                mod = target
-            a = modal_go(tree, tree.pointer, mod)
-            if a is None or a not in tree or a == tree.pointer:
+            a = _target_address(target, tree, b)
+            if a is None or a == tree.pointer:
                 return None
             if tree.pointer.startswith(a):
                 return None

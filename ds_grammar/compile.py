@@ -232,7 +232,10 @@ def _target(m: S.ModalityTerm) -> Modality | L.Meta:
 def engine_effect(action: S.Action) -> A.Effect:
     """The engine's value for an atomic loader action (what ``actions.parse_effect(str(action))``
     reads); ``gofirst``, ``copy_content`` and ``freshput`` of a label the engine has no
-    value for raise :class:`~ds_grammar.actions.ActionSyntaxError`.
+    value for raise :class:`~ds_grammar.actions.ActionSyntaxError`. The actions without
+    arguments are one class for the grammar and the engine and come back as they are;
+    ``put``, ``delete``, ``ttrput`` and ``conjoin`` keep their class, over the engine's
+    label or formula.
 
     >>> from ds_grammar.loader import parse_action
     >>> engine_effect(parse_action("go(/\\\\1)"))
@@ -263,16 +266,8 @@ def engine_effect(action: S.Action) -> A.Effect:
                 raise A.ActionSyntaxError(f"{e} in action {str(action)!r}") from e
         case S.Conjoin(f):
             return A.Conjoin(_formula(f))
-        case S.Abort():
-            return A.Abort()
-        case S.DoNothing():
-            return A.DoNothing()
-        case S.BetaReduce():
-            return A.BetaReduce()
-        case S.AddAxiom():
-            return A.AddAxiom()
-        case S.Unreduce():
-            return A.Unreduce()
+        case S.Abort() | S.DoNothing() | S.BetaReduce() | S.AddAxiom() | S.Unreduce():
+            return action  # one class for the grammar and the engine
         case S.GroundToRoot():
             return A.NoOp("ground")
         case S.InferSpeechAct():

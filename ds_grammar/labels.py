@@ -28,6 +28,7 @@ from typing import TypeAlias
 import attrs
 
 from ds_grammar.modality import Modality
+from ds_grammar.syntax import _arrow_text, _bracketed
 from ttr.types import Type
 
 __all__ = [
@@ -79,13 +80,7 @@ class Fn:
     res: DSType
 
     def __str__(self) -> str:
-        a = str(self.arg)
-        if isinstance(self.arg, Fn):
-            a = f"({a})"
-        r = str(self.res)
-        if isinstance(self.res, Fn):
-            r = f"({r})"
-        return f"{a}>{r}"
+        return _arrow_text(self.arg, self.res, Fn)
 
 
 DSType: TypeAlias = str | Fn | Meta
@@ -185,7 +180,7 @@ class Or:
     options: tuple[Label, ...]
 
     def __str__(self) -> str:
-        return "(" + " || ".join(str(o) for o in self.options) + ")"
+        return _bracketed(" || ", self.options)
 
 
 @attrs.frozen(cache_hash=True)
@@ -193,7 +188,7 @@ class And:
     parts: tuple[Label, ...]
 
     def __str__(self) -> str:
-        return "(" + " & ".join(str(o) for o in self.parts) + ")"
+        return _bracketed(" & ", self.parts)
 
 
 @attrs.frozen(cache_hash=True)

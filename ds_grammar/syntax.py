@@ -48,7 +48,7 @@ from __future__ import annotations
 import functools
 import importlib
 from collections.abc import Iterator, Mapping
-from typing import Any, Literal, TypeAlias
+from typing import Any, Generic, Literal, TypeAlias, TypeVar
 
 import attrs
 
@@ -178,6 +178,22 @@ class Const:
 Argument: TypeAlias = "Const | MetaVariable | BoundVariable"
 
 
+# --------------------------------------------------------------------------- printing
+
+
+def _arrow_text(argument: object, result: object, function_class: type) -> str:
+    """``a>b``, a side that is itself a function type (a ``function_class``) in brackets
+    (shared by this module's :class:`FunctionDSType` and the engine's ``labels.Fn``)."""
+    return ">".join(
+        f"({side})" if isinstance(side, function_class) else str(side) for side in (argument, result)
+    )
+
+
+def _bracketed(separator: str, items: tuple[object, ...]) -> str:
+    """``(a & b)``: the items joined by ``separator``, in brackets."""
+    return "(" + separator.join(str(x) for x in items) + ")"
+
+
 # --------------------------------------------------------------------------- DS types
 
 
@@ -199,13 +215,7 @@ class FunctionDSType:
     result: DSType
 
     def __str__(self) -> str:
-        left = str(self.argument)
-        if isinstance(self.argument, FunctionDSType):
-            left = f"({left})"
-        right = str(self.result)
-        if isinstance(self.result, FunctionDSType):
-            right = f"({right})"
-        return f"{left}>{right}"
+        return _arrow_text(self.argument, self.result, FunctionDSType)
 
 
 DSType: TypeAlias = "BasicDSType | FunctionDSType | MetaVariable | BoundVariable"
@@ -493,7 +503,7 @@ class LabelConjunction:
     labels: tuple[Label, ...]
 
     def __str__(self) -> str:
-        return "(" + " & ".join(str(x) for x in self.labels) + ")"
+        return _bracketed(" & ", self.labels)
 
 
 @attrs.frozen
@@ -503,7 +513,7 @@ class LabelDisjunction:
     labels: tuple[Label, ...]
 
     def __str__(self) -> str:
-        return "(" + " || ".join(str(x) for x in self.labels) + ")"
+        return _bracketed(" || ", self.labels)
 
 
 Label: TypeAlias = (
@@ -517,6 +527,14 @@ Label: TypeAlias = (
 
 
 # --------------------------------------------------------------------------- actions
+
+# The atomic actions below that carry a label or a formula are generic in it: the grammar
+# AST holds syntax (``Put[Label]``, ``TTRPut[Formula]``) and the engine
+# (:mod:`ds_grammar.actions`) runs the same classes over its compiled values
+# (``Put[labels.Label]``, ``TTRPut[ttr.types.Type]``); the actions without arguments are
+# the engine's too. :func:`ds_grammar.compile.engine_effect` translates the payload.
+LabelT = TypeVar("LabelT")
+FormulaT = TypeVar("FormulaT")
 
 
 def _block(actions: tuple[Action, ...], indent: str) -> str:
@@ -582,20 +600,20 @@ class GoFirst:
 
 
 @attrs.frozen
-class Put:
+class Put(Generic[LabelT]):
     """``put(L)``: add a label at the pointed node."""
 
-    label: Label
+    label: LabelT
 
     def __str__(self) -> str:
         return f"put({self.label})"
 
 
 @attrs.frozen
-class Delete:
+class Delete(Generic[LabelT]):
     """``delete(L)``: remove a label from the pointed node."""
 
-    label: Label
+    label: LabelT
 
     def __str__(self) -> str:
         return f"delete({self.label})"
@@ -612,10 +630,11 @@ class FreshPut:
 
 
 @attrs.frozen
-class TTRPut:
-    """``ttrput(F)``: put ``fo(F)`` with F's labels made fresh from the context's pools."""
+class TTRPut(Generic[FormulaT]):
+    """``ttrput(F)``: put ``fo(F)`` with F's labels made fresh from the context's pools
+    (nothing when the node already has a formula)."""
 
-    formula: Formula
+    formula: FormulaT
 
     def __str__(self) -> str:
         return f"ttrput({self.formula})"
@@ -646,10 +665,10 @@ class BetaReduce:
 
 
 @attrs.frozen
-class Conjoin:
+class Conjoin(Generic[FormulaT]):
     """``conjoin(X)``: conjoin formula ``X`` into the pointed node's formula (LINK eval)."""
 
-    formula: Formula
+    formula: FormulaT
 
     def __str__(self) -> str:
         return f"conjoin({self.formula})"
@@ -679,7 +698,8 @@ class CopyContent:
 
 @attrs.frozen
 class AddAxiom:
-    """``addaxiom``: start a new tree (an axiom) linked in context (turn-taking, ``trp``)."""
+    """``addaxiom``: start a new clause (turn-taking, ``trp``): the tree is put into
+    context and a fresh axiom replaces it."""
 
     def __str__(self) -> str:
         return "addaxiom"
@@ -687,7 +707,8 @@ class AddAxiom:
 
 @attrs.frozen
 class Unreduce:
-    """``unreduce``: undo beta-reduction above the pointed node (late merge)."""
+    """``unreduce``: undo beta-reduction above the pointed node (late merge): the types
+    above the pointer turn back into requirements, their formulas dropped."""
 
     def __str__(self) -> str:
         return "unreduce"
@@ -726,9 +747,9 @@ class MacroCall:
 
 
 Action: TypeAlias = (
-    "IfThenElse | Make | Go | GoFirst | Put | Delete | FreshPut | TTRPut | Abort | DoNothing"
-    " | BetaReduce | Conjoin | Merge | CopyContent | AddAxiom | Unreduce | GroundToRoot"
-    " | InferSpeechAct | MacroCall"
+    "IfThenElse | Make | Go | GoFirst | Put[Label] | Delete[Label] | FreshPut"
+    " | TTRPut[Formula] | Abort | DoNothing | BetaReduce | Conjoin[Formula] | Merge"
+    " | CopyContent | AddAxiom | Unreduce | GroundToRoot | InferSpeechAct | MacroCall"
 )
 
 

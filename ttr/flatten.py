@@ -17,32 +17,18 @@ they are, so that a record still needs a record under ``r``.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TypeAlias, assert_never
+from typing import TypeAlias
 
 import attrs
 
+from ttr._rewrite import Rewrite
 from ttr.records import MISSING, Record
 from ttr.types import (
-    Application,
-    Apply,
-    BasicType,
-    Bottom,
-    Const,
     Field,
-    FunctionType,
-    JoinType,
-    Lambda,
-    ListType,
-    MeetType,
-    MergeType,
     Path,
-    PType,
     RecordType,
-    Singleton,
     Term,
-    Top,
     Type,
-    Var,
 )
 
 __all__ = ["flatten", "flatten_paths", "flatten_record"]
@@ -129,7 +115,10 @@ class _Lam:
     var: str
 
 
-class _Flattener:
+class _Flattener(Rewrite["tuple[_Scope | _Lam, ...]"]):
+    """Rewrites the paths of the flattened fields (the rest of the traversal is
+    :class:`~ttr._rewrite.Rewrite`'s)."""
+
     def __init__(self, paths: Mapping[_Key, str], keep: frozenset[_Key]) -> None:
         self.paths = paths
         self.keep = keep
@@ -154,46 +143,17 @@ class _Flattener:
                 return labels  # a label path that leads nowhere stays as written
         return labels
 
-    def term(self, term: Term, scopes: tuple[_Scope | _Lam, ...]) -> Term:
-        match term:
-            case Const():
-                return term
-            case Path(labels):
-                new = self.path(labels, scopes)
-                return term if new == labels else Path(new)
-            case Apply(functor, args):
-                return Apply(functor, tuple(self.term(a, scopes) for a in args))
-            case _:
-                assert_never(term)
+    def rewrite_path(self, term: Path, scopes: tuple[_Scope | _Lam, ...]) -> Term:
+        new = self.path(term.labels, scopes)
+        return term if new == term.labels else Path(new)
 
-    def type(self, t: Type, scopes: tuple[_Scope | _Lam, ...]) -> Type:
-        match t:
-            case BasicType() | Var() | Top() | Bottom():
-                return t
-            case PType(pred, args):
-                return PType(pred, tuple(self.term(a, scopes) for a in args))
-            case Singleton(base, value):
-                return Singleton(self.type(base, scopes), self.term(value, scopes))
-            case RecordType():
-                inner = scopes + (_Scope(t, None),)
-                return RecordType(tuple(Field(f.label, self.type(f.type, inner)) for f in t.fields))
-            case FunctionType(domain, codomain):
-                return FunctionType(self.type(domain, scopes), self.type(codomain, scopes))
-            case Lambda(var, domain, body):
-                new_domain = None if domain is None else self.type(domain, scopes)
-                return Lambda(var, new_domain, self.type(body, scopes + (_Lam(var),)))
-            case MergeType(left, right):
-                return MergeType(self.type(left, scopes), self.type(right, scopes))
-            case Application(functor, argument):
-                return Application(self.type(functor, scopes), self.type(argument, scopes))
-            case ListType(element):
-                return ListType(self.type(element, scopes))
-            case MeetType(left, right):
-                return MeetType(self.type(left, scopes), self.type(right, scopes))
-            case JoinType(left, right):
-                return JoinType(self.type(left, scopes), self.type(right, scopes))
-            case _:
-                assert_never(t)
+    def inside_record(
+        self, t: RecordType, scopes: tuple[_Scope | _Lam, ...]
+    ) -> tuple[_Scope | _Lam, ...]:
+        return scopes + (_Scope(t, None),)
+
+    def inside_lambda(self, var: str, scopes: tuple[_Scope | _Lam, ...]) -> tuple[_Scope | _Lam, ...]:
+        return scopes + (_Lam(var),)
 
     def fields(
         self, rt: RecordType, prefix: _Key, scopes: tuple[_Scope | _Lam, ...], out: list[Field]

@@ -29,83 +29,22 @@ type or a lambda with the same label or variable shadows the top-level field).
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from typing import Literal, assert_never
+from typing import Literal
 
+from ttr._rewrite import Rewrite
 from ttr.errors import TTRError
+from ttr.subtype import _heads
 from ttr.types import (
-    Application,
-    Apply,
-    BasicType,
-    Bottom,
-    Const,
     Field,
-    FunctionType,
-    JoinType,
-    Lambda,
-    ListType,
-    MeetType,
-    MergeType,
     Path,
-    PType,
     RecordType,
     Singleton,
     Term,
-    Top,
-    Type,
-    Var,
 )
 
 __all__ = ["OnDependents", "dependencies", "remove", "restrict"]
 
 OnDependents = Literal["drop", "keep", "error", "inline"]
-
-
-def _term_heads(term: Term, bound: frozenset[str], out: set[str]) -> None:
-    match term:
-        case Const():
-            pass
-        case Path(labels):
-            if labels[0] not in bound:
-                out.add(labels[0])
-        case Apply(_, args):
-            for a in args:
-                _term_heads(a, bound, out)
-        case _:
-            assert_never(term)
-
-
-def _heads(t: Type, bound: frozenset[str], out: set[str]) -> None:
-    """The free path heads of ``t`` (those not bound by an inner record type or lambda)."""
-    match t:
-        case BasicType() | Var() | Top() | Bottom():
-            pass
-        case PType(_, args):
-            for a in args:
-                _term_heads(a, bound, out)
-        case Singleton(base, value):
-            _heads(base, bound, out)
-            _term_heads(value, bound, out)
-        case RecordType():
-            inner = bound | frozenset(t.labels)
-            for f in t.fields:
-                _heads(f.type, inner, out)
-        case Lambda(var, domain, body):
-            if domain is not None:
-                _heads(domain, bound, out)
-            _heads(body, bound | {var}, out)
-        case (
-            FunctionType(left, right)
-            | MergeType(left, right)
-            | Application(left, right)
-            | MeetType(left, right)
-            | JoinType(left, right)
-        ):
-            _heads(left, bound, out)
-            _heads(right, bound, out)
-        case ListType(element):
-            _heads(element, bound, out)
-        case _:
-            assert_never(t)
 
 
 def dependencies(rt: RecordType) -> dict[str, frozenset[str]]:
@@ -126,53 +65,24 @@ def dependencies(rt: RecordType) -> dict[str, frozenset[str]]:
     return out
 
 
-class _Inliner:
-    """Replace paths (with no tail) to removed manifest fields by their values."""
+class _Inliner(Rewrite[frozenset[str]]):
+    """Replace paths (with no tail) to removed manifest fields by their values; the
+    context is the set of labels bound by the record types in between."""
 
     def __init__(self, values: Mapping[str, Term]) -> None:
         self.values = values
 
-    def term(self, term: Term, bound: frozenset[str]) -> Term:
-        match term:
-            case Const():
-                return term
-            case Path(labels):
-                if len(labels) == 1 and labels[0] in self.values and labels[0] not in bound:
-                    return self.values[labels[0]]
-                return term
-            case Apply(functor, args):
-                return Apply(functor, tuple(self.term(a, bound) for a in args))
-            case _:
-                assert_never(term)
+    def rewrite_path(self, term: Path, bound: frozenset[str]) -> Term:
+        labels = term.labels
+        if len(labels) == 1 and labels[0] in self.values and labels[0] not in bound:
+            return self.values[labels[0]]
+        return term
 
-    def type(self, t: Type, bound: frozenset[str]) -> Type:
-        match t:
-            case BasicType() | Var() | Top() | Bottom():
-                return t
-            case PType(pred, args):
-                return PType(pred, tuple(self.term(a, bound) for a in args))
-            case Singleton(base, value):
-                return Singleton(self.type(base, bound), self.term(value, bound))
-            case RecordType():
-                inner = bound | frozenset(t.labels)
-                return RecordType(tuple(Field(f.label, self.type(f.type, inner)) for f in t.fields))
-            case Lambda(var, domain, body):
-                d = None if domain is None else self.type(domain, bound)
-                return Lambda(var, d, self.type(body, bound | {var}))
-            case FunctionType(left, right):
-                return FunctionType(self.type(left, bound), self.type(right, bound))
-            case MergeType(left, right):
-                return MergeType(self.type(left, bound), self.type(right, bound))
-            case Application(left, right):
-                return Application(self.type(left, bound), self.type(right, bound))
-            case MeetType(left, right):
-                return MeetType(self.type(left, bound), self.type(right, bound))
-            case JoinType(left, right):
-                return JoinType(self.type(left, bound), self.type(right, bound))
-            case ListType(element):
-                return ListType(self.type(element, bound))
-            case _:
-                assert_never(t)
+    def inside_record(self, t: RecordType, bound: frozenset[str]) -> frozenset[str]:
+        return bound | frozenset(t.labels)
+
+    def inside_lambda(self, var: str, bound: frozenset[str]) -> frozenset[str]:
+        return bound | {var}
 
 
 def _manifest_values(rt: RecordType, removed: set[str]) -> dict[str, Term]:
@@ -188,7 +98,7 @@ def _manifest_values(rt: RecordType, removed: set[str]) -> dict[str, Term]:
             seen.add(nxt)
             value = raw[nxt]
         heads: set[str] = set()
-        _term_heads(value, frozenset(), heads)
+        _heads(value, frozenset(), heads)
         if not heads & removed:
             out[label] = value
     return out

@@ -18,29 +18,16 @@ for the variable and evaluates the merges:
 
 from __future__ import annotations
 
-from typing import assert_never
-
+from ttr._rewrite import Rewrite
 from ttr.errors import TTRError
 from ttr.relabel import FreshLabels, names, prefix_of
 from ttr.types import (
     Application,
-    Apply,
-    BasicType,
-    Bottom,
-    Const,
-    Field,
-    FunctionType,
-    JoinType,
     Lambda,
-    ListType,
-    MeetType,
-    MergeType,
     Path,
-    PType,
     RecordType,
     Singleton,
     Term,
-    Top,
     Type,
     Var,
 )
@@ -104,7 +91,10 @@ def path_value(tail: tuple[str, ...], value: RecordType, *, to_label: bool = Fal
         return v
 
 
-class _Substitution:
+class _Substitution(Rewrite[bool]):
+    """``var`` replaced by ``value``; the context says whether a record type in between
+    binds ``var`` as a label (shadowing it for paths)."""
+
     def __init__(self, var: str, value: Type, to_label: bool = False) -> None:
         self.var = var
         self.value = value
@@ -117,62 +107,35 @@ class _Substitution:
             self._value_names = names(self.value) | {self.var}
         return self._value_names
 
-    def term(self, term: Term, shadowed: bool) -> Term:
-        match term:
-            case Const():
-                return term
-            case Path(labels):
-                if shadowed or labels[0] != self.var:
-                    return term
-                value = self.value
-                if isinstance(value, Var):
-                    return Path((value.name,) + labels[1:])
-                if isinstance(value, RecordType):
-                    return path_value(labels[1:], value, to_label=self.to_label)
-                raise _Stuck(f"cannot evaluate the path {'.'.join(labels)!r} against {value}")
-            case Apply(functor, args):
-                return Apply(functor, tuple(self.term(a, shadowed) for a in args))
-            case _:
-                assert_never(term)
+    def rewrite_path(self, term: Path, shadowed: bool) -> Term:
+        labels = term.labels
+        if shadowed or labels[0] != self.var:
+            return term
+        value = self.value
+        if isinstance(value, Var):
+            return Path((value.name,) + labels[1:])
+        if isinstance(value, RecordType):
+            return path_value(labels[1:], value, to_label=self.to_label)
+        raise _Stuck(f"cannot evaluate the path {'.'.join(labels)!r} against {value}")
 
-    def type(self, t: Type, shadowed: bool) -> Type:
-        match t:
-            case BasicType() | Top() | Bottom():
-                return t
-            case Var(name):
-                return self.value if name == self.var else t
-            case PType(pred, args):
-                return PType(pred, tuple(self.term(a, shadowed) for a in args))
-            case Singleton(base, value):
-                return Singleton(self.type(base, shadowed), self.term(value, shadowed))
-            case RecordType():
-                inner = shadowed or self.var in t
-                return RecordType(tuple(Field(f.label, self.type(f.type, inner)) for f in t.fields))
-            case FunctionType(domain, codomain):
-                return FunctionType(self.type(domain, shadowed), self.type(codomain, shadowed))
-            case Lambda(var, domain, body):
-                new_domain = None if domain is None else self.type(domain, shadowed)
-                if var == self.var:
-                    return Lambda(var, new_domain, body)
-                if var in self.value_names:
-                    fresh, _ = FreshLabels.avoiding(self.value_names | names(body)).fresh(
-                        prefix_of(var)
-                    )
-                    body = substitute(body, var, Var(fresh))
-                    var = fresh
-                return Lambda(var, new_domain, self.type(body, shadowed))
-            case MergeType(left, right):
-                return MergeType(self.type(left, shadowed), self.type(right, shadowed))
-            case Application(functor, argument):
-                return Application(self.type(functor, shadowed), self.type(argument, shadowed))
-            case ListType(element):
-                return ListType(self.type(element, shadowed))
-            case MeetType(left, right):
-                return MeetType(self.type(left, shadowed), self.type(right, shadowed))
-            case JoinType(left, right):
-                return JoinType(self.type(left, shadowed), self.type(right, shadowed))
-            case _:
-                assert_never(t)
+    def rewrite_var(self, t: Var, shadowed: bool) -> Type:
+        return self.value if t.name == self.var else t
+
+    def inside_record(self, t: RecordType, shadowed: bool) -> bool:
+        return shadowed or self.var in t
+
+    def rewrite_lambda(self, t: Lambda, shadowed: bool) -> Type:
+        var, domain, body = t.var, t.domain, t.body
+        new_domain = None if domain is None else self.type(domain, shadowed)
+        if var == self.var:
+            return Lambda(var, new_domain, body)
+        if var in self.value_names:
+            fresh, _ = FreshLabels.avoiding(self.value_names | names(body)).fresh(
+                prefix_of(var)
+            )
+            body = substitute(body, var, Var(fresh))
+            var = fresh
+        return Lambda(var, new_domain, self.type(body, shadowed))
 
 
 def substitute(t: Type, var: str, value: Type, *, to_label: bool = False) -> Type:

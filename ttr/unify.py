@@ -30,17 +30,16 @@ from collections.abc import Mapping
 
 import attrs
 
+from ttr._rewrite import Rewrite
 from ttr.subtype import DEFAULT_BUDGET, _Side, find_relabelling
 from ttr.types import (
+    Application,
     Apply,
     Const,
     Field,
-    JoinType,
-    ListType,
-    MeetType,
-    MergeType,
+    FunctionType,
+    Lambda,
     Path,
-    PType,
     RecordType,
     Singleton,
     Term,
@@ -203,33 +202,27 @@ def _reads(t: Type) -> set[str]:
     return out
 
 
-def _rename_term(term: Term, mapping: Mapping[str, str], bound: frozenset[str]) -> Term:
-    match term:
-        case Path(labels):
-            if labels[0] in mapping and labels[0] not in bound:
-                return Path((mapping[labels[0]],) + labels[1:])
-            return term
-        case Apply(functor, args):
-            return Apply(functor, tuple(_rename_term(a, mapping, bound) for a in args))
-        case _:
-            return term
+class _TopRenamer(Rewrite[frozenset[str]]):
+    """Paths to renamed top-level labels follow them, unless a nested record type in
+    between binds the label; function types, lambdas and applications are kept as they
+    are. The context is the labels bound by the record types in between."""
 
+    def __init__(self, mapping: Mapping[str, str]) -> None:
+        self.mapping = mapping
 
-def _rename_type(t: Type, mapping: Mapping[str, str], bound: frozenset[str]) -> Type:
-    if isinstance(t, PType):
-        return PType(t.pred, tuple(_rename_term(a, mapping, bound) for a in t.args))
-    if isinstance(t, Singleton):
-        return Singleton(
-            _rename_type(t.base, mapping, bound), _rename_term(t.value, mapping, bound)
-        )
-    if isinstance(t, RecordType):
-        inner = bound | frozenset(t.labels)
-        return RecordType(tuple(Field(f.label, _rename_type(f.type, mapping, inner)) for f in t))
-    if isinstance(t, JoinType | MeetType | MergeType):
-        return type(t)(_rename_type(t.left, mapping, bound), _rename_type(t.right, mapping, bound))
-    if isinstance(t, ListType):
-        return ListType(_rename_type(t.element, mapping, bound))
-    return t
+    def rewrite_path(self, term: Path, bound: frozenset[str]) -> Term:
+        head = term.labels[0]
+        if head in self.mapping and head not in bound:
+            return Path((self.mapping[head],) + term.labels[1:])
+        return term
+
+    def inside_record(self, t: RecordType, bound: frozenset[str]) -> frozenset[str]:
+        return bound | frozenset(t.labels)
+
+    def type(self, t: Type, bound: frozenset[str]) -> Type:
+        if isinstance(t, FunctionType | Lambda | Application):
+            return t
+        return super().type(t, bound)
 
 
 def rename_top_labels(t: RecordType, mapping: Mapping[str, str]) -> RecordType:
@@ -241,9 +234,7 @@ def rename_top_labels(t: RecordType, mapping: Mapping[str, str]) -> RecordType:
     >>> print(rename_top_labels(RecordType.of(("x", E), ("p", PType("red", (Path.of("x"),)))), {"x": "y"}))
     [y : e|p==red(y) : t]
     """
+    renamer = _TopRenamer(mapping)
     return RecordType(
-        tuple(
-            Field(mapping.get(f.label, f.label), _rename_type(f.type, mapping, frozenset()))
-            for f in t
-        )
+        tuple(Field(mapping.get(f.label, f.label), renamer.type(f.type, frozenset())) for f in t)
     )

@@ -5,10 +5,12 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from tests.ttr import strategies
 from tests.ttr.strategies import (
     nested_labels,
     record_types,
     relabelled,
+    relabellings,
     subtypes_of,
     supertypes_of,
 )
@@ -20,6 +22,14 @@ R = RecordType.of
 # checks of the strategies and of side properties: fewer examples than the laws
 AUXILIARY = settings(max_examples=40)
 COLOUR, SHAPE = BasicType("colour"), BasicType("shape")
+
+
+@AUXILIARY
+@given(st.data())
+def test_rename_top_labels_agrees_with_the_oracle(data: st.DataObject) -> None:
+    t = data.draw(record_types())
+    renamed, mapping = data.draw(relabellings(t))
+    assert rename_top_labels(t, mapping) == renamed == strategies.rename_top_labels(t, mapping)
 
 
 @given(st.data())
