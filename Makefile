@@ -5,7 +5,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test bench lint clean
+.PHONY: demo test study bench lint clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -17,6 +17,12 @@ $(STAMP): $(PY) pyproject.toml
 
 demo: $(STAMP)
 	$(PY) examples/demo.py
+
+# The paper-size study: 8 conditions x 20 folds x 500 dialogues, the SARSA-trained threshold
+# (100 episodes) and its 20 adaptive folds; results, ANOVA and Fig. 6 in study/. Resumable.
+study: $(STAMP)
+	$(VENV)/bin/dsttr train-policy --episodes 100 --out study/policy.json
+	$(VENV)/bin/dsttr experiment --folds 20 --policy study/policy.json --out study
 
 test: $(STAMP)
 	$(PY) -m pytest -q -p no:cacheprovider
@@ -31,7 +37,7 @@ $(BENCH_STAMP): $(STAMP)
 bench: $(BENCH_STAMP)
 	$(PY) bench/ttr_subtype.py
 	$(PY) bench/ds_parse.py --grammar 2017
-	$(PY) bench/parity.py --grammar 2017 --order newest-first
+	$(PY) bench/parity.py --grammar 2017 --order dylan
 	$(PY) bench/burchak_coverage.py
 	$(PY) bench/ds_generate.py
 	$(PY) bench/dialogue_parity.py

@@ -84,7 +84,7 @@ def compare(parser: Parser, rec: dict[str, Any]) -> dict[str, Any]:
 
 
 def run(shared: str, key: str, kinds: Iterable[str] = ("utterance", "extra"),
-        limit: int | None = None, order: str = "newest-first") -> Iterator[dict[str, Any]]:
+        limit: int | None = None, order: str = "dylan") -> Iterator[dict[str, Any]]:
     parser = Parser(grammar_dir(shared, key), order=order)
     n = 0
     for rec in load_golden(shared, key):
@@ -123,8 +123,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--limit", type=int)
     ap.add_argument("--dialogues", action="store_true")
     ap.add_argument("-v", "--verbose", action="store_true")
-    ap.add_argument("--order", choices=["newest-first", "oldest-first"], default="newest-first",
-                    help="the parser's search order (newest-first is DyLan's)")
+    ap.add_argument("--order", choices=["dylan", "newest-first", "oldest-first"], default="dylan",
+                    help="the parser's search order (dylan, alias newest-first, is DyLan's)")
     args = ap.parse_args(argv)
     if not os.path.isdir(os.path.join(args.shared, "golden")):
         print(f"no golden folder under {args.shared}", file=sys.stderr)
