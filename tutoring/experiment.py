@@ -32,6 +32,7 @@ import copy
 import hashlib
 import importlib.metadata
 import json
+import math
 import os
 import platform
 import time
@@ -42,7 +43,7 @@ from typing import Any
 import attrs
 import numpy as np
 
-from grounding.classifiers import ClassifierSettings
+from grounding.classifiers import DEFAULT_SETTINGS, ClassifierSettings
 from grounding.dataset import split
 from grounding.evaluate import group_accuracy
 from tutoring.conditions import (
@@ -66,12 +67,16 @@ __all__ = [
     "StudyResult",
     "StudySettings",
     "arms_for",
+    "classifier_settings",
     "episode_seed",
     "fold_seed",
     "load_study_data",
+    "policy_classifiers",
+    "policy_mismatch",
     "real_agents",
     "run_fold",
     "run_study",
+    "save_policy",
     "summary_table",
     "train_adaptive",
 ]
@@ -279,14 +284,16 @@ def _run_fold(
     seed: int,
     costs: Any,
     agents: Agents,
+    classifiers: ClassifierSettings = DEFAULT_SETTINGS,
 ) -> tuple[Curve, _Timing]:
     from threadpoolctl import threadpool_limits
 
     if step < 1:
         raise ExperimentError(f"a learning step needs at least one dialogue, got {step}")
+    _check_classifiers(classifiers)
     # One BLAS thread: the products are small, and parallel folds already use every core.
     with threadpool_limits(1):
-        return _steps(condition, data, train, test, policy, step, seed, costs, agents)
+        return _steps(condition, data, train, test, policy, step, seed, costs, agents, classifiers)
 
 
 def _steps(
@@ -299,9 +306,10 @@ def _steps(
     seed: int,
     costs: Any,
     agents: Agents,
+    classifiers: ClassifierSettings,
 ) -> tuple[Curve, _Timing]:
     thresholds = Thresholds().with_positive(policy.start())
-    learner = agents.learner(condition, thresholds, ClassifierSettings(seed=seed))
+    learner = agents.learner(condition, thresholds, attrs.evolve(classifiers, seed=seed))
     tutor = agents.tutor()
     rng = np.random.default_rng(np.random.SeedSequence([seed, 5]))
     # The classifiers compute in float64: convert once, not at every judgement (the same
@@ -352,13 +360,16 @@ def run_fold(
     seed: int = 0,
     costs: Any = None,
     agents: Agents | None = None,
+    classifiers: ClassifierSettings | None = None,
 ) -> Curve:
     """One fold: a fresh learner of ``condition`` is tutored on ``train`` (in that order),
     tested on ``test`` after every ``step`` dialogues; ``policy`` (default
     ``ConstantThreshold(0.9)``) sets the positive threshold step by step; ``seed`` seeds the
     learner's classifiers and the tutor's question order (the fold's only randomness).
     ``policy`` is used as given (a learning policy learns); :func:`run_study` hands each
-    fold its own copy."""
+    fold its own copy. ``classifiers``: the learner's classifier settings (default
+    :data:`grounding.classifiers.DEFAULT_SETTINGS`); their ``seed`` is replaced by
+    ``seed``."""
     return _run_fold(
         condition,
         data,
@@ -369,7 +380,83 @@ def run_fold(
         seed,
         _default_costs() if costs is None else costs,
         real_agents() if agents is None else agents,
+        DEFAULT_SETTINGS if classifiers is None else classifiers,
     )[0]
+
+
+# ------------------------------------------------------------------- classifier settings
+def classifier_settings(eta0: float | None = None) -> ClassifierSettings:
+    """The study's classifier settings: :data:`grounding.classifiers.DEFAULT_SETTINGS` with
+    the learning rate ``eta0`` (a finite number > 0; default the grounding default).
+
+    >>> classifier_settings(1.0).eta0, classifier_settings() == DEFAULT_SETTINGS
+    (1.0, True)
+    """
+    if eta0 is None:
+        return DEFAULT_SETTINGS
+    if not (math.isfinite(eta0) and eta0 > 0):
+        raise ExperimentError(f"--eta0 must be a finite number > 0, got {eta0}")
+    return attrs.evolve(DEFAULT_SETTINGS, eta0=float(eta0))
+
+
+def _check_classifiers(s: ClassifierSettings) -> None:
+    if not isinstance(s, ClassifierSettings):
+        raise ExperimentError(f"classifiers must be ClassifierSettings, got {type(s).__name__}")
+    if not math.isfinite(s.eta0):
+        raise ExperimentError(f"eta0 must be finite, got {s.eta0}")
+
+
+def _classifier_fields(s: ClassifierSettings) -> dict[str, Any]:
+    """The settings a study shares over its folds (the seed is each fold's own)."""
+    d = attrs.asdict(s)
+    del d["seed"]
+    return d
+
+
+def _classifier_text(s: ClassifierSettings) -> str:
+    return ", ".join(f"{k}={v!r}" for k, v in _classifier_fields(s).items())
+
+
+_DEFAULT_CLASSIFIERS = _classifier_text(DEFAULT_SETTINGS)
+_POLICY_KEY = "classifiers"
+
+
+def save_policy(policy: Any, path: Path | str, classifiers: ClassifierSettings) -> Path:
+    """Save a trained :class:`tutoring.policy.AdaptiveThreshold` as its JSON plus the
+    classifier settings it was trained with (key ``"classifiers"``, which
+    ``AdaptiveThreshold.load`` ignores)."""
+    d = json.loads(policy.to_json())
+    d[_POLICY_KEY] = _classifier_fields(classifiers)
+    path = Path(path)
+    path.write_text(json.dumps(d, allow_nan=False) + "\n", encoding="utf-8")
+    return path
+
+
+def policy_classifiers(path: Path | str) -> ClassifierSettings:
+    """The classifier settings a policy file (:func:`save_policy`) was trained with; a file
+    that records none was trained before the setting existed, with the default."""
+    try:
+        d = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ExperimentError(f"{path}: cannot read the policy file ({exc})") from None
+    raw = d.get(_POLICY_KEY) if isinstance(d, dict) else None
+    if raw is None:
+        return DEFAULT_SETTINGS
+    try:
+        return ClassifierSettings(**raw)
+    except (TypeError, ValueError) as exc:
+        raise ExperimentError(f"{path}: bad {_POLICY_KEY!r} record ({exc})") from None
+
+
+def policy_mismatch(path: Path | str, classifiers: ClassifierSettings) -> str | None:
+    """A one-line warning if the policy at ``path`` was trained with other classifier
+    settings than ``classifiers`` (naming what differs), else ``None``."""
+    trained = _classifier_fields(policy_classifiers(path))
+    now = _classifier_fields(classifiers)
+    diff = [f"{k} {trained[k]!r} (here {now[k]!r})" for k in now if trained.get(k) != now[k]]
+    if not diff:
+        return None
+    return f"{path} was trained with classifier " + ", ".join(diff)
 
 
 # ------------------------------------------------------------------------------ a study
@@ -439,9 +526,15 @@ class StudySettings:
     seed: int
     data: str  # StudyData.fingerprint()
     costs: str  # repr of the cost table
+    classifiers: str = _DEFAULT_CLASSIFIERS
+    """The learner's classifier settings but the seed (``alpha=..., eta0=..., ...``)."""
 
     def key(self) -> str:
-        return _digest(attrs.astuple(self))
+        """The journal key. With the default classifier settings it is the key of the
+        settings before they had ``classifiers`` (those journals were run with the default
+        and still resume)."""
+        t = attrs.astuple(self)
+        return _digest(t[:-1] if self.classifiers == _DEFAULT_CLASSIFIERS else t)
 
 
 @attrs.frozen
@@ -626,10 +719,12 @@ def _fold_task(
     step: int,
     costs: Any,
     agents: Agents,
+    classifiers: ClassifierSettings,
 ) -> FoldResult:
     train, test = split(len(data), n_train, fseed)
+    policy = copy.deepcopy(arm.policy)
     curve, t = _run_fold(
-        arm.condition, data, train, test, copy.deepcopy(arm.policy), step, fseed, costs, agents
+        arm.condition, data, train, test, policy, step, fseed, costs, agents, classifiers
     )
     return FoldResult(arm.name, fold, fseed, curve, t.dialogue, t.test)
 
@@ -671,9 +766,13 @@ def run_study(
     journal: Path | str | None = None,
     agents: Agents | None = None,
     progress: Callable[[FoldResult, int, int], None] | None = None,
+    classifiers: ClassifierSettings | None = None,
 ) -> StudyResult:
     """Run ``folds`` folds of every arm (conditions, or :class:`Arm` values with their
     policies) on ``data`` (default :func:`load_study_data`), ``n_jobs`` in parallel.
+    ``classifiers``: the learners' classifier settings (default
+    :data:`grounding.classifiers.DEFAULT_SETTINGS`; each fold's seed replaces theirs),
+    recorded in the result's settings.
 
     ``journal``: a JSON-lines file each finished fold is appended to (flushed at once); folds
     already in it with the same settings and policy are not run again. ``progress(fold,
@@ -700,7 +799,17 @@ def run_study(
         )
     costs = _default_costs() if costs is None else costs
     agents = real_agents() if agents is None else agents
-    settings = StudySettings(len(data), n_train, step, seed, data.fingerprint(), repr(costs))
+    classifiers = DEFAULT_SETTINGS if classifiers is None else classifiers
+    _check_classifiers(classifiers)
+    settings = StudySettings(
+        len(data),
+        n_train,
+        step,
+        seed,
+        data.fingerprint(),
+        repr(costs),
+        _classifier_text(classifiers),
+    )
     key = settings.key()
     path = Path(journal) if journal is not None else None
     done = _read_journal(path, key) if path is not None else {}
@@ -721,7 +830,9 @@ def run_study(
             out = path.open("a", encoding="utf-8")
         try:
             tasks = (
-                delayed(_fold_task)(arm, k, fold_seed(seed, k), data, n_train, step, costs, agents)
+                delayed(_fold_task)(
+                    arm, k, fold_seed(seed, k), data, n_train, step, costs, agents, classifiers
+                )
                 for arm, k in todo
             )
             workers = min(_workers(n_jobs), len(todo))
@@ -795,11 +906,15 @@ def train_adaptive(
     checkpoint: Path | str | None = None,
     checkpoint_every: int = 10,
     on_episode: Callable[..., None] | None = None,
+    classifiers: ClassifierSettings | None = None,
 ) -> Any:
     """Train the adaptive threshold (:func:`tutoring.policy.train_policy`, SARSA) on
-    L+UC+CD: episode ``i`` is one fold on the split seeded by :func:`episode_seed`.
-    ``checkpoint``: the greedy policy so far is saved there every ``checkpoint_every``
-    episodes and at the end. Returns the :class:`tutoring.policy.TrainingResult`."""
+    L+UC+CD: episode ``i`` is one fold on the split seeded by :func:`episode_seed`, with
+    the learner's ``classifiers`` settings (default
+    :data:`grounding.classifiers.DEFAULT_SETTINGS`). ``checkpoint``: the greedy policy so
+    far is saved there (:func:`save_policy`, recording ``classifiers``) every
+    ``checkpoint_every`` episodes and at the end. Returns the
+    :class:`tutoring.policy.TrainingResult`."""
 
     from tutoring.policy import SarsaSettings, train_policy
 
@@ -816,20 +931,22 @@ def train_adaptive(
         )
     costs = _default_costs() if costs is None else costs
     agents = real_agents() if agents is None else agents
+    cls = DEFAULT_SETTINGS if classifiers is None else classifiers
+    _check_classifiers(cls)
     condition = Condition.parse("L+UC+CD")
 
     def run_episode(policy: ThresholdPolicy, i: int) -> Curve:
         s = episode_seed(seed, i)
         train, test = split(len(data), n_train, s)
-        return _run_fold(condition, data, train, test, policy, step, s, costs, agents)[0]
+        return _run_fold(condition, data, train, test, policy, step, s, costs, agents, cls)[0]
 
     def after(result: Any, learner: Any) -> None:
         if checkpoint is not None and (result.index + 1) % max(1, checkpoint_every) == 0:
-            learner.greedy().save(checkpoint)
+            save_policy(learner.greedy(), checkpoint, cls)
         if on_episode is not None:
             on_episode(result, learner)
 
     trained = train_policy(run_episode, episodes, settings, seed, after)
     if checkpoint is not None:
-        trained.policy.save(checkpoint)
+        save_policy(trained.policy, checkpoint, cls)
     return trained

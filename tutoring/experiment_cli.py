@@ -5,8 +5,9 @@
 (the journal a rerun resumes from), ``anova.txt`` and ``fig6.png``/``fig6.pdf``; it prints
 the summary table and the ANOVAs. ``dsttr train-policy`` trains the adaptive threshold
 (:func:`tutoring.experiment.train_adaptive`) and saves it; ``dsttr experiment --policy
-FILE`` adds the ``L+UC(adaptive)+CD`` arm. Exit codes: 0 done; 1 input rejected (one line
-on stderr); 2 usage.
+FILE`` adds the ``L+UC(adaptive)+CD`` arm. ``--eta0 RATE`` on both sets the classifiers'
+learning rate (the policy file records it; ``--policy`` warns on stderr when a policy was
+trained with another). Exit codes: 0 done; 1 input rejected (one line on stderr); 2 usage.
 """
 
 from __future__ import annotations
@@ -18,6 +19,19 @@ from typing import Any
 
 QUICK = {"folds": 2, "train": 50, "step": 10}
 FULL = {"folds": 20, "train": 500, "step": 10}
+
+
+def _add_eta0(parser: Any) -> None:
+    # default None: grounding's DEFAULT_SETTINGS.eta0, resolved when the command runs (so
+    # that `dsttr --help` need not import numpy).
+    parser.add_argument(
+        "--eta0",
+        type=float,
+        default=None,
+        metavar="RATE",
+        help="the classifiers' constant learning rate, > 0 (default: grounding's "
+        "DEFAULT_SETTINGS.eta0)",
+    )
 
 
 def register(subparsers: Any) -> None:
@@ -60,6 +74,7 @@ def register(subparsers: Any) -> None:
         action="store_true",
         help="a small study: 2 folds of 50 training images (explicit options win)",
     )
+    _add_eta0(ex)
     ex.add_argument("--no-figures", action="store_true", help="do not draw Fig. 6")
     ex.add_argument("--json", action="store_true", help="print one JSON object instead of tables")
     ex.set_defaults(func=_experiment)
@@ -77,6 +92,7 @@ def register(subparsers: Any) -> None:
     )
     tp.add_argument("--step", type=int, default=10, help="dialogues per learning step (default 10)")
     tp.add_argument("--seed", type=int, default=0, help="seed (default 0)")
+    _add_eta0(tp)
     tp.add_argument(
         "--out", default="policy.json", help="policy file to write (default policy.json)"
     )
@@ -116,7 +132,13 @@ def _experiment(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from tutoring.conditions import CONDITIONS
-    from tutoring.experiment import arms_for, run_study, summary_table
+    from tutoring.experiment import (
+        arms_for,
+        classifier_settings,
+        policy_mismatch,
+        run_study,
+        summary_table,
+    )
     from tutoring.policy import AdaptiveThreshold
     from tutoring.stats import analyse
 
@@ -131,7 +153,11 @@ def _experiment(args: argparse.Namespace) -> int:
             if args.conditions.strip().lower() == "all"
             else [n for n in args.conditions.split(",") if n.strip()]
         )
+        classifiers = classifier_settings(args.eta0)
         adaptive = AdaptiveThreshold.load(args.policy) if args.policy else None
+        warning = policy_mismatch(args.policy, classifiers) if args.policy else None
+        if warning is not None:
+            print(f"warning: {warning}", file=sys.stderr, flush=True)
         arms = arms_for(names, adaptive)
         result = run_study(
             arms,
@@ -143,6 +169,7 @@ def _experiment(args: argparse.Namespace) -> int:
             n_jobs=args.jobs,
             journal=out / "folds.jsonl",
             progress=_progress(args.json),
+            classifiers=classifiers,
         )
         files = [result.save(out / "results.json")]
         analysis = analyse(result)
@@ -175,7 +202,7 @@ def _experiment(args: argparse.Namespace) -> int:
 
 
 def _train_policy(args: argparse.Namespace) -> int:
-    from tutoring.experiment import load_study_data, train_adaptive
+    from tutoring.experiment import classifier_settings, load_study_data, train_adaptive
 
     def report(e: Any, learner: Any) -> None:
         if not args.json:
@@ -187,6 +214,7 @@ def _train_policy(args: argparse.Namespace) -> int:
             )
 
     try:
+        classifiers = classifier_settings(args.eta0)
         trained = train_adaptive(
             load_study_data(),
             episodes=args.episodes,
@@ -195,6 +223,7 @@ def _train_policy(args: argparse.Namespace) -> int:
             seed=args.seed,
             checkpoint=args.out,
             on_episode=report,
+            classifiers=classifiers,
         )
     except _errors() as exc:
         return _fail(exc)
@@ -207,6 +236,7 @@ def _train_policy(args: argparse.Namespace) -> int:
                     "episodes": len(trained.episodes),
                     "rewards": list(trained.rewards),
                     "schedule": schedule,
+                    "eta0": classifiers.eta0,
                 }
             )
         )

@@ -8,6 +8,7 @@ cached built-in features.
 
 from __future__ import annotations
 
+import hashlib
 import json
 from collections.abc import Mapping
 from pathlib import Path
@@ -19,7 +20,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from grounding.classifiers import ClassifierSet, ClassifierSettings
+from grounding.classifiers import DEFAULT_SETTINGS, ClassifierSet, ClassifierSettings
 from grounding.dataset import split
 from grounding.learning import update
 from tutoring.conditions import (
@@ -36,10 +37,17 @@ from tutoring.experiment import (
     ExperimentError,
     StudyData,
     StudyResult,
+    StudySettings,
     arms_for,
+    classifier_settings,
+    episode_seed,
     fold_seed,
+    policy_classifiers,
+    policy_mismatch,
     run_fold,
     run_study,
+    save_policy,
+    train_adaptive,
 )
 
 COLOURS = ("red", "blue", "green")
@@ -327,6 +335,114 @@ def test_study_rejects_bad_settings() -> None:
 
 def test_all_eight_conditions_by_default_names() -> None:
     assert tuple(a.name for a in arms_for(CONDITIONS)) == tuple(c.name for c in CONDITIONS)
+
+
+# ------------------------------------------------------------------------------ classifier settings
+FAST = ClassifierSettings(eta0=2.0)
+
+
+def recording_agents() -> tuple[Agents, list[ClassifierSettings]]:
+    """FAKE, but every learner made records the classifier settings it was given."""
+    got: list[ClassifierSettings] = []
+
+    def learner(c: Condition, t: Thresholds, s: ClassifierSettings) -> FakeLearner:
+        got.append(s)
+        return FakeLearner(c, t, s)
+
+    return Agents(learner, object, fake_dialogue), got
+
+
+def test_fold_learner_gets_the_classifier_settings_with_the_fold_seed() -> None:
+    agents, got = recording_agents()
+    train, test = split(len(DATA), 40, 1)
+    run_fold(L, DATA, train, test, seed=7, costs=FakeCosts(), agents=agents, classifiers=FAST)
+    run_fold(L, DATA, train, test, seed=7, costs=FakeCosts(), agents=agents)
+    assert got == [attrs.evolve(FAST, seed=7), attrs.evolve(DEFAULT_SETTINGS, seed=7)]
+
+
+def test_study_learners_get_the_classifier_settings_and_the_result_records_them() -> None:
+    agents, got = recording_agents()
+    r = run_study(
+        [L],
+        DATA,
+        folds=2,
+        n_train=40,
+        n_jobs=1,
+        costs=FakeCosts(),
+        agents=agents,
+        classifiers=FAST,
+    )
+    assert got == [attrs.evolve(FAST, seed=fold_seed(0, k)) for k in range(2)]
+    assert "eta0=2.0" in r.settings.classifiers
+    assert r != study(conditions=[L], folds=2)  # the rate changes what is learned
+    assert StudyResult.from_json(json.loads(json.dumps(r.to_json()))).settings == r.settings
+
+
+def test_journal_does_not_resume_folds_of_other_classifier_settings(tmp_path: Path) -> None:
+    journal = tmp_path / "folds.jsonl"
+    study(folds=1, journal=journal)
+    calls: list[int] = []
+    fast = study(
+        folds=1, journal=journal, classifiers=FAST, progress=lambda f, d, t: calls.append(d)
+    )
+    assert calls == [1, 2] and fast == study(folds=1, classifiers=FAST)
+    again: list[int] = []
+    study(folds=1, journal=journal, classifiers=FAST, progress=lambda f, d, t: again.append(d))
+    study(folds=1, journal=journal, progress=lambda f, d, t: again.append(d))
+    assert again == []  # each setting resumes its own folds
+
+
+def test_default_classifiers_keep_the_journal_key_of_before() -> None:
+    # Journals written before the setting existed (all with the default) still resume.
+    s = StudySettings(100, 50, 10, 0, "x", "c")
+    assert s.key() == StudySettings(100, 50, 10, 0, "x", "c", s.classifiers).key()
+    assert s.key() == hashlib.sha1(repr((100, 50, 10, 0, "x", "c")).encode()).hexdigest()[:16]
+    assert StudySettings(100, 50, 10, 0, "x", "c", "eta0=2.0").key() != s.key()
+
+
+def test_classifier_settings_validates_eta0() -> None:
+    assert classifier_settings() == DEFAULT_SETTINGS
+    assert classifier_settings(1.4) == attrs.evolve(DEFAULT_SETTINGS, eta0=1.4)
+    for bad in (0.0, -1.0, float("nan"), float("inf")):
+        with pytest.raises(ExperimentError, match="eta0"):
+            classifier_settings(bad)
+    with pytest.raises(ExperimentError, match="eta0"):
+        study(folds=1, classifiers=ClassifierSettings(eta0=float("inf")))
+
+
+def test_train_adaptive_uses_and_records_the_classifier_settings(tmp_path: Path) -> None:
+    agents, got = recording_agents()
+    path = tmp_path / "policy.json"
+    trained = train_adaptive(
+        DATA,
+        episodes=2,
+        n_train=40,
+        costs=FakeCosts(),
+        agents=agents,
+        checkpoint=path,
+        checkpoint_every=1,
+        classifiers=FAST,
+    )
+    assert got == [attrs.evolve(FAST, seed=episode_seed(0, i)) for i in range(2)]
+    from tutoring.policy import AdaptiveThreshold
+
+    assert AdaptiveThreshold.load(path) == trained.policy  # still a policy file
+    assert policy_classifiers(path) == attrs.evolve(FAST, seed=0)
+    assert policy_mismatch(path, FAST) is None
+    warning = policy_mismatch(path, DEFAULT_SETTINGS)
+    assert warning is not None and "eta0 2.0 (here 0.5)" in warning
+
+
+def test_a_policy_file_without_a_record_was_trained_with_the_default(tmp_path: Path) -> None:
+    from tutoring.policy import AdaptiveThreshold, SarsaSettings
+
+    p = AdaptiveThreshold.from_array(np.zeros(SarsaSettings().shape))
+    p.save(tmp_path / "old.json")
+    assert policy_classifiers(tmp_path / "old.json") == DEFAULT_SETTINGS
+    assert policy_mismatch(tmp_path / "old.json", DEFAULT_SETTINGS) is None
+    save_policy(p, tmp_path / "new.json", classifier_settings(1.0))
+    assert AdaptiveThreshold.load(tmp_path / "new.json") == p
+    assert policy_classifiers(tmp_path / "new.json").eta0 == 1.0
 
 
 # ------------------------------------------------------------------------------ the real thing
