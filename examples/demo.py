@@ -5,6 +5,9 @@
    after each word.
 3. Grounding: render a small set of handmade-looking objects, extract the paper's features,
    train the colour and shape classifiers and judge held-out objects as TTR ptypes.
+4. The tutoring study: learner and simulated tutor talking through DS-TTR in the 2x2x2
+   conditions, then a small study (2 folds per condition) with its ANOVA and Fig. 6 in
+   ``demo-output/`` (the paper-size study is ``make study``).
 
 Run with ``--quick`` for a smaller grounding run.
 """
@@ -124,14 +127,47 @@ def grounding_tour(quick: bool) -> None:
               + ", ".join(f"{j.concept}({j.obj})" for j in taught.judgements))
 
 
+def study_tour(out: str) -> None:
+    banner("4. The tutoring study: dialogues through DS-TTR, costs, the 2x2x2 design")
+    import numpy as np
+
+    from tutoring.cli import main as dsttr
+    from tutoring.conditions import CONDITIONS
+    from tutoring.dialogue import tutoring_dialogue
+    from tutoring.experiment import load_study_data
+    from tutoring.learner import Learner
+    from tutoring.tutor import Tutor
+
+    data = load_study_data()
+    obj = 7
+    colour, shape = data.labels[obj]
+    truth = {"color": colour, "shape": shape}
+    print(f"one object ({colour} {shape}); a learner trained on 30 other images, each condition:")
+    for condition in CONDITIONS:
+        learner = Learner(condition)
+        for i in range(40, 70):
+            c, s = data.labels[i]
+            tutoring_dialogue(learner, Tutor(), data.X[i], {"color": c, "shape": s},
+                              rng=np.random.default_rng(i))
+        record = tutoring_dialogue(learner, Tutor(), data.X[obj], truth,
+                                   rng=np.random.default_rng(0))
+        print(f"\n  {condition.name}  (tutoring cost {record.cost:g})")
+        for turn in record.turns:
+            print(f"    {turn.speaker}: {turn.text:32} {', '.join(turn.acts):34} {turn.cost:g}")
+    print("\na small study, 2 folds x 50 dialogues per condition (`dsttr experiment --quick`):")
+    dsttr(["experiment", "--quick", "--out", out])
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="smaller grounding run")
+    ap.add_argument("--out", default="demo-output", help="where the small study writes")
     args = ap.parse_args(argv)
     ttr_tour()
     ds_tour()
     dialogue_tour()
     grounding_tour(args.quick)
+    study_tour(args.out)
     return 0
 
 

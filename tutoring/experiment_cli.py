@@ -115,15 +115,23 @@ def _errors() -> tuple[type[BaseException], ...]:
 
 
 def _progress(quiet: bool) -> Any:
+    """A progress bar over the folds on stderr (tqdm), showing the last fold's result."""
+    bar: list[Any] = []
+
     def report(fold: Any, done: int, total: int) -> None:
-        if not quiet:
-            c = fold.curve
-            print(
-                f"[{done}/{total}] {fold.arm} fold {fold.fold}: accuracy {c.final_accuracy:.3f}, "
-                f"cost {c.total_cost:.1f}",
-                file=sys.stderr,
-                flush=True,
-            )
+        if quiet:
+            return
+        if not bar:
+            from tqdm import tqdm
+
+            bar.append(tqdm(total=total, initial=done - 1, unit="fold", file=sys.stderr,
+                            dynamic_ncols=True))
+        c = fold.curve
+        bar[0].set_postfix_str(f"{fold.arm} fold {fold.fold}: accuracy {c.final_accuracy:.3f}, "
+                               f"cost {c.total_cost:.1f}", refresh=False)
+        bar[0].update(1)
+        if done >= total:
+            bar[0].close()
 
     return report
 

@@ -107,7 +107,7 @@ def test_quick_study_writes_results_anova_and_figures(
     assert code == 0, err
     assert "L+UC+CD" in text and "T-UC-CD" in text and "performance" in text
     assert "no factorial ANOVA" in text  # two conditions are not the 2x2x2 design
-    assert err.count("fold") == 4  # progress, one line per finished fold
+    assert "4/4" in err and "T-UC-CD fold 1: accuracy" in err  # the progress bar
     for name in ("results.json", "folds.jsonl", "anova.txt", "fig6.png", "fig6.pdf"):
         assert (out / name).is_file(), name
     r = StudyResult.load(out / "results.json")
