@@ -10,6 +10,12 @@ a greedy best-first search goes on with the rest (fewest goal shapes missing, th
 closest semantics, :func:`_distance`), which is not shortest-first. The search:
 
 - *cost so far*: the words said; *estimate*: a lower bound on the words still needed.
+  A solution costs its words plus its *dispreference* (:meth:`Generator.dispreference`,
+  :data:`PREFERENCES`: a question not ending in "?", a wh-word not first, an uninverted
+  question, a noun without its determiner, "correct" for "yes"): after the first
+  solution the A* goes on for at most :data:`TIE_STEPS` parser steps while the queue may
+  hold a cheaper one, so "what is it ?" beats "this is ?" and "a red square" "red
+  square"; of two word sequences reaching one parse the cheaper is kept.
   Every word's lexical actions are read once for the field shapes their formulas can put
   on a tree (a field's type with its labels forgotten: ``x==red : e`` is ``(m, e, red)``,
   ``pred==circle(x) : cn`` is ``(a, cn, circle, 1)``, ``+Q`` is ``question``; a
@@ -56,8 +62,9 @@ closest semantics, :func:`_distance`), which is not shortest-first. The search:
   the first ("the shape shape is square square" means "the shape is square"), and the
   semantics judged is that of the last clause, so "square of square is shape . the shape
   of this is square" parses to the goal too; a speaker who means the goal says neither;
-- *stalls*: a path on which ``MAX_STALL`` + 1 words in a row bring no goal content
-  closer is given up ("is colour this square square ...");
+- *stalls*: a path on which ``MAX_STALL`` + 1 words in a row (in a context, one more:
+  "it is a" before "circle" after "i don't know") bring no goal content closer is given
+  up ("is colour this square square ...");
 - *bounds*: at most ``max_words`` words and ``max_states`` parser steps (a step already
   parsed in this call is looked up, not counted again; by default :data:`MAX_STATES`,
   more for long goals: :meth:`_Search.run`); when they run out, or the queue
@@ -121,7 +128,8 @@ from ttr.types import (
     Type,
 )
 
-__all__ = ["CACHE_SIZE", "Generation", "Generator", "NoSentence", "equivalent", "generate"]
+__all__ = ["CACHE_SIZE", "Generation", "Generator", "NoSentence", "context_judge", "equivalent",
+           "generate"]
 
 
 class NoSentence(GrammarError):
@@ -287,6 +295,46 @@ class Generator:
             return True
         key = self._content.get(w)
         return bool(key) and any(self._content.get(x) == key for x in said)
+
+    def dispreference(self, words: Sequence[str], question: bool) -> float:
+        """How far ``words`` are from the conventional wording, by :data:`PREFERENCES`:
+        the tie-break among realisations of one goal with as few words (0: nothing
+        dispreferred). Read off the words' lexical entries (their templates and whether
+        they mark a question), never their spelling, except the per-word costs.
+
+        >>> g = generator_for(Parser(DEFAULT_GRAMMAR))
+        >>> g.dispreference("what color is this ?".split(), True)
+        0.0
+        >>> g.dispreference("this is what color ?".split(), True), g.dispreference(["correct"], False)
+        (4.0, 1.0)
+        """
+        lex = self.parser.grammar.lexicon
+        cost = sum(_word_cost(w, lex) for w in words)
+        if question and words:
+            marks = [any(e.question for e in self._vocab.get(w, ())) for w in words]
+            if not marks[-1]:
+                cost += PREFERENCES["question_end"]  # "is it blue ." for "is it blue ?"
+            wh = [i for i, m in enumerate(marks[:-1]) if m]
+            if wh and wh[0] != 0:
+                cost += PREFERENCES["wh_in_situ"]  # "this is what color ?"
+            verb = _first(words, lex, {"copula", "aux"})
+            subject = _first(words, lex, {"pronoun", "det_deictic", "speaker_pronoun",
+                                          "addressee_pronoun"})
+            if verb is not None and subject is not None and subject < verb:
+                cost += PREFERENCES["uninverted"]  # "what color this is ?"
+        det = False
+        for w in words:
+            names = {la.name for la in lex.get(w, ())}
+            if names & _BREAKS:
+                det = False
+            if any(n.startswith("det") or n == "wh_det" for n in names):
+                det = True
+            elif "noun" in names and "noun_bare" not in names and not det:
+                # "red square" for "a red square" (the grammar's bare nouns, "shape", not)
+                cost += PREFERENCES["bare_noun"]
+            elif "noun" in names:
+                det = False
+        return cost
 
     def candidates(self, goal: Type, particles: bool = False,
                    allowed: frozenset[Shape] | None = None) -> list[str]:
@@ -495,6 +543,10 @@ class _Search:
         agreed0 = judge(state0) if clauses else None
         self.agreed0 = frozenset(fingerprint(agreed0)) if agreed0 is not None else frozenset()
         self._lb: dict[frozenset[Shape], int | None] = {}
+        self.question = "question" in content_names(goal)
+        # in a context the subject and copula of a new clause ("it is a circle") are
+        # already on the context's trees: one more word may bring nothing new
+        self.stall = MAX_STALL + 1 if clauses else MAX_STALL
 
     def lb(self, missing: frozenset[Shape]) -> int | None:
         r = self._lb.get(missing, -1)
@@ -576,6 +628,23 @@ class _Search:
                              f"{g} ({self.steps} parser steps)")
         return found
 
+    def _prefer(self, key: Any, said: tuple[str, ...], state: ParseState, nodes: list[_Node],
+                node_at: dict[Any, int], found: list[tuple[float, int, Generation]],
+                sol_at: dict[Any, int]) -> None:
+        """``said`` reaches the parse ``key`` again: a solution keeps the cheaper words
+        (words plus dispreference: "a red square" for "red square"), another node the
+        less dispreferred of as many words (its descendants then say them too)."""
+        d = self.gen.dispreference
+        if key in sol_at:
+            cost, order, r = found[sol_at[key]]
+            c = d(said, self.question)
+            if (len(said) + c, c) < (len(r.words) + cost, cost):
+                found[sol_at[key]] = (c, order, attrs.evolve(r, words=said, state=state))
+        elif key in node_at:
+            n = nodes[node_at[key]]
+            if d(said, self.question) < d(n.said, self.question):
+                n.said = said
+
     def _phase(self, greedy: bool, budget: int) -> Generation | None:
         """One search until a solution (returned), an empty queue or ``budget`` parser
         steps (None)."""
@@ -589,7 +658,7 @@ class _Search:
             nonlocal seq
             node = nodes[ni]
             depth = len(node.said)
-            if depth >= self.limit or node.lag > MAX_STALL:
+            if depth >= self.limit or node.lag > self.stall:
                 return
             for wi, w in enumerate(words):
                 if self.gen._repeats(node.said, w):
@@ -605,15 +674,33 @@ class _Search:
                 else:  # A*: words said + words still needed, then the closer
                     heapq.heappush(heap, (depth + 1 + h, h, node.distance, seq, ni, wi))
 
+        # A*: the first solution is a shortest one; a solution costs its words plus its
+        # dispreference (:meth:`Generator.dispreference`), so the search goes on (within
+        # TIE_STEPS more parser steps) while the queue may still hold a cheaper one
+        # ("what is this ?" for "this is ?"), and the cheapest found is returned
+        found: list[tuple[float, int, Generation]] = []
+        node_at: dict[Any, int] = {}  # parse -> the node that reached it
+        sol_at: dict[Any, int] = {}  # parse -> its solution in ``found``
+        tie_budget = budget
+
+        def total(f: tuple[float, int, Generation]) -> tuple[float, float, int]:
+            return (len(f[2].words) + f[0], f[0], f[1])
+
+        def best() -> Generation | None:
+            return min(found, key=total)[2] if found else None
+
         push(0)
         while heap:
+            if found and (heap[0][0] > min(total(f) for f in found)[0]
+                          or self.steps >= tie_budget):
+                return best()
             *_, ni, wi = heapq.heappop(heap)
             parent, w = nodes[ni], words[wi]
             mk = (parent.state.level, w)
             nxt = self.memo.get(mk)
             if nxt is None:
-                if self.steps >= budget:
-                    return None
+                if self.steps >= (tie_budget if found else budget):
+                    return best()
                 self.steps += 1
                 nxt = self.memo[mk] = parent.state.advance(w, self.speaker, unknown="fail")
             if not nxt.last_ok:
@@ -621,7 +708,11 @@ class _Search:
             depth = len(parent.said) + 1
             key = nxt.first
             if best_depth.get(key, depth + 1) <= depth:
-                continue  # this parse was reached already with as few words
+                # this parse was reached already with as few words: by the words the
+                # preference table ranks first ("what color is this" for "what color this is")
+                if not greedy and (best_depth[key] == depth or key in sol_at):
+                    self._prefer(key, parent.said + (w,), nxt, nodes, node_at, found, sol_at)
+                continue
             best_depth[key] = depth
             first, h, missing, news = self.score(nxt)
             said = parent.said + (w,)
@@ -632,7 +723,21 @@ class _Search:
                 if distance < 0:
                     sem = self.judge(nxt)
                     if sem is not None and _same_content(sem, self.gshapes) and equivalent(sem, g):
-                        return Generation(g, said, sem, nxt, self.steps)
+                        result = Generation(g, said, sem, nxt, self.steps)
+                        if greedy:
+                            return result
+                        cost = self.gen.dispreference(said, self.question)
+                        if cost == 0 and not found:
+                            return result
+                        if not found:
+                            tie_budget = self.steps + TIE_STEPS
+                        sol_at[key] = len(found)
+                        found.append((cost, len(found), result))
+                        distance = self.judged[key] = 0
+                        if cost == 0:
+                            continue
+                        # dispreferred: a word more may mend it ("?" after "what about
+                        # shape"), so it is searched on
                     distance = self.judged[key] = _FAR if sem is None else _distance(sem, g)
             if h is None:
                 continue
@@ -641,8 +746,17 @@ class _Search:
             closer = h < parent.h or self._lb_news(news) < self._lb_news(parent.news)
             lag = 0 if closer else parent.lag + 1
             nodes.append(_Node(nxt, said, h, missing, lag, distance, news))
+            node_at[key] = len(nodes) - 1
             push(len(nodes) - 1)
-        return None
+        return best()
+
+
+def _first(words: Sequence[str], lex: Any, templates: set[str]) -> int | None:
+    """The position of the first word with an entry of one of ``templates``."""
+    for i, w in enumerate(words):
+        if any(la.name in templates for la in lex.get(w, ())):
+            return i
+    return None
 
 
 def _distance(sem: Type, goal: Type) -> int:
@@ -653,6 +767,17 @@ def _distance(sem: Type, goal: Type) -> int:
 
 
 _FAR = 1000
+#: what a realisation costs beyond its words (A* ranks solutions by words plus these), by
+#: construction (and per word, ``word:W``): a question that does not end with a word marking it, a wh-word that is
+#: not first, a noun with no determiner before it, "correct" as a bare "yes"
+PREFERENCES: dict[str, float] = {"question_end": 2.0, "wh_in_situ": 2.0, "uninverted": 2.0,
+                                 "bare_noun": 1.5, "adjectival_particle": 1.0}
+#: templates after which a new phrase starts (a determiner seen before them does not count)
+_BREAKS = frozenset({"comma", "stop", "question", "release_turn", "particle_no",
+                     "particle_yes"})
+#: parser steps the A* may spend after its first solution looking for an equally short one
+#: that is less dispreferred
+TIE_STEPS = 600
 #: parser steps of the A* phase in a context: a quarter of the budget, at least this
 EXACT_MIN = 2000
 #: the default budget of parser steps
@@ -862,7 +987,7 @@ def _word_vocabulary(parser: Parser) -> tuple[dict[str, tuple[_Entry, ...]], lis
     order: list[str] = []
     particle_order: list[str] = []
     seen_actions: set[tuple[str, ...]] = set()
-    seen_particles: set[tuple[str, ...]] = set()
+    seen_particles: dict[tuple[str, ...], int] = {}
     for w, las in g.lexicon.items():
         entries: list[_Entry] = []
         for i, la in enumerate(las):
@@ -897,9 +1022,25 @@ def _word_vocabulary(parser: Parser) -> tuple[dict[str, tuple[_Entry, ...]], lis
         own = frozenset().union(*(e.particle for e in entries))
         psig = tuple(_mask(s, own) for s in sig) if own else sig
         if psig not in seen_particles:
-            seen_particles.add(psig)
+            seen_particles[psig] = len(particle_order)
             particle_order.append(w)
+        else:  # the preferred one stands for its group: cheapest, then unambiguous
+            i = seen_particles[psig]
+            rep = particle_order[i]
+            if (_word_cost(w, g.lexicon), len(las)) < (_word_cost(rep, g.lexicon),
+                                                       len(g.lexicon[rep])):
+                particle_order[i] = w
     return vocab, order, particle_order
+
+
+def _word_cost(w: str, lex: Any) -> float:
+    """The word's own dispreference: ``word:W`` in :data:`PREFERENCES`, and
+    ``adjectival_particle`` for a particle with an adjective's entry too."""
+    names = {la.name for la in lex.get(w, ())}
+    own = PREFERENCES.get(f"word:{w}", 0.0)
+    if "adj" in names and any(n.startswith("particle") for n in names):
+        own += PREFERENCES["adjectival_particle"]
+    return own
 
 
 def _mask(text: str, names: frozenset[str]) -> str:
@@ -970,7 +1111,7 @@ CACHE_SIZE = 4096
 _RESULTS: OrderedDict[Any, Generation | str] = OrderedDict()
 
 
-def _context_judge(context: Any, speaker: str) -> Judge:
+def context_judge(context: Any, speaker: str) -> Judge:
     """What ``context.turn(speaker, words)`` would have agreed after the words of a state
     (None when the turn would not be accepted: -CD and not full sentences)."""
     from ds_grammar.context import RELEASE
@@ -1040,7 +1181,7 @@ def generate(goal: Type | str, context: Any = None, grammar: str | os.PathLike[s
         gen = generator_for(context.parser)
         who = speaker or context.participants[-1]
         start = context.state if context.cd else context.parser.start()
-        options.setdefault("judge", _context_judge(context, who))
+        options.setdefault("judge", context_judge(context, who))
         options.setdefault("particles", True)
 
         def make() -> Generation:

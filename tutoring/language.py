@@ -54,7 +54,7 @@ import attrs
 
 from ds_grammar.context import DialogueContext, _complete, combine
 from ds_grammar.errors import GrammarError
-from ds_grammar.generator import equivalent, generate
+from ds_grammar.generator import context_judge, equivalent, generate
 from ds_grammar.speech_acts import DEFAULT_GRAMMAR
 from grounding.learning import atomic_judgements, categories
 from grounding.scene import predicative
@@ -96,6 +96,7 @@ __all__ = [
     "established",
     "exchange",
     "goal_parts",
+    "key_sources",
     "lesson",
     "negated",
     "not_knowing",
@@ -119,12 +120,13 @@ PUNCTUATION = frozenset({".", "?", ",", "!"})
 IN_CONTEXT_STATES = 3000
 """Parser steps the generator may spend on a goal in context (the realisations it finds
 take at most ~2,500; a failing search is what costs)."""
-FALLBACK_STATES = 1200
-"""... when the goal has a next-best realisation to fall back on."""
+FALLBACK_STATES = 2000
+"""... when the goal has a next-best realisation to fall back on ("this is a circle" after
+"i don't know" takes ~1,700)."""
 SAVE_EVERY = 100
 """New realisations after which the disk cache is written (also at exit): worker
 processes of a parallel study may never run their exit handlers."""
-VERSION = 3
+VERSION = 4
 """Bump when what a move means (its goals) changes: part of the disk cache's key."""
 
 Values = tuple[tuple[str, str], ...]
@@ -424,7 +426,10 @@ def _last_question(ctx: DialogueContext) -> RecordType | None:
 
 def _open_wh(ctx: DialogueContext) -> RecordType | None:
     """The last question clause of the context, if a wh-question not answered since (only
-    clauses with no content, "i don't know" or particles, after it)."""
+    particles after it). An "i don't know" after it takes the question as its object
+    (:func:`not_knowing`): the grammar then reads a fragment ("red") as a clause of its
+    own, not as the question's answer, so the question is no longer open to a short
+    answer (the value is stated: "this is red")."""
     for c in reversed(ctx.clauses()):
         if c.question:
             if isinstance(c.semantics, RecordType):
@@ -433,14 +438,9 @@ def _open_wh(ctx: DialogueContext) -> RecordType | None:
                         q.type.args[0] != Path.of(_event(c.semantics)):
                     return c.semantics
             return None
-        if not c.particle_only and not _is_dont_know(c.semantics):
+        if not c.particle_only:
             return None
     return None
-
-
-def _is_dont_know(rt: Any) -> bool:
-    return isinstance(rt, RecordType) and any(
-        isinstance(f.type, Singleton) and f.type.value == Const("know") for f in rt.fields)
 
 
 @attrs.frozen
@@ -661,6 +661,29 @@ class Node:
         return got
 
 
+def key_sources() -> tuple[FsPath, ...]:
+    """The source files whose code decides a realisation, part of the disk cache's key:
+    ``ds_grammar/*.py``, ``ttr/*.py`` and this module."""
+    import ds_grammar
+    import ttr
+
+    out: list[FsPath] = []
+    for pkg in (ds_grammar, ttr):
+        assert pkg.__file__ is not None
+        out += sorted(FsPath(pkg.__file__).parent.glob("*.py"))
+    out.append(FsPath(__file__))
+    return tuple(out)
+
+
+@functools.lru_cache(maxsize=8)
+def _sources_digest(paths: tuple[FsPath, ...]) -> str:
+    h = hashlib.sha256()
+    for p in paths:
+        h.update(p.name.encode())
+        h.update(p.read_bytes())
+    return h.hexdigest()
+
+
 class Language:
     """Realises moves in context for both conditions of context-dependency, memoised by
     dialogue history (``(cd, ((speaker, move), ...))``)."""
@@ -689,14 +712,17 @@ class Language:
 
     # ------------------------------------------------------------ cache keys
     def fingerprint(self) -> str:
-        """A hash of the grammar folder's files and of :data:`VERSION` (a stored
-        realisation is parsed again when loaded, and dropped if its acts differ)."""
+        """A hash of the grammar folder's files, of the source files that decide a
+        realisation (:func:`key_sources`: the generator, parser and context, TTR, this
+        module) and of :data:`VERSION` (a stored realisation is also parsed again when
+        loaded, and dropped if its acts differ)."""
         h = hashlib.sha256(f"tutoring.language {VERSION}".encode())
         folder = FsPath(self.grammar)
         for p in sorted(folder.rglob("*")):
             if p.is_file():
                 h.update(p.relative_to(folder).as_posix().encode())
                 h.update(p.read_bytes())
+        h.update(_sources_digest(key_sources()).encode())
         return h.hexdigest()[:16]
 
     def _load(self) -> dict[tuple[bool, History], tuple[Any, ...]]:
@@ -901,7 +927,7 @@ class Language:
             budget = FALLBACK_STATES if goal.fresh is not None or not last else IN_CONTEXT_STATES
             if not skip:
                 attempts.append(("in context", functools.partial(
-                    generate, goal.type, ctx, speaker=speaker, judge=_judge(ctx, goal),
+                    generate, goal.type, ctx, speaker=speaker, judge=_judge(ctx, goal, speaker),
                     max_states=budget)))
             if goal.fresh is not None:
                 attempts.append(("out of context", functools.partial(
@@ -994,13 +1020,15 @@ def _agreed(ctx: DialogueContext) -> RecordType:
 _NEVER = RecordType((Field("never", Singleton(E, Const("never"))),))
 
 
-def _judge(ctx: DialogueContext, goal: Goal) -> Callable[[Any], Type]:
+def _judge(ctx: DialogueContext, goal: Goal, speaker: str) -> Callable[[Any], Type | None]:
     """What the generator compares with the goal after some words from ``ctx``: what the
     context then agrees, or the content of the clauses the words add (a question's must
     be a closed question)."""
     base = ctx if ctx.cd else attrs.evolve(ctx, state=ctx.parser.start())
     if goal.mode == "agreed":
-        return lambda st: attrs.evolve(base, state=st).agreed()
+        # as ``ctx.turn(speaker, words)`` takes the words: the turn released, -CD full
+        # sentences only (a clause left unreleased is not yet agreed)
+        return context_judge(ctx, speaker)
     before = set(base._trees(base.state))
 
     def turn(st: Any) -> Type:

@@ -210,3 +210,35 @@ def test_no_sentence_when_no_word_can_put_a_shape(gen: Generator) -> None:
         gen.generate(rt("[x1==blorp : e|head==x1 : e]"), max_states=10**6)
     assert "no word" in str(e.value)
     assert gen.estimate(rt("[x1==blorp : e|head==x1 : e]")) is None
+
+
+# ------------------------------------------------------------------ preferences
+
+
+@pytest.mark.parametrize("text, first", [
+    ("what colour is this ?", "what"),  # the wh-word first, then the copula
+    ("this is what colour ?", "what"),
+    ("is this blue ?", "is"),
+    ("this is ?", "what"),  # "what is it ?": longer, but no question without its wh-word
+])
+def test_the_conventional_question_is_preferred(gen: Generator, text: str, first: str) -> None:
+    words = _round_trip(gen, text)
+    assert words[0] == first and words[-1] == "?", words
+    assert gen.dispreference(words, True) == 0
+
+
+def test_dispreferences_are_read_off_the_lexical_entries(gen: Generator) -> None:
+    d = gen.dispreference
+    assert d(["this", "is", "what", "color", "?"], True) > 0  # wh in situ, uninverted
+    assert d(["what", "color", "this", "is", "?"], True) > 0  # uninverted
+    assert d(["is", "it", "blue", "."], True) > 0  # a question ending in "."
+    assert d(["red", "square"], False) > d(["a", "red", "square"], False) == 0
+    assert d(["correct"], False) > d(["yes"], False) == 0
+
+
+def test_in_context_the_preferred_words_among_the_cheapest() -> None:
+    ctx = DialogueContext.new(participants=("T", "L")).turn("L", "is this red ?")
+    assert generate(ctx.turn("T", "yes").agreed(), ctx, speaker="T").words == ("yes",)
+    ctx = DialogueContext.new(participants=("T", "L")).turn("L", "what is this ?")
+    r = generate(ctx.turn("T", "a red square").agreed(), ctx, speaker="T")
+    assert r.words == ("a", "red", "square")  # not "red square": the article is kept

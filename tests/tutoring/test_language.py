@@ -159,8 +159,6 @@ def test_next(lang) -> None:
     assert n.acts == ("next",) and n.lessons == ()
 
 
-@pytest.mark.xfail(reason="generator: 'yes' after 'is this red ?' not found for the agreed "
-                          "goal (the dialogue says 'this is red' instead)", strict=False)
 def test_yes_after_a_polar_question_is_generated_in_context(fresh) -> None:
     h = fresh.say((), "L", Check(R), cd=True).history
     n = fresh.say(h, "T", Accept(), cd=True)
@@ -174,13 +172,45 @@ def test_a_correction_is_generated_in_one_go(fresh) -> None:
     assert n.fallback == "", n.fallback
 
 
-@pytest.mark.xfail(reason="generator: 'red' answering the question after 'i don't know' is "
-                          "not found (the dialogue says 'this is red')", strict=False)
-def test_an_answer_after_dont_know_is_short(fresh) -> None:
-    h = fresh.say((), "T", Ask(("color",)), cd=True).history
-    h = fresh.say(h, "L", DontKnow(("color",)), cd=True).history
-    n = fresh.say(h, "T", Tell(R), cd=True)
+@pytest.mark.parametrize(("attribute", "value", "words"), [
+    ("color", "red", 3), ("shape", "square", 4)])
+def test_an_answer_after_dont_know_is_generated_in_context(fresh, attribute, value,
+                                                           words) -> None:
+    """"i don't know" takes the question as its object: the grammar reads a fragment after
+    it as a clause of its own, so the value is stated, found in context (no fallback)."""
+    h = fresh.say((), "T", Ask((attribute,)), cd=True).history
+    h = fresh.say(h, "L", DontKnow((attribute,)), cd=True).history
+    n = fresh.say(h, "T", Tell(((attribute, value),)), cd=True)
     assert n.fallback == "", n.fallback
+    assert [parse_act(a) for a in n.acts] == [("info", {attribute: value})]
+    assert len(n.words) <= words
+    assert n.lessons[-1] == Lesson((value,), (), ((value, attribute),))
+
+
+def test_questions_are_worded_conventionally(fresh) -> None:
+    assert fresh.say((), "L", Ask(("color", "shape")), cd=True).words[0] == "what"
+    assert fresh.say((), "L", Check(R), cd=True).words[-1] == "?"
+
+
+def test_the_disk_cache_is_keyed_by_the_code(tmp_path, monkeypatch) -> None:
+    import tutoring.language as L
+
+    before = Language().fingerprint()
+    fake = tmp_path / "generator.py"
+    fake.write_text("# one version\n")
+    sources = (*L.key_sources(), fake)
+    monkeypatch.setattr(L, "key_sources", lambda: sources)
+    L._sources_digest.cache_clear()
+    a = Language(disk=True, cache_dir=tmp_path)
+    assert a.fingerprint() != before
+    q = a.say((), "L", Ask(("color",)), cd=False)
+    a.save()
+    assert Language(disk=True, cache_dir=tmp_path)._stored  # same code: reused
+    fake.write_text("# a third version\n")
+    L._sources_digest.cache_clear()
+    b = Language(disk=True, cache_dir=tmp_path)
+    assert not b._stored and b.say((), "L", Ask(("color",)), cd=False).words == q.words
+    assert b.misses == 1
 
 
 # ------------------------------------------------------------------ memo
