@@ -21,6 +21,8 @@ from typing import Literal, Protocol
 
 import attrs
 
+from tutoring.errors import TutoringError
+
 __all__ = [
     "CONDITIONS",
     "Condition",
@@ -33,7 +35,7 @@ __all__ = [
 Initiative = Literal["learner", "tutor"]
 
 
-class ConditionError(ValueError):
+class ConditionError(TutoringError, ValueError):
     """A condition name that is not one of the eight (``L+UC+CD`` ...)."""
 
 

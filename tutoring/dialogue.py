@@ -93,7 +93,7 @@ def _truth(truth: Mapping[str, str]) -> dict[str, str]:
     out = {_ALIASES.get(k, k): v for k, v in truth.items()}
     missing = [a for a in ATTRIBUTES if a not in out]
     if missing:
-        raise KeyError(f"the truth lacks {missing}: {dict(truth)}")
+        raise LanguageError(f"the truth lacks {missing}: {dict(truth)}")
     return out
 
 

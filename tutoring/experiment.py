@@ -54,6 +54,7 @@ from tutoring.conditions import (
     ThresholdPolicy,
     Thresholds,
 )
+from tutoring.errors import TutoringError
 
 __all__ = [
     "GROUPS",
@@ -87,7 +88,7 @@ GROUPS = ("color", "shape")
 _GROUP_OF_COLUMN = {"colour": "color", "color": "color", "shape": "shape"}
 
 
-class ExperimentError(ValueError):
+class ExperimentError(TutoringError, ValueError):
     """The study cannot run as asked: bad settings, a missing or foreign result file."""
 
 

@@ -74,6 +74,7 @@ from ttr.types import (
     Singleton,
     Type,
 )
+from tutoring.errors import TutoringError
 
 __all__ = [
     "ATTRIBUTES",
@@ -132,7 +133,7 @@ VERSION = 4
 Values = tuple[tuple[str, str], ...]
 
 
-class LanguageError(GrammarError):
+class LanguageError(TutoringError, GrammarError):
     """A move the grammar could not realise in its context (with the goals tried)."""
 
 

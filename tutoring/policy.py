@@ -133,6 +133,7 @@ import attrs
 import numpy as np
 
 from tutoring.conditions import StepObservation, ThresholdPolicy
+from tutoring.errors import TutoringError
 
 __all__ = [
     "AdaptiveThreshold",
@@ -153,7 +154,7 @@ _VERSION = 1
 _EPS = 1e-6
 
 
-class PolicyError(ValueError):
+class PolicyError(TutoringError, ValueError):
     """Bad settings, an observation the policy cannot use, or a bad saved policy file."""
 
 

@@ -33,6 +33,8 @@ from collections.abc import Mapping, Sequence
 import attrs
 import numpy as np
 
+from tutoring.errors import TutoringError
+
 __all__ = [
     "ADAPTIVE_ARM",
     "FACTORS",
@@ -50,7 +52,7 @@ __all__ = [
 FACTORS = ("Initiative", "Uncertainty", "Context-Dependency")
 
 
-class StatsError(ValueError):
+class StatsError(TutoringError, ValueError):
     """The data do not make the design asked for (unbalanced, a missing cell, no error df)."""
 
 
