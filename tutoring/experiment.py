@@ -429,6 +429,7 @@ def save_policy(policy: Any, path: Path | str, classifiers: ClassifierSettings) 
     d = json.loads(policy.to_json())
     d[_POLICY_KEY] = _classifier_fields(classifiers)
     path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(d, allow_nan=False) + "\n", encoding="utf-8")
     return path
 
