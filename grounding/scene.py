@@ -523,16 +523,8 @@ def _drop_aliases(rt: RecordType) -> RecordType:
             seen.add(alias[k])
             alias[k] = alias[alias[k]]
 
-    def fix(ty: Type) -> Type:
-        match ty:
-            case Singleton(base, value):
-                return Singleton(base, _rename_term(value, alias))
-            case PType(pred, args):
-                return PType(pred, tuple(_rename_term(a, alias) for a in args))
-            case _:
-                return ty
-
-    return RecordType(tuple(Field(f.label, fix(f.type)) for f in rt.fields if f.label not in alias))
+    return RecordType(tuple(Field(f.label, _fix_paths(f.type, alias))
+                            for f in rt.fields if f.label not in alias))
 
 
 def _scene_value(scene: RecordType, label: str) -> str | None:
