@@ -3,7 +3,7 @@
 Reads ``../shared/corpora/burchak/dialogues.txt`` (or ``--corpus DIR``), collects the
 distinct utterance templates with their dialogue-act labels, fills the ``%colorvalue`` /
 ``%shapevalue`` slots with the values of ``slot-values.txt``, tokenises each filled
-utterance as the golden README says (``ds_grammar.tokenize``), parses it with our grammar
+utterance as the golden README says (``ds_grammar.engine.tokenize``), parses it with our grammar
 and prints:
 
 - the share of templates parsed (every filling parsed, every word ok; target >= 90%), and
@@ -237,8 +237,8 @@ def acts_match(ours: Iterable[Act], label: Iterable[Act]) -> bool:
 
 
 def _engine() -> tuple[Any, Any]:
-    from ds_grammar.parser import Parser
-    from ds_grammar.tokenize import tokenize
+    from ds_grammar import Parser
+    from ds_grammar.engine.tokenize import tokenize
 
     return Parser, tokenize
 

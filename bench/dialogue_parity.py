@@ -1,5 +1,5 @@
 """Dialogue parity with Java DyLan: the ``dlg-*`` records of golden_2017.jsonl, parsed turn
-by turn with their speakers in one :class:`ds_grammar.context.DialogueContext`.
+by turn with their speakers in one :class:`ds_grammar.dialogue.context.DialogueContext`.
 
 For each turn: does our turn succeed exactly when DyLan's does (every token parsed), and
 is the maximal semantics after the turn the same up to relabelling and field order? The
@@ -8,7 +8,7 @@ ms per word, with the peer figure: DyLan's own recorded ms for the same words) a
 first disagreements. The context runs as DyLan does: no release-turn word after a turn
 (``release_turns=False``), speakers as recorded, DyLan's search order (``"dylan"``);
 the semantics compared is ``Turn.semantics`` (DyLan's report, a disjunction when an unfixed
-node may or may not be merged: :func:`ds_grammar.context.reported_semantics`).
+node may or may not be merged: :func:`ds_grammar.engine.semantics.reported_semantics`).
 
 Run: ``.venv/bin/python bench/dialogue_parity.py [--grammar DIR] [--limit N] [-v]``.
 """
@@ -24,16 +24,16 @@ import time
 from pathlib import Path
 from typing import Any, Final
 
-from ds_grammar.context import DialogueContext
+from ds_grammar.dialogue.context import DialogueContext
 from ttr.errors import TTRError
 from ttr.parse import parse as parse_formula
-from ttr.relabel import alpha_equivalent
+from ttr.alpha import alpha_equivalent
 from ttr.types import JoinType
 
 SHARED = Path(os.environ.get("DSTTR_SHARED", Path(__file__).resolve().parents[1].parent / "shared"))
 GOLDEN = SHARED / "golden" / "golden_2017.jsonl"
 GRAMMAR = SHARED / "dylan-grammars" / "2017-english-ttr"
-ORDER: Final = "dylan"  # DyLan's search order (ds_grammar.parser.Parser)
+ORDER: Final = "dylan"  # DyLan's search order (ds_grammar.engine.parser.Parser)
 
 
 def same(ours: Any, theirs: str | None) -> bool:
@@ -132,7 +132,7 @@ def study_dialogues(n: int, seed: int = 0) -> list[list[tuple[str, str]]]:
 def study_cost(n: int) -> None:
     """ms per turn of our grammar in DialogueContext on study-shaped dialogues, first pass
     (cold memo) and a second pass over the same dialogues (the memo the study would reuse)."""
-    from ds_grammar.speech_acts import DEFAULT_GRAMMAR
+    from ds_grammar.dialogue.speech_acts import DEFAULT_GRAMMAR
 
     dls = study_dialogues(n)
     DialogueContext.new(DEFAULT_GRAMMAR)

@@ -1,4 +1,4 @@
-"""Generation benchmark: round trip and speed of ``ds_grammar.generator`` on our grammar.
+"""Generation benchmark: round trip and speed of ``ds_grammar.generation.generator`` on our grammar.
 
 Utterances: every utterance our grammar (lexicon/english/) parses among the tutoring
 tests (the sentences, fragments and speech-act examples of
@@ -14,7 +14,7 @@ how many parses one generation costs). Times are CPU time (``time.process_time``
 machine is shared); the wall-clock median is printed beside it.
 
 ``--context`` also times generating study moves in a dialogue context (+CD and -CD), cold
-and from the cache (``ds_grammar.generator.generate`` keys its results by the context's
+and from the cache (``ds_grammar.generation.generator.generate`` keys its results by the context's
 turns, so a new dialogue reaching the same point pays nothing).
 
 Run: ``.venv/bin/python bench/ds_generate.py [--limit N] [--failures N] [--corpus DIR]
@@ -31,10 +31,10 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ds_grammar.context import parser_for
-from ds_grammar.generator import NoSentence, equivalent, generator_for
-from ds_grammar.speech_acts import DEFAULT_GRAMMAR
-from ds_grammar.tokenize import tokenize
+from ds_grammar.dialogue.context import parser_for
+from ds_grammar.generation.generator import NoSentence, equivalent, generator_for
+from ds_grammar.dialogue.speech_acts import DEFAULT_GRAMMAR
+from ds_grammar.engine.tokenize import tokenize
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -72,8 +72,8 @@ def _context_moves() -> None:
     """Study-shaped moves in +CD and -CD (an answer to a colour / shape question, a
     correction, "yes"): CPU ms per move cold, then again in fresh contexts built from the
     same turns (the cache the study hits), against parsing the move as the peer."""
-    from ds_grammar.context import DialogueContext
-    from ds_grammar.generator import generate
+    from ds_grammar.dialogue.context import DialogueContext
+    from ds_grammar.generation.generator import generate
 
     moves = []
     for cd in (True, False):

@@ -50,7 +50,7 @@ Key = tuple[int, int]  # (input, word)
 
 def clear_memos() -> None:
     """Forget what the engine's module-level memos learnt (formulas, semantics)."""
-    from ds_grammar import formulas, semantics
+    from ds_grammar.engine import formulas, semantics
 
     clear = getattr(formulas, "_clear_memos", None)
     if clear is not None:
@@ -63,7 +63,7 @@ def clear_memos() -> None:
 
 def ours(folder: str, sents: list[list[str]]) -> tuple[dict[Key, float], dict[Key, float]]:
     """Wall and CPU ms per word of the timed pass."""
-    from ds_grammar.parser import Parser
+    from ds_grammar import Parser
 
     wall: dict[Key, float] = {}
     cpu: dict[Key, float] = {}
@@ -129,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--n", type=int, default=60, help="inputs for our parser")
     ap.add_argument("--peer-n", type=int, default=20, help="inputs for the peer (slow)")
     ap.add_argument("--budget", type=float, default=15.0, help="peer seconds per input")
-    ap.add_argument("--order", choices=["dylan", "newest-first", "oldest-first"], default="oldest-first")
+    ap.add_argument("--order", choices=["dylan", "oldest-first"], default="oldest-first")
     args = ap.parse_args(argv)
     global ORDER
     ORDER = args.order

@@ -30,25 +30,25 @@ from pathlib import Path
 
 import numpy as np
 
-from grounding.classifiers import DEFAULT_SETTINGS, ClassifierSet, ClassifierSettings
+from grounding.classifiers import PRESETS, ClassifierSet, ClassifierSettings
 from grounding.dataset import builtin_dataset, split
 from grounding.evaluate import group_accuracy, learning_curve, supervised_accuracy, train_supervised
 from grounding.features import FeatureExtractor, normalise
 
 ALTERNATIVES = {
-    "chosen (constant eta0=0.5, alpha 1e-4, class-weighted)": DEFAULT_SETTINGS,
-    "constant eta0=1, class-weighted": ClassifierSettings(eta0=1.0),
-    "optimal schedule, alpha 1e-4": ClassifierSettings(
+    **{f"preset {name!r}": settings for name, settings in PRESETS.items()},
+    "scikit-learn's defaults ('optimal' schedule, alpha 1e-4)": ClassifierSettings(
         learning_rate="optimal", alpha=1e-4, class_weighting=False
     ),
-    "optimal schedule, alpha 1e-3, averaged": ClassifierSettings(
-        learning_rate="optimal", alpha=1e-3, class_weighting=False, average=True
+    "constant eta0=0.01 (WEKA's SGD default), no class weighting": ClassifierSettings(
+        eta0=0.01, class_weighting=False
+    ),
+    "constant eta0=0.5, no class weighting": ClassifierSettings(
+        eta0=0.5, class_weighting=False
     ),
     "optimal schedule, alpha 1e-2": ClassifierSettings(
         learning_rate="optimal", alpha=1e-2, class_weighting=False
     ),
-    "constant eta0=0.5, no class weighting": ClassifierSettings(class_weighting=False),
-    "constant eta0=0.1, class-weighted": ClassifierSettings(eta0=0.1),
 }
 
 
@@ -78,22 +78,8 @@ def calibration(X, labels, groups, train, test, settings, points=(1, 10, 50, 500
     return rows
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--n", type=int, default=600)
-    ap.add_argument("--train", type=int, default=500)
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--cache", default=None)
-    args = ap.parse_args()
-    cores = os.cpu_count() or 1
-    images_cache = Path(args.cache) if args.cache else Path(tempfile.mkdtemp(prefix="dsttr-bench-"))
-
-    t0 = time.perf_counter()
-    ds = builtin_dataset(n=args.n, seed=args.seed, cache_dir=images_cache)
-    print(f"built-in set: {len(ds)} images at 128 px ({time.perf_counter() - t0:.1f} s to "
-          f"render or load), groups {', '.join(ds.groups)}; {cores} cores; "
-          f"load average {os.getloadavg()[0]:.1f}")
-
+def _extraction(ds, cores: int):
+    """Sections 1 and 2; returns the raw vectors."""
     _rule("visual dictionary")
     with tempfile.TemporaryDirectory(prefix="dsttr-bench-") as tmp:
         fx = FeatureExtractor(cache_dir=tmp, n_jobs=-1)
@@ -119,10 +105,11 @@ def main() -> None:
         fx.raw(ds.paths)
         print(f"second run from the cache: {len(ds) / (time.perf_counter() - t):.0f} images/s, "
               f"computed {fx.stats.computed}")
+    return X_raw
 
-    X = normalise(X_raw)
-    train, test = split(len(ds), args.train, args.seed)
 
+def _timings(X, ds, train, test) -> None:
+    """Section 3."""
     _rule("classifiers")
     cs = ClassifierSet()
     train_supervised(cs, X, ds.labels, ds.groups, train[:20])
@@ -146,8 +133,12 @@ def main() -> None:
     print(f"predict (1 concept, 1 image):            {pred * 1e6:.0f} us "
           f"(update/predict ratio {upd / pred:.0f}x)")
     print(f"predict ({len(cs.concepts)} concepts x {len(test)} images):        {allp * 1e3:.2f} ms")
-    print(f"train {len(train)} images x {len(cs.concepts)} concepts (batched per concept): {full:.2f} s")
+    print(f"train {len(train)} images x {len(cs.concepts)} concepts (batched per concept): "
+          f"{full:.2f} s")
 
+
+def _accuracy(X_raw, X, ds, train, test) -> None:
+    """Sections 4 to 6."""
     _rule(f"normalisation ablation ({len(train)} train, {len(test)} test, one pass)")
     for norm in ("sqrt-l2", "l2", "none"):
         acc = supervised_accuracy(normalise(X_raw, norm), ds.labels, ds.groups, train, test)
@@ -167,6 +158,27 @@ def main() -> None:
             n, s9, r9, s5, r5 = row
             print(f"   {n:4d}     {s9:6.3f}   {r9:6.3f}      {s5:6.3f}   {r5:6.3f}   "
                   + "  ".join(f"{acc[g]:.3f}" for g in ds.groups))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=600)
+    ap.add_argument("--train", type=int, default=500)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--cache", default=None)
+    args = ap.parse_args()
+    cores = os.cpu_count() or 1
+    images_cache = Path(args.cache) if args.cache else Path(tempfile.mkdtemp(prefix="dsttr-bench-"))
+    t0 = time.perf_counter()
+    ds = builtin_dataset(n=args.n, seed=args.seed, cache_dir=images_cache)
+    print(f"built-in set: {len(ds)} images at 128 px ({time.perf_counter() - t0:.1f} s to "
+          f"render or load), groups {', '.join(ds.groups)}; {cores} cores; "
+          f"load average {os.getloadavg()[0]:.1f}")
+    X_raw = _extraction(ds, cores)
+    X = normalise(X_raw)
+    train, test = split(len(ds), args.train, args.seed)
+    _timings(X, ds, train, test)
+    _accuracy(X_raw, X, ds, train, test)
 
 
 if __name__ == "__main__":

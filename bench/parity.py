@@ -20,10 +20,10 @@ from collections import Counter
 from collections.abc import Iterable, Iterator
 from typing import Any
 
-from ds_grammar.parser import Parser
+from ds_grammar import Parser
 from ttr.errors import TTRError
 from ttr.parse import parse as parse_formula
-from ttr.relabel import alpha_equivalent
+from ttr.alpha import alpha_equivalent
 
 SHARED = os.environ.get("DSTTR_SHARED", os.path.join(os.path.dirname(__file__), "..", "..", "shared"))
 
@@ -123,8 +123,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--limit", type=int)
     ap.add_argument("--dialogues", action="store_true")
     ap.add_argument("-v", "--verbose", action="store_true")
-    ap.add_argument("--order", choices=["dylan", "newest-first", "oldest-first"], default="dylan",
-                    help="the parser's search order (dylan, alias newest-first, is DyLan's)")
+    ap.add_argument("--order", choices=["dylan", "oldest-first"], default="dylan",
+                    help="the parser's search order (dylan is DyLan's)")
     args = ap.parse_args(argv)
     if not os.path.isdir(os.path.join(args.shared, "golden")):
         print(f"no golden folder under {args.shared}", file=sys.stderr)

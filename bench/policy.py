@@ -34,15 +34,15 @@ from tutoring.policy import SarsaSettings, SarsaThreshold, train_policy
 
 BUDGETS = (25, 50, 100, 200)
 VARIANTS = {
-    "chosen (centred, alpha 0.1, gamma 0.95, eps 0.3 * 0.98^k)": SarsaSettings(),
-    "textbook SARSA (rewards not centred)": SarsaSettings(center_rewards=False),
-    "not centred, sample-average step size": SarsaSettings(center_rewards=False,
-                                                           sample_average=True),
-    "centred and sample-average step size": SarsaSettings(sample_average=True),
-    "gamma 0.9": SarsaSettings(gamma=0.9),
-    "gamma 0.99": SarsaSettings(gamma=0.99),
-    "alpha 0.2": SarsaSettings(alpha=0.2),
-    "epsilon decay 0.96": SarsaSettings(epsilon_decay=0.96),
+    "default: plain SARSA (alpha 0.1, gamma 0.95, eps 0.3 * 0.98^k)": SarsaSettings(),
+    "rewards centred (the option)": SarsaSettings(center_rewards=True),
+    "plain, sample-average step size": SarsaSettings(sample_average=True),
+    "centred and sample-average step size": SarsaSettings(center_rewards=True,
+                                                          sample_average=True),
+    "plain, gamma 0.9": SarsaSettings(gamma=0.9),
+    "plain, gamma 0.99": SarsaSettings(gamma=0.99),
+    "plain, alpha 0.2": SarsaSettings(alpha=0.2),
+    "plain, epsilon decay 0.96": SarsaSettings(epsilon_decay=0.96),
 }
 
 

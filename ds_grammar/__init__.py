@@ -1,18 +1,27 @@
-"""Dynamic Syntax with TTR: LOFT trees, the action language, grammar folders, the parser.
+"""Dynamic Syntax with TTR: LOFT trees, the action language, grammar folders, the parser,
+the dialogue context and generation.
 
-Imports ``ttr`` only. A grammar is a folder in DyLan's format, read with a Lark grammar
-(:mod:`ds_grammar.loader`); the parser is incremental, word by word, and reports a TTR
-record type after every word (:mod:`ds_grammar.parser`). Names are loaded lazily.
+Imports ``ttr`` only. The subpackages, each importing only those before it:
 
-- ``load_grammar(folder)`` -> :class:`~ds_grammar.syntax.Grammar` (raises
-  :class:`GrammarError` listing every problem with file:line:col);
-  ``ds_grammar.lint.lint(folder)`` collects them instead;
-- ``Parser(folder_or_grammar)``: ``parser.start()`` -> an immutable ``ParseState``;
+- :mod:`ds_grammar.engine`: DS proper (trees, labels, actions, computational actions,
+  formulas, maximal semantics, the incremental parser over a compiled grammar);
+- :mod:`ds_grammar.grammar`: grammar folders in DyLan's format (Lark file, syntax tree,
+  loader, lint) compiled to engine values;
+- :mod:`ds_grammar.dialogue`: speech-act rules and the shared dialogue context;
+- :mod:`ds_grammar.generation`: words for a goal record type;
+- :mod:`ds_grammar.cli`: the ``dsttr`` sub-commands.
+
+The names below are loaded lazily (importing ``ds_grammar`` loads nothing else):
+
+- ``load_grammar(folder)`` -> :class:`Grammar` (raises :class:`GrammarError` listing every
+  problem with file:line:col); ``lint(folder)`` collects them instead;
+- ``Parser(folder_or_grammar)``: ``parser.start()`` -> an immutable :class:`ParseState`;
   ``state.advance(word, speaker=...)`` -> a new state; ``state.semantics()``;
-  ``parser.parse(text)`` -> ``ParseResult``;
-- ``ds_grammar.tokenize.tokenize(text)``: DyLan's tokenisation. (``lint`` and
-  ``tokenize`` are not re-exported here: they share their module's name, and a loaded
-  submodule would shadow the function.)
+  ``parser.parse(text)`` -> :class:`ParseResult`; ``tokenize(text)``: DyLan's tokenisation;
+- ``DialogueContext.new(folder)``: ``ctx.turn(speaker, text)`` -> a new context,
+  ``ctx.agreed()``; ``acts_of_state(state)`` -> the :class:`SpeechAct` values a grammar's
+  rules infer;
+- ``generate(goal, context=None)`` -> :class:`Generation` (or :class:`NoSentence`).
 """
 
 from __future__ import annotations
@@ -28,26 +37,28 @@ generate)."""
 
 _EXPORTS = {
     "GrammarError": "ds_grammar.errors",
-    "Grammar": "ds_grammar.syntax",
-    "load_grammar": "ds_grammar.loader",
-    "Parser": "ds_grammar.parser",
-    "ParseState": "ds_grammar.parser",
-    "ParseResult": "ds_grammar.parser",
-    "UnknownWord": "ds_grammar.parser",
-    "Tree": "ds_grammar.tree",
+    "Grammar": "ds_grammar.grammar.syntax",
+    "load_grammar": "ds_grammar.grammar.loader",
+    "lint": "ds_grammar.grammar.lint",
+    "Parser": "ds_grammar.grammar.folder",
+    "EngineGrammar": "ds_grammar.engine.compiled",
+    "ParseState": "ds_grammar.engine.parser",
+    "ParseResult": "ds_grammar.engine.parser",
+    "UnknownWord": "ds_grammar.engine.parser",
+    "Tree": "ds_grammar.engine.tree",
+    "tokenize": "ds_grammar.engine.tokenize",
+    "maximal_semantics": "ds_grammar.engine.semantics",
+    "SpeechAct": "ds_grammar.dialogue.speech_acts",
+    "SpeechActs": "ds_grammar.dialogue.speech_acts",
+    "acts_of_state": "ds_grammar.dialogue.speech_acts",
+    "DialogueContext": "ds_grammar.dialogue.context",
+    "Turn": "ds_grammar.dialogue.context",
+    "generate": "ds_grammar.generation.generator",
+    "Generation": "ds_grammar.generation.generator",
+    "NoSentence": "ds_grammar.generation.generator",
 }
 
-__all__ = [
-    "DEFAULT_GRAMMAR",
-    "Grammar",
-    "GrammarError",
-    "ParseResult",
-    "ParseState",
-    "Parser",
-    "Tree",
-    "UnknownWord",
-    "load_grammar",
-]
+__all__ = ["DEFAULT_GRAMMAR", *sorted(_EXPORTS)]
 
 
 def __getattr__(name: str) -> Any:

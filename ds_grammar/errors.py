@@ -78,7 +78,7 @@ class GrammarSyntaxError(GrammarError):
 
 
 class GrammarErrors(GrammarError):
-    """Several problems at once (raised by :func:`ds_grammar.loader.load_grammar`).
+    """Several problems at once (raised by :func:`ds_grammar.grammar.loader.load_grammar`).
 
     ``errors`` holds every problem; the message shows the first and counts the rest.
 

@@ -59,7 +59,7 @@ def ttr_tour() -> None:
 def ds_tour() -> None:
     banner("2. Dynamic Syntax: word-by-word parsing with our English grammar")
     from ds_grammar import DEFAULT_GRAMMAR, Parser
-    from ds_grammar.tokenize import tokenize
+    from ds_grammar.engine.tokenize import tokenize
 
     parser = Parser(DEFAULT_GRAMMAR)
     for sentence in ["this is a red square", "what colour is this ?"]:
@@ -72,8 +72,8 @@ def ds_tour() -> None:
 
 def dialogue_tour() -> None:
     banner("2b. Dialogue: a shared context across turns, speech acts, generation")
-    from ds_grammar.context import DialogueContext
-    from ds_grammar.generator import generate
+    from ds_grammar.dialogue.context import DialogueContext
+    from ds_grammar.generation.generator import generate
 
     ctx = DialogueContext.new(participants=("T", "L"))
     for speaker, text in [("T", "what is this ?"), ("L", "a square ."),
@@ -93,7 +93,8 @@ def grounding_tour(quick: bool) -> None:
     from grounding import ClassifierJudge, ClassifierSet, FeatureExtractor
     from grounding.dataset import builtin_dataset, split
     from grounding.evaluate import group_accuracy, train_supervised
-    from tutoring.exchange import answer_question, english_parser, learning_instance, scene
+    from ds_grammar import DEFAULT_GRAMMAR, Parser
+    from tutoring.grounded import answer_question, learning_instance, scene
 
     n = 180 if quick else 600
     start = time.perf_counter()
@@ -108,7 +109,7 @@ def grounding_tour(quick: bool) -> None:
     print(f"  fully supervised on {len(train)}, tested on {len(test)}: "
           + ", ".join(f"{g} accuracy {a:.2f}" for g, a in accuracy.items()))
 
-    parser = english_parser()
+    parser = Parser(DEFAULT_GRAMMAR)
     for obj in test[:2]:
         print(f"\n  held-out image {data.files[obj]} (truly {' '.join(data.labels[obj])}):")
         judge = ClassifierJudge(classifiers, {"o1": features[obj]})
@@ -168,6 +169,8 @@ def main(argv: list[str] | None = None) -> int:
     dialogue_tour()
     grounding_tour(args.quick)
     study_tour(args.out)
+    print("\nTeach the agent yourself: `dsttr tutor` starts the tutoring app and prints its URL "
+          "(`dsttr tutor --terminal` for a terminal; see docs/app.md).")
     return 0
 
 

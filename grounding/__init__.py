@@ -6,13 +6,16 @@ and scikit-learn). What a tutoring layer calls:
 
 - features: ``FeatureExtractor().features(paths)`` / ``.image_features(bgr_image)`` ->
   1280-d vectors (cached on disk);
-- concepts: ``ClassifierSet()``, ``learn(classifiers, x, record_type, positive=...)`` (an
-  instance from dialogue), ``update(classifiers, x, positives, negatives)``,
-  ``classifiers.degree(concept, x)``;
+- concepts: ``ClassifierSet(settings)`` (``ClassifierSettings``, named presets in
+  ``PRESETS``), ``learn(classifiers, x, record_type, positive=...)`` (an instance from
+  dialogue), ``evidence(clauses, focus=obj)`` (what a dialogue's established clauses say),
+  ``update(classifiers, x, positives, negatives)``, ``classifiers.degree(concept, x)``;
 - judgement: ``ClassifierJudge(classifiers, {obj: x})`` plugged into ``ttr.Model``;
 - scenes: ``describe(scene, judge, concepts, threshold=...)`` and ``answer(question,
   scene_type, focus=obj)``;
-- data: ``load_dataset(folder)``, ``builtin_dataset()``, ``render_dataset(out)``;
+- data: ``load_folder(folder)`` (any folder with a ``labels.csv``; ``.categories`` are its
+  columns), ``check_vocabulary(dataset, words)``, ``builtin_dataset()``,
+  ``render_dataset(out)``; ``read_image(path)`` refuses oversized and broken images;
   ``grounding.evaluate.evaluate(...)`` is ``dsttr grounding eval`` (not re-exported: it
   shares its module's name, and a loaded submodule would shadow it).
 """
@@ -28,8 +31,11 @@ _EXPORTS = {
     "ImageError": "grounding.errors",
     "Dataset": "grounding.dataset",
     "load_dataset": "grounding.dataset",
+    "load_folder": "grounding.dataset",
+    "check_vocabulary": "grounding.dataset",
     "builtin_dataset": "grounding.dataset",
-    "read_image": "grounding.dataset",
+    "read_image": "grounding.images",
+    "MAX_PIXELS": "grounding.images",
     "default_cache_dir": "grounding.dataset",
     "render_object": "grounding.render",
     "render_dataset": "grounding.render",
@@ -40,7 +46,10 @@ _EXPORTS = {
     "ClassifierSet": "grounding.classifiers",
     "ClassifierSettings": "grounding.classifiers",
     "ClassifierJudge": "grounding.judge",
+    "PRESETS": "grounding.classifiers",
     "Judgement": "grounding.learning",
+    "Evidence": "grounding.learning",
+    "evidence": "grounding.learning",
     "atomic_judgements": "grounding.learning",
     "learn": "grounding.learning",
     "update": "grounding.learning",
@@ -52,6 +61,8 @@ _EXPORTS = {
 
 __all__ = [
     "COLOURS",
+    "MAX_PIXELS",
+    "PRESETS",
     "SHAPES",
     "Answer",
     "ClassifierJudge",
@@ -60,6 +71,7 @@ __all__ = [
     "Dataset",
     "DatasetError",
     "EvalResult",
+    "Evidence",
     "FeatureExtractor",
     "FeatureSettings",
     "GroundingError",
@@ -68,10 +80,13 @@ __all__ = [
     "answer",
     "atomic_judgements",
     "builtin_dataset",
+    "check_vocabulary",
     "default_cache_dir",
     "describe",
+    "evidence",
     "learn",
     "load_dataset",
+    "load_folder",
     "read_image",
     "render_dataset",
     "render_object",

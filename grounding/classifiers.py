@@ -89,9 +89,10 @@ from grounding.errors import GroundingError
 if TYPE_CHECKING:
     from sklearn.linear_model import SGDClassifier
 
-__all__ = ["DEFAULT_SETTINGS", "ClassifierSet", "ClassifierSettings"]
+__all__ = ["DEFAULT_SETTINGS", "PRESETS", "ClassifierSet", "ClassifierSettings"]
 
 _RATES = ("constant", "optimal", "invscaling", "adaptive")
+_NEGATIVES = ("dialogue", "category")
 _ENGINES = ("auto", "numpy", "sklearn")
 _POWER_T = 0.5  # SGDClassifier's default exponent for "invscaling"
 _WSCALE_RESET = 1e-9  # scikit-learn folds the weight scale in below this (float64)
@@ -117,11 +118,20 @@ class ClassifierSettings:
     engine: str = "auto"
     """``"numpy"``: this module's SGD (fast); ``"sklearn"``: ``SGDClassifier.partial_fit``
     itself (slow, the reference); ``"auto"``: numpy unless ``average``."""
+    negatives: str = "dialogue"
+    """Where negative examples come from when learning from instances
+    (:func:`grounding.learning.update`): ``"dialogue"``, only the concepts the instance
+    rejects; ``"category"``, also category exclusion (a positive ``c(o)`` makes ``o`` a
+    negative of every other concept of ``c``'s category)."""
 
     def __attrs_post_init__(self) -> None:
         if self.learning_rate not in _RATES:
             raise GroundingError(
                 f"learning_rate {self.learning_rate!r} is not one of {', '.join(_RATES)}"
+            )
+        if self.negatives not in _NEGATIVES:
+            raise GroundingError(
+                f"negatives {self.negatives!r} is not one of {', '.join(_NEGATIVES)}"
             )
         if self.engine not in _ENGINES:
             raise GroundingError(f"engine {self.engine!r} is not one of {', '.join(_ENGINES)}")
@@ -157,6 +167,16 @@ class ClassifierSettings:
 
 
 DEFAULT_SETTINGS = ClassifierSettings()
+
+PRESETS: Mapping[str, ClassifierSettings] = {
+    "default": DEFAULT_SETTINGS,
+    "calibrated": ClassifierSettings(
+        alpha=1e-4, eta0=0.5, learning_rate="constant", class_weighting=True
+    ),
+}
+"""Named classifier settings: ``"default"`` (:data:`DEFAULT_SETTINGS`) and
+``"calibrated"`` (constant learning rate 0.5 with class weighting, tuned so that
+confidence above 0.9 is rare and then right; see the module docstring)."""
 
 _CLASSES = np.array([0, 1])
 _F64 = np.dtype(np.float64)

@@ -63,13 +63,19 @@ def _render(args: argparse.Namespace) -> int:
 
 
 def _eval(args: argparse.Namespace) -> int:
-    from grounding.errors import GroundingError
+    from grounding.errors import DatasetError, GroundingError
     from grounding.evaluate import evaluate
 
     try:
         result = evaluate(
             args.images, n_train=args.train, seed=args.seed, cache_dir=args.cache, n_jobs=args.jobs
         )
+    except DatasetError as exc:
+        if exc.where == "split":  # the training size is the --train flag
+            print(f"error: {exc.problems[0]}: choose a smaller --train {args.train}",
+                  file=sys.stderr)
+            return 1
+        return _fail(exc)
     except GroundingError as exc:
         return _fail(exc)
     if args.json:

@@ -13,22 +13,26 @@ test, one pass): sqrt-l2 gives colour 0.90 / shape 0.85, plain l2 0.82 / 0.85, n
 (chance) / 0.93 - so here it is *colour* that stays at chance without normalisation, not
 shape; ``tests/grounding/test_features.py`` checks that on a small set.
 
-**Cache**: raw (unnormalised) vectors are stored as ``.npy`` files under
-``<cache>/features/<settings key>/<sha1 of the image file>.npy`` and the dictionary under
-``<cache>/dictionary/<key>.npz``; the key hashes every setting that changes the raw
-vector (and the renderer version for the dictionary set), so a second run over the same
-files computes nothing. Missing vectors are extracted in parallel with joblib.
+**Cache**: raw (unnormalised) vectors are stored one per image as
+``<cache>/features/<fingerprint>/<sha256 of the image file>.npz`` and the dictionary as
+``<cache>/dictionary/<fingerprint>.npz`` (:mod:`grounding.cache`: no pickle, a checksum
+over the arrays and their record). The fingerprints (:mod:`grounding.fingerprint`) cover
+every setting that changes the raw vector, the source of the modules that compute it
+(this one, segmentation, colour, SIFT, the dictionary, image reading, and the renderer for
+the dictionary's images) and the library versions, so an edit to any of them is a cache
+miss; an entry recorded for another fingerprint or image, or damaged (zero-length,
+truncated, altered), is computed again and overwritten (``ExtractionStats.damaged`` counts
+them), never used. A second run over the same files computes nothing. Missing vectors are
+extracted in parallel with joblib.
 """
 
 from __future__ import annotations
 
-import hashlib
 import itertools
-import json
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 import attrs
 import cv2
@@ -36,10 +40,13 @@ import numpy as np
 from joblib import Parallel, delayed
 from threadpoolctl import threadpool_limits
 
+from grounding.cache import load_entry, save_entry
 from grounding.colour import COLOUR_DIM, hsv_histogram
-from grounding.dataset import default_cache_dir, read_image
+from grounding.dataset import default_cache_dir
 from grounding.dictionary import Dictionary, build_dictionary
-from grounding.errors import GroundingError
+from grounding.errors import ImageError
+from grounding.fingerprint import checksum, fingerprint
+from grounding.images import MAX_PIXELS, decode_image, read_bytes
 from grounding.segment import bounding_box
 from grounding.sift import dense_sift
 
@@ -67,18 +74,29 @@ class FeatureSettings:
     def dim(self) -> int:
         return COLOUR_DIM + self.n_words
 
-    def dictionary_key(self) -> str:
-        from grounding.render import RENDER_VERSION
-
+    def dictionary_fingerprint(self) -> str:
+        """The fingerprint of the visual dictionary these settings build."""
         d = attrs.asdict(self)
         d.pop("normalisation")
-        d["render_version"] = RENDER_VERSION
-        return hashlib.sha1(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
+        return fingerprint(d, modules=_DICTIONARY_MODULES)
 
-    def feature_key(self) -> str:
-        """The raw vector depends on all settings but the normalisation."""
-        return self.dictionary_key()
+    def feature_fingerprint(self) -> str:
+        """The fingerprint of a raw vector (all settings but the normalisation, the
+        dictionary's fingerprint and the code)."""
+        d = attrs.asdict(self)
+        d.pop("normalisation")
+        d["dictionary"] = self.dictionary_fingerprint()
+        return fingerprint(d, modules=_FEATURE_MODULES)
 
+
+_DICTIONARY_MODULES = (
+    "grounding.features", "grounding.dictionary", "grounding.sift", "grounding.segment",
+    "grounding.render",
+)
+_FEATURE_MODULES = (
+    "grounding.features", "grounding.dictionary", "grounding.sift", "grounding.segment",
+    "grounding.colour", "grounding.images",
+)
 
 DEFAULT_SETTINGS = FeatureSettings()
 """The settings a :class:`FeatureExtractor` uses when given none (the paper's)."""
@@ -90,6 +108,8 @@ class ExtractionStats:
 
     computed: int = 0
     cached: int = 0
+    damaged: int = 0
+    """Cache entries found damaged or foreign (and computed again)."""
     dictionary_built: bool = False
     dictionary_seconds: float = 0.0
     feature_seconds: float = 0.0
@@ -146,10 +166,20 @@ def _render_and_describe(indices: Sequence[int], settings: FeatureSettings) -> l
     return _descriptors_of(imgs, settings)
 
 
-def _raw_from_paths(paths: Sequence[str], settings: FeatureSettings, centres: np.ndarray) -> list[np.ndarray]:
+def _raw_from_paths(
+    paths: Sequence[str], keys: Sequence[str], settings: FeatureSettings, centres: np.ndarray,
+    max_pixels: int,
+) -> list[np.ndarray]:
+    """Raw vectors of the files, each checked to be the content hashed as its key."""
     cv2.setNumThreads(1)
     d = Dictionary(centres)
-    return [raw_features(read_image(p), settings, d) for p in paths]
+    out = []
+    for p, key in zip(paths, keys, strict=True):
+        data = read_bytes(p)
+        if checksum(data) != key:
+            raise ImageError(f"{p}: the file changed while features were being extracted")
+        out.append(raw_features(decode_image(data, p, max_pixels), settings, d))
+    return out
 
 
 def _chunks(items: Sequence[object], n: int) -> list[list[object]]:
@@ -165,7 +195,8 @@ class FeatureExtractor:
     A service object, not a value: it owns a cache directory and counts its work in
     :attr:`stats`. Work is spread over ``n_jobs`` workers (``-1``: one per core) with
     joblib; the default ``"threading"`` backend suffices because OpenCV and NumPy release
-    the GIL, and it starts instantly (``"loky"`` processes cost seconds to spawn).
+    the GIL, and it starts instantly (``"loky"`` processes cost seconds to spawn). Images
+    over ``max_pixels`` are refused (:mod:`grounding.images`).
     """
 
     def __init__(
@@ -174,11 +205,13 @@ class FeatureExtractor:
         cache_dir: Path | str | None = None,
         n_jobs: int = -1,
         backend: str = "threading",
+        max_pixels: int = MAX_PIXELS,
     ) -> None:
         self.settings = settings or DEFAULT_SETTINGS
         self.backend = backend
         self.cache_dir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
         self.n_jobs = n_jobs
+        self.max_pixels = max_pixels
         self.stats = ExtractionStats()
         self._dictionary: Dictionary | None = None
 
@@ -187,95 +220,91 @@ class FeatureExtractor:
 
         return (os.cpu_count() or 1) if self.n_jobs < 0 else max(1, self.n_jobs)
 
+    def _parallel(self, fn: Any, chunks: Sequence[Any], *args: Any) -> list[Any]:
+        # One BLAS thread per worker: the word assignment is many small products, and
+        # BLAS threads competing with the workers made extraction 2.5x slower.
+        with threadpool_limits(1):
+            if len(chunks) > 1 and self._workers() > 1:
+                return list(Parallel(n_jobs=self._workers(), backend=self.backend)(
+                    delayed(fn)(c, *args) for c in chunks
+                ))
+            return [fn(c, *args) for c in chunks]
+
     # ----------------------------------------------------------------- dictionary
     def dictionary(self) -> Dictionary:
         """The visual dictionary, loaded from the cache or built from the dictionary set."""
         if self._dictionary is not None:
             return self._dictionary
         s = self.settings
-        path = self.cache_dir / "dictionary" / f"{s.dictionary_key()}.npz"
-        if path.is_file():
-            with np.load(path) as z:
-                self._dictionary = Dictionary(z["centres"])
+        fp = s.dictionary_fingerprint()
+        path = self.cache_dir / "dictionary" / f"{fp[:16]}.npz"
+        record = {"fingerprint": fp, "what": "dictionary"}
+        stored = load_entry(path, record) if path.exists() else None
+        if stored is not None and stored["centres"].shape[0] == s.n_words:
+            self._dictionary = Dictionary(stored["centres"])
             return self._dictionary
+        self.stats.damaged += path.exists()
         t0 = time.perf_counter()
         chunks = _chunks(list(range(s.dictionary_images)), self._workers())
-        with threadpool_limits(1):
-            if len(chunks) > 1 and self._workers() > 1:
-                results = Parallel(n_jobs=self._workers(), backend=self.backend)(
-                    delayed(_render_and_describe)(c, s) for c in chunks
-                )
-            else:
-                results = [_render_and_describe(c, s) for c in chunks]
+        results = self._parallel(_render_and_describe, chunks, s)
         desc = np.concatenate([d for r in results for d in r if len(d)], axis=0)
         rng = np.random.default_rng(s.dictionary_seed)
         if len(desc) > s.max_dictionary_descriptors:
             desc = desc[rng.choice(len(desc), s.max_dictionary_descriptors, replace=False)]
         self._dictionary = build_dictionary(desc, s.n_words, seed=s.dictionary_seed)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(".tmp.npz")
-        np.savez(tmp, centres=self._dictionary.centres)
-        tmp.replace(path)
+        save_entry(path, {"centres": self._dictionary.centres}, record)
         self.stats.dictionary_built = True
         self.stats.dictionary_seconds = time.perf_counter() - t0
         return self._dictionary
 
     # ------------------------------------------------------------------- features
+    def _cached(self, folder: Path, fp: str, key: str) -> np.ndarray | None:
+        """The cached raw vector of the image with content hash ``key``, if intact."""
+        f = folder / f"{key}.npz"
+        if not f.exists():
+            return None
+        stored = load_entry(f, {"fingerprint": fp, "image": key})
+        v = None if stored is None else stored.get("vector")
+        if v is None or v.shape != (self.settings.dim,) or v.dtype != np.float32:
+            self.stats.damaged += 1
+            return None
+        return v
+
     def raw(self, paths: Sequence[Path | str]) -> np.ndarray:
         """Raw vectors (rows, float32) of ``paths``, computing only those not cached."""
         t0 = time.perf_counter()
         s = self.settings
-        folder = self.cache_dir / "features" / s.feature_key()
-        keys = []
-        for p in paths:
-            try:
-                keys.append(hashlib.sha1(Path(p).read_bytes()).hexdigest())
-            except OSError as exc:
-                raise GroundingError(f"{p}: cannot be read ({exc.strerror or exc})") from None
+        fp = s.feature_fingerprint()
+        folder = self.cache_dir / "features" / fp[:16]
+        keys = [checksum(read_bytes(p)) for p in paths]
         out = np.zeros((len(paths), s.dim), np.float32)
+        self.stats.damaged = 0
         todo: list[int] = []
         for i, k in enumerate(keys):
-            f = folder / f"{k}.npy"
-            if f.is_file():
-                try:
-                    v = np.load(f)
-                except (OSError, ValueError):
-                    todo.append(i)
-                    continue
-                if v.shape == (s.dim,):
-                    out[i] = v
-                    continue
-            todo.append(i)
+            v = self._cached(folder, fp, k)
+            if v is None:
+                todo.append(i)
+            else:
+                out[i] = v
         self.stats.cached = len(paths) - len(todo)
         self.stats.computed = len(todo)
         if todo:
+            first = list({keys[i]: i for i in sorted(todo, key=lambda i: keys[i])}.values())
             centres = self.dictionary().centres
-            order = sorted(set(todo), key=lambda i: keys[i])
-            uniq: dict[str, int] = {}
-            for i in order:
-                uniq.setdefault(keys[i], i)
-            first = list(uniq.values())
-            chunks = _chunks([str(paths[i]) for i in first], self._workers() * 2)
-            # One BLAS thread per worker: the word assignment is many small products, and
-            # BLAS threads competing with the workers made extraction 2.5x slower.
-            with threadpool_limits(1):
-                if len(chunks) > 1 and self._workers() > 1:
-                    results = Parallel(n_jobs=self._workers(), backend=self.backend)(
-                        delayed(_raw_from_paths)(c, s, centres) for c in chunks
-                    )
-                else:
-                    results = [_raw_from_paths(c, s, centres) for c in chunks]
-            by_path = {p: v for c, r in zip(chunks, results, strict=True) for p, v in zip(c, r, strict=True)}
-            folder.mkdir(parents=True, exist_ok=True)
-            for i in first:
-                v = by_path[str(paths[i])]
-                tmp = folder / f"{keys[i]}.tmp.npy"
-                np.save(tmp, v)
-                tmp.replace(folder / f"{keys[i]}.npy")
+            chunks = _chunks([(str(paths[i]), keys[i]) for i in first], self._workers() * 2)
+            results = self._parallel(self._extract, chunks, centres)
+            by_key = {k: v for c, r in zip(chunks, results, strict=True)
+                      for (_, k), v in zip(c, r, strict=True)}
+            for k, v in by_key.items():
+                save_entry(folder / f"{k}.npz", {"vector": v}, {"fingerprint": fp, "image": k})
             for i in todo:
-                out[i] = by_path[str(paths[uniq[keys[i]]])]
+                out[i] = by_key[keys[i]]
         self.stats.feature_seconds = time.perf_counter() - t0
         return out
+
+    def _extract(self, chunk: Sequence[tuple[str, str]], centres: np.ndarray) -> list[np.ndarray]:
+        return _raw_from_paths([p for p, _ in chunk], [k for _, k in chunk], self.settings,
+                               centres, self.max_pixels)
 
     def features(self, paths: Sequence[Path | str]) -> np.ndarray:
         """Normalised vectors (rows, float32, ``settings.dim`` columns) of ``paths``."""

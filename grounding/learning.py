@@ -24,26 +24,31 @@ atomic types into perceptual judgements and category facts. The object a judgeme
 about is the field ``head`` if present, else the only object (field of type ``e``); an
 unrestricted ``x : e`` stands for the instance's object.
 
-**Negative evidence** (which negatives are used, exactly):
+**Negative evidence** (which negatives are used, exactly; the setting is
+:attr:`grounding.classifiers.ClassifierSettings.negatives`):
 
-1. explicit rejection: ``learn(..., positive=False)`` for a rejected "is this red?" makes
-   the object a negative example of the rejected atomic type. If the rejected record type
-   holds several atomic types about the object ("is this a red square?" - "no"), the
-   rejection does not say which one is false, so nothing is learned from it (the returned
-   :class:`Update` list is empty);
-2. exclusion within a category: when ``c(o)`` is learned positively and ``c``'s category is
-   known (``red`` is a ``color``), the object is also a negative example of every other
-   concept known to be of that category (trained already or only declared with
-   ``set_category``) (an object has one colour and one shape). Concepts with
-   no known category get no implied negatives. A concept is never a negative example on
-   the same update that makes it positive.
+1. what the dialogue says (``negatives="dialogue"``, the default): a rejection,
+   ``learn(..., positive=False)`` for a rejected "is this red?", makes the object a
+   negative example of the rejected atomic type. If the rejected record type holds several
+   atomic types about the object ("is this a red square?" - "no"), the rejection does not
+   say which one is false, so nothing is learned from it alone (the returned
+   :class:`Update` list is empty); :func:`evidence` reads a whole dialogue, where "no, a
+   blue square" after "this is a red square" leaves ``red`` as the one rejected;
+2. category exclusion (``negatives="category"``, an option): when ``c(o)`` is learned
+   positively and ``c``'s category is known (``red`` is a ``color``), the object is also a
+   negative example of every other concept known to be of that category (trained already
+   or only declared with ``set_category``): an object has one colour and one shape.
+   Concepts with no known category get no implied negatives. A concept is never a negative
+   example on the same update that makes it positive.
 
 No other negatives are assumed (no closed world over all concepts: ``[p==red(x)]`` says
-nothing about shapes).
+nothing about shapes). The default follows the paper, which learns "individual binary
+classifiers for each visual attribute" and assumes no category groupings; exclusion turns
+every agreed label into full supervision of its category.
 
 >>> import numpy as np
 >>> from ttr.types import RecordType, Singleton, PType, Path, Const, E, CN
->>> from grounding.classifiers import ClassifierSet
+>>> from grounding.classifiers import ClassifierSet, ClassifierSettings
 >>> cs = ClassifierSet()
 >>> red = RecordType.of(("head", Singleton(E, Const("o1"))), ("pred", Singleton(CN, Const("red"))),
 ...                     ("p1", PType("subj", (Path.of("pred"), Path.of("head")))),
@@ -59,9 +64,14 @@ nothing about shapes).
 >>> cs.set_category("blue", "color")
 >>> blue = RecordType.of(("x", E), ("p", PType("blue", (Path.of("x"),))))
 >>> learn(cs, np.zeros(4), blue)
-(Update(concept='blue', positive=True), Update(concept='red', positive=False))
+(Update(concept='blue', positive=True),)
 >>> learn(cs, np.ones(4), blue, positive=False)
 (Update(concept='blue', positive=False),)
+>>> excluding = ClassifierSet(ClassifierSettings(negatives="category"))
+>>> for c in ("red", "blue"):
+...     excluding.set_category(c, "color")
+>>> learn(excluding, np.zeros(4), blue)
+(Update(concept='blue', positive=True), Update(concept='red', positive=False))
 >>> from ttr import parse
 >>> this_is_a_red_square = parse("[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|"
 ...     "p4==red(x2) : t|p5==color(p4) : t|x1==this : e|e1==eq : es|head==e1 : es|"
@@ -84,9 +94,19 @@ from grounding.errors import GroundingError
 from grounding.scene import EQ, predicative
 from ttr.decompose import BASIC, PTYPE, AtomicJudgement, atomic_types
 from ttr.errors import TTRError
-from ttr.types import Const, Path, PType, RecordType, Singleton, Term
+from ttr.types import Apply, Const, Path, PType, RecordType, Singleton, Term
 
-__all__ = ["Judgement", "Update", "atomic_judgements", "categories", "learn", "update"]
+__all__ = [
+    "Evidence",
+    "Judgement",
+    "Update",
+    "atomic_judgements",
+    "attribute_nouns",
+    "categories",
+    "evidence",
+    "learn",
+    "update",
+]
 
 # Ptypes of DyLan's attribute-learning grammar that are bookkeeping, not perception.
 _STRUCTURAL = frozenset({"subj", "class", "question", "obj", "attr", "WH"})
@@ -235,10 +255,11 @@ def update(
     category exclusions described in the module docstring."""
     pos = list(dict.fromkeys(positives))
     neg = [c for c in dict.fromkeys(negatives) if c not in pos]
-    for c in pos:
-        cat = classifiers.category(c)
-        if cat is not None:
-            neg.extend(o for o in classifiers.in_category(cat) if o not in pos and o not in neg)
+    if classifiers.settings.negatives == "category":
+        for c in pos:
+            cat = classifiers.category(c)
+            if cat is not None:
+                neg.extend(o for o in classifiers.in_category(cat) if o not in pos and o not in neg)
     labels = {c: True for c in pos} | {c: False for c in neg}
     classifiers.learn_many(np.atleast_2d(x)[0], labels)
     return tuple(Update(c, y) for c, y in labels.items())
@@ -278,3 +299,96 @@ def learn(
         return ()
     return update(classifiers, x, negatives=concepts)
 
+
+
+def attribute_nouns(rt: RecordType) -> frozenset[str]:
+    """The attribute nouns of ``rt``: a ``cn`` predicate marked by the grammar's ``attr``
+    ("what shape is this?": ``pred==shape(x) : cn|attr(pred)``) names the attribute asked
+    about, not a property of the object, so it is no perceptual judgement.
+
+    >>> from ttr import parse
+    >>> sorted(attribute_nouns(parse("[x : e|pa==shape(x) : cn|pat==attr(pa) : t]")))
+    ['shape']
+    """
+    marked = {
+        label
+        for f in rt.fields
+        if isinstance(f.type, PType) and f.type.pred == "attr" and f.type.args
+        for label in [_label_of(f.type.args[0])]
+        if label is not None
+    }
+    return frozenset(
+        f.type.value.functor
+        for f in rt.fields
+        if f.label in marked and isinstance(f.type, Singleton) and isinstance(f.type.value, Apply)
+    )
+
+
+def _label_of(term: Term) -> str | None:
+    return term.labels[0] if isinstance(term, Path) and len(term.labels) == 1 else None
+
+
+@attrs.frozen
+class Evidence:
+    """What a dialogue's established clauses say about the object in focus: the concepts
+    it judged positively, those it judged negatively, and the category facts it stated."""
+
+    positives: tuple[str, ...]
+    negatives: tuple[str, ...]
+    categories: tuple[tuple[str, str], ...]
+
+
+def evidence(clauses: Iterable[RecordType], *, focus: Hashable) -> Evidence:
+    """The evidence about ``focus`` in ``clauses`` (the record types a dialogue
+    established, in order): every atomic judgement of an accepted clause is positive; a
+    rejected (negated) clause ``not (c1 and ... and cn)`` is negative evidence for the one
+    ``ci`` left when the others are positive in the same dialogue (``not (red and
+    square)`` with ``square`` gives ``not red``; a rejected single judgement is the case
+    ``n = 1``). A rejected conjunction of which two or more are not established says
+    nothing about any one of them. Attribute nouns (:func:`attribute_nouns`) are no
+    judgements.
+
+    Law (``test_evidence_does_not_depend_on_the_order_of_the_clauses``): the sets of
+    positives, negatives and category facts are the same in any order of ``clauses``
+    (clauses that agree on each concept's category; else the first stated is kept).
+
+    "this is a red square" rejected, "this is a blue square" established
+    (``lexicon/english``'s record types):
+
+    >>> from ttr import parse
+    >>> def this_is(colour, neg=""):
+    ...     return parse(f"[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|"
+    ...                  f"p4=={colour}(x2) : t|p5==color(p4) : t|x1==this : e|e1==eq : es|"
+    ...                  f"head==e1 : es|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t{neg}]")
+    >>> evidence([this_is("red")], focus="o1").positives
+    ('square', 'red')
+    >>> e = evidence([this_is("red", "|p7==neg(e1) : t"), this_is("blue")], focus="o1")
+    >>> e.positives, e.negatives
+    (('square', 'blue'), ('red',))
+    >>> evidence([this_is("red", "|p7==neg(e1) : t")], focus="o1").negatives
+    ()
+    """
+    positives: list[str] = []
+    rejected: list[list[str]] = []
+    cats: dict[str, str] = {}
+    for rt in clauses:
+        if not isinstance(rt, RecordType):
+            raise GroundingError(f"a clause is a record type, got {type(rt).__name__}")
+        reading = predicative(rt, focus=focus)
+        nouns = attribute_nouns(rt)
+        nrt = reading.record_type
+        for concept, cat in categories(nrt).items():
+            cats.setdefault(concept, cat)
+        concepts = [
+            j.concept for j in atomic_judgements(nrt) if j.obj == focus and j.concept not in nouns
+        ]
+        if reading.negated:
+            rejected.append(concepts)
+        else:
+            positives.extend(c for c in concepts if c not in positives)
+    negatives: list[str] = []
+    for concepts in rejected:
+        left = [c for c in dict.fromkeys(concepts) if c not in positives]
+        if len(left) == 1 and left[0] not in negatives:
+            negatives.append(left[0])
+    return Evidence(tuple(positives), tuple(negatives), tuple(cats.items()))

@@ -21,7 +21,7 @@ ALLOWED: dict[str, set[str]] = {
     "tutoring": set(OURS),
 }
 # A string that is exactly a module path of ours, as lazy-export tables hold them
-# ({"Parser": "ds_grammar.parser"} resolved with importlib at attribute access).
+# ({"Parser": "ds_grammar.engine.parser"} resolved with importlib at attribute access).
 MODULE_PATH = re.compile(r"(ttr|ds_grammar|grounding|tutoring)(\.[a-z_][a-z0-9_]*)+")
 
 
@@ -72,12 +72,152 @@ def test_lexicon_is_data() -> None:
 
 def test_checker_sees_lazy_and_from_imports(tmp_path: Path) -> None:
     source = tmp_path / "m.py"
-    source.write_text("def f():\n    from ds_grammar.parser import Parser\n    import grounding\n")
+    source.write_text("def f():\n    from ds_grammar.engine.parser import Parser\n    import grounding\n")
     assert {name for name, _ in _imported_packages(source)} == {"ds_grammar", "grounding"}
 
 
 def test_checker_sees_module_paths_in_lazy_export_tables(tmp_path: Path) -> None:
     source = tmp_path / "m.py"
-    source.write_text('"""Mentions ds_grammar.parser in prose."""\n'
-                      '_EXPORTS = {"Parser": "ds_grammar.parser", "x": "not a module"}\n')
+    source.write_text('"""Mentions ds_grammar.engine.parser in prose."""\n'
+                      '_EXPORTS = {"Parser": "ds_grammar.engine.parser", "x": "not a module"}\n')
     assert {name for name, _ in _imported_packages(source)} == {"ds_grammar"}
+
+
+# ------------------------------------------------------------------ inside ds_grammar
+
+# The parts of ds_grammar in import order: a part may import itself and the parts before it.
+DS_PARTS = ("errors", "engine", "grammar", "dialogue", "generation", "cli")
+
+
+def _part(module: str) -> str | None:
+    """The part of ds_grammar a dotted module name belongs to (None: the package itself)."""
+    parts = module.split(".")
+    if parts[0] != "ds_grammar" or len(parts) < 2:
+        return None
+    return parts[1] if parts[1] in DS_PARTS else None
+
+
+def _imported_modules(path: Path, module: str) -> set[tuple[str, int]]:
+    """Every module of ours that ``path`` (the module ``module``) imports, with the line:
+    top-level and function-local imports, ``from . import x`` resolved; imports under
+    ``if TYPE_CHECKING:`` are annotations only and left out."""
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    found: set[tuple[str, int]] = set()
+
+    def visit(node: ast.AST) -> None:
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, ast.If) and "TYPE_CHECKING" in ast.unparse(child.test):
+                continue
+            if isinstance(child, ast.Import):
+                found.update((a.name, child.lineno) for a in child.names)
+            elif isinstance(child, ast.ImportFrom):
+                base = child.module or ""
+                if child.level:
+                    up = package.split(".")
+                    up = up[: len(up) - (child.level - 1)]
+                    base = ".".join(up + ([base] if base else []))
+                found.add((base, child.lineno))
+                found.update((f"{base}.{a.name}", child.lineno) for a in child.names)
+            visit(child)
+
+    visit(tree)
+    return {(m, line) for m, line in found if m.split(".")[0] in OURS}
+
+
+def _modules() -> dict[str, Path]:
+    out = {}
+    for package in OURS:
+        for path in sorted((ROOT / package).rglob("*.py")):
+            name = ".".join(path.relative_to(ROOT).with_suffix("").parts)
+            out[name.removesuffix(".__init__")] = path
+    return out
+
+
+def test_ds_grammar_parts_import_only_the_parts_before_them() -> None:
+    offences = []
+    for module, path in _modules().items():
+        mine = _part(module)
+        if mine is None:
+            continue
+        for target, line in _imported_modules(path, module):
+            theirs = _part(target)
+            if theirs is not None and DS_PARTS.index(theirs) > DS_PARTS.index(mine):
+                offences.append(f"{path.relative_to(ROOT)}:{line}: {mine} imports {target}")
+    assert not offences, "ds_grammar layering violated:\n" + "\n".join(offences)
+
+
+def _graph() -> dict[str, set[str]]:
+    """The import graph of our modules (function-local imports included); an import of a
+    package's own ``__init__`` from inside the package is not an edge (re-exports)."""
+    modules = _modules()
+    graph: dict[str, set[str]] = {m: set() for m in modules}
+    for module, path in modules.items():
+        for target, _ in _imported_modules(path, module):
+            while target and target not in modules:
+                target = target.rpartition(".")[0]
+            if target and target != module and not module.startswith(target + "."):
+                graph[module].add(target)
+    return graph
+
+
+def strongly_connected_components(graph: dict[str, set[str]]) -> list[set[str]]:
+    """Tarjan's algorithm, iteratively."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    out: list[set[str]] = []
+    for root in graph:
+        if root in index:
+            continue
+        work = [(root, iter(sorted(graph[root])))]
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        on_stack.add(root)
+        while work:
+            node, children = work[-1]
+            child = next(children, None)
+            if child is not None:
+                if child not in index:
+                    index[child] = low[child] = len(index)
+                    stack.append(child)
+                    on_stack.add(child)
+                    work.append((child, iter(sorted(graph[child]))))
+                elif child in on_stack:
+                    low[node] = min(low[node], index[child])
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[node])
+            if low[node] == index[node]:
+                component = set()
+                while True:
+                    m = stack.pop()
+                    on_stack.discard(m)
+                    component.add(m)
+                    if m == node:
+                        break
+                out.append(component)
+    return out
+
+
+def test_components_are_found() -> None:
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}, "e": set()}
+    assert sorted(map(sorted, strongly_connected_components(graph))) == [
+        ["a", "b", "c"], ["d"], ["e"]]
+
+
+def test_no_import_cycle_spans_more_than_one_module() -> None:
+    cycles = [sorted(c) for c in strongly_connected_components(_graph()) if len(c) > 1]
+    assert not cycles, f"import cycles (function-local imports counted): {cycles}"
+
+
+def test_checker_sees_function_local_and_relative_imports(tmp_path: Path) -> None:
+    package = tmp_path / "ds_grammar" / "engine"
+    package.mkdir(parents=True)
+    source = package / "m.py"
+    source.write_text("from . import tree\ndef f():\n    from ds_grammar.grammar import loader\n")
+    found = {m for m, _ in _imported_modules(source, "ds_grammar.engine.m")}
+    assert {"ds_grammar.engine.tree", "ds_grammar.grammar.loader"} <= found
+    assert _part("ds_grammar.grammar.loader") == "grammar" and _part("ds_grammar") is None

@@ -19,19 +19,22 @@ the rest (``ttr.unify``, ``ttr.antiunify``, ``ttr.flatten``, ``ttr.restrict``,
 ``ttr.substitute``, ``ttr.decompose``, ``ttr.pretty``, ``ttr.latex``, ``ttr.json_form``).
 Several of those modules share their name with the function they define, which this
 package re-exports, so ``ttr.meet`` is the function: import from a module with
-``from ttr.meet import meet``.
+``from ttr.meet import meet, symmetric_merge``.
 """
 
+import ttr.display  # noqa: F401  (installs str() and the Jupyter displays on the value classes)
 from ttr.errors import TTRError, TTRSyntaxError
 from ttr.join import join
 from ttr.judgement import Judge, Model
-from ttr.meet import meet
-from ttr.merge import merge, symmetric_merge
+from ttr.meet import meet, symmetric_merge
+from ttr.merge import merge
 from ttr.of_type import of_type
 from ttr.parse import parse
 from ttr.printing import to_dylan
 from ttr.records import Record
-from ttr.relabel import alpha_equivalent, relabel
+from ttr.alpha import alpha_equivalent
+from ttr.relabel import relabel
+from ttr.relabelling import RelabellingBudgetExceeded, find_relabelling
 from ttr.subtype import is_subtype
 from ttr.types import (
     BOTTOM,
@@ -84,6 +87,7 @@ __all__ = [
     "Path",
     "Record",
     "RecordType",
+    "RelabellingBudgetExceeded",
     "Singleton",
     "T",
     "TTRError",
@@ -93,6 +97,7 @@ __all__ = [
     "Type",
     "Var",
     "alpha_equivalent",
+    "find_relabelling",
     "is_subtype",
     "join",
     "meet",

@@ -17,7 +17,9 @@ from collections.abc import Mapping
 import attrs
 
 from ttr.join import join
-from ttr.subtype import CTerm, _Checker, _heads, _Side, _signature, is_subtype
+from ttr.canonical import Canonicaliser, CTerm, path_heads, signature
+from ttr.checker import SubtypeChecker
+from ttr.subtype import is_subtype
 from ttr.types import (
     Const,
     Field,
@@ -86,11 +88,9 @@ def anti_unify(a: RecordType, b: RecordType) -> AntiUnification:
         return _above(a)
     pairs: dict[str, str] = {}
     used: set[str] = set()
-    aside, bside = _Side(), _Side()
-    aside.records[()] = a
-    bside.records[()] = b
+    aside, bside = Canonicaliser.of(a), Canonicaliser.of(b)
 
-    def canon(side: _Side, term: Term) -> CTerm:
+    def canon(side: Canonicaliser, term: Term) -> CTerm:
         return side.canon_term((), term)
 
     def try_pair(la: str, lb: str) -> bool:
@@ -99,7 +99,7 @@ def anti_unify(a: RecordType, b: RecordType) -> AntiUnification:
         if lb in used:
             return False
         ta, tb = a.index.get(la), b.index.get(lb)
-        if ta is None or tb is None or _signature(ta) != _signature(tb):
+        if ta is None or tb is None or signature(ta) != signature(tb):
             return False
         pairs[la] = lb
         used.add(lb)
@@ -142,8 +142,8 @@ def anti_unify(a: RecordType, b: RecordType) -> AntiUnification:
     for fa in a.fields:
         if fa.label in pairs:
             continue
-        sig = _signature(fa.type)
-        cands = [f.label for f in b.fields if f.label not in used and _signature(f.type) == sig]
+        sig = signature(fa.type)
+        cands = [f.label for f in b.fields if f.label not in used and signature(f.type) == sig]
         # a manifest field prefers a partner with the same value
         value = canon(aside, fa.type.value) if isinstance(fa.type, Singleton) else None
 
@@ -221,9 +221,7 @@ def _prune(
         kept = {f.label for f in fields}
         bad = set()
         for f in fields:
-            heads: set[str] = set()
-            _heads(f.type, frozenset(), heads)
-            if heads & (set(a.labels) - kept):
+            if path_heads(f.type) & (set(a.labels) - kept):
                 bad.add(f.label)
         if not bad:
             cand = RecordType(tuple(fields))
@@ -244,10 +242,7 @@ def _field_ok(
 ) -> bool:
     """Is field ``label`` of ``cand`` met by ``side``, reading ``cand``'s top-level labels
     through ``sigma`` (no renaming, so no nested label can capture a path)?"""
-    ch = _Checker(side, cand)
-    ch.left.records[()] = side
-    ch.right.records[()] = cand
-    ch.r2l[()] = ()
+    ch = SubtypeChecker.rooted(side, cand)
     ch.sigma = sigma
     target = label if sigma is None else sigma[label]
     t1 = side.index.get(target)

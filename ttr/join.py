@@ -11,7 +11,8 @@
 
 from __future__ import annotations
 
-from ttr.subtype import _heads, is_subtype
+from ttr.canonical import path_heads
+from ttr.subtype import is_subtype
 from ttr.types import (
     TOP,
     Bottom,
@@ -87,9 +88,7 @@ def _records(s: RecordType, t: RecordType) -> RecordType:
         outer = (set(s.labels) | set(t.labels)) - present
         keep = []
         for f in fields:
-            heads: set[str] = set()
-            _heads(f.type, frozenset(), heads)
-            if heads & outer:
+            if path_heads(f.type) & outer:
                 continue
             keep.append(f)
         if len(keep) == len(fields):

@@ -1,20 +1,28 @@
-r"""LaTeX for types, in the seed paper's own macros (``\ttrnode``, as its ``dsttr`` package).
+r"""LaTeX for types and records, in the seed paper's own macros (``\ttrnode``, as its
+``dsttr`` package).
 
 A record type is ``\ttrnode{}{label & type\\ ...}``; a manifest field ``x==o1 : e`` is
 written ``x_{=o1} & e`` and a ptype field ``p2==red(x) : t`` as ``p2 & red(x)``, as in the
-paper:
+paper. Names of more than one letter (predicates, labels, constants, basic types) are set
+as words, ``\mathit{red}``, not as products of italic letters:
 
 >>> from ttr.parse import parse
 >>> print(to_latex(parse("[x==o1 : e|p2==red(x) : t]")))
-\ttrnode{}{x_{=o1} & e\\ p2 & red(x)}
+\ttrnode{}{x_{=\mathit{o1}} & e\\ \mathit{p2} & \mathit{red}(x)}
 >>> print(to_latex(parse("R^(R ++ [p==red(R.head) : t])")))
-\lambda R.\,(R \mathbin{+\!\!+} \ttrnode{}{p & red(R.head)})
+\lambda R.\,(R \mathbin{+\!\!+} \ttrnode{}{p & \mathit{red}(R.\mathit{head})})
 
 With ``macros=False`` record types are plain ``array`` s in brackets, which MathJax (and so
 Jupyter, through ``_repr_latex_``) renders without the paper's style file:
 
 >>> print(to_latex(parse("[x : e|p==man(x) : t]"), macros=False))
-\left[\begin{array}{@{}l@{\ :\ }l@{}} x & e\\ p & man(x)\end{array}\right]
+\left[\begin{array}{@{}l@{\ :\ }l@{}} x & e\\ p & \mathit{man}(x)\end{array}\right]
+
+A record is an array of ``label = value`` rows:
+
+>>> from ttr.records import Record
+>>> print(to_latex(Record.of(x="o1", r=Record.of(y="o2"))))
+\left[\begin{array}{@{}l@{\ =\ }l@{}} x & \mathit{o1}\\ r & \left[\begin{array}{@{}l@{\ =\ }l@{}} y & \mathit{o2}\end{array}\right]\end{array}\right]
 
 :data:`TTRNODE_DEFINITION` is a stand-in definition of ``\ttrnode`` for documents that do
 not load the paper's ``dsttr.sty``.
@@ -24,6 +32,7 @@ from __future__ import annotations
 
 from typing import assert_never
 
+from ttr.records import Record, Value
 from ttr.types import (
     Application,
     Apply,
@@ -69,7 +78,9 @@ _SPECIAL = {
 
 
 def _name(name: str) -> str:
-    return "".join(_SPECIAL.get(ch, ch) for ch in name)
+    r"""A name as a word: one letter as it is (italic), longer names in ``\mathit``."""
+    escaped = "".join(_SPECIAL.get(ch, ch) for ch in name)
+    return escaped if len(name) <= 1 else f"\\mathit{{{escaped}}}"
 
 
 def _term(t: Term) -> str:
@@ -136,18 +147,33 @@ def _type(t: Type, macros: bool) -> str:
             assert_never(t)
 
 
-def to_latex(value: Type | Term | Field, macros: bool = True) -> str:
-    r"""LaTeX (math mode) for a type, a term or a field.
+_RECORD_OPEN = r"\left[\begin{array}{@{}l@{\ =\ }l@{}}"
+_RECORD_CLOSE = r"\end{array}\right]"
+
+
+def _value(v: Value) -> str:
+    if isinstance(v, Record):
+        rows = "\\\\ ".join(f"{_name(label)} & {_value(x)}" for label, x in v.fields)
+        return _RECORD_OPEN + (f" {rows}" if rows else r"\ ") + _RECORD_CLOSE
+    if isinstance(v, tuple):
+        return "(" + ", ".join(_value(x) for x in v) + ")"
+    return _name(str(v))
+
+
+def to_latex(value: Type | Term | Field | Record, macros: bool = True) -> str:
+    r"""LaTeX (math mode) for a type, a term, a field or a record.
 
     ``macros=True`` uses the paper's ``\ttrnode{}{...}`` for record types; ``False`` spells
     them out as bracketed arrays. Nested record types nest:
 
     >>> from ttr.parse import parse
     >>> print(to_latex(parse("[r : [x : e]|p==big(r.x) : t]")))
-    \ttrnode{}{r & \ttrnode{}{x & e}\\ p & big(r.x)}
+    \ttrnode{}{r & \ttrnode{}{x & e}\\ p & \mathit{big}(r.x)}
     >>> print(to_latex(parse("[]")))
     \ttrnode{}{}
     """
+    if isinstance(value, Record):
+        return _value(value)
     if isinstance(value, Field):
         return _field(value, macros)
     if isinstance(value, (Const, Path, Apply)):

@@ -13,7 +13,10 @@ from __future__ import annotations
 
 from typing import assert_never
 
-from ttr.subtype import CTerm, _Side, is_subtype
+from ttr.canonical import Canonicaliser, CTerm, Key, distinct_ground, is_ground, normalise
+from ttr.capture import capturing_labels, keep_references
+from ttr.substitute import evaluate_merges
+from ttr.subtype import is_subtype
 from ttr.types import (
     BOTTOM,
     Application,
@@ -34,7 +37,7 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["meet"]
+__all__ = ["meet", "symmetric_merge"]
 
 
 def meet(s: Type, t: Type) -> Type:
@@ -80,8 +83,8 @@ def _other(s: Type, t: Type) -> Type:
     match s:
         case Singleton(base, value):
             if isinstance(t, Singleton):
-                if _distinct_constants(
-                    _Side().canon_term((), value), _Side().canon_term((), t.value)
+                if distinct_ground(
+                    Canonicaliser().canon_term((), value), Canonicaliser().canon_term((), t.value)
                 ):
                     return BOTTOM
                 if value == t.value:
@@ -120,26 +123,27 @@ def _singleton(base: Type, value: object) -> Type:
     return Singleton(base, value)  # type: ignore[arg-type]
 
 
-def _ground(a: CTerm) -> bool:
-    if a[0] == "c":
-        return True
-    return a[0] == "a" and all(_ground(x) for x in a[2])  # type: ignore[attr-defined]
-
-
-def _distinct_constants(a: CTerm, b: CTerm) -> bool:
-    """Two ground terms (constants, or functors applied to ground terms) that differ denote
-    different objects: terms are read as a free term algebra (unique names), so
-    ``shape(john)`` and ``mary`` clash just as ``john`` and ``mary`` do."""
-    return a != b and _ground(a) and _ground(b)
+def _value_of(scope: Key, head: str, side: Canonicaliser) -> CTerm:
+    # a label's ground value on its own side is its value in the meet too (or Bottom)
+    value = side.walk(scope, (head,))
+    return value if is_ground(value) else ("p", scope + (head,))
 
 
 def _records(s: RecordType, t: RecordType) -> Type:
+    s, t = keep_references(s, t, _value_of, drop=False), keep_references(t, s, _value_of, drop=False)
     fields: list[Field] = []
     tindex = t.index
     for f in s.fields:
         other = tindex.get(f.label)
         if other is None:
             fields.append(f)
+        elif (
+            isinstance(f.type, RecordType)
+            and isinstance(other, RecordType)
+            and (capturing_labels(f.type, other) or capturing_labels(other, f.type))
+        ):
+            # label-wise, one side's nested paths would read the other's labels: keep both
+            fields.append(Field(f.label, MeetType(f.type, other)))
         else:
             m = _field_meet(f.type, other)
             if isinstance(m, Bottom):
@@ -177,8 +181,7 @@ def _singleton_leaves(t: Type) -> list[Singleton]:
 def _check_clashes(r: RecordType) -> Type:
     """Bottom if a field holds two manifest values that resolve to different constants;
     a field whose manifest values all resolve to one value keeps just one of them."""
-    side = _Side()
-    side.records[()] = r
+    side = Canonicaliser.of(r)
     fields: list[Field] = []
     changed = False
     for f in r.fields:
@@ -186,7 +189,7 @@ def _check_clashes(r: RecordType) -> Type:
         if isinstance(f.type, MeetType) and len(leaves) >= 2:
             values = [side.canon_term((), s.value) for s in leaves]
             for v in values[1:]:
-                if _distinct_constants(values[0], v):
+                if distinct_ground(values[0], v):
                     return BOTTOM
             if all(v == values[0] for v in values) and len(leaves) == _leaf_count(f.type):
                 base: Type = leaves[0].base
@@ -205,3 +208,18 @@ def _leaf_count(t: Type) -> int:
     if isinstance(t, MeetType):
         return _leaf_count(t.left) + _leaf_count(t.right)
     return 1
+
+
+def symmetric_merge(s: Type, t: Type) -> Type:
+    """The symmetric merge: the meet, normalised (:func:`ttr.canonical.normalise`), after
+    evaluating merge nodes: commutative up to field order, ``Bottom`` on a clash.
+
+    Laws (tests of the same name in ``tests/ttr/test_meet.py``): the symmetric merge is the
+    normalised meet, and commutative up to equivalence.
+
+    >>> from ttr.types import *
+    >>> a = RecordType.of(("x", E), ("y", Singleton(E, Path.of("x"))))
+    >>> print(symmetric_merge(a, RecordType.of(("x", Singleton(E, Const("john"))))))
+    [x==john : e|y==john : e]
+    """
+    return normalise(evaluate_merges(meet(evaluate_merges(s), evaluate_merges(t))))

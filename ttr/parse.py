@@ -88,7 +88,20 @@ import lark
 from lark import Token
 from lark.exceptions import LarkError, UnexpectedEOF, UnexpectedToken
 
+from ttr.depth import depth
 from ttr.errors import TTRError, TTRSyntaxError
+from ttr.lexer import (
+    MAX_DEPTH,
+    BadCharacter,
+    GivenTokens,
+    KeepSeparators,
+    Scanner,
+    StraySeparator,
+    TooDeep,
+    names_in,
+)
+from ttr.parse_errors import HINT_BAR, bad_character, explain, syntax_error
+from ttr.wellformed import check
 from ttr.types import (
     BOTTOM,
     TOP,
@@ -112,18 +125,21 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["PARSE_CACHE_SIZE", "is_dylan_variable", "parse", "parse_field", "parse_term"]
+__all__ = [
+    "MAX_DEPTH",
+    "PARSE_CACHE_SIZE",
+    "is_dylan_variable",
+    "parse",
+    "parse_field",
+    "parse_term",
+    "tokenize",
+]
 
 PARSE_CACHE_SIZE = 8192
 """How many distinct texts :func:`parse` remembers (values are immutable, so sharing is safe)."""
 
 # DyLan's Formula.VARIABLE_PATTERN: names it reads as variables (labels), not constants.
 _DYLAN_VARIABLE = re.compile(r"(?:[a-hj-np-z][0-9]*|R[0-9]*|reftime|head|pred[0-9]*)")
-
-_OPENERS = {"[": "]", "(": ")", "list(": ")", "_{": "}"}
-_CLOSERS = {"]", ")", "}"}
-_TYPE_STARTERS = {":", "^", "(", "->", "||", "&&", "++"}
-
 
 def is_dylan_variable(name: str) -> bool:
     """Does DyLan read ``name`` as a variable (so: a path) rather than a constant?
@@ -135,7 +151,7 @@ def is_dylan_variable(name: str) -> bool:
     return _DYLAN_VARIABLE.fullmatch(name) is not None
 
 
-# ------------------------------------------------------------------------------ lexer
+# ------------------------------------------------------------------------ transformer state
 
 
 class _Scope(threading.local):
@@ -148,13 +164,6 @@ class _Scope(threading.local):
 _scope = _Scope()
 
 
-class _StraySeparator(Exception):
-    def __init__(self, token: Token, message: str) -> None:
-        super().__init__(message)
-        self.token = token
-        self.message = message
-
-
 class _Located(Exception):
     """An error found while building values, with the token it concerns."""
 
@@ -165,141 +174,11 @@ class _Located(Exception):
         self.hint = hint
 
 
-class _BadCharacter(Exception):
-    def __init__(self, pos: int, line: int, column: int) -> None:
-        super().__init__(f"unexpected character at {line}:{column}")
-        self.pos, self.line, self.column = pos, line, column
-
-
-class _Scanner:
-    """The lexer: one regular expression made from the grammar's own terminals.
-
-    Besides cutting the text into tokens it turns ``|`` and line breaks between the fields
-    of a record type into ``SEP``: a separator counts only where ``[`` is the innermost open
-    bracket; a run of separators (``|`` and line breaks, with comments) is one ``SEP``
-    holding at most one ``|``; separators right after ``[`` or right before ``]`` are
-    dropped (line breaks) or rejected (``|``); line breaks anywhere else are dropped. (A
-    hand-rolled scanner over Lark's terminal definitions is about twice as fast as Lark's
-    own lexer, and lexing was half the parsing time.)
-    """
-
-    def __init__(self, parser: lark.Lark) -> None:
-        ordered = sorted(
-            (t for t in parser.terminals if t.name != "SEP"),
-            key=lambda t: (-t.priority, -t.pattern.max_width, -len(t.pattern.value), t.name),
-        )
-        self.regex = re.compile("|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})"
-                                         for t in ordered))
-        self.ignore = frozenset(parser.lexer_conf.ignore)
-
-    def tokens(self, text: str) -> list[Token]:
-        out: list[Token] = []
-        pending: list[Token] = []
-        stack: list[str] = []
-        match, ignore = self.regex.match, self.ignore
-        pos, line, line_start, n = 0, 1, 0, len(text)
-        while pos < n:
-            m = match(text, pos)
-            if m is None or m.end() == pos:
-                raise _BadCharacter(pos, line, pos - line_start + 1)
-            kind, end = m.lastgroup, m.end()
-            assert kind is not None
-            if kind in ignore:
-                pos = end
-                continue
-            value = m.group()
-            tok = Token(kind, value, pos, line, pos - line_start + 1)
-            pos = end
-            if kind == "BAR" or kind == "NL":
-                if kind == "NL":
-                    line, line_start = line + 1, end
-                if stack and stack[-1] == "[":
-                    pending.append(tok)
-                elif kind == "BAR":
-                    out.append(tok)
-                continue
-            if pending:
-                self._separator(out, pending, tok)
-                pending = []
-            if kind == "NAME" or kind == "STRING":
-                pass
-            elif value in _OPENERS or kind == "LIST_OPEN":
-                stack.append(value)
-            elif value in _CLOSERS and stack:
-                stack.pop()
-            out.append(tok)
-        return out
-
-    @staticmethod
-    def _separator(out: list[Token], pending: list[Token], tok: Token) -> None:
-        bars = [t for t in pending if t.type == "BAR"]
-        if (out and out[-1].value == "[") or tok.value == "]":
-            if bars:
-                where = "after the last" if tok.value == "]" else "before the first"
-                raise _StraySeparator(bars[0], f"stray '|' {where} field")
-        elif len(bars) > 1:
-            raise _StraySeparator(bars[1], "stray '|': two separators in a row")
-        else:
-            first = bars[0] if bars else pending[0]
-            out.append(Token.new_borrow_pos("SEP", first.value, first))
-
-
-class _KeepSeparators:
-    """(Only makes Lark keep the BAR and NL terminals, which no rule uses, for the scanner.)"""
-
-    always_accept = ("BAR", "NL")
-
-    def process(self, stream: Iterator[Token]) -> Iterator[Token]:
-        return stream
-
-
-class _GivenTokens(lark.lexer.Lexer):
-    """Lark's side of :class:`_Scanner`: the parser is handed the token list."""
-
-    def __init__(self, lexer_conf: Any) -> None:
-        pass
-
-    def lex(self, data: Any) -> Iterator[Token]:  # type: ignore[override]
-        return iter(data)
-
-
-def _names(tokens: Sequence[Token]) -> tuple[frozenset[str], frozenset[str]]:
-    labels: set[str] = set()
-    binders: set[str] = set()
-    for i, tok in enumerate(tokens):
-        if tok.type != "NAME" or i + 1 >= len(tokens):
-            continue
-        nxt = tokens[i + 1]
-        prev = tokens[i - 1] if i else None
-        if prev is not None and prev.type in ("AT", "DOT"):
-            continue
-        if nxt.value == "^":
-            if not (prev is not None and prev.value == ":" and _lambda_head(tokens, i - 2)):
-                binders.add(tok.value)  # (else it is the domain of `R:dom^body`)
-        elif nxt.type == "MANIFEST":
-            labels.add(tok.value)
-        elif nxt.value == ":":
-            if prev is None:  # `x : e` (a field) or `R:T^body` (a lambda): either
-                labels.add(tok.value)
-                binders.add(tok.value)
-            elif prev.type == "SEP" or prev.value == "[":
-                labels.add(tok.value)
-            elif prev.type == "LIST_OPEN" or prev.value in _TYPE_STARTERS:
-                binders.add(tok.value)
-    return frozenset(labels), frozenset(binders)
-
-
-def _lambda_head(tokens: Sequence[Token], i: int) -> bool:
-    """Is ``tokens[i]`` a name that starts a type (so ``NAME :`` there heads a lambda)?"""
-    if i < 0 or tokens[i].type != "NAME":
-        return False
-    if i == 0:
-        return True
-    prev = tokens[i - 1]
-    return prev.type == "LIST_OPEN" or prev.value in _TYPE_STARTERS and prev.type != "SEP"
-
-
 # ------------------------------------------------------------------------ transformer
+
+
+def _without_lambda_sign(c: list[Any]) -> list[Any]:
+    return c[1:] if isinstance(c[0], Token) and c[0].type == "LAMBDA" else c
 
 
 def _unquote(token: str) -> str:
@@ -324,25 +203,44 @@ def _functor(child: Any) -> str:
 # Binary operators: precedence (higher binds tighter), right associativity, constructor.
 _BINARY: dict[str, tuple[int, bool, Any]] = {
     "->": (1, True, FunctionType),
+    "→": (1, True, FunctionType),
     "||": (2, False, JoinType),
+    "∨": (2, False, JoinType),
     "&&": (3, False, MeetType),
+    "∧": (3, False, MeetType),
     "++": (4, False, MergeType),
+    "∧.": (4, False, MergeType),
     "@": (5, False, Application),
 }
 
 
-def _climb(c: list[Any], lo: int, hi: int) -> Type:
-    """Build ``c[lo:hi]`` (operand, operator, operand, ...) by operator precedence: split at
-    the loosest operator (the last one for left-associative, the first for right)."""
-    if hi - lo == 1:
-        return c[lo]  # type: ignore[no-any-return]
-    split, best = -1, 99
-    for i in range(lo + 1, hi, 2):
-        prec, right, _ = _BINARY[c[i]]
-        if prec < best or (prec == best and not right):
-            split, best = i, prec
-    make = _BINARY[c[split]][2]
-    return make(_climb(c, lo, split), _climb(c, split + 1, hi))  # type: ignore[no-any-return]
+def _climb(c: list[Any]) -> Type:
+    """Build ``c`` (operand, operator, operand, ...) by operator precedence, in linear time
+    (a shunting-yard pass: an operator waits on a stack until one that binds more loosely
+    arrives)."""
+    operands: list[Type] = [c[0]]
+    waiting: list[str] = []
+
+    def reduce() -> None:
+        right, left = operands.pop(), operands.pop()
+        operands.append(_BINARY[waiting.pop()][2](left, right))
+
+    for k in range(1, len(c), 2):
+        op = str(c[k])
+        prec, right_assoc, _ = _BINARY[op]
+        while waiting:
+            top = _BINARY[waiting[-1]][0]
+            if top > prec or (top == prec and not right_assoc):
+                reduce()
+            else:
+                break
+        if (k + 1) // 2 > MAX_DEPTH:
+            raise TooDeep(c[k])
+        waiting.append(op)
+        operands.append(c[k + 1])
+    while waiting:
+        reduce()
+    return operands[0]
 
 
 class _Build(lark.Transformer[Token, Any]):
@@ -350,13 +248,15 @@ class _Build(lark.Transformer[Token, Any]):
 
     # -- types
     def lambda_plain(self, c: list[Any]) -> Lambda:
+        c = _without_lambda_sign(c)
         return Lambda(str(c[0]), None, c[1])
 
     def lambda_domain(self, c: list[Any]) -> Lambda:
+        c = _without_lambda_sign(c)
         return Lambda(str(c[0]), c[1], c[2])
 
     def binary(self, c: list[Any]) -> Type:
-        return _climb(c, 0, len(c))
+        return _climb(c)
 
     def singleton_type(self, c: list[Any]) -> Singleton:
         return Singleton(c[0], c[1])
@@ -379,9 +279,9 @@ class _Build(lark.Transformer[Token, Any]):
 
     def name_type(self, c: list[Any]) -> Type:
         name = str(c[0])
-        if name == "Top":
+        if name in ("Top", "⊤"):
             return TOP
-        if name == "Bot":
+        if name in ("Bot", "⊥"):
             return BOTTOM
         if name in _scope.binders:
             return Var(name)
@@ -451,8 +351,8 @@ def _parser() -> lark.Lark:
     return lark.Lark(
         grammar,
         parser="lalr",
-        lexer=_GivenTokens,
-        postlex=_KeepSeparators(),
+        lexer=GivenTokens,
+        postlex=KeepSeparators(),
         transformer=_Build(),
         start=["start", "term_start", "field_start"],
         maybe_placeholders=True,
@@ -460,15 +360,30 @@ def _parser() -> lark.Lark:
 
 
 @functools.cache
-def _scanner() -> _Scanner:
-    return _Scanner(_parser())
+def _scanner() -> Scanner:
+    return Scanner(_parser())
+
+
+def tokenize(text: str) -> list[Token]:
+    """The tokens :func:`parse` reads ``text`` as (separators between fields as ``SEP``)."""
+    return _scanner().tokens(text.rstrip())
 
 
 # ------------------------------------------------------------------------- entry points
 
 
-def parse(text: str, source: str = "<string>") -> Type:
-    """Read a type in DyLan's notation or the readable notation (see :mod:`ttr.parse`).
+def parse(text: str, source: str = "<string>", *, strict: bool = False) -> Type:
+    """Read a type in DyLan's notation, the readable notation or Cooper's (see
+    :mod:`ttr.parse`).
+
+    With ``strict=True`` the type must also be well-formed (:func:`ttr.wellformed.check`):
+    every path bound by a record type or lambda around it, every path's tail a label
+    there, no circular manifest fields, no free type variables; otherwise the first problem
+    is raised as a :class:`TTRSyntaxError` at the name concerned. Without it, an unbound
+    label reads as a reference to an enclosing context (an *open* type), as DyLan's lexical
+    entries need.
+
+    Input nested deeper than :data:`MAX_DEPTH` is rejected.
 
     Laws: ``parse(str(T)) == T`` and ``parse(to_readable(T)) == T`` for every type ``T``
     (``test_dylan_round_trip``, ``test_readable_round_trip``); any text parses or raises
@@ -484,10 +399,21 @@ def parse(text: str, source: str = "<string>") -> Type:
         [x : e
         ^
     hint: unbalanced brackets: '[' needs a matching ']'
+    >>> parse("[c : man(x)]", strict=True)
+    Traceback (most recent call last):
+    ...
+    ttr.errors.TTRSyntaxError: <string>:1:10: c: the path x is bound by no record type or lambda around it
+        [c : man(x)]
+                 ^
+    hint: define the label in an enclosing record type, or parse without strict to read it as a reference to the context
     """
     if source == "<string>":
-        return _parse_cached(text)
-    return _parse(text, source, "start")  # type: ignore[no-any-return]
+        t = _parse_cached(text)
+    else:
+        t = _parse(text, source, "start")
+    if strict:
+        _ensure_well_formed(t, text, source)
+    return t  # type: ignore[no-any-return]
 
 
 @functools.lru_cache(maxsize=PARSE_CACHE_SIZE)
@@ -513,217 +439,73 @@ def parse_field(text: str, source: str = "<string>") -> Field:
     return _parse(text, source, "field_start")  # type: ignore[no-any-return]
 
 
+def _ensure_well_formed(t: Type, text: str, source: str) -> None:
+    problems = check(t)
+    if not problems:
+        return
+    first = problems[0]
+    line, column = _locate(text, first.name)
+    hint = first.hint
+    raise syntax_error(text, source, line, column, str(first), hint)
+
+
+def _locate(text: str, name: str | None) -> tuple[int, int]:
+    """Where ``name`` is first read as a term or type (not defined as a label) in ``text``."""
+    if name is None:
+        return 1, 1
+    try:
+        tokens = _scanner().tokens(text.rstrip())
+    except (BadCharacter, StraySeparator, TooDeep):
+        return 1, 1
+    for k, tok in enumerate(tokens):
+        if tok.type == "NAME" and tok.value == name:
+            nxt = tokens[k + 1].value if k + 1 < len(tokens) else ""
+            prev = tokens[k - 1] if k else None
+            if nxt in (":", "==", "=", "^") or (prev is not None and prev.type in ("DOT", "LAMBDA")):
+                continue
+            return tok.line or 1, tok.column or 1
+    return 1, 1
+
+
 def _parse(text: str, source: str, start: str) -> Any:
     if not isinstance(text, str):
         raise TypeError(f"parse() needs a str, not {type(text).__name__}")
     body = text.rstrip()
     try:
         tokens = _scanner().tokens(body)
-        _scope.labels, _scope.binders = _names(tokens)
-        return _parser().parse(tokens, start=start)  # type: ignore[arg-type, unused-ignore]
-    except _BadCharacter as exc:
-        raise _bad_character(text, body, source, exc) from None
-    except _StraySeparator as exc:
-        raise _error(text, source, exc.token.line or 1, exc.token.column or 1, exc.message,
-                     _HINT_BAR) from None
+        _scope.labels, _scope.binders = names_in(tokens)
+        value = _parser().parse(tokens, start=start)  # type: ignore[arg-type, unused-ignore]
+        if depth(value) > MAX_DEPTH:
+            raise TooDeep()
+        return value
+    except BadCharacter as exc:
+        raise bad_character(text, body, source, exc.pos, exc.line, exc.column) from None
+    except StraySeparator as exc:
+        raise _at(text, source, exc.token, exc.message, HINT_BAR) from None
     except _Located as exc:
-        raise _error(text, source, exc.token.line or 1, exc.token.column or 1, exc.message,
-                     exc.hint) from None
-    except UnexpectedInput_ as exc:
-        raise _explain(text, body, source, exc) from None
+        raise _at(text, source, exc.token, exc.message, exc.hint) from None
+    except TooDeep as exc:
+        raise _at(text, source, exc.token, str(exc), _HINT_DEPTH) from None
+    except (UnexpectedToken, UnexpectedEOF) as exc:
+        raise explain(text, body, source, exc, _literals()) from None
     except TTRError as exc:
-        raise _error(text, source, 1, 1, str(exc), None) from None
+        raise syntax_error(text, source, 1, 1, str(exc), None) from None
     except LarkError as exc:  # anything else Lark may raise on odd input
-        raise _error(text, source, 1, 1, f"cannot read this: {exc}", None) from None
-    except RecursionError:
-        raise _error(text, source, 1, 1, "nested too deeply", None) from None
+        raise syntax_error(text, source, 1, 1, f"cannot read this: {exc}", None) from None
     finally:
         _scope.labels = frozenset()
         _scope.binders = frozenset()
 
 
-UnexpectedInput_ = (UnexpectedToken, UnexpectedEOF)
-
-# ------------------------------------------------------------------------------ errors
-
-_HINT_BAR = (
-    "fields are separated by a single '|' (or a line break); "
-    "no '|' before the first field or after the last"
-)
-_HINT_FIELD = "a field is written label : type, or label==value : type, e.g. x==john : e"
-_HINT_TYPE = "a type is e.g. e, red(x), [x : e], R^(R ++ [...]), ([...] || [...]) or Top"
-_TYPE_START = {"LSQB", "NAME", "LPAR"}
-_HINT_MANIFEST = "a manifest field is written label==value : type, e.g. x==john : e"
-
-_NICE = {
-    "LSQB": "'['",
-    "RSQB": "']'",
-    "LPAR": "'('",
-    "RPAR": "')'",
-    "COLON": "':'",
-    "COMMA": "','",
-    "DOT": "'.'",
-    "CIRCUMFLEX": "'^'",
-    "MANIFEST": "'=='",
-    "NAME": "a name",
-    "STRING": "a quoted name",
-    "SEP": "'|'",
-    "BAR": "'|'",
-    "LIST_OPEN": "'list('",
-    "$END": "end of input",
-}
+_HINT_DEPTH = f"types and terms nest at most {MAX_DEPTH} deep (ttr.parse.MAX_DEPTH)"
 
 
-def _nice(name: str) -> str:
-    if name in _NICE:
-        return _NICE[name]
-    for term in _parser().terminals:
-        if term.name == name and term.pattern.type == "str":
-            return repr(term.pattern.value)
-    return name
+def _at(text: str, source: str, token: Token | None, message: str, hint: str | None) -> TTRSyntaxError:
+    line = (token.line or 1) if token is not None else 1
+    column = (token.column or 1) if token is not None else 1
+    return syntax_error(text, source, line, column, message, hint)
 
 
-def _error(
-    text: str, source: str, line: int, column: int, message: str, hint: str | None
-) -> TTRSyntaxError:
-    return TTRSyntaxError(message, text=text, line=line, column=column, source=source, hint=hint)
-
-
-def _bracket_problem(text: str) -> tuple[int, int, str] | None:
-    """The first unmatched bracket as ``(line, column, message)``, if any."""
-    stack: list[tuple[str, int, int]] = []
-    line, col = 1, 0
-    in_string = in_comment = False
-    prev = ""
-    for ch in text:
-        col += 1
-        if ch == "\n":
-            line, col, in_comment = line + 1, 0, False
-            prev = ch
-            continue
-        if in_comment:
-            continue
-        if in_string:
-            if ch == '"' and prev != "\\":
-                in_string = False
-            prev = ch
-            continue
-        if ch == '"':
-            in_string = True
-        elif ch == "#":
-            in_comment = True
-        elif ch in "[({":
-            stack.append((ch, line, col))
-        elif ch in "])}":
-            want = {"]": "[", ")": "(", "}": "{"}[ch]
-            if not stack:
-                return line, col, f"unmatched {ch!r}"
-            if stack[-1][0] != want:
-                o, ol, oc = stack[-1]
-                return ol, oc, f"{o!r} closed by {ch!r} at {line}:{col}"
-            stack.pop()
-        prev = ch
-    if stack:
-        o, ol, oc = stack[-1]
-        return ol, oc, f"unclosed {o!r}"
-    return None
-
-
-def _bad_character(text: str, body: str, source: str, exc: _BadCharacter) -> TTRSyntaxError:
-    problem = _bracket_problem(body)
-    if problem is not None:
-        return _unbalanced(text, source, *problem)
-    ch = body[exc.pos]
-    hint = None
-    if ch in "<>-":
-        hint = "'->' is the function type arrow; DS types such as e>t are not TTR types"
-    elif ch in "{":
-        hint = "a singleton type is written T_{a}; braces appear only there"
-    elif ch in "&+":
-        hint = "the operators are '&&' (meet), '++' (merge) and '||' (join)"
-    elif ch == '"':
-        hint = 'a quoted name ends on the same line: "name"'
-    return _error(text, source, exc.line, exc.column, f"unexpected character {ch!r}", hint)
-
-
-def _unbalanced(text: str, source: str, line: int, column: int, message: str) -> TTRSyntaxError:
-    first = message[message.index("'") + 1]
-    want = {"[": "]", "]": "[", "(": ")", ")": "(", "{": "}", "}": "_{"}[first]
-    hint = f"unbalanced brackets: {first!r} needs a matching {want!r}"
-    return _error(text, source, line, column, message, hint)
-
-
-def _explain(text: str, body: str, source: str, exc: Exception) -> TTRSyntaxError:
-    problem = _bracket_problem(body)
-    if problem is not None:
-        return _unbalanced(text, source, *problem)
-    if isinstance(exc, UnexpectedToken) and exc.token.type != "$END":
-        tok = exc.token
-        expected = set(exc.expected)
-        got = repr(str(tok.value)) if tok.type != "SEP" else "'|'"
-        message = f"unexpected {got}, expected " + _expected(expected)
-        hint: str | None = None
-        if expected >= _TYPE_START:
-            message = f"expected a type, got {got}"
-            hint = _HINT_TYPE
-        if tok.type == "BAR":
-            hint = "'|' separates fields inside [...]; the join of two types is (A || B)"
-        elif tok.type == "SEP":
-            hint = _HINT_BAR
-        elif _after_double_bar_in_record(body, tok):
-            message = "'||' inside a record type: a field cannot start here"
-            hint = _HINT_BAR + "; '||' is the join of two types"
-        elif tok.type == "MANIFEST":
-            message = f"unexpected {got}"
-            hint = ("'==' (or '=') goes right after the label: label==value : type"
-                    if tok.value != "=" else
-                    "write '==' (or '=' in the readable notation) right after the label: "
-                    "label==value : type")
-        elif expected >= {"COLON", "MANIFEST"}:
-            message = f"expected ':' after the label, got {got}"
-            hint = _HINT_FIELD
-        elif "COLON" in expected and not expected & {"SEP", "RSQB"}:
-            message = "expected ':' and a type after the manifest value"
-            hint = _HINT_MANIFEST
-        elif "SEP" in expected and tok.type == "NAME":
-            message = f"expected '|' or ']' before {got}"
-            hint = _HINT_BAR
-        return _error(text, source, tok.line, tok.column, message, hint)
-    # end of input
-    lines = body.splitlines() or [""]
-    line, column = len(lines), len(lines[-1]) + 1
-    expected = set(getattr(exc, "expected", ()) or ())
-    hint = None
-    if expected >= {"COLON", "MANIFEST"}:
-        hint = _HINT_FIELD
-    elif "COLON" in expected:
-        hint = _HINT_MANIFEST
-    elif "CIRCUMFLEX" in expected:
-        hint = ("a record type is written in brackets: [x : e]; "
-                "NAME:T^body is a lambda with a domain")
-    message = "unexpected end of input" + (", expected " + _expected(expected) if expected else "")
-    if expected >= _TYPE_START:
-        message, hint = "unexpected end of input, expected a type", _HINT_TYPE
-    if not body.strip():
-        message, hint = "empty input: expected a type", "for example [x : e]"
-    return _error(text, source, line, column, message, hint)
-
-
-def _after_double_bar_in_record(body: str, tok: Token) -> bool:
-    """Is ``tok`` right after a ``||`` written where fields are separated (``[a:e||b:e]``)?"""
-    lines = body.splitlines()
-    line = tok.line or 0
-    if not 0 < line <= len(lines):
-        return False
-    before = lines[line - 1][: (tok.column or 1) - 1]
-    if "||" not in before:
-        return False
-    depth = before.count("[") - before.count("]")
-    return depth > 0 and before.rfind("||") > before.rfind("[")
-
-
-def _expected(names: set[str]) -> str:
-    nice = sorted({_nice(n) for n in names})
-    if len(nice) > 6:
-        nice = nice[:6] + ["..."]
-    return "one of " + ", ".join(nice) if len(nice) > 1 else (nice[0] if nice else "nothing")
+@functools.cache
+def _literals() -> dict[str, str]:
+    return {t.name: t.pattern.value for t in _parser().terminals if t.pattern.type == "str"}

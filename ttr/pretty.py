@@ -29,7 +29,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import ClassVar, assert_never
 
-from ttr.printing import _functor, _Names, _operand_needs_parens, _term, _type_leaf
+from ttr.printing import Names, functor_text, leaf_text, operand_needs_parens, term_text
+from ttr.records import Record, Value
 from ttr.types import (
     Application,
     Apply,
@@ -87,7 +88,7 @@ class _Style:
     arrows: ClassVar[Mapping[str, str]] = {"->": "->", "||": "||", "&&": "&&", "++": "++", "@": "@"}
     top, bottom = "Top", "Bot"
 
-    def __init__(self, names: _Names) -> None:
+    def __init__(self, names: Names) -> None:
         self.names = names
 
     def record(self, rows: list[_Lines]) -> _Lines:
@@ -108,13 +109,13 @@ class _Style:
         label = f.label.ljust(width)
         match f.type:
             case Singleton(base, value) if not (isinstance(value, Apply) and base == _T):
-                return _cat(label, " = ", _term(value, self.names), " : ", self.type(base))
+                return _cat(label, " = ", term_text(value, self.names), " : ", self.type(base))
             case _:
                 return _cat(label, " : ", self.type(f.type))
 
     def operand(self, t: Type) -> _Lines:
         block = self.type(t)
-        return _cat("(", block, ")") if _operand_needs_parens(t) else block
+        return _cat("(", block, ")") if operand_needs_parens(t) else block
 
     def type(self, t: Type) -> _Lines:
         match t:
@@ -122,7 +123,7 @@ class _Style:
                 width = max((len(f.label) for f in t.fields), default=0)
                 return self.record([self.field(f, width) for f in t.fields])
             case Singleton(base, value):
-                return _cat(self.operand(base), "_{", _term(value, self.names), "}")
+                return _cat(self.operand(base), "_{", term_text(value, self.names), "}")
             case Lambda(var, domain, body):
                 return self.lam(
                     var, None if domain is None else self.operand(domain), self.type(body)
@@ -144,7 +145,7 @@ class _Style:
             case Bottom():
                 return [self.bottom]
             case BasicType() | PType() | Var():
-                return [_type_leaf(t, self.names)]
+                return [leaf_text(t, self.names)]
             case _:
                 assert_never(t)
 
@@ -188,8 +189,8 @@ class _Box(_Style):
         label = f.label.ljust(width)
         match f.type:
             case PType(pred, args):
-                args_text = ", ".join(_term(a, self.names) for a in args)
-                return [f"{label} : {_functor(pred)}({args_text})"]
+                args_text = ", ".join(term_text(a, self.names) for a in args)
+                return [f"{label} : {functor_text(pred)}({args_text})"]
             case _:
                 return super().field(f, width)
 
@@ -207,16 +208,37 @@ def to_readable(t: Type) -> str:
     λR . (R ++ ⎡ head = R.head : e ⎤)
                ⎣ p    : red(head)  ⎦
     """
-    return "\n".join(_Style(_Names(t)).type(t))
+    return "\n".join(_Style(Names(t)).type(t))
 
 
-def to_pretty(t: Type) -> str:
+def to_pretty(t: Type | Record) -> str:
     """``t`` with record types drawn as boxes (``⎡ ⎤``), lambdas as ``λR . body``, meet and
-    join as ``∧`` and ``∨``. For display; :func:`to_readable` is the form that parses.
+    join as ``∧`` and ``∨``; a record as a box of ``label = value`` rows. For display;
+    :func:`to_readable` is the form that parses.
 
     >>> from ttr.parse import parse
     >>> print(to_pretty(parse("[x==o1 : e|p2==red(x) : t]")))
     ⎡ x  = o1 : e ⎤
     ⎣ p2 : red(x) ⎦
+    >>> print(to_pretty(Record.of(x="o1", p2="e1", r=Record.of(y="o2"))))
+    ⎡ x  = o1         ⎤
+    ⎢ p2 = e1         ⎥
+    ⎣ r  = [ y = o2 ] ⎦
     """
-    return "\n".join(_Box(_Names(t)).type(t))
+    if isinstance(t, Record):
+        return "\n".join(_record_box(t))
+    return "\n".join(_Box(Names(t)).type(t))
+
+
+def _record_box(r: Record) -> _Lines:
+    width = max((len(label) for label in r.labels), default=0)
+    rows = [_cat(label.ljust(width), " = ", _value_box(v)) for label, v in r.fields]
+    return _Box.record(_Box.__new__(_Box), rows)
+
+
+def _value_box(v: Value) -> _Lines:
+    if isinstance(v, Record):
+        return _record_box(v)
+    if isinstance(v, tuple):
+        return [str(v) if not v else "(" + ", ".join(str(x) for x in v) + ")"]
+    return [str(v)]

@@ -45,7 +45,14 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["to_dylan"]
+__all__ = [
+    "Names",
+    "functor_text",
+    "leaf_text",
+    "operand_needs_parens",
+    "term_text",
+    "to_dylan",
+]
 
 # Kept in step with ttr/notation.lark (NAME) and ttr/parse.py (DyLan's variable names).
 _NAME = re.compile(r"(?:[A-Za-z0-9']|_(?!\{))+")
@@ -53,8 +60,9 @@ _DYLAN_VARIABLE = re.compile(r"(?:[a-hj-np-z][0-9]*|R[0-9]*|reftime|head|pred[0-
 _T = BasicType("t")
 
 
-class _Names:
-    """Field labels and lambda variables anywhere in the value being printed."""
+class Names:
+    """Field labels and lambda variables anywhere in the value being printed: which bare
+    names read back as paths (so which constants need quotes)."""
 
     __slots__ = ("binders", "labels")
 
@@ -113,7 +121,7 @@ def _plain(name: str) -> bool:
     return _NAME.fullmatch(name) is not None
 
 
-def _functor(name: str, tuple_ok: bool = True) -> str:
+def functor_text(name: str, tuple_ok: bool = True) -> str:
     """An application's functor; the empty one makes DyLan's tuples ``(iota, r.head, r)``
     (except where a type is expected: there ``(x)`` would be a parenthesised type)."""
     if (_plain(name) and name != "list") or (name == "" and tuple_ok):
@@ -121,7 +129,7 @@ def _functor(name: str, tuple_ok: bool = True) -> str:
     return _quote(name)
 
 
-def _term(term: Term, names: _Names) -> str:
+def term_text(term: Term, names: Names) -> str:
     match term:
         case Const(name):
             if _plain(name) and not names.reads_as_path(name):
@@ -132,44 +140,44 @@ def _term(term: Term, names: _Names) -> str:
                 return "@" + labels[0]
             return ".".join(labels)
         case Apply(functor, args):
-            return f"{_functor(functor)}({', '.join(_term(a, names) for a in args)})"
+            return f"{functor_text(functor)}({', '.join(term_text(a, names) for a in args)})"
         case _:
             assert_never(term)
 
 
-def _field(f: Field, names: _Names) -> str:
+def _field(f: Field, names: Names) -> str:
     match f.type:
         case PType() if "t" in names.binders:  # (a lambda variable t would capture ": t")
             return f"{f.label} : {_type(f.type, names)}"
         case PType(pred, args):
-            return f"{f.label}=={_functor(pred)}({', '.join(_term(a, names) for a in args)}) : t"
+            return f"{f.label}=={functor_text(pred)}({', '.join(term_text(a, names) for a in args)}) : t"
         case Singleton(base, value) if not (isinstance(value, Apply) and base == _T):
             # (a singleton of t holding an application would read back as a ptype field)
-            return f"{f.label}=={_term(value, names)} : {_type(base, names)}"
+            return f"{f.label}=={term_text(value, names)} : {_type(base, names)}"
         case _:
             return f"{f.label} : {_type(f.type, names)}"
 
 
-def _operand_needs_parens(t: Type) -> bool:
+def operand_needs_parens(t: Type) -> bool:
     """A lambda's body extends as far as it can, so a lambda operand needs parentheses."""
     return isinstance(t, Lambda)
 
 
-def _operand(t: Type, names: _Names) -> str:
+def _operand(t: Type, names: Names) -> str:
     text = _type(t, names)
-    return f"({text})" if _operand_needs_parens(t) else text
+    return f"({text})" if operand_needs_parens(t) else text
 
 
-def _type(t: Type, names: _Names) -> str:
+def _type(t: Type, names: Names) -> str:
     match t:
         case BasicType(name):
             if _plain(name) and name not in names.binders and name not in ("Top", "Bot"):
                 return name
             return _quote(name)
         case PType(pred, args):
-            return f"{_functor(pred, False)}({', '.join(_term(a, names) for a in args)})"
+            return f"{functor_text(pred, False)}({', '.join(term_text(a, names) for a in args)})"
         case Singleton(base, value):
-            return f"{_operand(base, names)}_{{{_term(value, names)}}}"
+            return f"{_operand(base, names)}_{{{term_text(value, names)}}}"
         case RecordType():
             return "[" + "|".join(_field(f, names) for f in t.fields) + "]"
         case FunctionType(domain, codomain):
@@ -198,7 +206,9 @@ def _type(t: Type, names: _Names) -> str:
             assert_never(t)
 
 
-_type_leaf = _type  # (ttr.pretty and ttr.latex print basic types, ptypes and variables so)
+def leaf_text(t: BasicType | PType | Var, names: Names) -> str:
+    """A basic type, ptype or variable as DyLan writes it (the other printers share it)."""
+    return _type(t, names)
 
 
 def to_dylan(value: Type | Term | Field) -> str:
@@ -210,9 +220,9 @@ def to_dylan(value: Type | Term | Field) -> str:
     >>> to_dylan(Apply("subj", (Path.of("e5"), Const("john"))))
     'subj(e5, john)'
     """
-    names = _Names(value)
+    names = Names(value)
     if isinstance(value, Field):
         return _field(value, names)
     if isinstance(value, (Const, Path, Apply)):
-        return _term(value, names)
+        return term_text(value, names)
     return _type(value, names)

@@ -33,16 +33,17 @@ from typing import Literal
 
 from ttr._rewrite import Rewrite
 from ttr.errors import TTRError
-from ttr.subtype import _heads
+from ttr.canonical import path_heads
 from ttr.types import (
     Field,
     Path,
     RecordType,
     Singleton,
     Term,
+    Type,
 )
 
-__all__ = ["OnDependents", "dependencies", "remove", "restrict"]
+__all__ = ["OnDependents", "dependencies", "inline_paths", "remove", "restrict"]
 
 OnDependents = Literal["drop", "keep", "error", "inline"]
 
@@ -59,9 +60,7 @@ def dependencies(rt: RecordType) -> dict[str, frozenset[str]]:
     own = frozenset(rt.labels)
     out: dict[str, frozenset[str]] = {}
     for f in rt.fields:
-        heads: set[str] = set()
-        _heads(f.type, frozenset(), heads)
-        out[f.label] = frozenset(heads & own)
+        out[f.label] = path_heads(f.type) & own
     return out
 
 
@@ -85,6 +84,20 @@ class _Inliner(Rewrite[frozenset[str]]):
         return bound | {var}
 
 
+def inline_paths(t: Type, values: Mapping[str, Term]) -> Type:
+    """``t`` with every path that is just a label of ``values`` (and that no record type or
+    lambda inside ``t`` binds) replaced by its value.
+
+    >>> from ttr.parse import parse
+    >>> from ttr.types import Const
+    >>> print(inline_paths(parse("[y : e|p==near(x, y) : t]"), {"x": Const("o1"), "y": Const("o2")}))
+    [y : e|p==near(o1, y) : t]
+    """
+    if not values:
+        return t
+    return _Inliner(values).type(t, frozenset())
+
+
 def _manifest_values(rt: RecordType, removed: set[str]) -> dict[str, Term]:
     """Removed manifest fields -> a value that no longer reads removed fields (if any)."""
     raw = {label: t.value for label in removed if isinstance(t := rt.index[label], Singleton)}
@@ -97,9 +110,7 @@ def _manifest_values(rt: RecordType, removed: set[str]) -> dict[str, Term]:
                 break
             seen.add(nxt)
             value = raw[nxt]
-        heads: set[str] = set()
-        _heads(value, frozenset(), heads)
-        if not heads & removed:
+        if not path_heads(value) & removed:
             out[label] = value
     return out
 

@@ -12,27 +12,56 @@ for the variable and evaluates the merges:
 
 - :func:`substitute` - replace the free occurrences of a variable;
 - :func:`beta_reduce` - one beta step at the root of an :class:`~ttr.types.Application`;
-- :func:`normalise` - reduce every reducible application and evaluate every merge of two
-  record types (to a normal form, when there is one).
+- :func:`evaluate_merges` - evaluate every merge of two record types, beta-reducing on the
+  way, and :func:`normalise`, its name as a normal form;
+- :func:`apply_to_record` - a lambda applied to a record (a value): the paths into the
+  bound record become the record's values.
+
+These are syntactic operations: whether an argument is of a lambda's domain is a typing
+question, which :func:`ttr.wellformed.check` answers.
 """
 
 from __future__ import annotations
 
+from typing import assert_never
+
 from ttr._rewrite import Rewrite
 from ttr.errors import TTRError
+from ttr.merge import merge
+from ttr.records import Record
 from ttr.relabel import FreshLabels, names, prefix_of
 from ttr.types import (
+    TOP,
     Application,
+    BasicType,
+    Bottom,
+    Const,
+    Field,
+    FunctionType,
+    JoinType,
     Lambda,
+    ListType,
+    MeetType,
+    MergeType,
     Path,
+    PType,
     RecordType,
     Singleton,
     Term,
+    Top,
     Type,
     Var,
 )
 
-__all__ = ["beta_reduce", "normalise", "path_value", "substitute"]
+__all__ = [
+    "apply_to_record",
+    "manifest_type",
+    "beta_reduce",
+    "evaluate_merges",
+    "normalise",
+    "path_value",
+    "substitute",
+]
 
 
 class _Stuck(TTRError):
@@ -172,9 +201,9 @@ def beta_reduce(app: Application) -> Type:
 
     The result is not normalised further (see :func:`normalise`). When ``app``'s functor is
     not a lambda, or the body reads paths of ``var`` that cannot yet be evaluated (the
-    argument is still an unevaluated merge, say), ``app`` is returned unchanged. A lambda
-    with a declared domain checks its argument: a record-type argument that is not a subtype
-    of the domain raises :class:`~ttr.errors.TTRError` (ill-typed application).
+    argument is still an unevaluated merge, say, or lacks the label read), ``app`` is
+    returned unchanged. The argument is not judged against a declared domain here
+    (:func:`ttr.wellformed.check` reports an ill-typed application).
 
     Law ``beta_reduce_of_identity``: ``beta_reduce(Application(R^R, a)) == a``.
 
@@ -182,30 +211,86 @@ def beta_reduce(app: Application) -> Type:
     >>> f = Lambda("R", RecordType.of(("x", E)), RecordType.of(("p", PType("red", (Path.of("R.x"),)))))
     >>> print(beta_reduce(Application(f, RecordType.of(("x", Singleton(E, Const("o1")))))))
     [p==red(o1) : t]
-    >>> beta_reduce(Application(f, RecordType.of(("y", E))))
-    Traceback (most recent call last):
-    ...
-    ttr.errors.TTRError: argument [y : e] is not of the lambda's domain [x : e]
+    >>> print(beta_reduce(Application(f, RecordType.of(("y", E)))))
+    ((R:[x : e]^[p==red(R.x) : t]) @ [y : e])
     """
     functor = app.functor
     if not isinstance(functor, Lambda):
         return app
-    argument = app.argument
-    domain = functor.domain
-    if domain is not None and isinstance(argument, RecordType):
-        from ttr.subtype import is_subtype
-
-        if not is_subtype(argument, domain):
-            raise TTRError(f"argument {argument} is not of the lambda's domain {domain}")
     try:
-        return substitute(functor.body, functor.var, argument)
+        return substitute(functor.body, functor.var, app.argument)
     except _Stuck:
         return app
 
 
+def apply_to_record(functor: Lambda, record: Record) -> Type:
+    """``functor`` applied to a record: every path ``var.l1...lk`` in the body becomes the
+    value the record holds at ``l1...lk`` (a constant), and the variable itself, where the
+    body uses it as a type, the record's own type (:func:`manifest_type` of the lambda's
+    record-type domain, or of ``[]`` widened to the record's labels with base type ``Top``
+    when there is no domain). This is how a dependent type, a function from records to
+    types, is applied.
+
+    Raises :class:`~ttr.errors.TTRError` when the record lacks a label the body or the
+    domain reads, or holds there something other than an object's name.
+
+    Law ``apply_to_record_is_beta_with_manifest_argument``: ``apply_to_record(f, r) ==
+    normalise(Application(f, manifest_type(D, r)))`` for a lambda with record-type domain
+    ``D``.
+
+    >>> from ttr.parse import parse
+    >>> f = parse("r:[x : e]^[c==man(r.x) : t]")
+    >>> print(apply_to_record(f, Record.of(x="john")))
+    [c==man(john) : t]
+    >>> print(apply_to_record(parse("r^(r ++ [c==man(r.x) : t])"), Record.of(x="john")))
+    [x==john : Top|c==man(john) : t]
+    """
+    domain = functor.domain
+    argument = manifest_type(domain if isinstance(domain, RecordType) else None, record)
+    try:
+        body = substitute(functor.body, functor.var, argument)
+    except _Stuck as exc:
+        raise TTRError(f"cannot apply {functor} to the record {record}: {exc}") from None
+    return evaluate_merges(body)
+
+
+def manifest_type(domain: RecordType | None, record: Record) -> RecordType:
+    """The record's own type: ``domain`` with each field made manifest to ``record``'s
+    value there (nested records nest); with no domain, every field of the record as a
+    singleton of ``Top``.
+
+    >>> from ttr.parse import parse
+    >>> print(manifest_type(parse("[x : e|r : [y : e]]"), Record.of(x="john", r=Record.of(y="o2"))))
+    [x==john : e|r : [y==o2 : e]]
+    """
+    pairs: list[tuple[str, Type | None]]
+    if domain is None:
+        pairs = [(label, None) for label in record.labels]
+    else:
+        pairs = [(f.label, f.type) for f in domain.fields]
+    fields = []
+    for label, t in pairs:
+        if label not in record:
+            raise TTRError(f"the record {record} has no field {label!r} of the domain {domain}")
+        value = record[label]
+        base = t.base if isinstance(t, Singleton) else t
+        if isinstance(value, Record) and (base is None or isinstance(base, RecordType)):
+            fields.append(Field(label, manifest_type(base, value)))
+        else:
+            fields.append(Field(label, Singleton(base or TOP, _const(label, value))))
+    return RecordType(tuple(fields))
+
+
+def _const(label: str, value: object) -> Const:
+    if not isinstance(value, str):
+        raise TTRError(f"the value of {label!r} is not an object's name: {value!r}")
+    return Const(value)
+
+
 def normalise(t: Type) -> Type:
     """Reduce every application of a lambda (innermost first) and evaluate every merge whose
-    sides are record types (:func:`ttr.merge.merge`), everywhere in ``t``.
+    sides are record types (:func:`ttr.merge.merge`), everywhere in ``t``: the same as
+    :func:`evaluate_merges`.
 
     Applications whose functor is not (or not yet) a lambda and merges with a variable side
     stay as they are, so a lambda's body is normalised as far as it can be before it is
@@ -224,6 +309,78 @@ def normalise(t: Type) -> Type:
     >>> print(normalise(Application(Application(f, a), b)))
     [x==o1 : e|y==o2 : e|head==y : e|p==near(o1, o2) : t]
     """
-    from ttr.merge import evaluate_merges
-
     return evaluate_merges(t)
+
+
+def _beta(app: Application) -> Type | None:
+    if not isinstance(app.functor, Lambda):
+        return None
+    out = beta_reduce(app)
+    return None if out == app else out
+
+
+def evaluate_merges(t: Type) -> Type:
+    """Reduce every ``MergeType`` node whose sides (once reduced) are record types, and
+    beta-reduce every application of a lambda on the way (:func:`beta_reduce`).
+
+    Law: the result has no ``MergeType`` node with two record-type sides; a type without
+    ``MergeType`` or ``Application`` nodes is returned unchanged.
+
+    >>> from ttr.types import *
+    >>> m = MergeType(RecordType.of(("x", E)), MergeType(RecordType.EMPTY, RecordType.of(("y", E))))
+    >>> print(evaluate_merges(m))
+    [x : e|y : e]
+    >>> evaluate_merges(MergeType(Var("R"), RecordType.EMPTY))
+    MergeType(left=Var(name='R'), right=RecordType(fields=()))
+    """
+    match t:
+        case MergeType(left, right):
+            a, b = evaluate_merges(left), evaluate_merges(right)
+            if isinstance(a, (RecordType, Top, Bottom)) and isinstance(
+                b, (RecordType, Top, Bottom)
+            ):
+                return merge(a, b)
+            return t if (a is left and b is right) else MergeType(a, b)
+        case RecordType():
+            fields = tuple(Field(f.label, evaluate_merges(f.type)) for f in t.fields)
+            if all(f.type is g.type for f, g in zip(fields, t.fields)):
+                return t
+            return RecordType(fields)
+        case Application(functor, argument):
+            f2, a4 = evaluate_merges(functor), evaluate_merges(argument)
+            reduced = _beta(Application(f2, a4))
+            if reduced is not None:
+                return evaluate_merges(reduced)
+            return t if (f2 is functor and a4 is argument) else Application(f2, a4)
+        case BasicType() | PType() | Var() | Top() | Bottom():
+            return t
+        case Singleton() | FunctionType() | Lambda() | ListType() | MeetType() | JoinType():
+            return _evaluate_parts(t)
+        case _:
+            assert_never(t)
+
+
+def _evaluate_parts(t: Singleton | FunctionType | Lambda | ListType | MeetType | JoinType) -> Type:
+    """:func:`evaluate_merges` of the parts of a node that is not itself reducible."""
+    match t:
+        case Singleton(base, value):
+            b2 = evaluate_merges(base)
+            return t if b2 is base else Singleton(b2, value)
+        case FunctionType(domain, codomain):
+            d, c = evaluate_merges(domain), evaluate_merges(codomain)
+            return t if (d is domain and c is codomain) else FunctionType(d, c)
+        case Lambda(var, domain, body):
+            d2 = None if domain is None else evaluate_merges(domain)
+            b3 = evaluate_merges(body)
+            return t if (d2 is domain and b3 is body) else Lambda(var, d2, b3)
+        case ListType(element):
+            e2 = evaluate_merges(element)
+            return t if e2 is element else ListType(e2)
+        case MeetType(left, right):
+            a2, b4 = evaluate_merges(left), evaluate_merges(right)
+            return t if (a2 is left and b4 is right) else MeetType(a2, b4)
+        case JoinType(left, right):
+            a3, b5 = evaluate_merges(left), evaluate_merges(right)
+            return t if (a3 is left and b5 is right) else JoinType(a3, b5)
+        case _:
+            assert_never(t)

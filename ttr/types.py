@@ -19,6 +19,9 @@ Types (the closed set every operation dispatches over, see :data:`Type`):
   (DyLan ``R ++ [...]``), :class:`ListType`, :class:`MeetType`, :class:`JoinType`
   (DyLan ``(A||B)``), :class:`Top` and :class:`Bottom`.
 
+``str()`` of every value is DyLan's notation and Jupyter shows LaTeX (both installed by
+:mod:`ttr.display` when the package is imported).
+
 >>> rt = RecordType.of(("x", Singleton(BasicType("e"), Const("john"))),
 ...                    ("p", PType("man", (Path.of("x"),))))
 >>> rt.labels
@@ -46,6 +49,7 @@ __all__ = [
     "CN",
     "ES",
     "TOP",
+    "TERM_CLASSES",
     "TYPE_CLASSES",
     "Application",
     "Apply",
@@ -72,12 +76,6 @@ __all__ = [
 ]
 
 
-def _str(self: object) -> str:
-    from ttr.printing import to_dylan
-
-    return to_dylan(self)  # type: ignore[arg-type]
-
-
 # ---------------------------------------------------------------------------------- terms
 
 
@@ -86,7 +84,6 @@ class Const:
     """An individual constant: ``john``, ``o1``, ``eq``."""
 
     name: str
-    __str__ = _str
 
 
 @attrs.frozen
@@ -98,7 +95,6 @@ class Path:
     """
 
     labels: tuple[str, ...]
-    __str__ = _str
 
     @classmethod
     def of(cls, dotted: str) -> Path:
@@ -116,7 +112,6 @@ class Apply:
 
     functor: str
     args: tuple[Term, ...]
-    __str__ = _str
 
 
 Term: TypeAlias = Const | Path | Apply
@@ -129,7 +124,6 @@ class BasicType:
     """A declared basic type: ``e`` (entities), ``t`` (propositions), ``es`` (events)..."""
 
     name: str
-    __str__ = _str
 
 
 @attrs.frozen
@@ -141,7 +135,6 @@ class PType:
 
     pred: str
     args: tuple[Term, ...]
-    __str__ = _str
 
 
 @attrs.frozen
@@ -154,7 +147,6 @@ class Singleton:
 
     base: Type
     value: Term
-    __str__ = _str
 
 
 @attrs.frozen
@@ -163,7 +155,6 @@ class Field:
 
     label: str
     type: Type
-    __str__ = _str
 
 
 def _index(fields: tuple[Field, ...]) -> Mapping[str, Type]:
@@ -193,7 +184,6 @@ class RecordType:
     def __attrs_post_init__(self) -> None:
         object.__setattr__(self, "_by_label", _index(self.fields))
 
-    __str__ = _str
 
     @classmethod
     def of(cls, *pairs: tuple[str, Type]) -> RecordType:
@@ -236,7 +226,6 @@ class FunctionType:
 
     domain: Type
     codomain: Type
-    __str__ = _str
 
 
 @attrs.frozen
@@ -244,7 +233,6 @@ class Var:
     """A variable over record types, bound by a :class:`Lambda` (DyLan's ``R``, ``R1``)."""
 
     name: str
-    __str__ = _str
 
 
 @attrs.frozen
@@ -259,7 +247,6 @@ class Lambda:
     var: str
     domain: Type | None
     body: Type
-    __str__ = _str
 
 
 @attrs.frozen
@@ -268,7 +255,6 @@ class MergeType:
 
     left: Type
     right: Type
-    __str__ = _str
 
 
 @attrs.frozen
@@ -278,7 +264,6 @@ class Application:
 
     functor: Type
     argument: Type
-    __str__ = _str
 
 
 @attrs.frozen
@@ -286,7 +271,6 @@ class ListType:
     """``list(element)``: lists all of whose members are of type ``element``."""
 
     element: Type
-    __str__ = _str
 
 
 @attrs.frozen
@@ -295,7 +279,6 @@ class MeetType:
 
     left: Type
     right: Type
-    __str__ = _str
 
 
 @attrs.frozen
@@ -304,21 +287,18 @@ class JoinType:
 
     left: Type
     right: Type
-    __str__ = _str
 
 
 @attrs.frozen
 class Top:
     """The type everything witnesses; every type is a subtype of it."""
 
-    __str__ = _str
 
 
 @attrs.frozen
 class Bottom:
     """The inconsistent type: nothing witnesses it; it is a subtype of every type."""
 
-    __str__ = _str
 
 
 Type: TypeAlias = (
@@ -355,6 +335,8 @@ TYPE_CLASSES: tuple[type, ...] = (
     Bottom,
 )
 
+TERM_CLASSES: tuple[type, ...] = (Const, Path, Apply)
+
 TOP = Top()
 BOTTOM = Bottom()
 E = BasicType("e")
@@ -362,22 +344,3 @@ T = BasicType("t")
 ES = BasicType("es")
 CN = BasicType("cn")
 RecordType.EMPTY = RecordType(())
-
-
-# IPython / Jupyter display (ttr.pretty and ttr.latex, imported when first used).
-def _repr_latex_(self: object) -> str:
-    from ttr.latex import to_latex
-
-    return "$" + to_latex(self, macros=False) + "$"  # type: ignore[arg-type]
-
-
-def _repr_pretty_(self: object, p: object, cycle: bool) -> None:
-    from ttr.pretty import to_pretty
-
-    p.text(to_pretty(self))  # type: ignore[arg-type, attr-defined]
-
-
-for _cls in TYPE_CLASSES:
-    _cls._repr_latex_ = _repr_latex_  # type: ignore[attr-defined]
-    _cls._repr_pretty_ = _repr_pretty_  # type: ignore[attr-defined]
-del _cls

@@ -31,7 +31,8 @@ from collections.abc import Mapping
 import attrs
 
 from ttr._rewrite import Rewrite
-from ttr.subtype import DEFAULT_BUDGET, _Side, find_relabelling
+from ttr.canonical import Canonicaliser, closed_term, path_heads
+from ttr.relabelling import DEFAULT_BUDGET, find_relabelling
 from ttr.types import (
     Application,
     Apply,
@@ -96,9 +97,9 @@ def unify(
 
     First ``s`` is taken as the general side (the question): a relabelling ``sigma`` of
     ``s``'s top-level labels is sought with ``t <= sigma(s)``
-    (:func:`ttr.subtype.find_relabelling`); failing that, the roles are swapped. ``None``
+    (:func:`ttr.relabelling.find_relabelling`); failing that, the roles are swapped. ``None``
     when neither side fits inside the other (partial overlaps are not unified). Raises
-    :class:`ttr.subtype.RelabellingBudgetExceeded` when the search exceeds ``budget``.
+    :class:`ttr.relabelling.RelabellingBudgetExceeded` when the search exceeds ``budget``.
 
     What a question-answering caller needs is in the result: the ``bindings`` of the
     question's unrestricted labels are the answer values, ``answer`` is the answered
@@ -127,26 +128,13 @@ def unify(
     return None
 
 
-def _value(c: tuple[object, ...]) -> Term | None:
-    """A canonical term as a closed term (constant or application of closed terms)."""
-    if c[0] == "c":
-        return Const(c[1])  # type: ignore[arg-type]
-    if c[0] == "a":
-        args = [_value(a) for a in c[2]]  # type: ignore[attr-defined]
-        if any(a is None for a in args):
-            return None
-        return Apply(c[1], tuple(args))  # type: ignore[arg-type]
-    return None
-
-
 def _result(
     general: RecordType, specific: RecordType, sigma: Mapping[str, str], general_first: bool
 ) -> Unification:
-    side = _Side()
-    side.records[()] = specific
+    side = Canonicaliser.of(specific)
     bindings: dict[str, Term] = {}
     for label in general.labels:
-        v = _value(side.walk((), (sigma[label],)))
+        v = closed_term(side.walk((), (sigma[label],)))
         if v is not None:
             bindings[label] = v
     unrestricted = frozenset(f.label for f in general.fields if not isinstance(f.type, Singleton))
@@ -194,12 +182,8 @@ def _nested_labels(fields: list[Field]) -> set[str]:
     return out
 
 
-def _reads(t: Type) -> set[str]:
-    from ttr.subtype import _heads
-
-    out: set[str] = set()
-    _heads(t, frozenset(), out)
-    return out
+def _reads(t: Type) -> frozenset[str]:
+    return path_heads(t)
 
 
 class _TopRenamer(Rewrite[frozenset[str]]):

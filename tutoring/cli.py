@@ -13,8 +13,10 @@ import sys
 from collections.abc import Sequence
 
 # Layer CLI modules, imported in this order; a layer whose module is absent is skipped.
-_LAYERS = ("ttr.cli", "ds_grammar.cli", "ds_grammar.dialogue_cli", "grounding.cli",
-           "tutoring.experiment_cli")
+_LAYERS = ("ttr.cli", "ds_grammar.cli.parse_cli", "ds_grammar.cli.lint_cli",
+           "ds_grammar.cli.dialogue_cli", "grounding.cli", "tutoring.experiment_cli",
+           "tutoring.sweep_cli",
+           "tutoring.app.cli")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -34,7 +34,7 @@ from collections.abc import Sequence
 
 import attrs
 
-from tutoring.language import content_words, parse_act
+from tutoring.moves import content_words, parse_act
 
 __all__ = ["DEFAULT_COSTS", "CostTable", "proposal", "turn_cost"]
 

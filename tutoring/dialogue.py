@@ -1,7 +1,7 @@
 """One tutoring dialogue about one object between the learner and the simulated tutor,
 through DS-TTR, and what the learner learns from it.
 
-Every turn is a move (:mod:`tutoring.language`) realised by the grammar's generator from
+Every turn is a move (:mod:`tutoring.moves`) realised by the grammar's generator from
 its goal record type in the one shared dialogue context (-CD: full sentences, the context's
 ``cd=False``). Under **learner initiative** the learner asks, checks or states
 (:meth:`Learner.initiate`) and the tutor answers; the dialogue ends when colour and shape
@@ -17,7 +17,7 @@ Deterministic: the only variation is the tutor's question order under an explici
 >>> from tutoring.conditions import Condition
 >>> learner = Learner(Condition.parse("T+UC+CD"))
 >>> r = tutoring_dialogue(learner, Tutor(), np.array([1.0, 0, 1, 0]), {"color": "red", "shape": "square"})
->>> from tutoring.language import parse_act
+>>> from tutoring.moves import parse_act
 >>> [(t.speaker, [parse_act(a)[0] for a in t.acts]) for t in r.turns][:3]
 [('T', ['ask']), ('L', ['dontknow']), ('T', ['info'])]
 >>> r.updates
@@ -32,7 +32,7 @@ import attrs
 import numpy as np
 
 from tutoring.costs import DEFAULT_COSTS, CostTable, turn_cost
-from tutoring.language import (
+from tutoring.moves import (
     ATTRIBUTES,
     Accept,
     Ask,
@@ -40,14 +40,12 @@ from tutoring.language import (
     Correct,
     DontKnow,
     History,
-    Language,
     LanguageError,
     Move,
-    Node,
     Reject,
     Tell,
-    default_language,
 )
+from tutoring.realiser import Language, Node, default_language
 from tutoring.learner import Learner
 from tutoring.tutor import Tutor
 
@@ -79,7 +77,7 @@ class DialogueRecord:
     """Classifier updates made from it."""
     fallbacks: tuple[str, ...] = ()
     """Turns the grammar could not realise from the preferred goal (the next-best goal
-    the grammar could realise was used; see :attr:`tutoring.language.Node.fallback`)."""
+    the grammar could realise was used; see :attr:`tutoring.realiser.Node.fallback`)."""
 
     @property
     def text(self) -> str:

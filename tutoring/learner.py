@@ -17,7 +17,7 @@ red square" and answers plainly); an attribute none of whose classifiers is trai
 still unknown. A value the tutor rejected in this dialogue is never proposed again.
 
 What it learns is what the dialogue agreed: :meth:`Learner.learn` trains the classifiers
-on the lessons of the clauses established (:class:`tutoring.language.Lesson`).
+on the lessons of the clauses established (:class:`tutoring.grounded.Lesson`).
 
 >>> import numpy as np
 >>> from tutoring.conditions import Condition
@@ -37,16 +37,8 @@ import numpy as np
 from grounding.classifiers import ClassifierSet, ClassifierSettings
 from grounding.learning import update
 from tutoring.conditions import Condition, Thresholds
-from tutoring.language import (
-    ATTRIBUTES,
-    Ask,
-    Check,
-    DontKnow,
-    Lesson,
-    Move,
-    Next,
-    Tell,
-)
+from tutoring.grounded import Lesson
+from tutoring.moves import ATTRIBUTES, Ask, Check, DontKnow, Move, Next, Tell
 
 __all__ = ["Belief", "Learner"]
 

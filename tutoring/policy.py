@@ -21,30 +21,32 @@ The MDP, precisely (all numbers are fields of :class:`SarsaSettings`):
   chosen action gives the threshold of the first step. After each step ``next(obs)``
   receives the reward of that step, observes the new state ``(bucket(obs.seen), level of
   the threshold just used)``, picks the next action (epsilon-greedy) and performs the
-  SARSA(0) update ``Q(s, a) += alpha * (r_c + gamma * Q(s', a') - Q(s, a))``; once
-  ``obs.seen >= seen_max`` the episode is over and the target is ``r_c`` alone.
+  SARSA(0) update ``Q(s, a) += alpha * (r + gamma * Q(s', a') - Q(s, a))``; once
+  ``obs.seen >= seen_max`` the episode is over and the target is ``r`` alone.
 * Reward ``r = reward_scale * obs.performance``, optionally clipped to
-  ``[-reward_clip, reward_clip]``; this is the reward reported per episode.
-* Centred reward ``r_c = r - mean_reward``, the running mean of every reward so far,
-  across episodes (``center_rewards=True``, the default; reward centring, Naik, Wan,
-  Tomar & Sutton 2024). Why: the rewards here are almost all positive (accuracy rises),
-  so a zero-initialised table is pessimistic: a well-trodden action's value grows towards
-  ``r / (1 - gamma)`` while a new state's untried actions stay at 0, and the learner locks
-  into the first schedule it follows. After centring an untried action (0) is "average".
-  Every episode has the same 50 steps, so the subtracted amount at a step depends only on
-  the steps to go, the same for every action: the optimal policy is unchanged (up to the
-  several steps that share a bucket). On the synthetic learner of ``bench/policy.py``,
-  textbook SARSA with a constant ``alpha`` gets 44-56% of the way from the constant 0.9
-  to the optimal schedule, whatever the budget; centred, 93-95% at 100 episodes.
+  ``[-reward_clip, reward_clip]``: proportional to the step's performance ratio, as the
+  paper's. This is the reward SARSA learns from (the default, plain SARSA) and the reward
+  reported per episode.
+* Optionally (``center_rewards=True``) SARSA learns from the centred reward
+  ``r_c = r - mean_reward``, the running mean of every reward so far, across episodes
+  (reward centring, Naik, Wan, Tomar & Sutton 2024). The rewards here are almost all
+  positive (accuracy rises), so a zero-initialised table is pessimistic: a well-trodden
+  action's value grows towards ``r / (1 - gamma)`` while a new state's untried actions stay
+  at 0, and plain SARSA tends to keep the first schedule it follows. After centring an
+  untried action (0) is "average". Every episode has the same 50 steps, so the amount
+  subtracted at a step depends only on the steps to go, the same for every action, and the
+  optimal policy is unchanged (up to the several steps that share a bucket). But the
+  centred reward is affine in ``R_perf`` and drifts as the mean moves, where the paper's
+  is proportional, so it is an option, not the default; ``bench/policy.py`` measures both
+  on a synthetic learner with a known optimal schedule.
 * Optionally (``sample_average=True``; off by default) the step size is
   ``max(alpha, 1 / n)``, ``n`` the visits of ``(s, a)``: the first visits average their
-  targets. It fixes most of the same pessimism without centring, but adds nothing to it.
+  targets.
 
 Reward scaling. ``R_perf`` is accuracy per unit of tutoring cost, about ``1e-3`` for a
-step of L+UC+CD (``dAcc`` ~ 0.02, ``C_tutor`` ~ 20). With Q initialised to 0 SARSA (with
-or without centring) is scale-invariant: multiplying every reward by ``c > 0`` multiplies
-every Q value by ``c`` and leaves every greedy and epsilon-greedy choice (and every random
-draw) unchanged. The
+step of L+UC+CD. With Q initialised to 0 SARSA (with or without centring) is
+scale-invariant: multiplying every reward by ``c > 0`` multiplies every Q value by ``c``
+and leaves every greedy and epsilon-greedy choice (and every random draw) unchanged. The
 scale is therefore for legibility only; the default 20 normalises by the cost table: 20 is
 the cost of a learning step in which the tutor informs both attributes of each of its ten
 objects (``10 dialogues * 2 * C_inf``, ``C_inf = 1``), so a step costing that much earns
@@ -53,26 +55,15 @@ proportional) bounds the ratio of a nearly free step, ``dAcc / C_tutor`` with a 
 ``C_tutor``, which is noise amplified rather than signal; clipping breaks the scale
 invariance, so it is stated in the same units as the scaled reward.
 
-Training cost and the recommended budget. One episode is one ``run_fold``: 500 tutoring
-dialogues and 50 evaluations on the 100 held-out images, i.e. the cost of one fold of the
-main study; the SARSA bookkeeping is negligible (under 0.1 ms a step). The table has
-11 buckets x 11 levels x 3 actions (at most 330 live entries) but an episode is only 50
-transitions, most near the current schedule, so the number of episodes is the budget. We
-recommend **100 episodes** with the defaults (epsilon 0.3 decaying by 0.98 per episode,
-so 0.04 at episode 100, floor 0.02; constant alpha 0.1; gamma 0.95; centred rewards). On
-the synthetic learner of ``bench/policy.py`` (a known optimal schedule falling from 0.9
-to 0.6, per-step accuracy noise sd 0.02-0.05, like real test-accuracy changes) the
-greedy schedule reaches ~90% of the optimum's gain over the constant 0.9 after 25
-episodes and 93-95% (worst seed 89%) at 100, and 200 add nothing (the bench prints
-25/50/100/200). The real task is noisier (every episode a new random split and a new
-image order) and its rewards are delayed (what the classifiers learn now changes later gains and costs), so
-100 rather than 50: 50 is the least we would train with, 200 only if the 100-episode
-schedule is still changing between checkpoints. Each episode is one fold of L+UC+CD, so
-100 episodes cost five times the 20 folds of that condition in the main study (and can
-be checkpointed: ``on_episode`` gets the learner). Gamma 0.95 (a horizon of ~20 steps,
-200 instances) rather than 0.9 for those delayed effects, and rather than ~1 because the
-local rewards are noisy ratios; on the synthetic learner 0.9, 0.95 and 0.99 do equally.
-Alpha 0.1: 0.2 is no better and noisier at high noise.
+Training cost and budget. One episode is one ``run_fold``: 500 tutoring dialogues and 50
+evaluations on the 100 held-out images, i.e. the cost of one fold of the main study; the
+SARSA bookkeeping is negligible. The table has 11 buckets x 11 levels x 3 actions (at most
+330 live entries) but an episode is only 50 transitions, most near the current schedule,
+so the number of episodes is the budget: **100 episodes** with the defaults (epsilon 0.3
+decaying by 0.98 per episode, floor 0.02; constant alpha 0.1; gamma 0.95). Gamma 0.95 (a
+horizon of ~20 steps, 200 instances) because what the classifiers learn now changes later
+gains and costs, and below 1 because the local rewards are noisy ratios. How much of a
+known optimum each budget and setting recovers is what ``bench/policy.py`` prints.
 
 Wiring (the experiment's ``dsttr train-policy``, ``tutoring/experiment_cli.py``, through
 ``tutoring.experiment.train_adaptive``): the training loop here does not know dialogues
@@ -174,7 +165,7 @@ class SarsaSettings:
     ``alpha`` (learning rate, the floor of ``1 / visits`` if ``sample_average``),
     ``gamma`` (discount), ``epsilon`` (exploration in episode 0), ``epsilon_decay``
     (factor per episode), ``epsilon_min`` (its floor), ``center_rewards`` (learn from
-    the reward minus its running mean). Reward:
+    the reward minus its running mean; off: plain SARSA). Reward:
     ``reward_scale`` (``r = reward_scale * R_perf``) and ``reward_clip`` (``None``: none).
 
     >>> SarsaSettings(step=0.3)
@@ -194,7 +185,7 @@ class SarsaSettings:
     epsilon_decay: float = 0.98
     epsilon_min: float = 0.02
     sample_average: bool = False
-    center_rewards: bool = True
+    center_rewards: bool = False
     reward_scale: float = 20.0
     reward_clip: float | None = None
 

@@ -23,7 +23,7 @@ from collections.abc import Mapping, Sequence
 import attrs
 import numpy as np
 
-from tutoring.language import (
+from tutoring.moves import (
     ATTRIBUTES,
     Accept,
     Ask,

@@ -2,8 +2,7 @@
 
 The grammar is data; these tests check the folder (data only, loads and lints clean, the
 domain vocabulary is there as plain lexicon lines), the record types the parser builds
-from it for the key tutoring utterances and exchanges (skipped while ``ds_grammar.parser``
-is not importable), and the BURCHAK template extraction of ``bench/burchak_coverage.py``.
+from it for the key tutoring utterances and exchanges, and the BURCHAK template extraction of ``bench/burchak_coverage.py``.
 """
 
 from __future__ import annotations
@@ -15,8 +14,11 @@ from typing import Any
 
 import pytest
 
+from ds_grammar import Parser
+from ds_grammar.dialogue.speech_acts import acts_of_state
+from ds_grammar.grammar.lint import lint
 from ttr.parse import parse as rt
-from ttr.relabel import alpha_equivalent
+from ttr.alpha import alpha_equivalent
 from ttr.subtype import is_subtype
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -75,8 +77,7 @@ def test_domain_words_are_plain_lexicon_lines() -> None:
 
 
 def test_grammar_loads_and_lints_clean() -> None:
-    lint = pytest.importorskip("ds_grammar.lint")
-    problems = lint.lint(GRAMMAR)
+    problems = lint(GRAMMAR)
     assert [str(p) for p in problems] == []
 
 
@@ -85,12 +86,11 @@ def test_grammar_loads_and_lints_clean() -> None:
 
 @pytest.fixture(scope="module")
 def parser() -> Any:
-    mod = pytest.importorskip("ds_grammar.parser")
-    return mod.Parser(str(GRAMMAR))
+    return Parser(str(GRAMMAR))
 
 
 def _tokens(text: str) -> list[str]:
-    from ds_grammar.tokenize import tokenize
+    from ds_grammar.engine.tokenize import tokenize
 
     return tokenize(text)
 
@@ -270,14 +270,7 @@ def test_dialogue_semantics(parser: Any, turns: list[tuple[str, str]], expected:
 
 
 def _acts(parser: Any, text: str) -> list[str]:
-    result = parser.parse(_tokens(text), speaker="T")
-    for holder in (result, getattr(result, "state", None)):
-        acts = getattr(holder, "acts", None)
-        if callable(acts):
-            acts = acts()
-        if acts is not None:
-            return [str(a) for a in acts]
-    pytest.skip("the parser does not report speech acts yet")
+    return [str(a) for a in acts_of_state(parser.parse(_tokens(text), speaker="T").state)]
 
 
 ACTS = [

@@ -7,7 +7,14 @@ from pathlib import Path
 
 import pytest
 
-from grounding.dataset import default_cache_dir, load_dataset, split
+from grounding.dataset import (
+    builtin_dataset,
+    check_vocabulary,
+    default_cache_dir,
+    load_dataset,
+    load_folder,
+    split,
+)
 from grounding.errors import DatasetError, GroundingError
 
 
@@ -82,7 +89,7 @@ def test_split_is_seeded_and_disjoint() -> None:
     a, b = split(600, 500, seed=1)
     assert len(a) == 500 and len(b) == 100 and not set(a) & set(b)
     assert split(600, 500, seed=1) == (a, b) and split(600, 500, seed=2) != (a, b)
-    with pytest.raises(DatasetError, match="--train"):
+    with pytest.raises(DatasetError, match="training images must be between"):
         split(10, 10, seed=0)
 
 
@@ -93,3 +100,97 @@ def test_default_cache_is_the_environment_or_project_local(monkeypatch: pytest.M
     monkeypatch.delenv("DSTTR_CACHE")
     root = Path(__file__).resolve().parents[2]
     assert default_cache_dir() == root / ".dsttr-cache"
+
+
+def test_the_categories_are_the_columns(tmp_path: Path, small_set: Path) -> None:
+    d = _folder(tmp_path, small_set, "file,material,size\nimg_0000.jpg,felt,big\n"
+                "img_0001.jpg,paper,small\n")
+    ds = load_folder(d)
+    assert ds.categories == ("material", "size")
+    assert ds.truth(1) == {"material": "paper", "size": "small"}
+
+
+@pytest.mark.parametrize("name", ["../img_0000.jpg", "/etc/passwd", "sub/../../x.jpg",
+                                  "link.jpg"])
+def test_labels_may_not_name_files_outside_the_folder(tmp_path: Path, small_set: Path,
+                                                      name: str) -> None:
+    d = _folder(tmp_path, small_set, f"file,colour\nimg_0000.jpg,red\n{name},blue\n")
+    shutil.copy(small_set / "img_0000.jpg", tmp_path / "img_0000.jpg")
+    (d / "link.jpg").symlink_to(tmp_path / "img_0000.jpg")
+    with pytest.raises(DatasetError, match=r"line 3: .* is not inside the folder"):
+        load_folder(d)
+
+
+def test_an_image_in_a_subfolder_is_inside(tmp_path: Path, small_set: Path) -> None:
+    d = _folder(tmp_path, small_set, "file,colour\nsub/a.jpg,red\n", images=0)
+    (d / "sub").mkdir()
+    shutil.copy(small_set / "img_0000.jpg", d / "sub" / "a.jpg")
+    assert load_folder(d).files == ("sub/a.jpg",)
+
+
+def test_an_oversized_image_is_listed_before_any_work(tmp_path: Path, small_set: Path) -> None:
+    d = _folder(tmp_path, small_set, "file,colour\nimg_0000.jpg,red\nimg_0001.jpg,blue\n")
+    with pytest.raises(DatasetError, match=r"line 2: image 'img_0000.jpg' unreadable: .*over "
+                       r"the limit of 100 pixels") as info:
+        load_folder(d, max_pixels=100)
+    assert len(info.value.problems) == 2
+
+
+def test_labels_are_checked_against_the_words_in_one_error(tmp_path: Path,
+                                                           small_set: Path) -> None:
+    d = _folder(tmp_path, small_set, "file,colour,shape\nimg_0000.jpg,red,tri\n"
+                "img_0001.jpg,mauve,tri\nimg_0002.jpg,red,square\n")
+    ds = load_folder(d)
+    words = {"red", "blue", "square", "circle", "triangle"}
+    with pytest.raises(DatasetError) as info:
+        check_vocabulary(ds, words)
+    assert info.value.problems == (
+        "column 'colour': 'mauve' (1 image, img_0001.jpg) is not a word of the grammar",
+        "column 'shape': 'tri' (2 images, img_0000.jpg...) is not a word of the grammar",
+    )
+    check_vocabulary(ds, lambda w: w != "nothing")  # a predicate works too
+
+
+# ---- the built-in set cannot be silently damaged ------------------------------------
+
+
+def _builtin(cache: Path) -> object:
+    return builtin_dataset(n=12, seed=5, size=64, cache_dir=cache)
+
+
+def _damage_labels_truncated(folder: Path) -> None:
+    lines = (folder / "labels.csv").read_text().splitlines()
+    (folder / "labels.csv").write_text("\n".join(lines[:6]) + "\ntri")
+
+
+def _damage_label_altered(folder: Path) -> None:
+    text = (folder / "labels.csv").read_text()
+    (folder / "labels.csv").write_text(text.replace("triangle", "circle", 1))
+
+
+def _damage_image(folder: Path) -> None:
+    img = folder / "img_0003.jpg"
+    img.write_bytes(img.read_bytes()[:-200])
+
+
+def _damage_manifest(folder: Path) -> None:
+    (folder / "manifest.json").write_text("{}")
+
+
+@pytest.mark.parametrize("damage", [_damage_labels_truncated, _damage_label_altered,
+                                    _damage_image, _damage_manifest])
+def test_a_damaged_builtin_set_is_rendered_again(tmp_path: Path, damage: object) -> None:
+    first = _builtin(tmp_path)
+    original = {p.name: p.read_bytes() for p in first.root.iterdir()}
+    damage(first.root)
+    again = _builtin(tmp_path)
+    assert again.labels == first.labels and len(again) == 12
+    assert {p.name: p.read_bytes() for p in again.root.iterdir()} == original
+    assert [p.name for p in again.root.parent.iterdir()] == [again.root.name]  # no leftovers
+
+
+def test_an_intact_builtin_set_is_not_rendered_again(tmp_path: Path) -> None:
+    first = _builtin(tmp_path)
+    stamp = (first.root / "labels.csv").stat().st_mtime_ns
+    assert _builtin(tmp_path) == first
+    assert (first.root / "labels.csv").stat().st_mtime_ns == stamp

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import attrs
 import numpy as np
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -119,3 +121,91 @@ def test_normalisation_is_what_lets_colour_and_shape_be_learned_together(
     assert scores["none"]["colour"] < 0.35, scores  # chance is 1/6
     assert scores["sqrt-l2"]["colour"] > max(0.5, scores["none"]["colour"] + 0.25), scores
     assert scores["sqrt-l2"]["shape"] >= 0.45, scores  # chance is 1/3 (tiny 32-word dictionary)
+
+
+# ---- the cache cannot lie -------------------------------------------------------------
+
+
+def _entries(fx: FeatureExtractor) -> list[Path]:
+    return sorted((fx.cache_dir / "features").rglob("*.npz"))
+
+
+@pytest.mark.parametrize("damage", ["zero-length", "truncated", "zeroed features", "foreign"])
+def test_a_damaged_cached_vector_is_computed_again(small_set: Path, tmp_path: Path,
+                                                   damage: str) -> None:
+    from grounding.cache import save_entry
+
+    ds = load_dataset(small_set)
+    fx = FeatureExtractor(SMALL, cache_dir=tmp_path, n_jobs=1)
+    good = fx.raw(ds.paths[:3])
+    victim = _entries(fx)[0]
+    if damage == "zero-length":
+        victim.write_bytes(b"")
+    elif damage == "truncated":
+        victim.write_bytes(victim.read_bytes()[:100])
+    elif damage == "zeroed features":  # well-formed, a valid record, but not what it says
+        with np.load(victim, allow_pickle=False) as z:
+            record = json.loads(str(z["__record__"][()]))
+        np.savez(victim, __record__=np.array(json.dumps(record, sort_keys=True)),
+                 vector=np.zeros(SMALL.dim, np.float32))
+    else:  # an intact entry computed for another image
+        save_entry(victim, {"vector": np.zeros(SMALL.dim, np.float32)},
+                   {"fingerprint": SMALL.feature_fingerprint(), "image": "0" * 64})
+    again = FeatureExtractor(SMALL, cache_dir=tmp_path, n_jobs=1)
+    assert np.array_equal(again.raw(ds.paths[:3]), good)
+    assert again.stats.computed == 1 and again.stats.damaged == 1
+    third = FeatureExtractor(SMALL, cache_dir=tmp_path, n_jobs=1)
+    third.raw(ds.paths[:3])
+    assert third.stats.computed == 0 and third.stats.damaged == 0  # the entry was rewritten
+
+
+@pytest.mark.parametrize("damage", [b"", b"PK\x03\x04 truncated"])
+def test_a_damaged_dictionary_is_built_again(tmp_path: Path, damage: bytes) -> None:
+    small = attrs.evolve(SMALL, dictionary_images=8, n_words=16)
+    first = FeatureExtractor(small, cache_dir=tmp_path, n_jobs=1).dictionary()
+    (path,) = (tmp_path / "dictionary").glob("*.npz")
+    path.write_bytes(damage)
+    fx = FeatureExtractor(small, cache_dir=tmp_path, n_jobs=1)
+    assert np.array_equal(fx.dictionary().centres, first.centres)
+    assert fx.stats.dictionary_built and fx.stats.damaged == 1
+
+
+def test_editing_a_module_that_computes_features_is_a_cache_miss(
+    small_set: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from grounding import features
+
+    probe = tmp_path / "feature_probe.py"
+    probe.write_text("STEP = 1\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setattr(features, "_FEATURE_MODULES", (*features._FEATURE_MODULES, "feature_probe"))
+    ds = load_dataset(small_set)
+    FeatureExtractor(SMALL, cache_dir=tmp_path, n_jobs=1).raw(ds.paths[:2])
+    same = FeatureExtractor(SMALL, cache_dir=tmp_path, n_jobs=1)
+    same.raw(ds.paths[:2])
+    assert same.stats.computed == 0
+    probe.write_text("STEP = 2\n")
+    edited = FeatureExtractor(SMALL, cache_dir=tmp_path, n_jobs=1)
+    edited.raw(ds.paths[:2])
+    assert edited.stats.computed == 2
+
+
+def test_the_cache_holds_no_pickle(extractor: FeatureExtractor, small_set: Path) -> None:
+    extractor.raw(load_dataset(small_set).paths[:2])
+    files = list(extractor.cache_dir.rglob("*.npz"))
+    assert files and not list(extractor.cache_dir.rglob("*.pkl"))
+    for f in files:
+        with np.load(f, allow_pickle=False) as z:
+            assert all(z[k].dtype != object for k in z.files)
+
+
+def test_an_oversized_image_is_refused_with_the_file_named(tmp_path: Path) -> None:
+    import cv2
+
+    from grounding.errors import ImageError
+
+    big = tmp_path / "big.png"
+    cv2.imwrite(str(big), np.zeros((64, 64, 3), np.uint8))
+    fx = FeatureExtractor(SMALL, cache_dir=tmp_path, n_jobs=1, max_pixels=1000)
+    with pytest.raises(ImageError, match=r"big\.png: 64 x 64 pixels, over the limit of 1000"):
+        fx.raw([big])

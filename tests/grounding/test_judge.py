@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from grounding.classifiers import ClassifierSet
+from grounding.classifiers import ClassifierSet, ClassifierSettings
 from grounding.judge import ClassifierJudge
 from grounding.learning import update
 from ttr.judgement import Judge, Model
 
 
 def _trained() -> tuple[ClassifierSet, dict[str, np.ndarray]]:
-    cs = ClassifierSet()
+    cs = ClassifierSet(ClassifierSettings(negatives="category"))
     cs.set_category("red", "color")
     cs.set_category("blue", "color")
     objs = {"o1": np.array([1.0, 0.0]), "o2": np.array([0.0, 1.0])}

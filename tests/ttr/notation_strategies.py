@@ -1,6 +1,6 @@
 """Hypothesis strategies over the whole closed set of types, for the notation tests.
 
-``tests/ttr/strategies.py`` builds well-formed record types (the algebra's inputs); the
+``ttr.strategies`` builds well-formed record types (the algebra's inputs); the
 printers must also cope with every other type class and with awkward names (constants that
 look like labels, paths to unknown labels, free variables, names that are not identifiers,
 reserved words), so these strategies draw from all of them.

@@ -5,8 +5,8 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import (
-    nested_labels,
+from tests.ttr.helpers import nested_labels
+from ttr.strategies import (
     record_types,
     relabelled,
     subtypes_of,

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import record_types
+from ttr.strategies import record_types
 from tests.ttr.test_of_type import witnesses_of
 from tests.ttr.test_relabel import nested_record_types
 from ttr.decompose import BASIC, PTYPE, AtomicJudgement, atomic_types, from_atomic, ptype_judgements
@@ -56,7 +56,7 @@ def test_from_atomic_round_trip(js: list[AtomicJudgement]) -> None:
 
 
 def _reads_only_objects(rt: RecordType) -> bool:
-    from tests.ttr.strategies import path_heads
+    from ttr.canonical import path_heads
 
     objects = {f.label for f in rt.fields if isinstance(f.type, (BasicType, Singleton))}
     return all(path_heads(f.type) <= objects for f in rt.fields)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from hypothesis import given
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import record_types
+from ttr.strategies import record_types
 from tests.ttr.test_of_type import witnesses_of
 from tests.ttr.test_relabel import nested_record_types
 from ttr.flatten import flatten, flatten_paths, flatten_record

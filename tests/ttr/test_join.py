@@ -5,7 +5,7 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import record_types, related_pairs, subtypes_of
+from ttr.strategies import record_types, related_pairs, subtypes_of
 from ttr.join import join
 from ttr.meet import meet
 from ttr.subtype import is_equivalent, is_subtype

@@ -5,7 +5,7 @@ from __future__ import annotations
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import (
+from ttr.strategies import (
     BASIC_TYPES,
     CONSTS,
     record_types,

@@ -5,10 +5,12 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import record_types, related_pairs, subtypes_of
-from ttr.meet import meet
-from ttr.merge import evaluate_merges, merge, symmetric_merge
-from ttr.subtype import is_equivalent, is_subtype, normalise
+from ttr.strategies import record_types, related_pairs, subtypes_of
+from ttr.canonical import normalise
+from ttr.meet import meet, symmetric_merge
+from ttr.merge import merge
+from ttr.substitute import evaluate_merges
+from ttr.subtype import is_equivalent, is_subtype
 from ttr.types import (
     BOTTOM,
     Const,

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import record_types, subtypes_of, supertypes_of
+from ttr.strategies import record_types, subtypes_of, supertypes_of
 from ttr.errors import TTRError
 from ttr.judgement import Model
 from ttr.merge import merge

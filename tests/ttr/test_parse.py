@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from tests.ttr.notation_strategies import terms, types
-from tests.ttr.strategies import record_types
+from ttr.strategies import record_types
 from ttr.errors import TTRError, TTRSyntaxError
 from ttr.parse import is_dylan_variable, parse, parse_field, parse_term
 from ttr.printing import to_dylan

@@ -5,7 +5,7 @@ from __future__ import annotations
 from hypothesis import given
 
 from tests.ttr.notation_strategies import types
-from tests.ttr.strategies import record_types
+from ttr.strategies import record_types
 from ttr.parse import parse
 from ttr.pretty import to_pretty, to_readable
 from ttr.types import RecordType, Type

@@ -8,11 +8,12 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import record_types, relabellings, rename_top_labels, supertypes_of
+from ttr.strategies import record_types, relabellings, supertypes_of
+from ttr.unify import rename_top_labels
 from ttr.errors import TTRError
+from ttr.alpha import alpha_equivalent
 from ttr.relabel import (
     FreshLabels,
-    alpha_equivalent,
     names,
     prefix_of,
     relabel,
@@ -362,7 +363,7 @@ def test_relabel_apart_of_a_word_into_context() -> None:
 def test_alpha_equivalent_search_is_bounded(monkeypatch: pytest.MonkeyPatch) -> None:
     import sys
 
-    module = sys.modules["ttr.relabel"]  # ``ttr.relabel`` the attribute is the function
+    module = sys.modules["ttr.alpha"]
     prism = _graph([(0, 1), (1, 2), (2, 0), (3, 4), (4, 5), (5, 3), (0, 3), (1, 4), (2, 5)])
     twin = relabel(prism, {f"x{i}": f"y{i}" for i in range(6)})
     monkeypatch.setattr(module, "ALPHA_SEARCH_BUDGET", 0)

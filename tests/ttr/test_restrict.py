@@ -6,7 +6,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import path_heads, record_types
+from ttr.canonical import path_heads
+from ttr.strategies import record_types
 from tests.ttr.test_of_type import witnesses_of
 from ttr.errors import TTRError
 from ttr.of_type import of_type

@@ -8,24 +8,20 @@ import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
-from tests.ttr.strategies import (
+from tests.ttr.helpers import nested_labels
+from ttr.unify import rename_top_labels
+from ttr.strategies import (
     equivalents_of,
-    nested_labels,
     record_types,
     relabelled,
     relabellings,
     related_pairs,
-    rename_top_labels,
     subtypes_of,
     supertypes_of,
 )
-from ttr.subtype import (
-    RelabellingBudgetExceeded,
-    find_relabelling,
-    is_equivalent,
-    is_subtype,
-    normalise,
-)
+from ttr.canonical import normalise
+from ttr.relabelling import RelabellingBudgetExceeded, find_relabelling
+from ttr.subtype import is_equivalent, is_subtype
 from ttr.types import (
     BOTTOM,
     CN,

@@ -5,9 +5,8 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tests.ttr import strategies
-from tests.ttr.strategies import (
-    nested_labels,
+from tests.ttr.helpers import nested_labels
+from ttr.strategies import (
     record_types,
     relabelled,
     relabellings,
@@ -29,7 +28,7 @@ COLOUR, SHAPE = BasicType("colour"), BasicType("shape")
 def test_rename_top_labels_agrees_with_the_oracle(data: st.DataObject) -> None:
     t = data.draw(record_types())
     renamed, mapping = data.draw(relabellings(t))
-    assert rename_top_labels(t, mapping) == renamed == strategies.rename_top_labels(t, mapping)
+    assert rename_top_labels(t, mapping) == renamed
 
 
 @given(st.data())

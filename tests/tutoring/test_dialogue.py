@@ -9,12 +9,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ds_grammar.context import DialogueContext
+from ds_grammar.dialogue.context import DialogueContext
 from grounding.learning import update
 from tutoring.conditions import CONDITIONS, Condition, Thresholds
 from tutoring.costs import DEFAULT_COSTS, CostTable
 from tutoring.dialogue import DialogueRecord, tutoring_dialogue
-from tutoring.language import PUNCTUATION, default_language, parse_act
+from tutoring.moves import PUNCTUATION, parse_act
+from tutoring.realiser import default_language
 from tutoring.learner import DEFAULT_THRESHOLDS, Learner
 from tutoring.tutor import Tutor
 
@@ -156,7 +157,8 @@ def test_the_truth_may_say_colour(lang) -> None:
 
 
 def test_a_learner_move_the_grammar_cannot_realise_is_replaced_by_a_question(lang) -> None:
-    from tutoring.language import Check, Language, LanguageError
+    from tutoring.moves import Check, LanguageError
+    from tutoring.realiser import Language
 
     class NoChecks(Language):
         def say(self, history, speaker, move, *, cd):

@@ -1,28 +1,25 @@
-"""The study runner: folds, curves, the result file, parallel determinism and resuming.
+"""The study runner: arms, plans, journaled folds, parallel determinism and resuming.
 
-Most tests drive the runner with a small test double of one dialogue (``FAKE``: a learner
-that asks, checks or trusts its classifiers by the thresholds, on synthetic features), so
-they test the runner's logic and not Part A's; ``test_real_*`` run the real dialogue on the
-cached built-in features.
+Most tests drive the runner with the test doubles of ``fakes`` (a learner on synthetic
+features), so they test the runner's logic, not the dialogue's; ``test_real_*`` run the
+real dialogue on the cached built-in features.
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
-from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import attrs
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from grounding.classifiers import DEFAULT_SETTINGS, ClassifierSet, ClassifierSettings
+from grounding.classifiers import DEFAULT_SETTINGS, ClassifierSettings
 from grounding.dataset import split
-from grounding.learning import update
+from tests.tutoring.fakes import FAKE, FakeCosts, FakeLearner, OtherFakeLearner, synthetic
 from tutoring.conditions import (
     CONDITIONS,
     Condition,
@@ -31,96 +28,19 @@ from tutoring.conditions import (
     Thresholds,
 )
 from tutoring.experiment import (
+    ADAPTIVE,
     Agents,
     Arm,
-    Curve,
     ExperimentError,
-    StudyData,
     StudyResult,
-    StudySettings,
     arms_for,
-    classifier_settings,
-    episode_seed,
+    conditions_from,
     fold_seed,
-    policy_classifiers,
-    policy_mismatch,
+    plan_study,
     run_fold,
+    run_plans,
     run_study,
-    save_policy,
-    train_adaptive,
 )
-
-COLOURS = ("red", "blue", "green")
-SHAPES = ("square", "circle")
-
-
-@attrs.frozen
-class FakeCosts:
-    inform: float = 1.0
-    ack: float = 0.25
-    correct: float = 1.0
-
-
-class FakeLearner:
-    def __init__(
-        self, condition: Condition, thresholds: Thresholds, settings: ClassifierSettings
-    ) -> None:
-        self.condition = condition
-        self.thresholds = thresholds
-        self.classifiers = ClassifierSet(settings)
-
-
-@attrs.frozen
-class FakeRecord:
-    cost: float
-    updates: int
-
-
-def fake_dialogue(
-    learner: FakeLearner,
-    tutor: object,
-    x: np.ndarray,
-    truth: Mapping[str, str],
-    *,
-    costs: FakeCosts,
-    rng: np.random.Generator,
-) -> FakeRecord:
-    """Per group: unknown -> the tutor informs; unsure -> the tutor confirms or corrects;
-    sure (+UC, over the positive threshold) -> no tutoring, no learning."""
-    cs, th = learner.classifiers, learner.thresholds
-    cost, learned = 0.0, []
-    for group, word in truth.items():
-        cs.set_category(word, group)
-        known = [w for w in cs.in_category(group) if w in cs]
-        best, p = None, 0.0
-        if known:
-            d = cs.degrees(np.atleast_2d(x), known)[0]
-            best, p = known[int(d.argmax())], float(d.max())
-        if best is None or (learner.condition.uncertainty and p < th.base):
-            cost += costs.inform
-        elif learner.condition.uncertainty and p >= th.positive:
-            continue
-        else:
-            cost += costs.ack if best == word else costs.correct
-        cost += 0.5 if learner.condition.initiative == "tutor" else 0.0
-        cost += 0.0 if learner.condition.context_dependent else 0.25
-        learned.append(word)
-    ups = update(cs, x, learned)
-    return FakeRecord(cost, len(ups))
-
-
-FAKE = Agents(FakeLearner, object, fake_dialogue)
-
-
-def synthetic(n: int = 120, seed: int = 0) -> StudyData:
-    rng = np.random.default_rng(seed)
-    labels = tuple((COLOURS[i % 3], SHAPES[(i // 3) % 2]) for i in range(n))
-    centre = {w: rng.normal(0, 1, 8) for w in COLOURS + SHAPES}
-    X = np.array(
-        [np.concatenate([centre[c], centre[s]]) + rng.normal(0, 0.4, 16) for c, s in labels]
-    )
-    return StudyData(X.astype(np.float32), labels)
-
 
 DATA = synthetic()
 L = Condition.parse("L+UC+CD")
@@ -140,117 +60,74 @@ class Recording:
         return obs.threshold - 0.05
 
 
-def fold(condition: Condition = L, **kw: Any) -> Curve:
-    train, test = split(len(DATA), 40, 1)
+def study(**kw: Any) -> StudyResult:
+    kw.setdefault("conditions", (L, Condition.parse("T-UC-CD")))
+    kw.setdefault("folds", 3)
+    kw.setdefault("n_jobs", 1)
+    kw.setdefault("n_train", 40)
+    kw.setdefault("agents", FAKE)
     kw.setdefault("costs", FakeCosts())
-    return run_fold(condition, DATA, train, test, agents=FAKE, **kw)
-
-
-# ------------------------------------------------------------------------------ run_fold
-def test_curve_has_a_starting_point_and_one_point_per_step() -> None:
-    c = fold(step=10)
-    assert c.seen == (0, 10, 20, 30, 40)
-    assert c.accuracy[0] == 0.0 and c.cost[0] == 0.0 and c.updates[0] == 0
-    assert all(b >= a for a, b in zip(c.cost, c.cost[1:], strict=False))  # cumulative
-    assert c.threshold == (0.9,) * 5
-    assert c.accuracy[-1] > 0.5  # the fake learner does learn the synthetic concepts
-
-
-def test_last_step_may_be_short() -> None:
-    assert fold(step=15).seen == (0, 15, 30, 40)
-
-
-def test_policy_sees_every_step_and_sets_the_next_threshold() -> None:
-    p = Recording()
-    c = fold(policy=p)
-    assert [o.seen for o in p.seen] == [10, 20, 30, 40]
-    assert [round(o.threshold, 6) for o in p.seen] == [0.95, 0.9, 0.85, 0.8]
-    assert [round(t, 6) for t in c.threshold] == [0.95, 0.95, 0.9, 0.85, 0.8]
-    for k, o in enumerate(p.seen, start=1):
-        assert o.accuracy == c.accuracy[k]
-        assert o.delta_accuracy == pytest.approx(c.accuracy[k] - c.accuracy[k - 1])
-        assert o.cost == pytest.approx(c.cost[k] - c.cost[k - 1])
-
-
-def test_a_lower_threshold_costs_the_tutor_less() -> None:
-    assert (
-        fold(policy=ConstantThreshold(0.55)).total_cost
-        < fold(policy=ConstantThreshold(0.99)).total_cost
-    )
-
-
-def test_every_fold_starts_a_fresh_learner() -> None:
-    assert fold() == fold()
-
-
-def test_performance_is_the_gradient_from_first_to_last_point() -> None:
-    c = fold()
-    assert c.performance == pytest.approx(
-        (c.accuracy[-1] - c.accuracy[0]) / (c.cost[-1] - c.cost[0])
-    )
-    flat = Curve((0, 10), (0.0, 0.0), (0.0, 0.0), (0.9, 0.9), (0, 0))
-    assert flat.performance == 0.0
-
-
-def test_bad_step_is_rejected() -> None:
-    with pytest.raises(ExperimentError, match="step"):
-        fold(step=0)
-
-
-@given(st.lists(st.tuples(st.floats(0, 1), st.floats(0, 50)), min_size=1, max_size=8))
-def test_curve_json_round_trips(points: list[tuple[float, float]]) -> None:
-    c = Curve(
-        range(len(points)),
-        [a for a, _ in points],
-        np.cumsum([b for _, b in points]),
-        [0.9] * len(points),
-        range(len(points)),
-    )
-    assert Curve.from_json(json.loads(json.dumps(c.to_json()))) == c
-
-
-def test_curve_series_must_have_equal_lengths() -> None:
-    with pytest.raises(ExperimentError):
-        Curve((0, 10), (0.0,), (0.0, 1.0), (0.9, 0.9), (0, 1))
+    return run_study(data=DATA, step=10, **kw)
 
 
 # ------------------------------------------------------------------------------ arms
 def test_arm_names() -> None:
     assert Arm(L).name == "L+UC+CD"
     assert Arm(L, Recording()).name == "L+UC(adaptive)+CD"
-    assert Arm(Condition.parse("T-UC-CD"), ConstantThreshold(0.8)).name == "T-UC(0.8)-CD"
+    assert Arm(Condition.parse("T-UC-CD"), ConstantThreshold(0.8), tagged=True).name == \
+        "T-UC(0.8)-CD"
+    assert Arm(L, ConstantThreshold(0.8)).name == "L+UC+CD"  # one threshold: not tagged
     assert [a.name for a in arms_for(["L+UC+CD", "T-UC-CD"], Recording())] == [
-        "L+UC+CD",
-        "T-UC-CD",
-        "L+UC(adaptive)+CD",
-    ]
+        "L+UC+CD", "T-UC-CD", "L+UC(adaptive)+CD"]
     with pytest.raises(ValueError, match="unknown condition"):
         arms_for(["L+UC"])
     with pytest.raises(ExperimentError, match="twice"):
         arms_for(["L+UC+CD", "l+uc+cd"])
 
 
+def test_positive_thresholds_make_one_arm_each_for_uc_conditions() -> None:
+    arms = arms_for(["L+UC+CD", "L-UC+CD"], positives=(0.7, 0.9))
+    assert [a.name for a in arms] == ["L+UC(0.7)+CD", "L+UC(0.9)+CD", "L-UC+CD"]
+    assert [a.threshold for a in arms] == ["0.7", "0.9", "0.7"]
+    with pytest.raises(ExperimentError, match="in \\[0, 1\\]") as err:
+        arms_for(["L+UC+CD"], positives=(0.7, 1.5))
+    assert err.value.setting == "positive"
+
+
+def test_conditions_accept_all_mixed_with_the_adaptive_arm() -> None:
+    names, adaptive = conditions_from("all", None)
+    assert names == [c.name for c in CONDITIONS] and not adaptive
+    names, adaptive = conditions_from("all, L+UC(adaptive)+CD", Recording())
+    assert len(names) == 8 and adaptive
+    assert conditions_from("T-UC-CD,all", None)[0][0] == "T-UC-CD"  # no repeats
+    assert conditions_from(ADAPTIVE, Recording()) == ([], True)
+    with pytest.raises(ExperimentError, match="needs a trained threshold policy") as err:
+        conditions_from("L+UC+CD,L+UC(adaptive)+CD", None)
+    assert err.value.setting == "policy"
+    with pytest.raises(ExperimentError, match="twice"):
+        conditions_from("L+UC+CD,L+UC+CD", None)
+
+
+def test_all_eight_conditions_by_default_names() -> None:
+    assert tuple(a.name for a in arms_for(CONDITIONS)) == tuple(c.name for c in CONDITIONS)
+
+
+def test_policy_key_depends_on_the_policy_state() -> None:
+    assert Arm(L, ConstantThreshold(0.8)).policy_key() != Arm(L).policy_key()
+    assert Arm(L).policy_key() == Arm(L, ConstantThreshold(0.9)).policy_key()
+
+
 # ------------------------------------------------------------------------------ run_study
-def study(**kw: Any) -> StudyResult:
-    kw.setdefault("conditions", (L, Condition.parse("T-UC-CD")))
-    kw.setdefault("folds", 3)
-    kw.setdefault("n_jobs", 1)
-    kw.setdefault("n_train", 40)
-    return run_study(data=DATA, step=10, costs=FakeCosts(), agents=FAKE, **kw)
-
-
 def test_study_runs_every_arm_and_fold_on_the_same_splits() -> None:
     r = study()
     assert r.arm_names == ("L+UC+CD", "T-UC-CD")
     assert len(r.folds) == 6 and len(r.curves("L+UC+CD")) == 3
     assert [f.seed for f in r.fold_results("L+UC+CD")] == [fold_seed(0, k) for k in range(3)]
     assert [f.seed for f in r.fold_results("L+UC+CD")] == [
-        f.seed for f in r.fold_results("T-UC-CD")
-    ]
+        f.seed for f in r.fold_results("T-UC-CD")]
     train, test = split(len(DATA), 40, fold_seed(0, 1))
     assert r.curves("L+UC+CD")[1] == run_fold(
-        L, DATA, train, test, seed=fold_seed(0, 1), costs=FakeCosts(), agents=FAKE
-    )
+        L, DATA, train, test, seed=fold_seed(0, 1), costs=FakeCosts(), agents=FAKE)
     assert r.performance("T-UC-CD").shape == (3,)
 
 
@@ -260,8 +137,9 @@ def test_folds_differ_and_the_seed_matters() -> None:
     assert study(seed=1) != r
 
 
-def test_parallel_equals_sequential() -> None:
-    assert study(n_jobs=2) == study(n_jobs=1)
+@pytest.mark.parametrize("jobs", [2, -1])
+def test_parallel_equals_sequential(jobs: int) -> None:
+    assert study(n_jobs=jobs) == study(n_jobs=1)
 
 
 def test_more_folds_extend_fewer() -> None:
@@ -276,6 +154,11 @@ def test_adaptive_arm_gets_a_fresh_copy_of_its_policy_per_fold() -> None:
     assert r.curves("L+UC(adaptive)+CD")[0].threshold[-1] == pytest.approx(0.8)
 
 
+def test_base_threshold_is_a_study_setting() -> None:
+    low = study(conditions=[L], folds=1, thresholds=Thresholds(base=0.1))
+    assert low.settings.base == 0.1 and low != study(conditions=[L], folds=1)
+
+
 def test_result_json_round_trips(tmp_path: Path) -> None:
     r = study()
     back = StudyResult.load(r.save(tmp_path / "r.json"))
@@ -283,6 +166,7 @@ def test_result_json_round_trips(tmp_path: Path) -> None:
     assert back.versions["numpy"] == np.__version__
     d = json.loads((tmp_path / "r.json").read_text())
     assert d["summary"][0]["arm"] == "L+UC+CD" and d["settings"]["n_train"] == 40
+    assert d["settings"]["learner"].startswith("tests.tutoring.fakes:FakeLearner")
 
 
 def test_load_rejects_foreign_files(tmp_path: Path) -> None:
@@ -291,27 +175,6 @@ def test_load_rejects_foreign_files(tmp_path: Path) -> None:
     for name in ("x.json", "y.json", "missing.json"):
         with pytest.raises(ExperimentError):
             StudyResult.load(tmp_path / name)
-
-
-def test_resume_equals_uninterrupted(tmp_path: Path) -> None:
-    journal = tmp_path / "folds.jsonl"
-    calls: list[str] = []
-    study(folds=2, journal=journal)
-    lines = journal.read_text().splitlines()
-    assert len(lines) == 4
-    # An interrupted run: the last fold's line was cut short.
-    journal.write_text("\n".join(lines[:3]) + "\n" + lines[3][:25])
-    resumed = study(folds=3, journal=journal, progress=lambda f, d, t: calls.append(f.arm))
-    assert len(calls) == 3  # the cut fold and the new fold of both arms
-    assert resumed == study(folds=3)
-
-
-def test_journal_of_other_settings_is_ignored(tmp_path: Path) -> None:
-    journal = tmp_path / "folds.jsonl"
-    study(folds=1, journal=journal)
-    calls: list[int] = []
-    study(folds=1, journal=journal, seed=5, progress=lambda f, d, t: calls.append(d))
-    assert calls == [1, 2]
 
 
 def test_mean_curve_and_summary() -> None:
@@ -325,141 +188,144 @@ def test_mean_curve_and_summary() -> None:
 
 
 def test_study_rejects_bad_settings() -> None:
-    with pytest.raises(ExperimentError, match="train"):
+    with pytest.raises(ExperimentError, match="train") as err:
         study(n_train=len(DATA))
-    with pytest.raises(ExperimentError, match="folds"):
+    assert err.value.setting == "train" and "--" not in str(err.value)
+    with pytest.raises(ExperimentError, match="folds") as err:
         study(folds=0)
+    assert err.value.setting == "folds"
     with pytest.raises(ExperimentError, match="no arm"):
         study(folds=1).curves("T+UC+CD")
+    with pytest.raises(ExperimentError, match="step"):
+        run_study([L], DATA, folds=1, n_train=40, step=0, agents=FAKE, costs=FakeCosts())
 
 
-def test_all_eight_conditions_by_default_names() -> None:
-    assert tuple(a.name for a in arms_for(CONDITIONS)) == tuple(c.name for c in CONDITIONS)
+def test_fold_zero_keeps_sampled_dialogues() -> None:
+    r = study(folds=2)
+    f0, f1 = r.fold_results("L+UC+CD")
+    assert [t.index for t in f0.transcripts] == [0, 1, 2, 20, 39] and f1.transcripts == ()
+    assert all(t.turns == () and t.cost >= 0 for t in f0.transcripts)  # the fakes say nothing
 
 
-# ------------------------------------------------------------------------------ classifier settings
+# ------------------------------------------------------------------------------ journal
+def test_resume_equals_uninterrupted(tmp_path: Path) -> None:
+    journal = tmp_path / "folds.jsonl"
+    calls: list[str] = []
+    notes: list[str] = []
+    study(folds=2, journal=journal)
+    lines = journal.read_text().splitlines()
+    assert len(lines) == 4
+    # An interrupted run: the last fold's line was cut short.
+    journal.write_text("\n".join(lines[:3]) + "\n" + lines[3][:25])
+    resumed = study(folds=3, journal=journal, notice=notes.append,
+                    progress=lambda f, d, t: calls.append(f.arm))
+    assert len(calls) == 3  # the cut fold and the new fold of both arms
+    assert resumed == study(folds=3)
+    assert len(notes) == 1 and "1 line cut short or damaged" in notes[0]
+    # the cut line left alone, the next lines start afresh: nothing more to run
+    again: list[str] = []
+    assert study(folds=3, journal=journal, progress=lambda f, d, t: again.append(f.arm)) == \
+        resumed
+    assert again == []
+
+
+class _Interrupted(Exception):
+    pass
+
+
+@settings(max_examples=8, deadline=None)
+@given(st.integers(1, 5))
+def test_kill_after_any_fold_then_resume_gives_the_same_result(stop: int) -> None:
+    import tempfile
+
+    journal = Path(tempfile.mkdtemp()) / "folds.jsonl"
+
+    def crash(f: Any, done: int, total: int) -> None:
+        if done == stop:
+            raise _Interrupted
+
+    with pytest.raises(_Interrupted):
+        study(journal=journal, progress=crash)
+    assert len(journal.read_text().splitlines()) == stop
+    assert study(journal=journal) == study()
+
+
+def test_journal_of_other_settings_is_ignored(tmp_path: Path) -> None:
+    journal = tmp_path / "folds.jsonl"
+    study(folds=1, journal=journal)
+    calls: list[int] = []
+    study(folds=1, journal=journal, seed=5, progress=lambda f, d, t: calls.append(d))
+    assert calls == [1, 2]
+
+
 FAST = ClassifierSettings(eta0=2.0)
 
 
-def recording_agents() -> tuple[Agents, list[ClassifierSettings]]:
-    """FAKE, but every learner made records the classifier settings it was given."""
+def _runs(journal: Path, **kw: Any) -> int:
+    calls: list[int] = []
+    study(folds=1, journal=journal, progress=lambda f, d, t: calls.append(d), **kw)
+    return len(calls)
+
+
+@pytest.mark.parametrize("change", [
+    {"classifiers": FAST},
+    {"classifiers": attrs.evolve(DEFAULT_SETTINGS, negatives="category")},
+    {"thresholds": Thresholds(base=0.4)},
+    {"agents": Agents(OtherFakeLearner, FAKE.tutor, FAKE.dialogue)},
+    {"costs": FakeCosts(inform=2.0)},
+])
+def test_journal_key_holds_every_setting_and_component(tmp_path: Path,
+                                                       change: dict[str, Any]) -> None:
+    journal = tmp_path / "folds.jsonl"
+    assert _runs(journal) == 2
+    assert _runs(journal, **change) == 2  # nothing reused from the default's folds
+    assert _runs(journal, **change) == 0 and _runs(journal) == 0  # each resumes its own
+
+
+def test_journal_key_holds_the_data_and_its_source() -> None:
+    a = plan_study([L], DATA, folds=1, n_train=40, agents=FAKE, costs=FakeCosts())
+    other = synthetic(seed=1)
+    b = plan_study([L], other, folds=1, n_train=40, agents=FAKE, costs=FakeCosts())
+    assert a.settings.key() != b.settings.key()
+    assert a.settings.images == "synthetic" and a.settings.grammar.startswith("english ")
+
+
+def test_plans_sharing_folds_run_them_once() -> None:
+    p = plan_study([L], DATA, folds=2, n_train=40, agents=FAKE, costs=FakeCosts())
+    q = plan_study([L, Condition.parse("T-UC-CD")], DATA, folds=2, n_train=40, agents=FAKE,
+                   costs=FakeCosts())
+    calls: list[int] = []
+    a, b = run_plans([p, q], progress=lambda f, d, t: calls.append(t))
+    assert len(calls) == 4 and calls[-1] == 4  # L+UC+CD's two folds once
+    assert a.folds == tuple(f for f in b.folds if f.arm == "L+UC+CD")
+
+
+# ------------------------------------------------------------------------------ classifier settings
+def test_study_learners_get_the_classifier_settings_and_the_result_records_them() -> None:
     got: list[ClassifierSettings] = []
 
     def learner(c: Condition, t: Thresholds, s: ClassifierSettings) -> FakeLearner:
         got.append(s)
         return FakeLearner(c, t, s)
 
-    return Agents(learner, object, fake_dialogue), got
-
-
-def test_fold_learner_gets_the_classifier_settings_with_the_fold_seed() -> None:
-    agents, got = recording_agents()
-    train, test = split(len(DATA), 40, 1)
-    run_fold(L, DATA, train, test, seed=7, costs=FakeCosts(), agents=agents, classifiers=FAST)
-    run_fold(L, DATA, train, test, seed=7, costs=FakeCosts(), agents=agents)
-    assert got == [attrs.evolve(FAST, seed=7), attrs.evolve(DEFAULT_SETTINGS, seed=7)]
-
-
-def test_study_learners_get_the_classifier_settings_and_the_result_records_them() -> None:
-    agents, got = recording_agents()
-    r = run_study(
-        [L],
-        DATA,
-        folds=2,
-        n_train=40,
-        n_jobs=1,
-        costs=FakeCosts(),
-        agents=agents,
-        classifiers=FAST,
-    )
+    agents = Agents(learner, FAKE.tutor, FAKE.dialogue)
+    r = run_study([L], DATA, folds=2, n_train=40, n_jobs=1, costs=FakeCosts(), agents=agents,
+                  classifiers=FAST)
     assert got == [attrs.evolve(FAST, seed=fold_seed(0, k)) for k in range(2)]
     assert "eta0=2.0" in r.settings.classifiers
     assert r != study(conditions=[L], folds=2)  # the rate changes what is learned
     assert StudyResult.from_json(json.loads(json.dumps(r.to_json()))).settings == r.settings
 
 
-def test_journal_does_not_resume_folds_of_other_classifier_settings(tmp_path: Path) -> None:
-    journal = tmp_path / "folds.jsonl"
-    study(folds=1, journal=journal)
-    calls: list[int] = []
-    fast = study(
-        folds=1, journal=journal, classifiers=FAST, progress=lambda f, d, t: calls.append(d)
-    )
-    assert calls == [1, 2] and fast == study(folds=1, classifiers=FAST)
-    again: list[int] = []
-    study(folds=1, journal=journal, classifiers=FAST, progress=lambda f, d, t: again.append(d))
-    study(folds=1, journal=journal, progress=lambda f, d, t: again.append(d))
-    assert again == []  # each setting resumes its own folds
-
-
-def test_default_classifiers_keep_the_journal_key_of_before() -> None:
-    # Journals written before the setting existed (all with the default) still resume.
-    s = StudySettings(100, 50, 10, 0, "x", "c")
-    assert s.key() == StudySettings(100, 50, 10, 0, "x", "c", s.classifiers).key()
-    assert s.key() == hashlib.sha1(repr((100, 50, 10, 0, "x", "c")).encode()).hexdigest()[:16]
-    assert StudySettings(100, 50, 10, 0, "x", "c", "eta0=2.0").key() != s.key()
-
-
-def test_classifier_settings_validates_eta0() -> None:
-    assert classifier_settings() == DEFAULT_SETTINGS
-    assert classifier_settings(1.4) == attrs.evolve(DEFAULT_SETTINGS, eta0=1.4)
-    for bad in (0.0, -1.0, float("nan"), float("inf")):
-        with pytest.raises(ExperimentError, match="eta0"):
-            classifier_settings(bad)
-    with pytest.raises(ExperimentError, match="eta0"):
-        study(folds=1, classifiers=ClassifierSettings(eta0=float("inf")))
-
-
-def test_train_adaptive_uses_and_records_the_classifier_settings(tmp_path: Path) -> None:
-    agents, got = recording_agents()
-    path = tmp_path / "policy.json"
-    trained = train_adaptive(
-        DATA,
-        episodes=2,
-        n_train=40,
-        costs=FakeCosts(),
-        agents=agents,
-        checkpoint=path,
-        checkpoint_every=1,
-        classifiers=FAST,
-    )
-    assert got == [attrs.evolve(FAST, seed=episode_seed(0, i)) for i in range(2)]
-    from tutoring.policy import AdaptiveThreshold
-
-    assert AdaptiveThreshold.load(path) == trained.policy  # still a policy file
-    assert policy_classifiers(path) == attrs.evolve(FAST, seed=0)
-    assert policy_mismatch(path, FAST) is None
-    warning = policy_mismatch(path, DEFAULT_SETTINGS)
-    assert warning is not None and "eta0 2.0 (here 0.5)" in warning
-
-
-def test_a_policy_file_without_a_record_was_trained_with_the_default(tmp_path: Path) -> None:
-    from tutoring.policy import AdaptiveThreshold, SarsaSettings
-
-    p = AdaptiveThreshold.from_array(np.zeros(SarsaSettings().shape))
-    p.save(tmp_path / "old.json")
-    assert policy_classifiers(tmp_path / "old.json") == DEFAULT_SETTINGS
-    assert policy_mismatch(tmp_path / "old.json", DEFAULT_SETTINGS) is None
-    save_policy(p, tmp_path / "new.json", classifier_settings(1.0))
-    assert AdaptiveThreshold.load(tmp_path / "new.json") == p
-    assert policy_classifiers(tmp_path / "new.json").eta0 == 1.0
-
-
 # ------------------------------------------------------------------------------ the real thing
 @pytest.fixture(scope="module")
-def real_data() -> StudyData:
-    from tutoring.experiment import load_study_data
+def real_data() -> Any:
+    from tutoring.studydata import load_study_data
 
     return load_study_data()
 
 
-def test_real_data_is_the_builtin_set(real_data: StudyData) -> None:
-    assert real_data.X.shape == (600, 1280) and real_data.groups == ("color", "shape")
-    assert {c for c, _ in real_data.labels} == {"black", "blue", "green", "orange", "purple", "red"}
-    assert {s for _, s in real_data.labels} == {"circle", "square", "triangle"}
-
-
-def test_real_fold(real_data: StudyData) -> None:
+def test_real_fold(real_data: Any) -> None:
     train, test = split(len(real_data), 30, 0)
     c = run_fold(L, real_data, train, test, step=10)
     assert c.seen == (0, 10, 20, 30)
@@ -468,9 +334,12 @@ def test_real_fold(real_data: StudyData) -> None:
     assert run_fold(L, real_data, train, test, step=10) == c  # a fresh learner each time
 
 
-@pytest.mark.slow
-def test_real_study_parallel_equals_sequential(real_data: StudyData) -> None:
+def test_real_study_keeps_transcripts_and_parallel_equals_sequential(real_data: Any) -> None:
     # Tutor initiative: the tutor's question order is the fold's only randomness.
     kw: dict[str, Any] = {"folds": 2, "n_train": 6, "step": 3}
     arms = [Condition.parse("T+UC+CD")]
-    assert run_study(arms, real_data, n_jobs=2, **kw) == run_study(arms, real_data, n_jobs=1, **kw)
+    r = run_study(arms, real_data, n_jobs=1, **kw)
+    assert run_study(arms, real_data, n_jobs=2, **kw) == r
+    t = r.fold_results("T+UC+CD")[0].transcripts[0]
+    assert t.index == 0 and t.turns[0][0] == "T" and t.turns[0][2][0].startswith("ask")
+    assert t.cost == pytest.approx(sum(turn[3] for turn in t.turns))

@@ -7,7 +7,8 @@ import pytest
 
 from grounding.learning import update
 from tutoring.conditions import Condition, Thresholds
-from tutoring.language import Ask, Check, DontKnow, Lesson, Next, Tell
+from tutoring.grounded import Lesson
+from tutoring.moves import Ask, Check, DontKnow, Next, Tell
 from tutoring.learner import DEFAULT_THRESHOLDS, Learner
 
 RS, BC = np.array([1.0, 0, 1, 0]), np.array([0, 1.0, 0, 1])

@@ -127,7 +127,7 @@ def test_sample_average_step_size_averages_the_first_targets() -> None:
 
 
 def test_centred_rewards_subtract_the_running_mean() -> None:
-    s = attrs.evolve(GREEDY, alpha=0.5, gamma=0.0, sample_average=False)
+    s = attrs.evolve(GREEDY, alpha=0.5, gamma=0.0, sample_average=False, center_rewards=True)
     q = np.zeros(s.shape)
     q[:, :, KEEP] = 1e-3
     learner = SarsaThreshold(s, q=q)
@@ -241,26 +241,31 @@ def test_json_round_trip(seed: int, scale: float, special: list[float]) -> None:
 # Learning a known schedule.
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
-def test_learns_to_lower_the_threshold_later_in_training(seed: int) -> None:
-    result = train_policy(synthetic(falling, noise=0.05, seed=seed), 100, SarsaSettings(),
-                          seed=seed)
+@pytest.mark.parametrize("centred, first, last, least", [(False, 0.8, 0.72, 0.55),
+                                                         (True, 0.85, 0.7, 0.85)])
+def test_learns_to_lower_the_threshold_later_in_training(
+    seed: int, centred: bool, first: float, last: float, least: float
+) -> None:
+    result = train_policy(synthetic(falling, noise=0.05, seed=seed), 100,
+                          SarsaSettings(center_rewards=centred), seed=seed)
     schedule = result.policy.schedule()
     assert len(schedule) == 50
-    assert np.mean(schedule[:10]) >= 0.85
-    assert np.mean(schedule[-10:]) <= 0.7
-    assert share(schedule) >= 0.85
+    assert np.mean(schedule[:10]) >= first
+    assert np.mean(schedule[-10:]) <= last
+    assert share(schedule) >= least
     assert share((ConstantThreshold(0.9).start(),) * 50) == 0.0
     # the greedy policy, run as a policy, follows its schedule
     assert synthetic(falling, noise=0.0)(result.policy, 0).threshold == schedule
 
 
-def test_centred_rewards_learn_better_than_textbook_sarsa() -> None:
+def test_the_default_is_plain_sarsa_and_centring_learns_better_here() -> None:
     def mean_share(settings: SarsaSettings) -> float:
         return float(np.mean([
             share(train_policy(synthetic(falling, noise=0.05, seed=seed), 100, settings,
                                seed=seed).policy.schedule()) for seed in range(3)]))
 
-    assert mean_share(SarsaSettings()) > mean_share(SarsaSettings(center_rewards=False)) + 0.1
+    assert not SarsaSettings().center_rewards
+    assert mean_share(SarsaSettings(center_rewards=True)) > mean_share(SarsaSettings()) + 0.1
 
 
 def test_keeps_the_threshold_when_that_is_best() -> None:

@@ -16,10 +16,13 @@ from scipy.stats import f_oneway
 from tutoring.conditions import CONDITIONS
 from tutoring.stats import (
     FACTORS,
+    PAPER_PARTIAL_ETA_SQUARED,
     StatsError,
     condition_anova,
+    effect_order,
     factorial_anova,
     one_way_anova,
+    paper_comparison,
     threshold_anova,
 )
 
@@ -165,3 +168,64 @@ def test_threshold_anova_is_a_one_way_comparison() -> None:
     t = threshold_anova([1.0, 1.1, 0.9], [2.0, 2.1, 1.9, 2.0])
     ref = f_oneway([1.0, 1.1, 0.9], [2.0, 2.1, 1.9, 2.0])
     assert t.row("Confidence Threshold").f == pytest.approx(ref.statistic)
+
+
+# ---- effect sizes ----------------------------------------------------------------------
+
+
+@given(st.lists(st.integers(2, 3), min_size=1, max_size=3), st.integers(2, 4), st.integers(0, 1000))
+def test_partial_eta_squared_is_f_over_f_plus_error_df(shape: list[int], n: int,
+                                                       seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    cells = {c: list(rng.normal(0, 1, n) + 0.5 * sum(c)) for c in
+             itertools.product(*map(range, shape))}
+    t = factorial_anova(cells, [f"F{i}" for i in range(len(shape))])
+    df_e = t.row("Error").df
+    for r in t.effects:
+        assert 0.0 <= r.partial_eta_squared <= 1.0
+        # eta_p^2 = SS / (SS + SS_e) = F df / (F df + df_e)
+        assert r.partial_eta_squared == pytest.approx(r.f * r.df / (r.f * r.df + df_e), rel=1e-9)
+    assert math.isnan(t.row("Error").partial_eta_squared)
+
+
+@given(st.integers(2, 5), st.integers(0, 10_000))
+def test_contrasts_are_differences_of_the_cell_means(n: int, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    Y = rng.normal(0, 1, (2, 2, 2, n))
+    t = factorial_anova({c: list(Y[c]) for c in itertools.product((0, 1), repeat=3)},
+                        ("A", "B", "C"))
+    m = Y.mean(-1)
+    assert t.row("A").contrast == pytest.approx(m[0].mean() - m[1].mean())
+    ab = (m[0, 0] - m[0, 1]).mean() - (m[1, 0] - m[1, 1]).mean()
+    assert t.row("A x B").contrast == pytest.approx(ab)
+    assert t.row("A x B").contrast_label == "(0 - 1) x (0 - 1)"
+    # a main effect's SS is N * (contrast / 2)^2 for two levels
+    assert t.row("A").ss == pytest.approx(Y.size * (t.row("A").contrast / 2) ** 2)
+    assert dict(t.means)[("1", "0", "1")] == pytest.approx(m[1, 0, 1])
+
+
+def test_the_study_contrasts_read_as_the_paper_names_them() -> None:
+    rng = np.random.default_rng(1)
+    perf = {c.name: list(rng.normal(2.0 if c.initiative == "learner" else 1.0, 0.1, 5))
+            for c in CONDITIONS}
+    t = condition_anova(perf)
+    assert t.row("Initiative").contrast_label == "learner - tutor"
+    assert t.row("Initiative").contrast == pytest.approx(1.0, abs=0.15)
+    assert t.row("Uncertainty").contrast_label == "+UC - -UC"
+    assert "eta_p^2" in t.render() and "cell means" in t.render()
+    assert t.to_json()["rows"][0]["partial_eta_squared"] > 0.9
+    assert effect_order(t)[0] == "Initiative"
+    assert "here I >" in paper_comparison(t)
+
+
+def test_the_paper_effect_sizes_follow_from_its_f_values() -> None:
+    assert PAPER_PARTIAL_ETA_SQUARED == {"Initiative": 0.747, "Uncertainty": 0.575,
+                                         "Initiative x Uncertainty": 0.561,
+                                         "Context-Dependency": 0.028}
+
+
+def test_the_one_way_anova_has_its_effect_size_and_contrast() -> None:
+    t = threshold_anova([1.0, 1.1, 0.9], [2.0, 2.1, 1.9, 2.0])
+    r = t.row("Confidence Threshold")
+    assert r.contrast == pytest.approx(-1.0) and r.contrast_label == "constant - adaptive"
+    assert r.partial_eta_squared == pytest.approx(r.ss / (r.ss + t.row("Error").ss))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tutoring.language import Accept, Ask, Check, Correct, DontKnow, Next, Reject, Tell
+from tutoring.moves import Accept, Ask, Check, Correct, DontKnow, Next, Reject, Tell
 from tutoring.tutor import Tutor
 
 TRUTH = {"color": "red", "shape": "square"}

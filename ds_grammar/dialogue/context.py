@@ -1,0 +1,352 @@
+r"""The dialogue context: turns, their speakers, and what has been established so far.
+
+A :class:`DialogueContext` is an immutable value holding one parse state that spans every
+turn (each word parsed with its speaker, so DyLan's ``Speaker``/``PrevSpeaker``/
+``Addressee`` labels see who says what), the turns so far, and the participants.
+``ctx.turn("T", "what is this?")`` returns a new context; the old one stays usable (a
+learner can try answers from the same point). Short answers, polar answers, corrections,
+split utterances, ellipsis and self-repair are all done by the grammar on that one state;
+this module only keeps the books:
+
+- ``Turn.semantics``: the maximal semantics of the parse state after the turn as DyLan
+  reports it (:func:`reported_semantics`: ``( unmerged || merged )`` when the tree has one
+  unfixed node that may or may not be merged); ``Turn.acts``: the speech acts the
+  grammar's rules infer for the clauses the turn closed (:mod:`ds_grammar.dialogue.speech_acts`);
+- ``DialogueContext.agreed()``: the record type jointly established so far: the content of
+  every finished clause that is not an open question, in order; a bare rejection
+  (a clause with no content but the particle, act ``reject``: "no." with nothing to
+  negate) withdraws the clause established before it, and later content is simply added
+  ("no, it is a circle"). What the grammar does in context shows up here: "no" answering a
+  polar question or a statement negates that clause, a fragment correction ("no, a
+  circle") is a whole clause built from the rejected one, "i don't know" after a question
+  has that question (or its attribute) as its object, a split utterance is one clause.
+
+Three "." tokens in a row (DyLan's tokeniser splits "...") are read as the grammar's one
+word ``...``, a trail-off (:func:`join_trail`); the turn's clause then stays open for the
+other speaker to complete, and an unfinished clause has no act yet.
+
+Laws (Hypothesis tests of the same names): ``answer_establishes_the_value``: after "what
+is this?" / "a C S." the agreed record type is a subtype of "this is a C S" and of no
+other colour's value; ``correction_replaces_the_value``: after "is this C?" / "no, D."
+(or "no. D.") it says "this is D" and "this is not C".
+
+The -CD condition (``cd=False``): every turn is parsed on its own, from a fresh clause, and a
+turn that is not a sequence of full clauses (a fragment such as "a square" or "red", a
+split utterance) is not accepted: its ``ok`` is False and the context is left as it was.
+
+>>> ctx = DialogueContext.new().turn("T", "what colour is this?").turn("L", "red.")
+>>> ctx.turns[-1].acts
+('info(colour=red)',)
+>>> print(ctx.agreed())  # doctest: +NORMALIZE_WHITESPACE
+[x3==red : e|p5==color(x3) : t|pred1==color(x3) : cn|p1==attr(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x3) : t]
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from typing import Any
+
+import attrs
+
+from ds_grammar import DEFAULT_GRAMMAR
+from ds_grammar.dialogue.speech_acts import SpeechActs, site_semantics
+from ds_grammar.engine import labels as EL
+from ds_grammar.engine.actions import Env
+from ds_grammar.engine.compiled import Order
+from ds_grammar.engine.parser import Parser, ParseState
+from ds_grammar.engine.semantics import reported_semantics
+from ds_grammar.engine.tokenize import tokenize
+from ds_grammar.engine.tree import Tree
+from ds_grammar.grammar.folder import Parser as FolderParser
+from ttr.relabel import relabel_apart
+from ttr.types import BasicType, Field, Path, RecordType, Singleton, Type
+
+__all__ = ["DEFAULT_GRAMMAR", "Clause", "DialogueContext", "Turn", "join_trail", "parser_for"]
+
+_EOC = EL.Feature("+eoc")
+RELEASE = "<rt>"
+TRAIL = "..."
+_QUESTION = (EL.Feature("+Q"), EL.Feature("+wq"))
+_REQ = EL.Req
+
+_PARSERS: dict[tuple[str, tuple[str, ...], str], Parser] = {}
+
+
+def parser_for(grammar: str | os.PathLike[str], participants: Sequence[str],
+               order: Order = "oldest-first") -> Parser:
+    """One shared :class:`Parser` per (folder, participants, search order): its closure
+    memo then serves every dialogue of a study."""
+    key = (os.path.abspath(os.fspath(grammar)), tuple(participants), order)
+    p = _PARSERS.get(key)
+    if p is None:
+        p = _PARSERS[key] = FolderParser(key[0], participants=key[1], order=order)
+    return p
+
+
+@attrs.frozen
+class Clause:
+    """One finished (or, for the last, still open) clause of the dialogue."""
+
+    tree: Tree
+    closed: bool
+    question: bool
+    semantics: Type
+    acts: tuple[str, ...]
+
+    @property
+    def particle_only(self) -> bool:
+        """Only events, no content ("yes.", "no.", "ok."): nothing to establish."""
+        fs = self.semantics.fields if isinstance(self.semantics, RecordType) else ()
+        return all(
+            f.label == "head" or _is_event(f.type) for f in fs
+        )
+
+
+def _is_event(t: Type) -> bool:
+    match t:
+        case BasicType(name="es"):
+            return True
+        case Singleton(base=BasicType(name="es")):
+            return True
+        case _:
+            return False
+
+
+@attrs.frozen(eq=False)
+class Turn:
+    """One turn: who spoke to whom, what was said, what it did."""
+
+    speaker: str
+    addressee: str | None
+    tokens: tuple[str, ...]
+    word_ok: tuple[bool, ...]
+    states: tuple[ParseState, ...]  # after each word (lazy semantics)
+    acts: tuple[str, ...]
+    accepted: bool = True  # False only under -CD for a turn that is not full sentences
+
+    @property
+    def ok(self) -> bool:
+        """Every word parsed (and, under -CD, the turn was full sentences)."""
+        return self.accepted and all(self.word_ok)
+
+    @property
+    def semantics(self) -> Type:
+        """The maximal semantics of the parse state after the turn, as DyLan reports it
+        (:func:`reported_semantics`: a disjunction when an unfixed node may or may not be
+        merged)."""
+        return reported_semantics(self.states[-1].tree)
+
+    def word_semantics(self) -> list[Type]:
+        return [s.semantics() for s in self.states]
+
+
+_CLAUSES: dict[Tree, Clause] = {}
+
+
+@attrs.frozen(eq=False)
+class DialogueContext:
+    """The shared context of one dialogue (immutable; ``turn`` returns a new one)."""
+
+    parser: Parser
+    state: ParseState
+    acts_rules: SpeechActs
+    turns: tuple[Turn, ...] = ()
+    cd: bool = True
+    release_turns: bool = True
+
+    @classmethod
+    def new(cls, grammar: str | os.PathLike[str] = DEFAULT_GRAMMAR,
+            participants: Sequence[str] = ("T", "L"), cd: bool = True,
+            release_turns: bool = True, order: Order = "oldest-first") -> DialogueContext:
+        """An empty dialogue between ``participants`` (the addressee of a word is the other
+        one); ``cd=False`` is the -CD condition (full sentences only). With
+        ``release_turns`` the grammar's release-turn word ``<rt>`` is parsed after every
+        turn (it closes a finished clause or fragment and fails, changing nothing, on an
+        unfinished one, which stays open for a completion); DyLan's golden turns do not
+        have it, so the parity bench switches it off. ``order`` is the parser's search
+        order (:class:`~ds_grammar.engine.parser.Parser`; the parity bench uses DyLan's,
+        ``"newest-first"``)."""
+        p = parser_for(grammar, participants, order)
+        return cls(p, p.start(), SpeechActs.for_folder(grammar), (), cd, release_turns)
+
+    @property
+    def participants(self) -> tuple[str, ...]:
+        return self.parser.participants
+
+    @property
+    def last(self) -> Turn | None:
+        return self.turns[-1] if self.turns else None
+
+    def addressee(self, speaker: str) -> str | None:
+        others = [p for p in self.participants if p != speaker]
+        return others[0] if len(others) == 1 else None
+
+    # ------------------------------------------------------------ turns
+    def turn(self, speaker: str, text: str | Sequence[str]) -> DialogueContext:
+        """The context after ``speaker`` says ``text`` (a string, tokenised as DyLan does, or
+        a token list). Unknown and unparsable words fail and are skipped, as in DyLan."""
+        tokens = tuple(tokenize(text)) if isinstance(text, str) else tuple(text)
+        if TRAIL in self.parser.grammar.lexicon:
+            tokens = join_trail(tokens)
+        start = self.state if self.cd else self._fresh_clause()
+        before = set(self._trees(start))
+        state = start
+        oks: list[bool] = []
+        states: list[ParseState] = []
+        for w in tokens:
+            state = state.advance(w, speaker, unknown="fail")
+            oks.append(state.last_ok)
+            states.append(state)
+        if self.release_turns and RELEASE in self.parser.grammar.lexicon:
+            released = state.advance(RELEASE, speaker, unknown="fail")
+            if released.last_ok:
+                state = attrs.evolve(released, words=state.words)
+                states.append(state) if not states else states.__setitem__(-1, state)
+        if not states:
+            states.append(state)
+        env = Env(speaker=speaker, addressee=self.addressee(speaker))
+        new_trees = [t for t in self._trees(state) if t not in before]
+        # a clause the release-turn word could not close is unfinished (a split utterance
+        # waiting for its completion): it has no act yet
+        acts = tuple(str(a) for a in self.acts_rules.of_trees(
+            new_trees, env, closed_only=self.release_turns and RELEASE in self.parser.grammar.lexicon)) \
+            if new_trees else ()
+        accepted = True
+        if not self.cd and not self._full_sentences(state):
+            accepted = False
+        turn = Turn(speaker, self.addressee(speaker), tokens, tuple(oks), tuple(states), acts,
+                    accepted)
+        if not accepted:
+            return attrs.evolve(self, turns=self.turns + (turn,))
+        return attrs.evolve(self, state=state, turns=self.turns + (turn,))
+
+    def turns_from(self, lines: Sequence[tuple[str, str]]) -> DialogueContext:
+        """Several turns ``(speaker, text)`` in order."""
+        ctx = self
+        for who, text in lines:
+            ctx = ctx.turn(who, text)
+        return ctx
+
+    # ------------------------------------------------------------ the record
+    def clauses(self) -> list[Clause]:
+        """The clauses of the dialogue so far (first hypothesis), oldest first."""
+        return [self._clause(t) for t in self._trees(self.state)]
+
+    def agreed(self) -> RecordType:
+        """The record type jointly established so far (see the module docstring)."""
+        established: list[Type] = []
+        for c in self.clauses():
+            if c.question:
+                continue
+            if not c.closed and not _complete(c.tree):
+                continue
+            if c.particle_only:
+                if "reject" in c.acts and established:
+                    established.pop()
+                continue
+            established.append(c.semantics)
+        return combine(established)
+
+    # ------------------------------------------------------------ internals
+    @staticmethod
+    def _trees(state: ParseState) -> list[Tree]:
+        h = state.first
+        trees = list(h.context) + [h.tree]
+        if len(trees) > 1 and len(h.tree) == 1 and not h.tree.root.labels - {EL.Req(EL.Ty("t"))}:
+            trees.pop()  # a fresh axiom after the last closed clause
+        return trees
+
+    def _fresh_clause(self) -> ParseState:
+        return self.parser.start()
+
+    def _full_sentences(self, state: ParseState) -> bool:
+        """-CD: every clause of the turn is a whole clause read at its root, none a fragment,
+        and the turn ends with no clause left open."""
+        trees = self._trees(state)
+        for t in trees:
+            if t.pointer != "0":
+                return False
+            if not _complete(t) and _EOC not in t.root.labels:
+                return False
+        return True
+
+    def _clause(self, tree: Tree) -> Clause:
+        c = _CLAUSES.get(tree)
+        if c is not None:
+            return c
+        closed = _EOC in tree.pointed.labels
+        node = tree.pointed if closed else tree.root
+        question = any(q in node.labels for q in _QUESTION)
+        sem = site_semantics(tree)
+        acts = tuple(str(a) for a in self.acts_rules.of_tree(tree)) if closed else ()
+        c = Clause(tree, closed, question, sem, acts)
+        if len(_CLAUSES) > 50000:
+            _CLAUSES.clear()
+        _CLAUSES[tree] = c
+        return c
+
+
+def join_trail(tokens: Sequence[str]) -> tuple[str, ...]:
+    """Three "." tokens in a row (DyLan's tokeniser splits "...") are the one word "...",
+    the trail-off of an unfinished turn ("so this is ..."), which the grammar reads.
+
+    >>> join_trail(["so", "this", "is", ".", ".", "."])
+    ('so', 'this', 'is', '...')
+    >>> join_trail(["yes", ".", "it", "is", "."])
+    ('yes', '.', 'it', 'is', '.')
+    """
+    out: list[str] = []
+    i = 0
+    while i < len(tokens):
+        if tuple(tokens[i:i + 3]) == (".", ".", "."):
+            out.append(TRAIL)
+            i += 3
+        else:
+            out.append(tokens[i])
+            i += 1
+    return tuple(out)
+
+
+def _complete(tree: Tree) -> bool:
+    return tree.is_complete(lambda x: isinstance(x, _REQ))
+
+
+def combine(parts: Sequence[Type]) -> RecordType:
+    """One record type with the fields of every part, labels kept apart; only the last
+    part keeps its ``head``.
+
+    >>> from ttr.parse import parse
+    >>> print(combine([parse("[x1==this : e|e1==eq : es|head==e1 : es]"),
+    ...                parse("[x1==red : e|head==x1 : e]")]))
+    [x1==red : e|head==x1 : e|x2==this : e|e1==eq : es]
+    """
+    if not parts:
+        return RecordType(())
+    acc = parts[-1]
+    if not isinstance(acc, RecordType):
+        acc = RecordType((Field("content", acc),))
+    for p in reversed(parts[:-1]):
+        if not isinstance(p, RecordType):
+            continue
+        kept = RecordType(tuple(f for f in p.fields if f.label != "head"
+                                and not _mentions_head(f.type)))
+        apart = relabel_apart(kept, acc)
+        assert isinstance(apart, RecordType)
+        acc = RecordType(acc.fields + tuple(f for f in apart.fields if f not in acc.fields))
+    return acc
+
+
+def _mentions_head(t: Any) -> bool:
+    if isinstance(t, Path):
+        return t.labels[:1] == ("head",)
+    for name in ("value", "args", "base"):
+        v = getattr(t, name, None)
+        if v is None:
+            continue
+        if isinstance(v, tuple):
+            if any(_mentions_head(x) for x in v):
+                return True
+        elif _mentions_head(v):
+            return True
+    return False

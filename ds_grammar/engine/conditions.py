@@ -1,0 +1,359 @@
+"""Checking the conditions of an ``IF`` on a tree: :func:`check` yields every way of
+binding the metavariables a label mentions (``X``, ``Y``...) at the pointed node, through
+modalities, existentials, negation, disjunction and the dialogue context."""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Iterator, Sequence
+from typing import Any
+
+from ds_grammar.engine import labels as L
+from ds_grammar.engine.actions import Bindings, Env
+from ds_grammar.engine.modality import Modality, path_to, reach
+from ds_grammar.engine.modality import go as modal_go
+from ds_grammar.engine.tree import Node, Tree
+
+__all__ = ["ATOMIC_LABELS", "bind", "check", "check_all", "check_at", "has_meta", "has_metavariables", "instantiate",
+           "is_requirement", "match_type"]
+
+
+def type_key(name: str) -> str:
+    """Type metavariables have their own namespace, as in DyLan (its ``MetaType`` pool is
+    apart from the formula/label ones): in ``ty(X) & Assert(X)`` the two ``X`` differ."""
+    return "ty:" + name
+
+
+def bind(b: Bindings, name: str, value: Any) -> Bindings | None:
+    """``b`` with metavariable ``name`` bound to ``value``: extended when it is unbound,
+    ``b`` itself when it is already bound to ``value``, None when bound to another value."""
+    bound = b.get(name)
+    if bound is None:
+        nb = dict(b)
+        nb[name] = value
+        return nb
+    return b if bound == value else None
+
+
+def match_type(pattern: L.DSType, value: L.DSType, b: Bindings) -> Bindings | None:
+    if isinstance(pattern, L.Meta):
+        return bind(b, type_key(pattern.name), value)
+    if isinstance(pattern, L.Fn):
+        if not isinstance(value, L.Fn):
+            return None
+        b2 = match_type(pattern.arg, value.arg, b)
+        if b2 is None:
+            return None
+        return match_type(pattern.res, value.res, b2)
+    return b if pattern == value else None
+
+
+def instantiate(label: L.Label, b: Bindings) -> L.Label:
+    """The label with its bound metavariables replaced by their values."""
+    match label:
+        case L.Ty(t):
+            return L.Ty(instantiate_type(t, b))
+        case L.Fo(f):
+            if isinstance(f, L.Meta) and f.name in b:
+                v = b[f.name]
+                return L.Fo(v) if not isinstance(v, L.Meta) else label
+            return label
+        case L.Req(inner):
+            return L.Req(instantiate(inner, b))
+        case L.Not(inner):
+            return L.Not(instantiate(inner, b))
+        case L.Pred(f, args):
+            return L.Pred(f, tuple(b.get(a.name, a) if isinstance(a, L.Meta) else a for a in args))
+        case L.Meta(name):
+            v = b.get(name)
+            return v if v is not None and not isinstance(v, (str, Modality)) else label
+        case _:
+            return label
+
+
+def instantiate_type(t: L.DSType, b: Bindings) -> L.DSType:
+    if isinstance(t, L.Meta):
+        v = b.get(type_key(t.name))
+        return v if v is not None else t
+    if isinstance(t, L.Fn):
+        return L.Fn(instantiate_type(t.arg, b), instantiate_type(t.res, b))
+    return t
+
+
+def match_node_label(pattern: L.Label, have: Any, b: Bindings) -> Bindings | None:
+    """Does the decoration ``have`` match ``pattern`` (binding metavariables)?"""
+    match pattern:
+        case L.Ty(t):
+            return match_type(t, have.type, b) if isinstance(have, L.Ty) else None
+        case L.Fo(f):
+            if not isinstance(have, L.Fo):
+                return None
+            if isinstance(f, L.Meta):
+                return bind(b, f.name, have.formula)
+            return b if f == have.formula else None
+        case L.Req(inner):
+            if not isinstance(have, L.Req):
+                return None
+            if isinstance(inner, L.Meta):
+                return bind(b, inner.name, have.label)
+            return match_node_label(inner, have.label, b)
+        case L.Feature(_):
+            return b if have == pattern else None
+        case L.Exists(_):
+            return b if have == pattern else None
+        case L.Pred(f, args):
+            if not isinstance(have, L.Pred) or have.functor != f or len(have.args) != len(args):
+                return None
+            pb = b
+            for pa, ha in zip(args, have.args):
+                if isinstance(pa, L.Meta):
+                    nb = bind(pb, pa.name, ha)
+                    if nb is None:
+                        return None
+                    pb = nb
+                elif pa != ha:
+                    return None
+            return pb
+        case L.Meta(name):
+            return bind(b, name, have)
+        case _:
+            return None
+
+
+def is_fixed(address: str) -> bool:
+    return "*" not in address and "U" not in address
+
+
+def check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> Iterator[Bindings]:
+    node = tree.get(addr)
+    match label:
+        case L.Not(inner):
+            for _ in check_at(inner, tree, addr, b, env):
+                return
+            yield b
+            return
+        case L.Modal(mod, inner):
+            if mod.is_context:
+                yield from _check_context(mod, inner, tree, addr, b, env)
+                return
+            for a in reach(tree, addr, mod):
+                yield from check_at(inner, tree, a, b, env)
+            return
+        case L.MetaModal(meta, inner):
+            bound = b.get(meta.name)
+            if bound is not None:
+                target = modal_go(tree, addr, bound) if isinstance(bound, Modality) else None
+                if target is not None and target in tree:
+                    yield from check_at(inner, tree, target, b, env)
+                return
+            for a in tree.addresses:
+                nb = dict(b)
+                nb[meta.name] = path_to(addr, a)
+                yield from check_at(inner, tree, a, nb, env)
+            return
+        case L.Or(options):
+            for o in options:
+                yield from check_at(o, tree, addr, b, env)
+            return
+        case L.And(parts):
+            yield from check_all(parts, tree, addr, b, env)
+            return
+        case L.Complete():
+            if tree.is_complete(is_requirement):
+                yield b
+            return
+        case L.Equals(left, right):
+            lv, rv = b.get(left.name), b.get(right.name)
+            if lv is not None and lv == rv:
+                yield b
+            return
+        case L.Subsumes(meta):
+            y = b.get(meta.name)
+            if isinstance(y, Modality):
+                ya = modal_go(tree, addr, y)
+                if ya is not None and _address_subsumes(ya, addr):
+                    yield b
+            return
+        case L.Pred(f, args) if f in ("Speaker", "PrevSpeaker", "Addressee"):
+            who = {"Speaker": env.speaker, "PrevSpeaker": env.prev_speaker,
+                   "Addressee": env.addressee}[f]
+            if who is None or len(args) != 1:
+                return
+            who_arg = args[0]
+            if isinstance(who_arg, L.Meta):
+                wb = bind(b, who_arg.name, who)
+                if wb is not None:
+                    yield wb
+            elif who_arg == who:
+                yield b
+            return
+        case L.Meta(name) if name in b and not isinstance(b[name], (str, Modality)):
+            yield from check_at(b[name], tree, addr, b, env)
+            return
+        case L.Pred("tn", args):
+            if node is None or len(args) != 1:
+                return
+            arg = args[0]
+            if isinstance(arg, L.Meta):
+                nb = dict(b)
+                nb[arg.name] = addr
+                yield nb
+            elif arg == addr:
+                yield b
+            return
+        case _:
+            pass
+    if node is None:
+        return
+    if type(label) in ATOMIC_LABELS and not has_metavariables(label):
+        if label in node.labels:
+            yield b
+        return
+    match label:
+        case L.Exists("x"):
+            yield b
+            return
+        case L.Exists("fo"):
+            if any(isinstance(x, L.Fo) for x in node.labels):
+                yield b
+            return
+        case L.Exists("tn"):
+            if is_fixed(addr):
+                yield b
+            return
+        case L.Exists("?"):
+            if any(isinstance(x, L.Req) for x in node.labels):
+                yield b
+            return
+        case L.Ty(t) if not isinstance(t, L.Meta) and not isinstance(t, L.Fn):
+            if label in node.labels:
+                yield b
+            return
+        case L.Feature(_):
+            if label in node.labels:
+                yield b
+            return
+        case _:
+            pass
+    # generic: match against each decoration (deterministic order)
+    seen: list[Bindings] = []
+    for have in ordered_labels(node):
+        mb = match_node_label(label, have, b)
+        if mb is not None and mb not in seen:
+            seen.append(mb)
+            yield mb
+
+
+def _label_key(x: Any) -> tuple[str, str]:
+    if isinstance(x, L.Fo):
+        return ("Fo", "")
+    return (type(x).__name__, str(x))
+
+
+_KEYS: dict[Any, tuple[str, str]] = {}
+
+
+def ordered_labels(node: Node) -> list[Any]:
+    """The node's decorations in a fixed order (independent of hash seeds)."""
+    labels = node.labels
+    if len(labels) < 2:
+        return list(labels)
+    keys = _KEYS
+    out = []
+    for x in labels:
+        if isinstance(x, L.Fo):
+            out.append((("Fo", ""), x))
+            continue
+        k = keys.get(x)
+        if k is None:
+            k = _label_key(x)
+            if len(keys) < 100_000:
+                keys[x] = k
+        out.append((k, x))
+    out.sort(key=lambda kx: kx[0])
+    return [x for _, x in out]
+
+
+def _address_subsumes(unfixed: str, fixed: str) -> bool:
+    """Can the unfixed address ``unfixed`` (``0*``, ``01U``) be resolved to ``fixed``?"""
+    if unfixed.endswith("*"):
+        base = unfixed[:-1]
+        rest = fixed[len(base):]
+        return fixed.startswith(base) and len(rest) >= 1 and "L" not in rest and is_fixed(fixed)
+    if unfixed.endswith("U"):
+        base = unfixed[:-1]
+        rest = fixed[len(base):]
+        return fixed.startswith(base) and len(rest) >= 1 and set(rest[:-1]) <= {"1"} and rest[-1] == "0"
+    return unfixed == fixed
+
+
+def _check_context(mod: Modality, inner: L.Label, tree: Tree, addr: str, b: Bindings,
+                   env: Env) -> Iterator[Bindings]:
+    """``</\\C>L``: L holds at some node of the context tree DyLan looks at.
+
+    DyLan (``ModalLabel.check``) walks back from the current tuple of its context DAG and
+    checks only the first *complete* tree it meets (search depth 1; incomplete trees are
+    skipped): here the most recent earlier clause whose tree is complete. Nodes are tried
+    in address order.
+    """
+    for ctx_tree in reversed(env.context):
+        if not ctx_tree.is_complete(is_requirement):
+            continue
+        for a in ctx_tree.addresses:
+            yield from check_at(inner, ctx_tree, a, b, env)
+        return
+
+
+def check_all(labels: Sequence[L.Label], tree: Tree, addr: str, b: Bindings,
+               env: Env) -> Iterator[Bindings]:
+    if not labels:
+        yield b
+        return
+    first, rest = labels[0], labels[1:]
+    for nb in check_at(first, tree, addr, b, env):
+        yield from check_all(rest, tree, addr, nb, env)
+
+
+def check(label: L.Label, tree: Tree, env: Env, bindings: Bindings | None = None) -> Iterator[Bindings]:
+    """Every binding under which ``label`` holds at the pointed node of ``tree``."""
+    return check_at(label, tree, tree.pointer, bindings or {}, env)
+
+
+def is_requirement(label: Any) -> bool:
+    return isinstance(label, L.Req)
+
+
+ATOMIC_LABELS = (L.Ty, L.Req, L.Feature, L.Pred, L.Fo)
+"""The label classes a node carries as they are (checked by membership)."""
+
+
+@functools.lru_cache(maxsize=8192)
+def has_metavariables(label: Any) -> bool:
+    """Does ``label`` mention a metavariable to bind (``ty(X)``; not ``?Ex.x``)? Cached."""
+    if isinstance(label, L.Req) and isinstance(label.label, L.Exists):
+        return False
+    return has_meta(label)
+
+
+def has_meta(label: Any) -> bool:
+    match label:
+        case L.Meta():
+            return True
+        case L.Ty(t):
+            return _type_has_meta(t)
+        case L.Fo(f):
+            return isinstance(f, L.Meta)
+        case L.Req(inner) | L.Not(inner):
+            return has_meta(inner)
+        case L.Pred(_, args):
+            return any(isinstance(a, L.Meta) for a in args)
+        case _:
+            return False
+
+
+def _type_has_meta(t: L.DSType) -> bool:
+    if isinstance(t, L.Meta):
+        return True
+    if isinstance(t, L.Fn):
+        return _type_has_meta(t.arg) or _type_has_meta(t.res)
+    return False

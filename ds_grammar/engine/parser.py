@@ -1,0 +1,462 @@
+r"""The incremental DS parser: word by word, every live hypothesis kept, DyLan's order.
+
+>>> from ds_grammar.grammar.loader import load_grammar_texts
+>>> g = load_grammar_texts({
+...     "lexicon.txt": "john proper john\nsnores v snore",
+...     "lexical-actions.txt": "proper(NAME)\nIF ?ty(e)\nTHEN put(ty(e))\ndelete(?ty(e))\n"
+...         "ttrput([x==NAME:e|head==x:e])\nELSE abort\n\n"
+...         "v(PRED)\nIF ?ty(e>t)\nTHEN put(ty(e>t))\ndelete(?ty(e>t))\n"
+...         "ttrput(R^(R ++ [e==PRED:es|head==e:es|p==subj(e, R.head):t]))\nELSE abort",
+...     "computational-actions.txt": "intro\nIF ?ty(t)\n¬<\\/0>Ex.x\nTHEN make(\\/1)\ngo(\\/1)\n"
+...         "put(?ty(e>t))\ngo(/\\1)\nmake(\\/0)\ngo(\\/0)\nput(?ty(e))\nELSE abort\n\n"
+...         "completion\nIF ty(X)\n</\\>Ex.x\nTHEN go(/\\)\nELSE abort\n\n"
+...         "anticipation\nIF <\\/1>Ex.?x\nTHEN go(\\/1)\nELSE abort\n\n"
+...         "*thinning\nIF ?X\nX\nTHEN delete(?X)\nELSE abort\n\n"
+...         "*elimination\nIF ?ty(X)\n¬Ex.fo(x)\n<\\/1>ty(Y>X)\n<\\/0>ty(Y)\n"
+...         "¬<\\/1>Ex.?x\n¬<\\/0>Ex.?x\nTHEN beta-reduce\nELSE abort"})
+>>> from ds_grammar.grammar.compile import compile_grammar
+>>> r = Parser(compile_grammar(g)).parse(["john", "snores"])
+>>> r.ok
+True
+>>> print(r.words[0].semantics)
+[x1==john : e|e1 : es|head==e1 : es|p1==subj(e1, x1) : t]
+>>> print(r.final)
+[x1==john : e|e1==snore : es|head==e1 : es|p1==subj(e1, x1) : t]
+
+A :class:`ParseState` is an immutable value: ``state.advance(word)`` returns a new state
+and leaves the old one usable (a generator can try every word of the lexicon from one
+state). The hypotheses of a state are kept in DyLan's search order (its DAG explores
+them depth first), so the first one is the parse DyLan reports; ``state.semantics()`` is
+its maximal semantics (:mod:`ds_grammar.engine.semantics`).
+
+Words DyLan's own parser treats specially are handled the same way: ``sorry``, ``oops``,
+``wait``, ``erm`` (repair markers) and ``uh``, ``um``, ``er``, ``oh`` (disfluencies) leave
+the state as it is; ``uhu`` (acknowledgement) too. A word the lexicon does not know raises
+:class:`UnknownWord` (a :class:`~ds_grammar.errors.GrammarError`), unless the parse was
+asked to skip it (``unknown="fail"``, as DyLan does: the word fails and parsing goes on).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator, Sequence
+from functools import cached_property
+from typing import Any, Literal
+
+import attrs
+
+from ds_grammar.engine import labels as L
+from ds_grammar.engine.actions import Env, IfThenElse
+from ds_grammar.engine.compiled import EngineGrammar, LexAction, Order, in_order
+from ds_grammar.engine.interpreter import execute, wants_new_clause
+from ds_grammar.engine.computational import (
+    CompAction,
+    adjust,
+    closure_iter,
+    may_succeed,
+)
+from ds_grammar.errors import GrammarError
+from ds_grammar.engine.semantics import maximal_semantics
+from ds_grammar.engine.tokenize import tokenize
+from ds_grammar.engine.tree import Tree
+from ttr.types import Type
+
+__all__ = [
+    "PASS_THROUGH_WORDS",
+    "ParseResult",
+    "ParseState",
+    "Parser",
+    "UnknownWord",
+    "WordResult",
+    "dylan_edge_key",
+    "incompleteness",
+]
+
+REPAIR_MARKERS = frozenset({"sorry", "oops", "wait", "erm"})
+DISFLUENCIES = frozenset({"uh", "um", "er", "oh"})
+ACKNOWLEDGEMENTS = frozenset({"uhu"})
+PASS_THROUGH_WORDS = REPAIR_MARKERS | DISFLUENCIES | ACKNOWLEDGEMENTS
+
+AXIOM_REQUIREMENT = L.Req(L.Ty("t"))
+MAX_PARENTS = 5000  # earlier parses tried for one word before it is declared failed
+
+
+class UnknownWord(GrammarError):
+    """A word with no lexical action in the grammar."""
+
+    def __init__(self, word: str) -> None:
+        super().__init__(f"unknown word {word!r}: not in the lexicon", file="<input>")
+        self.word = word
+
+
+# ------------------------------------------------------------------ hypotheses & states
+
+
+@attrs.frozen(cache_hash=True)
+class Hypothesis:
+    """One live parse: the current tree and the earlier clauses (its context)."""
+
+    tree: Tree
+    context: tuple[Tree, ...] = ()
+
+
+@attrs.frozen
+class WordResult:
+    word: str
+    ok: bool
+    semantics: Type | None
+    complete: bool
+
+    def to_json(self) -> dict[str, Any]:
+        return {"word": self.word, "ok": self.ok,
+                "semantics": None if self.semantics is None else str(self.semantics),
+                "complete": self.complete}
+
+
+class _Lazy:
+    """A memoised lazy sequence of hypotheses (shared by the states that reach it).
+
+    Level ``i`` is every parse of the words so far in DyLan's depth-first order: the
+    children of the first parent of level ``i-1``, then those of the second, and so on.
+    Only as much is computed as is asked for, so a parse follows DyLan's first path and
+    backtracks (into earlier words too) only when that path dies.
+    """
+
+    __slots__ = ("_items", "_seen", "_source")
+
+    def __init__(self, source: Iterable[Hypothesis] | None, items: Sequence[Hypothesis] = ()) -> None:
+        self._items: list[Hypothesis] = list(items)
+        self._source = iter(source) if source is not None else None
+        self._seen: set[Hypothesis] = set(self._items)
+
+    def get(self, i: int) -> Hypothesis | None:
+        while len(self._items) <= i and self._source is not None:
+            try:
+                h = next(self._source)
+            except StopIteration:
+                self._source = None
+                break
+            if h not in self._seen:
+                self._seen.add(h)
+                self._items.append(h)
+        return self._items[i] if i < len(self._items) else None
+
+    def __iter__(self) -> Iterator[Hypothesis]:
+        i = 0
+        while True:
+            h = self.get(i)
+            if h is None:
+                return
+            yield h
+            i += 1
+
+
+@attrs.frozen(eq=False)
+class ParseState:
+    """An immutable parse state: the live hypotheses after the words so far (lazily)."""
+
+    parser: Parser
+    level: _Lazy
+    words: tuple[str, ...] = ()
+    prev_speaker: str | None = None
+    last_ok: bool = True
+
+    @property
+    def first(self) -> Hypothesis:
+        h = self.level.get(0)
+        assert h is not None
+        return h
+
+    @property
+    def tree(self) -> Tree:
+        """The first (DyLan's reported) hypothesis's tree."""
+        return self.first.tree
+
+    @property
+    def hypotheses(self) -> tuple[Hypothesis, ...]:
+        """Every live hypothesis (forces the whole search: use for inspection only)."""
+        return tuple(self.level)
+
+    @property
+    def complete(self) -> bool:
+        return self.tree.is_complete(lambda x: isinstance(x, L.Req))
+
+    @cached_property
+    def _semantics(self) -> Type:
+        return maximal_semantics(self.tree)
+
+    def semantics(self) -> Type:
+        """The maximal semantics of the first hypothesis (beta-reduced, heads resolved)."""
+        return self._semantics
+
+    def advance(self, word: str, speaker: str = "usr", unknown: Literal["error", "fail"] = "error") -> ParseState:
+        """The state after ``word``; when the word cannot be parsed, the same hypotheses
+        with ``last_ok`` False (DyLan skips a failed word)."""
+        return self.parser._advance(self, word, speaker, unknown)
+
+    def can_advance(self, word: str, speaker: str = "usr") -> bool:
+        return self.advance(word, speaker, unknown="fail").last_ok
+
+
+@attrs.frozen
+class ParseResult:
+    tokens: tuple[str, ...]
+    words: tuple[WordResult, ...]
+    state: ParseState
+
+    @property
+    def ok(self) -> bool:
+        return all(w.ok for w in self.words)
+
+    @property
+    def final(self) -> Type | None:
+        return self.state.semantics() if self.ok else None
+
+    @property
+    def complete(self) -> bool:
+        return self.state.complete
+
+    def to_json(self, text: str | None = None) -> dict[str, Any]:
+        fin = self.final
+        return {
+            "text": " ".join(self.tokens) if text is None else text,
+            "tokens": list(self.tokens),
+            "words": [w.to_json() for w in self.words],
+            "ok": self.ok,
+            "final": None if fin is None else str(fin),
+            "complete": self.complete,
+        }
+
+
+class Parser:
+    """``Parser(grammar, participants=("usr", "sys"), order="oldest-first")``.
+
+    ``grammar`` is a compiled :class:`~ds_grammar.engine.compiled.EngineGrammar`; to parse
+    with a grammar folder use :class:`ds_grammar.Parser`
+    (:class:`ds_grammar.grammar.folder.Parser`), which reads and compiles it first.
+
+    ``order`` is the search order among the parses of a word (it decides which parse is
+    reported first, never whether a word parses):
+
+    - ``"dylan"``: DyLan's. Computational actions in DyLan's Java ``HashMap`` order; the
+      word edges out of one tuple sorted as DyLan's DAG traverses them
+      (:func:`dylan_edge_key`): the edge to the least incomplete tree first, ties in
+      creation order, an edge whose closure started a new clause (``trp``) after its
+      equals. ``bench/parity.py`` measures its agreement with DyLan's golden files.
+    - ``"oldest-first"`` (default, what ``lexicon/english`` is written against): a
+      16-bucket ``HashMap`` order, the oldest edge first, lazily (fastest).
+    """
+
+    def __init__(self, grammar: EngineGrammar, participants: Sequence[str] = ("usr", "sys"),
+                 order: Order = "oldest-first") -> None:
+        if order not in ("dylan", "oldest-first"):
+            raise ValueError(f"unknown search order {order!r}")
+        if not isinstance(grammar, EngineGrammar):
+            raise TypeError(f"the engine's Parser runs a compiled EngineGrammar, not {grammar!r} "
+                            "(ds_grammar.Parser reads a grammar folder)")
+        self.participants = tuple(participants)
+        self.order: Order = order
+        self._closures: dict[tuple[Hypothesis, Env], _Memo] = {}
+        self._runs: dict[tuple[int, Tree, Env], Tree | None] = {}
+        self.grammar = in_order(grammar, order)
+
+    def knows(self, word: str) -> bool:
+        """Is ``word`` in the lexicon (or one the parser handles itself, like ``uh``)?"""
+        return word in self.grammar.lexicon or word in PASS_THROUGH_WORDS
+
+    def start(self) -> ParseState:
+        return ParseState(self, _Lazy(None, (Hypothesis(Tree.axiom(AXIOM_REQUIREMENT)),)))
+
+    def parse(self, tokens: Sequence[str] | str, speaker: str = "usr",
+              unknown: Literal["error", "fail"] = "error") -> ParseResult:
+        toks = tuple(tokenize(tokens)) if isinstance(tokens, str) else tuple(tokens)
+        state = self.start()
+        words = []
+        for w in toks:
+            state = state.advance(w, speaker, unknown)
+            words.append(WordResult(w, state.last_ok, state.semantics(), state.complete))
+        return ParseResult(toks, tuple(words), state)
+
+    # ------------------------------------------------------------ the step
+    def _advance(self, state: ParseState, word: str, speaker: str,
+                 unknown: Literal["error", "fail"]) -> ParseState:
+        if word in PASS_THROUGH_WORDS:
+            return attrs.evolve(state, words=state.words + (word,), last_ok=True,
+                                prev_speaker=speaker)
+        actions = self.grammar.lexicon.get(word)
+        if not actions:
+            if unknown == "error":
+                raise UnknownWord(word)
+            return attrs.evolve(state, words=state.words + (word,), last_ok=False)
+        env = Env(speaker=speaker, prev_speaker=state.prev_speaker,
+                  addressee=self._addressee(speaker))
+        parents = state.level
+
+        def children_of_all() -> Iterator[Hypothesis]:
+            for n, hyp in enumerate(parents):
+                if n >= MAX_PARENTS:  # bounded search: a word that needs more fails
+                    return
+                yield from self._children(hyp, actions, env)
+
+        level = _Lazy(children_of_all())
+        if level.get(0) is None:
+            return attrs.evolve(state, words=state.words + (word,), last_ok=False)
+        return ParseState(self, level, state.words + (word,), speaker, True)
+
+    def _addressee(self, speaker: str) -> str | None:
+        others = [p for p in self.participants if p != speaker]
+        return others[0] if len(others) == 1 else None
+
+    def _closure(self, hyp: Hypothesis, env: Env) -> _Memo:
+        """The closure of ``hyp`` under the computational actions: lazy and memoised."""
+        key = (hyp, env)
+        hit = self._closures.get(key)
+        if hit is not None:
+            return hit
+        g = self.grammar
+        envs: dict[int, Env] = {}  # by the identity of the context (kept alive by its Env)
+
+        def env_of(context: tuple[Tree, ...]) -> Env:
+            if not context:
+                return env
+            e = envs.get(id(context))
+            if e is None or e.context is not context:
+                e = envs[id(context)] = attrs.evolve(env, context=context)
+            return e
+
+        def run(ca: CompAction, h: Hypothesis) -> Hypothesis | None:
+            r = self._execute(ca.action, h.tree, env_of(h.context))
+            if r is None:
+                return None
+            if wants_new_clause(r):
+                fresh = Tree.axiom(AXIOM_REQUIREMENT).with_counters(
+                    tuple((k, v) for k, v in r.counters if k != "__addaxiom__"))
+                clean = r.with_counters(fresh.counters)
+                return Hypothesis(fresh, h.context + (clean,))
+            return Hypothesis(r, h.context)
+
+        def adj(h: Hypothesis) -> Hypothesis:
+            t = adjust(h.tree, g.nonoptional, env_of(h.context))
+            return h if t is h.tree else Hypothesis(t, h.context)
+
+        out = _Memo(closure_iter(hyp, g.optional, run, adj))
+        if len(self._closures) > 20000:
+            self._closures.clear()
+        self._closures[key] = out
+        return out
+
+    def _execute(self, action: IfThenElse, tree: Tree, env: Env) -> Tree | None:
+        """:func:`~ds_grammar.engine.interpreter.execute`, memoised (actions are pure functions);
+        a run :func:`~ds_grammar.engine.computational.may_succeed` rules out is not made."""
+        if not may_succeed(action, tree):
+            return None
+        key = (id(action), tree, env)
+        runs = self._runs
+        if key in runs:
+            return runs[key]
+        r = execute(action, tree, env)
+        if len(runs) > 50_000:
+            runs.clear()
+        runs[key] = r
+        return r
+
+    def _children(self, hyp: Hypothesis, actions: Sequence[LexAction], env: Env) -> Iterator[Hypothesis]:
+        """Every tree one word's edge leads to from ``hyp``, in the parser's order.
+
+        Edges are made as DyLan's ``applyAllPermutations`` makes them: for each closure tree
+        in order, each lexical entry of the word in order (the creation order, DyLan's edge
+        ids). ``"oldest-first"`` yields them in that order, lazily. DyLan's order
+        (``"dylan"``) sorts them first, see :func:`dylan_edge_key`.
+        """
+        seen: set[Hypothesis] = set()
+        edges = self._edges(hyp, actions, env)
+        if self.order == "dylan":
+            depth = len(hyp.context)
+            made = list(edges)
+            order = sorted(range(len(made)), key=lambda i: dylan_edge_key(
+                made[i][1].tree, made[i][0] != depth, i))
+            edges = (made[i] for i in order)
+        for _, nh in edges:
+            if nh not in seen:
+                seen.add(nh)
+                yield nh
+
+    def _edges(self, hyp: Hypothesis, actions: Sequence[LexAction],
+               env: Env) -> Iterator[tuple[int, Hypothesis]]:
+        """The word edges out of ``hyp`` in creation order: (context depth of the closure
+        tree the word was parsed on, the hypothesis the edge leads to)."""
+        for k, h in enumerate(self._closure(hyp, env)):
+            henv = attrs.evolve(env, context=h.context) if h.context else env
+            for la in actions:
+                src = h
+                if not la.left_adjust:
+                    if k:
+                        continue
+                    src = hyp
+                r = self._execute(la.action, src.tree, henv)
+                if r is None:
+                    continue
+                if wants_new_clause(r):  # a word's addaxiom ("and", "no"): a new clause
+                    fresh = Tree.axiom(AXIOM_REQUIREMENT).with_counters(
+                        tuple((k, v) for k, v in r.counters if k != "__addaxiom__"))
+                    nh = Hypothesis(fresh, src.context + (r.with_counters(fresh.counters),))
+                else:
+                    nh = Hypothesis(r, src.context)
+                yield len(h.context), nh
+
+
+def incompleteness(tree: Tree) -> float:
+    """DyLan's ``Tree.getIncompletenessMeasure``: the share of the tree's nodes that still
+    carry a requirement (``Node.isComplete`` is "no :class:`~ds_grammar.engine.labels.Req`").
+
+    >>> incompleteness(Tree.axiom(AXIOM_REQUIREMENT))
+    1.0
+    """
+    nodes = tree.by_address.values()
+    open_ = sum(1 for n in nodes if any(isinstance(x, L.Req) for x in n.labels))
+    return open_ / len(nodes)
+
+
+def dylan_edge_key(tree: Tree, new_clause: bool, made: int) -> tuple[float, bool, int]:
+    """The order in which DyLan's DAG explores the word edges out of one tuple
+    (``WordLevelContextDAG.getOutEdgesForTraversal``: a ``TreeSet`` sorted by
+    ``EdgeComparatorByEndPointCompleteness``): the edge whose resulting ``tree`` is least
+    incomplete (:func:`incompleteness`) first; among equals the natural edge order
+    (``DAGEdge.compareTo``): an edge that started a new clause (``trp``, a
+    ``NewClauseEdge`` of weight 0.0 against 0.5) last, then the edge made first (lowest id).
+
+    Law ``less_incomplete_edges_first``: an edge to a less incomplete tree comes first,
+    whatever its creation order and clause.
+
+    >>> axiom, done = Tree.axiom(AXIOM_REQUIREMENT), Tree.axiom()
+    >>> dylan_edge_key(done, True, 7) < dylan_edge_key(axiom, False, 0)
+    True
+    >>> dylan_edge_key(axiom, False, 0) < dylan_edge_key(axiom, True, 0) < dylan_edge_key(axiom, True, 1)
+    True
+    """
+    return incompleteness(tree), new_clause, made
+
+
+class _Memo:
+    """A memoised lazy sequence (no de-duplication)."""
+
+    __slots__ = ("_items", "_source")
+
+    def __init__(self, source: Iterable[Hypothesis]) -> None:
+        self._items: list[Hypothesis] = []
+        self._source: Iterator[Hypothesis] | None = iter(source)
+
+    def __iter__(self) -> Iterator[Hypothesis]:
+        i = 0
+        while True:
+            if i < len(self._items):
+                yield self._items[i]
+                i += 1
+                continue
+            if self._source is None:
+                return
+            try:
+                self._items.append(next(self._source))
+            except StopIteration:
+                self._source = None
+                return
+

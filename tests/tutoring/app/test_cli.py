@@ -1,0 +1,57 @@
+from __future__ import annotations
+
+import io
+import sys
+from pathlib import Path
+
+import pytest
+
+from tutoring.cli import main
+
+
+def test_the_terminal_loop_teaches_and_saves(tmp_path: Path, monkeypatch, capsys) -> None:  # type: ignore[no-untyped-def]
+    db = tmp_path / "t.db"
+    monkeypatch.setattr(sys, "stdin", io.StringIO("this is a red square\n:agent\n:quit\n"))
+    assert main(["tutor", "--terminal", "--db", str(db)]) == 0
+    out = capsys.readouterr().out
+    assert "Object: " in out and "info(colour=red, shape=square)" in out and "█" in out
+    assert main(["agent", "list", "--db", str(db)]) == 0
+    agent = capsys.readouterr().out.split()[0]
+    export = tmp_path / "a.jsonl"
+    assert main(["agent", "export", agent, "--db", str(db), "--out", str(export)]) == 0
+    assert main(["agent", "import", str(export), "--db", str(db)]) == 0
+    assert capsys.readouterr().out.strip() != agent
+
+
+def test_eval_reports_accuracy_on_a_labelled_folder(tmp_path: Path, source, capsys) -> None:  # type: ignore[no-untyped-def]
+    import shutil
+
+    folder = tmp_path / "imgs"
+    folder.mkdir()
+    rows = ["file,colour,shape"]
+    for p, lab in source.test[:6]:
+        shutil.copy(p, folder / p.name)
+        rows.append(f"{p.name},{lab['color']},{lab['shape']}")
+    (folder / "labels.csv").write_text("\n".join(rows) + "\n")
+    db = tmp_path / "t.db"
+    sys_stdin = io.StringIO("this is a red square\n:quit\n")
+    old, sys.stdin = sys.stdin, sys_stdin
+    try:
+        assert main(["tutor", "--terminal", "--db", str(db)]) == 0
+    finally:
+        sys.stdin = old
+    capsys.readouterr()
+    main(["agent", "list", "--db", str(db)])
+    agent = capsys.readouterr().out.split()[0]
+    assert main(["agent", "eval", agent, "--images", str(folder), "--db", str(db)]) == 0
+    assert "accuracy" in capsys.readouterr().out
+
+
+def test_input_errors_are_one_line_and_exit_1(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    assert main(["agent", "export", "nope", "--db", str(tmp_path / "missing.db")]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert main(["tutor", "--condition", "Z", "--db", str(tmp_path / "x.db"), "--terminal"]) == 1
+    with pytest.raises(SystemExit) as exc:
+        main(["tutor", "--port", "notanumber"])
+    assert exc.value.code == 2

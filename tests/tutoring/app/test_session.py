@@ -1,0 +1,158 @@
+"""The app's session logic without HTTP or a browser: dialogue, learning, new words,
+persistence across a restart of the app object."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from tests.tutoring.app.conftest import truthful
+from tutoring.app.errors import AppError
+
+
+def _teach(app, agent: str, truth: dict[str, str], turns: int = 8) -> dict:  # type: ignore[no-untyped-def]
+    d = app.new_dialogue(agent)
+    last = d["turns"][-1]["acts"] if d["turns"] else []
+    r: dict = {}
+    for _ in range(turns):
+        r = app.turn(d["dialogue"], truthful(last, truth))
+        if r["done"]:
+            break
+        learner = [t for t in r["turns"] if t["speaker"] == "L"]
+        last = learner[-1]["acts"] if learner else []
+    return {"dialogue": d["dialogue"], **r}
+
+
+def test_a_dialogue_parses_the_tutor_and_the_learner_learns(make_app, source) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("L+UC+CD")
+    d = app.new_dialogue(agent)
+    assert [t["speaker"] for t in d["turns"]] == ["L"] and d["turns"][0]["acts"] == ["ask"]
+    truth = source.train[0][1]
+    r = app.turn(d["dialogue"], f"this is a {truth['color']} {truth['shape']}")
+    tutor = r["turns"][0]
+    assert tutor["ok"] and tutor["acts"] == [f"info(colour={truth['color']}, shape={truth['shape']})"]
+    assert r["done"] and set(r["confidences"]) == {truth["color"], truth["shape"]}
+    info = app.agent_info(agent)
+    assert info["objects_seen"] == 1 and info["cost"] == pytest.approx(d["turns"][0]["cost"] + tutor["cost"])
+    assert info["concepts"][truth["color"]] == {"category": "color", "examples": 1}
+    with pytest.raises(AppError) as exc:
+        app.turn(d["dialogue"], "yes")
+    assert exc.value.status == 409
+
+
+def test_confidence_in_a_taught_concept_grows(make_app, source) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("L+UC+CD")
+    seen: list[float] = []
+    for i in range(6):
+        truth = source.train[i][1]
+        r = _teach(app, agent, truth)
+        assert r["done"]
+        seen.append(r["confidences"][truth["shape"]])
+    assert app.agent_info(agent)["objects_seen"] == 6
+    assert max(seen[3:]) > min(seen[:2])
+
+
+def test_a_turn_that_does_not_parse_names_the_word_and_changes_nothing(make_app) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("L+UC+CD")
+    d = app.new_dialogue(agent)
+    before = app.dialogue_info(d["dialogue"])["agreed"]
+    r = app.turn(d["dialogue"], "is is is the")
+    assert not r["turns"][0]["ok"] and "'is'" in r["error"] or "does not" in r["error"]
+    assert app.dialogue_info(d["dialogue"])["agreed"] == before
+    r = app.turn(d["dialogue"], "this is a red square")
+    assert r["turns"][0]["ok"] and r["done"]
+
+
+def test_tutor_initiative_the_agent_answers_from_its_classifiers(make_app) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("T+UC+CD")
+    d = app.new_dialogue(agent)
+    assert d["turns"] == []
+    r = app.turn(d["dialogue"], "what colour is this?")
+    assert [t["speaker"] for t in r["turns"]] == ["T", "L"]
+    assert r["turns"][1]["acts"] == ["dontknow(colour)"]  # nothing learned yet: below base
+
+
+def test_a_new_colour_word_is_asked_about_added_and_learned(make_app) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("L+UC+CD")
+    d = app.new_dialogue(agent)
+    r = app.turn(d["dialogue"], "this is a pink square")
+    assert r["turns"][0]["ok"] is False and "pink" in r["turns"][0]["note"]
+    question = r["turns"][-1]
+    assert question["speaker"] == "L" and question["acts"] == ["polar(colour=pink)"]
+    assert "pink" in question["text"].split() and r["pending_word"] == "pink"
+    r = app.turn(d["dialogue"], "yes")
+    assert r["done"] and r["turns"][-1]["acts"] == ["info(colour=pink, shape=square)"]
+    info = app.agent_info(agent)
+    assert info["concepts"]["pink"] == {"category": "color", "examples": 1}
+    added = [row["line"].split() for row in info["lexicon"]]
+    assert [line[1] for line in added] == ["concept", "attr_adj"]
+    assert all(line[0] == "pink" and line[-1] == "color" for line in added)
+    # the agent now uses the word itself
+    d2 = app.new_dialogue(agent)
+    r2 = app.turn(d2["dialogue"], "no, it's pink") if d2["turns"] else None
+    assert r2 is None or r2["turns"][0]["ok"]
+
+
+def test_a_category_statement_teaches_the_word_at_once(make_app) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("L+UC+CD")
+    d = app.new_dialogue(agent)
+    r = app.turn(d["dialogue"], "magenta is a colour")
+    assert r["turns"][0]["ok"] and "magenta is a color" in r["turns"][0]["note"]
+    assert app.agent_info(agent)["concepts"]["magenta"]["category"] == "color"
+    r = app.turn(d["dialogue"], "wooden is a material")
+    assert "wooden is a material" in r["turns"][0]["note"]
+    lex = [row["line"].split() for row in app.agent_info(agent)["lexicon"]]
+    assert ["material", "noun", "material", "attr"] in lex
+    assert app.agent_info(agent)["concepts"]["wooden"]["category"] == "material"
+
+
+def test_nothing_is_lost_when_the_app_restarts(make_app, source) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("L+UC+CD")
+    _teach(app, agent, source.train[0][1])
+    d = app.new_dialogue(agent)
+    app.turn(d["dialogue"], "this is a pink square")  # pending question about pink
+    app.store.close()
+    again = make_app()
+    info = again.agent_info(agent)
+    assert info["objects_seen"] == 1 and info["dialogue"] == d["dialogue"]
+    old = again.dialogue_info(d["dialogue"])
+    assert [t["text"] for t in old["turns"]][-1].split()[1] == "pink"
+    r = again.turn(d["dialogue"], "yes")
+    assert r["done"] and again.agent_info(agent)["concepts"]["pink"]["examples"] == 1
+    before = again.agent(agent).learner.classifiers.concepts
+    again.store.close()
+    third = make_app()
+    assert third.agent(agent).learner.classifiers.concepts == before
+
+
+def test_accuracy_is_measured_after_every_ten_dialogues(make_app, source) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("L-UC+CD")
+    for i in range(10):
+        _teach(app, agent, source.train[i][1])
+    info = app.agent_info(agent)
+    assert info["objects_seen"] == 10 and info["accuracy_curve"][0][0] == 10
+    assert 0.0 < info["accuracy"] <= 1.0
+
+
+def test_export_and_import_give_the_same_agent(make_app, source) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("L+UC+CD")
+    _teach(app, agent, source.train[0][1])
+    app.turn(app.new_dialogue(agent)["dialogue"], "magenta is a colour")
+    text = app.export(agent)
+    lines = [json.loads(x) for x in text.splitlines()]
+    assert lines[0]["type"] == "agent" and [x["type"] for x in lines[1:]] == ["dialogue", "dialogue"]
+    copy = app.import_jsonl(text)
+    a, b = app.agent_info(agent), app.agent_info(copy)
+    assert a["concepts"] == b["concepts"] and a["lexicon"] == b["lexicon"] and copy != agent
+    with pytest.raises(AppError):
+        app.import_jsonl(text.replace('attr_adj', 'evil_template'))

@@ -1,0 +1,182 @@
+"""Dialogue moves: what a tutoring agent means to do (:class:`Ask`, :class:`Check`,
+:class:`Tell`, :class:`DontKnow`, :class:`Accept`, :class:`Reject`, :class:`Correct`,
+:class:`Next`), the dialogue history of (speaker, move) pairs, and the exchange a move
+belongs to.
+
+>>> h = (("T", Ask(("color",))), ("L", DontKnow(("color",))), ("T", Tell((("color", "red"),))))
+>>> len(exchange(h)), len(exchange(h[:2])), len(exchange(h[:1]))
+(3, 2, 1)
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Mapping, Sequence
+from typing import Literal
+
+import attrs
+
+from ds_grammar.errors import GrammarError
+from tutoring.errors import TutoringError
+
+__all__ = [
+    "ATTRIBUTES",
+    "PUNCTUATION",
+    "Accept",
+    "Ask",
+    "Check",
+    "Correct",
+    "DontKnow",
+    "History",
+    "LanguageError",
+    "Move",
+    "Next",
+    "Reject",
+    "Speaker",
+    "Tell",
+    "Values",
+    "content_words",
+    "exchange",
+    "parse_act",
+    "values_of",
+]
+
+ATTRIBUTES: tuple[str, ...] = ("color", "shape")
+"""The attributes discussed, in the grammar's class names (the acts say ``colour``)."""
+SLOT = {"color": "colour", "shape": "shape"}
+ATTRIBUTE_OF_SLOT = {v: k for k, v in SLOT.items()}
+PUNCTUATION = frozenset({".", "?", ",", "!"})
+
+Values = tuple[tuple[str, str], ...]
+
+
+class LanguageError(TutoringError, GrammarError):
+    """A move the grammar could not realise in its context (with the goals tried)."""
+
+
+# ------------------------------------------------------------------ moves
+
+
+@attrs.frozen
+class Ask:
+    """A wh-question about ``attributes`` ("what colour is this ?"; both: "what is this ?")."""
+
+    attributes: tuple[str, ...]
+
+
+@attrs.frozen
+class Check:
+    """A polar question proposing ``values`` ("is this red ?"; answering a question, the
+    hedge "a square ?")."""
+
+    values: Values
+
+
+@attrs.frozen
+class Tell:
+    """States ``values`` ("this is a red square"; answering a question, "red")."""
+
+    values: Values
+
+
+@attrs.frozen
+class DontKnow:
+    """"I don't know" (answering a question about ``attributes``)."""
+
+    attributes: tuple[str, ...]
+
+
+@attrs.frozen
+class Accept:
+    """Confirms the other's last proposal ("yes"; -CD: the proposal restated)."""
+
+
+@attrs.frozen
+class Reject:
+    """Rejects the other's last polar question ("no"; -CD: "this is not red")."""
+
+
+@attrs.frozen
+class Correct:
+    """Rejects the other's last proposal and states the true ``values`` ("no , it is
+    blue")."""
+
+    values: Values
+
+
+@attrs.frozen
+class Next:
+    """Asks for the next object ("next")."""
+
+
+Move = Ask | Check | Tell | DontKnow | Accept | Reject | Correct | Next
+Speaker = Literal["T", "L"]
+History = tuple[tuple[str, Move], ...]
+
+
+def values_of(mapping: Mapping[str, str], attributes: Sequence[str] = ATTRIBUTES) -> Values:
+    """``{"color": "red", ...}`` restricted to ``attributes``, in :data:`ATTRIBUTES` order."""
+    return tuple((a, mapping[a]) for a in ATTRIBUTES if a in attributes and a in mapping)
+
+
+# ------------------------------------------------------------------ acts
+
+
+def parse_act(act: str) -> tuple[str, dict[str, str | None]]:
+    name, slots = _parse_act(act)
+    return name, dict(slots)
+
+
+@functools.lru_cache(maxsize=4096)
+def _parse_act(act: str) -> tuple[str, tuple[tuple[str, str | None], ...]]:
+    """An act as the context infers it, read into its name and slots (attribute names as
+    :data:`ATTRIBUTES`).
+
+    >>> parse_act("info(colour=red, shape=square)")
+    ('info', {'color': 'red', 'shape': 'square'})
+    >>> parse_act("ask(colour)"), parse_act("accept")
+    (('ask', {'color': None}), ('accept', {}))
+    """
+    name, _, rest = act.partition("(")
+    slots: dict[str, str | None] = {}
+    for part in rest.rstrip(")").split(","):
+        part = part.strip()
+        if not part:
+            continue
+        k, eq, v = part.partition("=")
+        slots[ATTRIBUTE_OF_SLOT.get(k.strip(), k.strip())] = v.strip() if eq else None
+    return name.strip(), tuple(slots.items())
+
+
+def content_words(words: Sequence[str]) -> int:
+    """The words of a turn, punctuation not counted."""
+    return sum(1 for w in words if w not in PUNCTUATION)
+
+
+_RESPONSES = (Tell, Check, DontKnow, Accept, Reject, Correct)
+
+
+def exchange(history: History) -> History:
+    """The moves of ``history`` the last one belongs to: the question it answers (and the
+    "i don't know" in between), or the proposal it responds to, else itself. The words a
+    move gets there are tried first in any longer dialogue (and kept when they still
+    realise its goals there), so that the generator runs once per exchange, not once per
+    dialogue history.
+
+    >>> h = (("T", Ask(("color",))), ("L", DontKnow(("color",))), ("T", Tell((("color", "red"),))))
+    >>> len(exchange(h)), len(exchange(h[:2])), len(exchange(h[:1]))
+    (3, 2, 1)
+    """
+    s, m = history[-1]
+    if len(history) >= 2:
+        s2, m2 = history[-2]
+        if s2 != s and isinstance(m, (Tell, Check, DontKnow)) and isinstance(m2, Ask):
+            return history[-2:]
+        if s2 != s and isinstance(m, (Accept, Reject, Correct)) and isinstance(m2, (Check, Tell)):
+            if len(history) >= 3 and history[-3][0] == s and isinstance(history[-3][1], Ask):
+                return history[-3:]
+            return history[-2:]
+        if len(history) >= 3 and s2 != s and isinstance(m, Tell) and isinstance(m2, DontKnow) \
+                and history[-3][0] == s and isinstance(history[-3][1], Ask):
+            return history[-3:]
+    return history[-1:]
