@@ -16,88 +16,20 @@ Run: ``.venv/bin/python bench/dialogue_parity.py [--grammar DIR] [--limit N] [-v
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import statistics
 import sys
 import time
 from pathlib import Path
-from typing import Any, Final
+from typing import Final
 
 from ds_grammar.dialogue.context import DialogueContext
-from ttr.errors import TTRError
-from ttr.parse import parse as parse_formula
-from ttr.alpha import alpha_equivalent
-from ttr.types import JoinType
+from ds_grammar.dialogue.golden import compare_dialogue, dialogue_records
 
 SHARED = Path(os.environ.get("DSTTR_SHARED", Path(__file__).resolve().parents[1].parent / "shared"))
 GOLDEN = SHARED / "golden" / "golden_2017.jsonl"
 GRAMMAR = SHARED / "dylan-grammars" / "2017-english-ttr"
 ORDER: Final = "dylan"  # DyLan's search order (ds_grammar.engine.parser.Parser)
-
-
-def same(ours: Any, theirs: str | None) -> bool:
-    if theirs is None:
-        return False
-    try:
-        return bool(alpha_equivalent(ours, parse_formula(theirs)))
-    except (ValueError, TTRError):
-        return False
-
-
-def _disjuncts(t: Any) -> list[Any]:
-    parts, stack = [], [t]
-    while stack:
-        x = stack.pop()
-        if isinstance(x, JoinType):
-            stack += [x.left, x.right]
-        else:
-            parts.append(x)
-    return parts
-
-
-def same_or_disjunct(ours: Any, theirs: str | None) -> bool:
-    """Lenient: equal to DyLan's semantics, or one disjunct of a ``( A || B )`` (ours or
-    DyLan's) equal to the other side or to one of its disjuncts."""
-    if same(ours, theirs):
-        return True
-    if theirs is None:
-        return False
-    try:
-        t = parse_formula(theirs)
-    except (ValueError, TTRError):
-        return False
-    a, b = _disjuncts(ours), _disjuncts(t)
-    return (len(a) > 1 or len(b) > 1) and any(alpha_equivalent(x, y) for x in a for y in b)
-
-
-def dialogues(path: Path) -> list[dict[str, Any]]:
-    with open(path, encoding="utf-8") as fh:
-        return [r for r in (json.loads(line) for line in fh if line.strip())
-                if r["kind"] == "dialogue"]
-
-
-def compare(rec: dict[str, Any], grammar: Path) -> list[dict[str, Any]]:
-    participants = tuple(rec.get("participants") or ("usr", "sys"))
-    ctx = DialogueContext.new(grammar, participants, release_turns=False, order=ORDER)
-    out = []
-    for i, turn in enumerate(rec["turns"]):
-        t0 = time.perf_counter()
-        ctx = ctx.turn(turn["speaker"], list(turn["tokens"]))
-        ours = ctx.turns[-1]
-        sem = ours.semantics
-        ms = (time.perf_counter() - t0) * 1000
-        ok_match = ours.ok == turn["ok"]
-        sem_match = same(sem, turn["semantics"])
-        lenient = sem_match or same_or_disjunct(sem, turn["semantics"])
-        dylan_ms = sum(w.get("ms", 0.0) for w in rec["words"] if w.get("turn") == i)
-        out.append({"id": rec["id"], "turn": i, "speaker": turn["speaker"],
-                    "tokens": turn["tokens"], "ok_match": ok_match, "sem_match": sem_match,
-                    "agree": ok_match and sem_match,
-                    "agree_lenient": ok_match and lenient, "ms": ms, "dylan_ms": dylan_ms,
-                    "words": len(turn["tokens"]), "ours": str(sem), "theirs": turn["semantics"],
-                    "ours_ok": ours.ok, "theirs_ok": turn["ok"]})
-    return out
 
 
 COLOURS = ("black", "blue", "green", "orange", "purple", "red")
@@ -164,9 +96,9 @@ def main(argv: list[str] | None = None) -> int:
     if not args.golden.is_file() or not args.grammar.is_dir():
         print(f"golden file or grammar not found ({args.golden}, {args.grammar})", file=sys.stderr)
         return 1
-    recs = dialogues(args.golden)[: args.limit]
+    recs = dialogue_records(args.golden)[: args.limit]
     DialogueContext.new(args.grammar, ("usr", "sys"), order=ORDER)  # load the grammar outside the timing
-    turns = [t for r in recs for t in compare(r, args.grammar)]
+    turns = [t for r in recs for t in compare_dialogue(r, args.grammar, ORDER)]
     n = len(turns)
     agree = sum(t["agree"] for t in turns)
     okm = sum(t["ok_match"] for t in turns)

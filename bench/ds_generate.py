@@ -24,48 +24,29 @@ Run: ``.venv/bin/python bench/ds_generate.py [--limit N] [--failures N] [--corpu
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import statistics
 import sys
 import time
 from pathlib import Path
-from typing import Any
 
 from ds_grammar.dialogue.context import parser_for
 from ds_grammar.generation.generator import NoSentence, equivalent, generator_for
 from ds_grammar.dialogue.speech_acts import DEFAULT_GRAMMAR
 from ds_grammar.engine.tokenize import tokenize
+from tutoring.burchak import fill, read_slot_values, read_templates
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def _module(name: str, path: Path) -> Any:
-    if name in sys.modules:
-        return sys.modules[name]
-    spec = importlib.util.spec_from_file_location(name, path)
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    spec.loader.exec_module(mod)
-    return mod
-
-
 def test_utterances() -> list[str]:
-    """The single utterances of the tutoring tests (H7's grammar tests)."""
-    t = _module("test_english_grammar", ROOT / "tests" / "ds_grammar" / "test_english_grammar.py")
-    out: list[str] = []
-    for name in ("SENTENCES", "CONTAINS", "ACTS"):
-        for row in getattr(t, name, []):
-            out.append(row[0])
-    for turns, _ in getattr(t, "DIALOGUES", []):
-        out.extend(text for _, text in turns)
-    return out
+    """The utterances our grammar's tests parse (``lexicon/english/test-utterances.txt``)."""
+    text = (ROOT / "lexicon" / "english" / "test-utterances.txt").read_text(encoding="utf-8")
+    return [line for line in text.splitlines() if line.strip() and not line.startswith("#")]
 
 
 def burchak_utterances(corpus: Path) -> list[str]:
-    b = _module("burchak_coverage", ROOT / "bench" / "burchak_coverage.py")
-    values = b.read_slot_values(corpus / "slot-values.txt")
-    return [f.text for t in b.read_templates(corpus / "dialogues.txt") for f in b.fill(t, values, 1)]
+    values = read_slot_values(corpus / "slot-values.txt")
+    return [f.text for t in read_templates(corpus / "dialogues.txt") for f in fill(t, values, 1)]
 
 
 def _context_moves() -> None:

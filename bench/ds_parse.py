@@ -49,16 +49,10 @@ Key = tuple[int, int]  # (input, word)
 
 
 def clear_memos() -> None:
-    """Forget what the engine's module-level memos learnt (formulas, semantics)."""
-    from ds_grammar.engine import formulas, semantics
+    """Forget what every module-level memo learnt (:func:`ttr.memo.clear_caches`)."""
+    from ttr.memo import clear_caches
 
-    clear = getattr(formulas, "_clear_memos", None)
-    if clear is not None:
-        clear()
-    else:  # older engine: only freshen's memo
-        formulas._ORDER.clear()
-        formulas._FRESHENED.clear()
-    getattr(semantics, "_clear_memo", lambda: None)()
+    clear_caches()
 
 
 def ours(folder: str, sents: list[list[str]]) -> tuple[dict[Key, float], dict[Key, float]]:

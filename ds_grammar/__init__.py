@@ -22,16 +22,33 @@ The names below are loaded lazily (importing ``ds_grammar`` loads nothing else):
   ``ctx.agreed()``; ``acts_of_state(state)`` -> the :class:`SpeechAct` values a grammar's
   rules infer;
 - ``generate(goal, context=None)`` -> :class:`Generation` (or :class:`NoSentence`).
+- ``tree_text(tree)`` -> an indented text tree; ``tree_svg(tree)`` -> an SVG picture
+  (trees and parse states also show themselves in Jupyter).
 """
 
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import os
 from typing import Any
 
-DEFAULT_GRAMMAR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                               "lexicon", "english")
+
+
+def _default_grammar() -> str:
+    """``lexicon/english`` of the checkout, else the installed copy (package
+    ``dsttr_lexicon``: the folder ``lexicon/`` installed under a name of ours)."""
+    checkout = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                            "lexicon", "english")
+    if os.path.isdir(checkout):
+        return checkout
+    spec = importlib.util.find_spec("dsttr_lexicon")
+    if spec is not None and spec.submodule_search_locations:
+        return os.path.join(list(spec.submodule_search_locations)[0], "english")
+    return checkout
+
+
+DEFAULT_GRAMMAR = _default_grammar()
 """Our English tutoring grammar, ``lexicon/english`` (the default of parse, dialogue and
 generate)."""
 
@@ -46,6 +63,8 @@ _EXPORTS = {
     "ParseResult": "ds_grammar.engine.parser",
     "UnknownWord": "ds_grammar.engine.parser",
     "Tree": "ds_grammar.engine.tree",
+    "tree_svg": "ds_grammar.engine.display.svg",
+    "tree_text": "ds_grammar.engine.display.text",
     "tokenize": "ds_grammar.engine.tokenize",
     "maximal_semantics": "ds_grammar.engine.semantics",
     "SpeechAct": "ds_grammar.dialogue.speech_acts",

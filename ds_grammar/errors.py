@@ -17,13 +17,18 @@ True
 
 from __future__ import annotations
 
+from ttr.errors import clip, excerpt
+
 __all__ = ["GrammarError", "GrammarErrors", "GrammarSyntaxError"]
 
 
 class GrammarError(Exception):
     """Root of every error ``ds_grammar`` raises on purpose.
 
-    ``text`` is the offending line itself (not the whole file); ``column`` is 1-based.
+    ``text`` is the offending line itself (not the whole file); ``column`` is 1-based. The
+    message quotes at most a window of the line, with the caret under the column whatever
+    tabs, control or wide characters come before it (:func:`ttr.errors.excerpt`); a
+    megabyte-long word in the message is cut (:func:`ttr.errors.clip`).
     ``note`` says where the line came from when it was produced by substitution (a lexicon
     entry instantiating a template, a macro call). ``severity`` is ``"error"`` or
     ``"warning"`` (something DyLan skips on purpose, e.g. a lexicon line whose template is
@@ -61,15 +66,13 @@ class GrammarError(Exception):
 
     def _render(self) -> str:
         tag = "" if self.severity == "error" else f"{self.severity}: "
-        out = [f"{self.location}: {tag}{self.message}"]
+        out = [f"{clip(self.location)}: {tag}{clip(self.message)}"]
         if self.text:
-            shown = self.text.replace("\t", " ")
-            out.append("    " + shown)
-            out.append("    " + " " * (max(self.column, 1) - 1) + "^")
+            out.extend("    " + part for part in excerpt(self.text, self.column))
         if self.note:
-            out.append(f"note: {self.note}")
+            out.append(f"note: {clip(self.note)}")
         if self.hint:
-            out.append(f"hint: {self.hint}")
+            out.append(f"hint: {clip(self.hint)}")
         return "\n".join(out)
 
 

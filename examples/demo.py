@@ -79,7 +79,7 @@ def dialogue_tour() -> None:
     for speaker, text in [("T", "what is this ?"), ("L", "a square ."),
                           ("T", "no , it is a circle ."), ("L", "ok .")]:
         ctx = ctx.turn(speaker, text)
-        print(f"  {speaker}: {text:24} acts {list(ctx.turns[-1].acts)}")
+        print(f"  {speaker}: {text:24} acts {[str(a) for a in ctx.turns[-1].acts]}")
     print("  agreed so far:", ctx.agreed())
     question = DialogueContext.new(participants=("T", "L")).turn("T", "what colour is this ?")
     goal = question.turn("L", "red .").agreed()
@@ -154,7 +154,7 @@ def study_tour(out: str) -> None:
                                    rng=np.random.default_rng(0))
         print(f"\n  {condition.name}  (tutoring cost {record.cost:g})")
         for turn in record.turns:
-            print(f"    {turn.speaker}: {turn.text:32} {', '.join(turn.acts):34} {turn.cost:g}")
+            print(f"    {turn.speaker}: {turn.text:32} {', '.join(map(str, turn.acts)):34} {turn.cost:g}")
     print("\na small study, 2 folds x 50 dialogues per condition (`dsttr experiment --quick`):")
     dsttr(["experiment", "--quick", "--out", out])
 

@@ -8,10 +8,9 @@ words (:mod:`grounding.sift`, :mod:`grounding.dictionary`), and stack them.
 separately is square-rooted (Hellinger map: a histogram's big bins stop dominating) and
 scaled to unit L2 norm, so the colour and shape blocks weigh the same. ``"none"`` stacks
 the raw histogram (sums to 1) and raw word counts (sum to the number of descriptors, a few
-hundred): the counts swamp the colour block. Measured on the built-in set (500 train, 100
-test, one pass): sqrt-l2 gives colour 0.90 / shape 0.85, plain l2 0.82 / 0.85, none 0.15
-(chance) / 0.93 - so here it is *colour* that stays at chance without normalisation, not
-shape; ``tests/grounding/test_features.py`` checks that on a small set.
+hundred): the counts swamp the colour block, and colour stays at chance
+(``bench/features.py`` prints the ablation; ``tests/grounding/test_features.py`` checks it
+on a small set).
 
 **Cache**: raw (unnormalised) vectors are stored one per image as
 ``<cache>/features/<fingerprint>/<sha256 of the image file>.npz`` and the dictionary as

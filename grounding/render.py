@@ -15,12 +15,11 @@ What makes it handmade and photographed (each drawn per image):
 - colour ambiguity: each colour's hue/saturation/value is drawn from a wide distribution
   whose tails meet the neighbours' (orange vs red, purple vs blue, dark shades vs black).
 
-The spread is tuned so that fully supervised classifiers reach roughly 85-95 % on held-out
-images, not 100 % (``bench/features.py`` measures it): the shape group's difficulty is set
-in ``_SHAPE`` (corner rounding up to 0.4 of the object's radius, faceted circles, aspect
-changes; without them shape reached 100 %), the colour group's in ``_PALETTE``. Measured
-with ``dsttr grounding eval`` (500 train / 100 test, split seeds 0, 1, 2): colour 0.90,
-0.95, 0.85; shape 0.85, 0.91, 0.88.
+The spread is set so that fully supervised classifiers do well on held-out images but not
+perfectly (``bench/features.py`` and ``dsttr grounding eval`` measure it; README lists the
+figures): the shape group's difficulty is set in ``_SHAPE`` (corner rounding up to 0.4 of
+the object's radius, faceted circles, aspect changes), the colour group's in
+``_PALETTE``.
 
 >>> img = render_object("red", "square", seed=3, size=64)
 >>> img.shape, img.dtype.name

@@ -61,8 +61,11 @@ def test_package_imports_only_what_its_layer_allows(package: str) -> None:
 
 
 def test_nothing_outside_tutoring_imports_it() -> None:
-    for package in ("ttr", "ds_grammar", "grounding"):
-        assert "tutoring" not in ALLOWED[package]
+    offences = [f"{path.relative_to(ROOT)}:{line}"
+                for package in ("ttr", "ds_grammar", "grounding")
+                for path in sorted((ROOT / package).rglob("*.py"))
+                for name, line in _imported_packages(path) if name == "tutoring"]
+    assert not offences, "tutoring imported from below: " + ", ".join(offences)
 
 
 def test_lexicon_is_data() -> None:

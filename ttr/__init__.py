@@ -23,6 +23,7 @@ package re-exports, so ``ttr.meet`` is the function: import from a module with
 """
 
 import ttr.display  # noqa: F401  (installs str() and the Jupyter displays on the value classes)
+from ttr.alpha import alpha_equivalent
 from ttr.errors import TTRError, TTRSyntaxError
 from ttr.join import join
 from ttr.judgement import Judge, Model
@@ -32,7 +33,6 @@ from ttr.of_type import of_type
 from ttr.parse import parse
 from ttr.printing import to_dylan
 from ttr.records import Record
-from ttr.alpha import alpha_equivalent
 from ttr.relabel import relabel
 from ttr.relabelling import RelabellingBudgetExceeded, find_relabelling
 from ttr.subtype import is_subtype

@@ -16,9 +16,9 @@ from collections.abc import Mapping
 
 import attrs
 
-from ttr.join import join
 from ttr.canonical import Canonicaliser, CTerm, path_heads, signature
 from ttr.checker import SubtypeChecker
+from ttr.join import join
 from ttr.subtype import is_subtype
 from ttr.types import (
     Const,

@@ -26,7 +26,6 @@ ptype argument is written as its canonical value.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from typing import TypeAlias, assert_never
 
 from ttr.types import (
@@ -55,8 +54,8 @@ from ttr.types import (
 
 __all__ = [
     "WILD",
-    "Canonicaliser",
     "CTerm",
+    "Canonicaliser",
     "Key",
     "closed_term",
     "distinct_ground",
@@ -64,6 +63,7 @@ __all__ = [
     "normalise",
     "path_heads",
     "signature",
+    "singleton_leaves",
 ]
 
 CTerm: TypeAlias = tuple[object, ...]
@@ -198,6 +198,21 @@ def closed_term(c: CTerm) -> Term | None:
             return None
         return Apply(str(c[1]), tuple(a for a in args if a is not None))
     return None
+
+
+def singleton_leaves(t: Type) -> list[Singleton]:
+    """The singleton types ``t`` is a meet of, looking through meets and singletons'
+    bases (``(e_{o1} && e_{x})``, ``(e_{o2})_{o1}``): all the values ``t`` is equal to."""
+    out: list[Singleton] = []
+    stack = [t]
+    while stack:
+        u = stack.pop()
+        if isinstance(u, MeetType):
+            stack += (u.right, u.left)
+        elif isinstance(u, Singleton):
+            out.append(u)
+            stack.append(u.base)
+    return out
 
 
 # ----------------------------------------------------------------------------- heads
@@ -380,17 +395,8 @@ class _Normaliser:
         return RecordType(tuple(fields))
 
     def _clash(self, t: Type, pos: Key) -> bool:
-        """A meet of singletons of distinct ground values: uninhabited."""
-        if not isinstance(t, MeetType):
-            return False
-        values = []
-        stack: list[Type] = [t]
-        while stack:
-            u = stack.pop()
-            if isinstance(u, MeetType):
-                stack += (u.left, u.right)
-            elif isinstance(u, Singleton):
-                values.append(self.side.canon_term(pos, u.value))
+        """Singletons of distinct ground values met: uninhabited."""
+        values = [self.side.canon_term(pos, leaf.value) for leaf in singleton_leaves(t)]
         return any(distinct_ground(values[0], v) for v in values[1:])
 
     def type(self, t: Type, pos: Key) -> Type:

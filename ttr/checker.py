@@ -17,7 +17,14 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import assert_never
 
-from ttr.canonical import Canonicaliser, CTerm, Key, distinct_ground, path_heads
+from ttr.canonical import (
+    Canonicaliser,
+    CTerm,
+    Key,
+    distinct_ground,
+    path_heads,
+    singleton_leaves,
+)
 from ttr.substitute import evaluate_merges
 from ttr.types import (
     Application,
@@ -43,6 +50,15 @@ from ttr.types import (
 )
 
 __all__ = ["SubtypeChecker", "conjunction", "conjuncts"]
+
+
+def _maybe_empty(t: Type) -> bool:
+    """Is a field of type ``t`` worth an inhabitation check (cheap, on the hot path)?"""
+    k = type(t)
+    if k is Singleton:
+        k = type(t.base)  # type: ignore[union-attr]
+        return k is MeetType or k is Singleton or k is Bottom
+    return k is Bottom or k is MeetType
 
 
 def conjuncts(t: Type) -> list[Type]:
@@ -302,7 +318,13 @@ class SubtypeChecker:
         """
         if t1 is t2 and not p2 and self.sigma is None and isinstance(t1, BasicType):
             return True
-        if isinstance(t2, Singleton) and not isinstance(t1, (Bottom, MeetType, JoinType)):
+        if isinstance(t2, Singleton) and isinstance(t1, (MeetType, JoinType)):
+            # the field is the object it holds: manifest if what it is equal to is v
+            if self.left.walk(p1, (l1,)) == self.right_term(p2, t2.value) and self.sub(
+                t1, p1 + (l1,), t2.base, p2 + (l2,)
+            ):
+                return True
+        elif isinstance(t2, Singleton) and not isinstance(t1, Bottom):
             base1 = t1.base if isinstance(t1, Singleton) else t1
             return self.left.walk(p1, (l1,)) == self.right_term(p2, t2.value) and self.sub(
                 base1, p1 + (l1,), t2.base, p2 + (l2,)
@@ -320,18 +342,17 @@ class SubtypeChecker:
                 return True
             case RecordType():
                 fields = t.fields
-                if not any(type(f.type) is Bottom or type(f.type) is MeetType for f in fields):
+                if not any(_maybe_empty(f.type) for f in fields):
                     return False
                 self.left.records.setdefault(pos, t)
                 return any(self._uninhabited(f.type, pos + (f.label,)) for f in fields)
-            case MeetType():
-                leaves = conjuncts(t)
-                values = [
-                    self.left_term(pos, leaf.value) for leaf in leaves if isinstance(leaf, Singleton)
-                ]
+            case MeetType() | Singleton():
+                values = [self.left_term(pos, leaf.value) for leaf in singleton_leaves(t)]
                 if any(distinct_ground(values[0], v) for v in values[1:]):
                     return True
-                if any(self._uninhabited(leaf, pos + ("#l",)) for leaf in leaves):
+                if not isinstance(t, MeetType):
+                    return False
+                if any(self._uninhabited(leaf, pos + ("#l",)) for leaf in conjuncts(t)):
                     return True
                 m = conjunction(t.left, t.right)
                 return isinstance(m, RecordType) and self._uninhabited(m, pos + ("#m",))

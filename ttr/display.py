@@ -43,11 +43,12 @@ def _repr_pretty_(self: Any, p: Any, cycle: bool) -> None:
 
 def install() -> None:
     """Give the value classes their displays (idempotent; done when :mod:`ttr` is imported)."""
+    # (setattr: the classes declare no such attributes for a type checker to know)
     for cls in (*TYPE_CLASSES, *TERM_CLASSES, Field):
-        setattr(cls, "__str__", _str)
+        setattr(cls, "__str__", _str)  # noqa: B010
     for cls in (*TYPE_CLASSES, Record):
-        setattr(cls, "_repr_latex_", _repr_latex_)
-        setattr(cls, "_repr_pretty_", _repr_pretty_)
+        setattr(cls, "_repr_latex_", _repr_latex_)  # noqa: B010
+        setattr(cls, "_repr_pretty_", _repr_pretty_)  # noqa: B010
 
 
 install()

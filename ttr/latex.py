@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from typing import assert_never
 
-from ttr.records import Record, Value
+from ttr.records import Proof, Record, Value
 from ttr.types import (
     Application,
     Apply,
@@ -157,6 +157,8 @@ def _value(v: Value) -> str:
         return _RECORD_OPEN + (f" {rows}" if rows else r"\ ") + _RECORD_CLOSE
     if isinstance(v, tuple):
         return "(" + ", ".join(_value(x) for x in v) + ")"
+    if isinstance(v, Proof):
+        return f"{_name(v.pred)}({', '.join(_value(x) for x in v.args)})"
     return _name(str(v))
 
 

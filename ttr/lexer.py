@@ -20,6 +20,7 @@ import lark
 from lark import Token
 
 __all__ = [
+    "MAX_CHAIN",
     "MAX_DEPTH",
     "BadCharacter",
     "GivenTokens",
@@ -35,6 +36,11 @@ MAX_DEPTH = 100
 (brackets, operators, lambdas, function applications), counted along the deepest branch.
 Every operation of the package handles values this deep; deeper input is rejected with a
 :class:`~ttr.errors.TTRSyntaxError` rather than accepted and left to overflow the stack."""
+
+MAX_CHAIN = 10 * MAX_DEPTH
+"""The most binary operators one bracket (or one field) may hold in a row. The scanner
+rejects a longer chain before it is parsed, so that rejecting a long chain (which nests as
+deep as it is long when its operators share a precedence) stays linear in its length."""
 
 _OPENERS = {"[": "]", "(": ")", "list(": ")", "_{": "}"}
 _CLOSERS = {"]", ")", "}"}
@@ -90,6 +96,7 @@ class Scanner:
         out: list[Token] = []
         pending: list[Token] = []
         stack: list[str] = []
+        operators = [0]  # binary operators in the chain being read, per open bracket
         match, ignore = self.regex.match, self.ignore
         pos, line, line_start, n = 0, 1, 0, len(text)
         while pos < n:
@@ -115,14 +122,21 @@ class Scanner:
             if pending:
                 self._separator(out, pending, tok)
                 pending = []
+                operators[-1] = 0  # a new field: a new chain of operators
             if kind == "NAME" or kind == "STRING":
                 pass
+            elif kind == "BINOP" or kind == "AT":
+                operators[-1] += 1
+                if operators[-1] > MAX_CHAIN:
+                    raise TooDeep(tok)
             elif value in _OPENERS or kind == "LIST_OPEN":
                 stack.append(value)
+                operators.append(0)
                 if len(stack) > MAX_DEPTH:
                     raise TooDeep(tok)
             elif value in _CLOSERS and stack:
                 stack.pop()
+                operators.pop()
             out.append(tok)
         return out
 

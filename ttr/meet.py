@@ -13,7 +13,15 @@ from __future__ import annotations
 
 from typing import assert_never
 
-from ttr.canonical import Canonicaliser, CTerm, Key, distinct_ground, is_ground, normalise
+from ttr.canonical import (
+    Canonicaliser,
+    CTerm,
+    Key,
+    distinct_ground,
+    is_ground,
+    normalise,
+    singleton_leaves,
+)
 from ttr.capture import capturing_labels, keep_references
 from ttr.substitute import evaluate_merges
 from ttr.subtype import is_subtype
@@ -170,14 +178,6 @@ def _field_meet(a: Type, b: Type) -> Type:
     return meet(a, b)
 
 
-def _singleton_leaves(t: Type) -> list[Singleton]:
-    if isinstance(t, Singleton):
-        return [t]
-    if isinstance(t, MeetType):
-        return _singleton_leaves(t.left) + _singleton_leaves(t.right)
-    return []
-
-
 def _check_clashes(r: RecordType) -> Type:
     """Bottom if a field holds two manifest values that resolve to different constants;
     a field whose manifest values all resolve to one value keeps just one of them."""
@@ -185,13 +185,17 @@ def _check_clashes(r: RecordType) -> Type:
     fields: list[Field] = []
     changed = False
     for f in r.fields:
-        leaves = _singleton_leaves(f.type)
-        if isinstance(f.type, MeetType) and len(leaves) >= 2:
+        leaves = singleton_leaves(f.type)
+        if len(leaves) >= 2:
             values = [side.canon_term((), s.value) for s in leaves]
             for v in values[1:]:
                 if distinct_ground(values[0], v):
                     return BOTTOM
-            if all(v == values[0] for v in values) and len(leaves) == _leaf_count(f.type):
+            if (
+                isinstance(f.type, MeetType)
+                and all(v == values[0] for v in values)
+                and len(leaves) == _leaf_count(f.type)
+            ):
                 base: Type = leaves[0].base
                 for s in leaves[1:]:
                     base = meet(base, s.base)

@@ -38,12 +38,14 @@ from ttr.types import (
     Var,
 )
 
-__all__ = ["evaluate_term", "of_type"]
+__all__ = ["Frame", "evaluate_term", "of_type"]
 
-_Frame: TypeAlias = tuple[RecordType, Record]
+Frame: TypeAlias = tuple[RecordType, Record]
+"""A record type and the record judged against it, where a path may be read."""
 
 
-def evaluate_term(term: Term, frames: tuple[_Frame, ...] = ()) -> Value:
+
+def evaluate_term(term: Term, frames: tuple[Frame, ...] = ()) -> Value:
     """The object a term denotes: a constant's name, the value a path reaches in the
     records being judged (``frames``, innermost last), ``(functor, (arg values...))`` for an
     applied functor; :data:`~ttr.records.MISSING` when a path's record lacks the field.
@@ -75,7 +77,7 @@ def evaluate_term(term: Term, frames: tuple[_Frame, ...] = ()) -> Value:
             assert_never(term)
 
 
-def _judge(value: Value, t: Type, model: Model, frames: tuple[_Frame, ...]) -> bool:
+def _judge(value: Value, t: Type, model: Model, frames: tuple[Frame, ...]) -> bool:
     match t:
         case BasicType(name):
             return model.witnesses_basic(value, name)
@@ -128,8 +130,13 @@ def _judge(value: Value, t: Type, model: Model, frames: tuple[_Frame, ...]) -> b
             assert_never(t)
 
 
-def of_type(value: Value, t: Type, model: Model) -> bool:
+def of_type(
+    value: Value, t: Type, model: Model, *, context: tuple[Frame, ...] = ()
+) -> bool:
     """Is ``value`` of type ``t`` relative to ``model``?
+
+    ``context`` holds the enclosing record types and the records judged against them
+    (innermost last), for a ``t`` whose paths read labels outside it.
 
     - a basic type: ``model.witnesses_basic(value, name)``;
     - a ptype ``pred(a1..an)``: its arguments are evaluated through the records being judged
@@ -161,4 +168,4 @@ def of_type(value: Value, t: Type, model: Model) -> bool:
     >>> of_type(Record.of(x="o1"), JoinType(RecordType.of(("x", Singleton(E, Const("john")))), RecordType.of(("x", E))), m)
     True
     """
-    return _judge(value, t, model, ())
+    return _judge(value, t, model, context)

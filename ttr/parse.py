@@ -77,10 +77,8 @@ Law (``test_parse_raises_only_syntax_errors``): any text either parses or raises
 
 from __future__ import annotations
 
-import functools
 import re
 import threading
-from collections.abc import Iterator, Sequence
 from importlib import resources
 from typing import Any
 
@@ -100,8 +98,8 @@ from ttr.lexer import (
     TooDeep,
     names_in,
 )
+from ttr.memo import memoised
 from ttr.parse_errors import HINT_BAR, bad_character, explain, syntax_error
-from ttr.wellformed import check
 from ttr.types import (
     BOTTOM,
     TOP,
@@ -124,6 +122,7 @@ from ttr.types import (
     Type,
     Var,
 )
+from ttr.wellformed import check
 
 __all__ = [
     "MAX_DEPTH",
@@ -345,7 +344,7 @@ class _Build(lark.Transformer[Token, Any]):
         return c[0][1]  # type: ignore[no-any-return]
 
 
-@functools.cache
+@memoised(1)
 def _parser() -> lark.Lark:
     grammar = resources.files("ttr").joinpath("notation.lark").read_text(encoding="utf-8")
     return lark.Lark(
@@ -359,7 +358,7 @@ def _parser() -> lark.Lark:
     )
 
 
-@functools.cache
+@memoised(1)
 def _scanner() -> Scanner:
     return Scanner(_parser())
 
@@ -383,7 +382,9 @@ def parse(text: str, source: str = "<string>", *, strict: bool = False) -> Type:
     label reads as a reference to an enclosing context (an *open* type), as DyLan's lexical
     entries need.
 
-    Input nested deeper than :data:`MAX_DEPTH` is rejected.
+    Input nested deeper than :data:`MAX_DEPTH` is rejected, and so is a chain of more than
+    :data:`~ttr.lexer.MAX_CHAIN` binary operators inside one pair of brackets (before it is
+    parsed), so any input is read or rejected in time linear in its length.
 
     Laws: ``parse(str(T)) == T`` and ``parse(to_readable(T)) == T`` for every type ``T``
     (``test_dylan_round_trip``, ``test_readable_round_trip``); any text parses or raises
@@ -405,18 +406,15 @@ def parse(text: str, source: str = "<string>", *, strict: bool = False) -> Type:
     ttr.errors.TTRSyntaxError: <string>:1:10: c: the path x is bound by no record type or lambda around it
         [c : man(x)]
                  ^
-    hint: define the label in an enclosing record type, or parse without strict to read it as a reference to the context
+    hint: define the label in an enclosing record type (read without strict, an unbound label refers to a context)
     """
-    if source == "<string>":
-        t = _parse_cached(text)
-    else:
-        t = _parse(text, source, "start")
+    t: Type = _parse_cached(text) if source == "<string>" else _parse(text, source, "start")
     if strict:
         _ensure_well_formed(t, text, source)
-    return t  # type: ignore[no-any-return]
+    return t
 
 
-@functools.lru_cache(maxsize=PARSE_CACHE_SIZE)
+@memoised(PARSE_CACHE_SIZE)
 def _parse_cached(text: str) -> Type:
     return _parse(text, "<string>", "start")  # type: ignore[no-any-return]
 
@@ -461,9 +459,12 @@ def _locate(text: str, name: str | None) -> tuple[int, int]:
         if tok.type == "NAME" and tok.value == name:
             nxt = tokens[k + 1].value if k + 1 < len(tokens) else ""
             prev = tokens[k - 1] if k else None
-            if nxt in (":", "==", "=", "^") or (prev is not None and prev.type in ("DOT", "LAMBDA")):
-                continue
-            return tok.line or 1, tok.column or 1
+            label = (prev is None or prev.value == "[" or prev.type == "SEP") and nxt in (
+                ":", "==", "="
+            )
+            binder = nxt == "^" or (prev is not None and prev.type in ("DOT", "LAMBDA"))
+            if not (label or binder):
+                return tok.line or 1, tok.column or 1
     return 1, 1
 
 
@@ -474,7 +475,7 @@ def _parse(text: str, source: str, start: str) -> Any:
     try:
         tokens = _scanner().tokens(body)
         _scope.labels, _scope.binders = names_in(tokens)
-        value = _parser().parse(tokens, start=start)  # type: ignore[arg-type, unused-ignore]
+        value: Any = _parser().parse(tokens, start=start)  # type: ignore[arg-type, unused-ignore]
         if depth(value) > MAX_DEPTH:
             raise TooDeep()
         return value
@@ -506,6 +507,6 @@ def _at(text: str, source: str, token: Token | None, message: str, hint: str | N
     return syntax_error(text, source, line, column, message, hint)
 
 
-@functools.cache
+@memoised(1)
 def _literals() -> dict[str, str]:
     return {t.name: t.pattern.value for t in _parser().terminals if t.pattern.type == "str"}

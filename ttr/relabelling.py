@@ -34,7 +34,7 @@ from ttr.types import (
 
 __all__ = ["DEFAULT_BUDGET", "RelabellingBudgetExceeded", "find_relabelling"]
 
-DEFAULT_BUDGET = 200_000
+DEFAULT_BUDGET = 20_000
 """Search nodes :func:`find_relabelling` may visit before it gives up."""
 
 
@@ -363,9 +363,9 @@ class _Problem:
             else:
                 return None
         for label in self.rlabels:
-            if not _captured(self.rindex[label], self.lindex[sigma[label]]):
-                if not self.verify(sigma, label):
-                    return None
+            exact = _captured(self.rindex[label], self.lindex[sigma[label]])
+            if not exact and not self.verify(sigma, label):
+                return None
         return sigma
 
     def _greedy_picks(
@@ -400,11 +400,11 @@ class _Problem:
 
     # ---------------------------------------------------------------------- degrees
 
-    def degrees(self) -> Callable[[str, str], bool]:
-        """The degree filter: may right label ``x`` go to left label ``l1``, given that the
-        right ptype fields reading ``x`` need distinct left ptype fields reading ``l1``'s
-        object at the same predicate and argument place? Wildcard left fields count for
-        every place."""
+    def degree_classes(self) -> dict[str, frozenset[CTerm] | None]:
+        """The degree filter: for each right label that ptype fields read, the canonical
+        classes of the left labels it may go to, since those fields need distinct left
+        ptype fields reading the image's object at the same predicate and argument place
+        (``None``: any class; wildcard left fields count for every place)."""
         need: dict[str, Counter[tuple[object, ...]]] = {}
         for f in self.right.fields:
             if isinstance(f.type, PType):
@@ -419,22 +419,19 @@ class _Problem:
                 for k, c in enumerate(self.left_args(f.label, t)):
                     have.setdefault(c, Counter())[(t.pred, len(t.args), k)] += 1
         spare = len(self.wild)
-        memo: dict[tuple[str, CTerm], bool] = {}
-        empty: Counter[tuple[object, ...]] = Counter()
-
-        def ok(x: str, l1: str) -> bool:
-            counts = need.get(x)
-            if counts is None:
-                return True
-            c = self.canon[l1]
-            hit = memo.get((x, c))
-            if hit is None:
-                got = have.get(c, empty)
-                hit = all(got[k] + spare >= n for k, n in counts.items())
-                memo[(x, c)] = hit
-            return hit
-
-        return ok
+        by_profile: dict[frozenset[tuple[tuple[object, ...], int]], frozenset[CTerm] | None] = {}
+        out: dict[str, frozenset[CTerm] | None] = {}
+        for x, counts in need.items():
+            profile = frozenset(counts.items())
+            if profile not in by_profile:
+                if all(n <= spare for n in counts.values()):
+                    by_profile[profile] = None
+                else:
+                    by_profile[profile] = frozenset(
+                        c for c, got in have.items() if all(got[k] + spare >= n for k, n in profile)
+                    )
+            out[x] = by_profile[profile]
+        return out
 
 
 class _Search:
@@ -466,11 +463,21 @@ class _Search:
     def domains(self) -> list[int] | None:
         """The root domains (``None`` when one is empty)."""
         p = self.p
-        degree_ok = p.degrees()
+        classes = p.degree_classes()
         out: list[int] = []
+        shared: dict[tuple[object, ...], tuple[dict[int, tuple[tuple[int, int], ...]], int]] = {}
         for f in p.right.fields:
-            cands = [x for x in p.candidates(f.label) if degree_ok(f.label, x)]
-            imps, exact = self._candidate_table(f.label, f.type, cands)
+            allowed = classes.get(f.label)
+            key = (f.type, allowed)
+            if type(f.type) is BasicType and f.label not in p.fixed and key in shared:
+                imps, exact = shared[key]  # every basic field of a kind has one table
+            else:
+                cands = p.candidates(f.label)
+                if allowed is not None:
+                    cands = [x for x in cands if p.canon[x] in allowed]
+                imps, exact = self._candidate_table(f.label, f.type, cands)
+                if type(f.type) is BasicType and f.label not in p.fixed:
+                    shared[key] = (imps, exact)
             if not imps:
                 return None
             self.exact.append(exact)

@@ -32,8 +32,8 @@ from collections.abc import Iterable, Mapping
 from typing import Literal
 
 from ttr._rewrite import Rewrite
-from ttr.errors import TTRError
 from ttr.canonical import path_heads
+from ttr.errors import TTRError
 from ttr.types import (
     Field,
     Path,

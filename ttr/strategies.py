@@ -11,7 +11,7 @@ side, say). So there are both:
   whose dependent fields read labels in scope (of their own or an enclosing record type);
 - :func:`subtypes_of` narrows a record type (adds fields, makes fields manifest, narrows
   nested ones), :func:`supertypes_of` widens it (drops fields nothing reads, drops
-  manifest values, widens nested ones), :func:`equivalents_of` rewrites it into an
+  manifest values, widens ptype fields to ``t``, widens nested ones), :func:`equivalents_of` rewrites it into an
   equivalent one, :func:`relabelled` renames its top-level labels one-to-one
   (:func:`relabellings` also gives the mapping);
 - :func:`independent_pairs` - two record types drawn independently from one label pool
@@ -79,9 +79,9 @@ __all__ = [
     "independent_pairs",
     "pairs",
     "record_types",
-    "related_pairs",
     "relabelled",
     "relabellings",
+    "related_pairs",
     "subtypes_of",
     "supertypes_of",
 ]
@@ -190,11 +190,17 @@ def _nested_safe(narrowed: RecordType, original: RecordType) -> RecordType:
 @st.composite
 def supertypes_of(draw: st.DrawFn, t: RecordType, steps: int = 3) -> RecordType:
     """A record type above ``t``: fields nothing depends on dropped, manifest values
-    dropped, nested records widened."""
+    dropped, ptype fields widened to ``t`` (DyLan's ``p==man(x) : t <= p : t``), nested
+    records widened."""
     fields = list(t.fields)
     for _ in range(draw(st.integers(0, steps))):
-        op = draw(st.sampled_from(["drop", "unmanifest", "nested"]))
-        if op == "drop":
+        op = draw(st.sampled_from(["drop", "unmanifest", "proposition", "nested"]))
+        if op == "proposition":  # DyLan's rule: a ptype field is a field of type t
+            ptypes = [i for i, f in enumerate(fields) if isinstance(f.type, PType)]
+            if ptypes:
+                i = draw(st.sampled_from(ptypes))
+                fields[i] = Field(fields[i].label, BasicType("t"))
+        elif op == "drop":
             needed: set[str] = set()
             for f in fields:
                 needed |= path_heads(f.type)

@@ -55,9 +55,9 @@ from ttr.types import (
 
 __all__ = [
     "apply_to_record",
-    "manifest_type",
     "beta_reduce",
     "evaluate_merges",
+    "manifest_type",
     "normalise",
     "path_value",
     "substitute",

@@ -35,8 +35,6 @@ from ttr.canonical import Canonicaliser, closed_term, path_heads
 from ttr.relabelling import DEFAULT_BUDGET, find_relabelling
 from ttr.types import (
     Application,
-    Apply,
-    Const,
     Field,
     FunctionType,
     Lambda,

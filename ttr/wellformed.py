@@ -47,8 +47,8 @@ from ttr.types import (
 __all__ = ["Problem", "check", "free_paths", "is_well_formed"]
 
 _FREE_HINT = (
-    "define the label in an enclosing record type, or parse without strict to read it as "
-    "a reference to the context"
+    "define the label in an enclosing record type (read without strict, an unbound label "
+    "refers to a context)"
 )
 
 

@@ -5,11 +5,18 @@ Every turn is a move (:mod:`tutoring.moves`) realised by the grammar's generator
 its goal record type in the one shared dialogue context (-CD: full sentences, the context's
 ``cd=False``). Under **learner initiative** the learner asks, checks or states
 (:meth:`Learner.initiate`) and the tutor answers; the dialogue ends when colour and shape
-are both agreed or when the learner asks for the next object ("next"); a learner that
-needs nothing from the tutor does not talk at all. Under **tutor initiative** the tutor
-asks about each attribute not agreed yet and responds to the learner's answer. At the end
-the learner trains on the clauses the dialogue established (:attr:`Node.lessons`), and the
-tutor's cost is summed turn by turn from the acts (:func:`tutoring.costs.turn_cost`).
+are both agreed or when the learner asks for the next object ("next", which the tutor
+parses). Under **tutor initiative** the tutor asks about each attribute not agreed yet and
+responds to the learner's answer. Under -CD the tutor's correction is said in full
+sentences, the rejection and then the true value ("this is not red" "this is blue", one
+turn): a -CD learner cannot resolve a bare "no" against what it said, so the sentence
+states what is rejected, as a +CD "no" does in context.
+
+At the end the learner trains on what the dialogue established
+(:func:`dialogue_evidence`: :func:`grounding.learning.evidence` over the established
+clauses, so a correction "no , a blue square" of "this is a red square" leaves ``red`` a
+negative), and the tutor's cost is summed turn by turn from the acts
+(:func:`tutoring.costs.turn_cost`).
 
 Deterministic: the only variation is the tutor's question order under an explicit ``rng``.
 
@@ -17,8 +24,7 @@ Deterministic: the only variation is the tutor's question order under an explici
 >>> from tutoring.conditions import Condition
 >>> learner = Learner(Condition.parse("T+UC+CD"))
 >>> r = tutoring_dialogue(learner, Tutor(), np.array([1.0, 0, 1, 0]), {"color": "red", "shape": "square"})
->>> from tutoring.moves import parse_act
->>> [(t.speaker, [parse_act(a)[0] for a in t.acts]) for t in r.turns][:3]
+>>> [(t.speaker, [a.name for a in t.acts]) for t in r.turns][:3]
 [('T', ['ask']), ('L', ['dontknow']), ('T', ['info'])]
 >>> r.updates
 2
@@ -31,7 +37,11 @@ from collections.abc import Mapping
 import attrs
 import numpy as np
 
+from ds_grammar.dialogue.speech_acts import SpeechAct
+from grounding.learning import Evidence, evidence
 from tutoring.costs import DEFAULT_COSTS, CostTable, turn_cost
+from tutoring.grounded import FOCUS
+from tutoring.learner import Learner
 from tutoring.moves import (
     ATTRIBUTES,
     Accept,
@@ -46,10 +56,9 @@ from tutoring.moves import (
     Tell,
 )
 from tutoring.realiser import Language, Node, default_language
-from tutoring.learner import Learner
 from tutoring.tutor import Tutor
 
-__all__ = ["DialogueRecord", "TurnRecord", "tutoring_dialogue"]
+__all__ = ["DialogueRecord", "TurnRecord", "dialogue_evidence", "next_best", "tutoring_dialogue"]
 
 MAX_MOVES = 24
 """A bound on the moves of one dialogue (never reached by the policies here)."""
@@ -60,7 +69,7 @@ class TurnRecord:
     speaker: str
     """``"T"`` or ``"L"``."""
     text: str
-    acts: tuple[str, ...]
+    acts: tuple[SpeechAct, ...]
     """As the dialogue context infers them."""
     cost: float
     """The tutor cost this turn incurred."""
@@ -103,14 +112,21 @@ class _Dialogue:
         self.history: History = ()
         self.node: Node | None = None
         self.turns: list[TurnRecord] = []
-        self.learner_acts: tuple[str, ...] = ()
+        self.learner_acts: tuple[SpeechAct, ...] = ()
         self.fallbacks: list[str] = []
 
     def say(self, speaker: str, move: Move) -> Move:
-        """Realise ``move`` (or, for a learner move the grammar cannot realise, the
-        next-best one, :func:`next_best`); returns the move made."""
+        """Realise ``move`` as one turn (or, for a learner move the grammar cannot
+        realise, the next-best one, :func:`next_best`); returns the move made."""
+        parts: list[Move] = [move]
+        if speaker == "T" and isinstance(move, Correct) and not self.cd:
+            parts = [Reject(), Tell(move.values)]
+        nodes: list[Node] = []
+        history = self.history
         try:
-            node = self.language.say(self.history, speaker, move, cd=self.cd)
+            for part in parts:
+                nodes.append(self.language.say(history, speaker, part, cd=self.cd))
+                history = nodes[-1].history
         except LanguageError as exc:
             alternative = next_best(move) if speaker == "L" else None
             if alternative is None:
@@ -118,16 +134,36 @@ class _Dialogue:
             self.fallbacks.append(f"{speaker}: {move!r} not realised, {alternative!r} instead: "
                                   f"{str(exc)[:300]}")
             return self.say(speaker, alternative)
-        cost = turn_cost(speaker, node.acts, node.words,
+        acts = tuple(a for n in nodes for a in n.acts)
+        words = tuple(w for n in nodes for w in n.words)
+        cost = turn_cost(speaker, acts, words,
                          answering=self.learner_acts if speaker == "T" else (), costs=self.costs)
         if speaker == "L":
-            self.learner_acts = node.acts
-        self.turns.append(TurnRecord(speaker, node.text, node.acts, cost))
-        if node.fallback:
-            self.fallbacks.append(f"{speaker}: {node.text} [{type(move).__name__}]: {node.fallback}")
-        self.history = node.history
-        self.node = node
+            self.learner_acts = acts
+        self.turns.append(TurnRecord(speaker, " ".join(n.text for n in nodes), acts, cost))
+        for n in nodes:
+            if n.fallback:
+                self.fallbacks.append(f"{speaker}: {n.text} [{type(move).__name__}]: {n.fallback}")
+        self.history = history
+        self.node = nodes[-1]
         return move
+
+
+_EVIDENCE: dict[tuple[str, bool, History], Evidence] = {}
+_EVIDENCE_MAX = 200_000
+
+
+def dialogue_evidence(language: Language, node: Node) -> Evidence:
+    """What the dialogue that led to ``node`` established about the object in focus
+    (:func:`grounding.learning.evidence` over :attr:`Node.established`, ``this`` bound to
+    :data:`tutoring.grounded.FOCUS`), memoised in this process by grammar and history."""
+    key = (str(language.grammar), node.cd, node.history)
+    got = _EVIDENCE.get(key)
+    if got is None:
+        if len(_EVIDENCE) >= _EVIDENCE_MAX:
+            _EVIDENCE.clear()
+        got = _EVIDENCE[key] = evidence(node.established, focus=FOCUS)
+    return got
 
 
 def next_best(move: Move) -> Move | None:
@@ -198,7 +234,7 @@ def tutoring_dialogue(learner: Learner, tutor: Tutor, x: np.ndarray, truth: Mapp
             d.say("T", reply)
             _settle(agreed, excluded, move, reply)
     node = d.node
-    updates = learner.learn(x, node.lessons) if node is not None else 0
+    updates = learner.learn(x, (dialogue_evidence(d.language, node),)) if node is not None else 0
     agreed_rt = node.agreed if node is not None else "[]"
     return DialogueRecord(tuple(d.turns), sum(t.cost for t in d.turns), agreed_rt, updates,
                           tuple(d.fallbacks))

@@ -15,6 +15,7 @@ and tutor classes keeping the protocols of :mod:`tutoring.components`.
 from __future__ import annotations
 
 import atexit
+import os
 import time
 from collections.abc import Callable, Collection, Sequence
 from typing import Any
@@ -79,18 +80,22 @@ class TutorFactory:
         return make_tutor(self.component, seed)
 
 
-_LANGUAGES: dict[str | None, Any] = {}
+_LANGUAGES: dict[str | None, Language] = {}
 
 
-def _language(grammar: str | None) -> Any:
+def _language(grammar: str | None) -> Language:
     """This process's realiser for ``grammar`` (None: the default grammar), with its disk
-    memo."""
+    memo unless ``$DSTTR_LANGUAGE_DISK`` is ``0``."""
     lang = _LANGUAGES.get(grammar)
     if lang is None:
-        lang = _LANGUAGES[grammar] = default_language() if grammar is None else \
-            Language.on_disk(grammar)
-        if grammar is not None:
+        if grammar is None:
+            lang = default_language()
+        elif os.environ.get("DSTTR_LANGUAGE_DISK", "1") == "0":
+            lang = Language(grammar)
+        else:
+            lang = Language.on_disk(grammar)
             atexit.register(lang.save)
+        _LANGUAGES[grammar] = lang
     return lang
 
 

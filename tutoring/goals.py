@@ -20,7 +20,7 @@ from typing import Any, Literal
 
 import attrs
 
-from ds_grammar.dialogue.context import DialogueContext, _complete, combine
+from ds_grammar.dialogue.context import DialogueContext, combine
 from ttr.merge import merge
 from ttr.relabel import relabel
 from ttr.restrict import remove
@@ -49,6 +49,7 @@ from tutoring.moves import (
     Reject,
     Tell,
     Values,
+    act_names,
 )
 
 __all__ = [
@@ -235,10 +236,10 @@ def established(ctx: DialogueContext) -> tuple[RecordType, ...]:
     for c in ctx.clauses():
         if c.question:
             continue
-        if not c.closed and not _complete(c.tree):
+        if not c.closed and not c.complete:
             continue
         if c.particle_only:
-            if "reject" in c.acts and out:
+            if "reject" in act_names(c.acts) and out:
                 out.pop()
             continue
         out.append(c.semantics)

@@ -10,14 +10,19 @@ positive 0.9), under **+UC**:
 - the best between ``base`` and ``positive``: it is unsure - it checks ("is this red ?"),
   or, asked, hedges ("a square ?");
 - the best at or above ``positive``: it is confident - under learner initiative it does
-  not involve the tutor about that attribute, asked it answers plainly ("red").
+  not involve the tutor about that attribute, asked it answers plainly ("red"). Confident
+  about every attribute not agreed yet, it asks for the next object ("next"), which the
+  tutor parses and does not answer: nothing is learned from that object.
 
 Under **-UC** it takes its best guess as known whatever its degree (it states "this is a
 red square" and answers plainly); an attribute none of whose classifiers is trained is
 still unknown. A value the tutor rejected in this dialogue is never proposed again.
 
 What it learns is what the dialogue agreed: :meth:`Learner.learn` trains the classifiers
-on the lessons of the clauses established (:class:`tutoring.grounded.Lesson`).
+on the lessons of the clauses established (:class:`tutoring.grounded.Lesson`, or the
+dialogue's whole :class:`grounding.learning.Evidence`): its positives, and as negatives
+only what the dialogue rejected; category exclusion only if the classifier settings ask
+for it (``negatives="category"``).
 
 >>> import numpy as np
 >>> from tutoring.conditions import Condition
@@ -35,7 +40,7 @@ import attrs
 import numpy as np
 
 from grounding.classifiers import ClassifierSet, ClassifierSettings
-from grounding.learning import update
+from grounding.learning import Evidence, update
 from tutoring.conditions import Condition, Thresholds
 from tutoring.grounded import Lesson
 from tutoring.moves import ATTRIBUTES, Ask, Check, DontKnow, Move, Next, Tell
@@ -100,8 +105,8 @@ class Learner:
     def initiate(self, x: np.ndarray, agreed: Mapping[str, str],
                  excluded: Mapping[str, Collection[str]], talked: bool) -> Move | None:
         """Learner initiative: the learner's next move about the attributes not agreed
-        yet, or ``None`` when it needs nothing from the tutor (``Next`` once the dialogue
-        has started: it asks for the next object)."""
+        yet; :class:`Next` (the next object, please) when it needs nothing from the tutor,
+        whether or not the dialogue has started (``talked``)."""
         open_ = [a for a in ATTRIBUTES if a not in agreed]
         beliefs = [self.belief(x, a, excluded.get(a, ())) for a in open_]
         unknown = [b.attribute for b in beliefs if b.status == "unknown"]
@@ -118,7 +123,7 @@ class Learner:
             b = unsure[0]
             assert b.value is not None
             return Check(((b.attribute, b.value),))
-        return Next() if talked else None
+        return Next()
 
     def respond(self, x: np.ndarray, asked: Sequence[str],
                 excluded: Mapping[str, Collection[str]]) -> Move:
@@ -133,10 +138,10 @@ class Learner:
         return Tell(((attribute, b.value),))
 
     # ------------------------------------------------------------ learning
-    def learn(self, x: np.ndarray, lessons: Sequence[Lesson]) -> int:
+    def learn(self, x: np.ndarray, lessons: Sequence[Lesson | Evidence]) -> int:
         """Train on what the dialogue agreed (the category facts first, as
-        :func:`grounding.learning.learn` does); returns the number of classifier
-        updates."""
+        :func:`grounding.learning.learn` does): each of ``lessons`` has ``positives``,
+        ``negatives`` and ``categories``. Returns the number of classifier updates."""
         n = 0
         for les in lessons:
             for concept, category in les.categories:

@@ -191,7 +191,8 @@ class DiskMemo:
 
     def flush(self) -> None:
         """Write the pending entries in one transaction (an entry already stored by this
-        producer is kept: the first realisation stays)."""
+        producer is kept: the first value stays) and drop the entries of other
+        producers."""
         if not self._pending:
             return
         conn = self._open(create=True)
@@ -208,6 +209,8 @@ class DiskMemo:
                     "checksum = excluded.checksum WHERE memo.producer != excluded.producer",
                     rows,
                 )
+                # entries of other code are never used again: drop them
+                conn.execute("DELETE FROM memo WHERE producer != ?", (self.producer,))
         except sqlite3.OperationalError:
             pass  # locked by another process for too long: the entries are only work saved
         except sqlite3.DatabaseError:
@@ -216,14 +219,16 @@ class DiskMemo:
         self._pending.clear()
 
     def __len__(self) -> int:
+        """The entries of this producer (stored and pending)."""
         conn = self._open(create=False)
-        if conn is None:
-            return len(self._pending)
-        try:
-            (n,) = conn.execute("SELECT COUNT(*) FROM memo").fetchone()
-        except sqlite3.Error:
-            return len(self._pending)
-        return int(n) + len(self._pending)
+        stored = 0
+        if conn is not None:
+            with contextlib.suppress(sqlite3.Error):
+                (stored,) = conn.execute("SELECT COUNT(*) FROM memo WHERE producer = ? AND "
+                                         "key NOT IN (SELECT value FROM json_each(?))",
+                                         (self.producer, json.dumps(list(self._pending)))
+                                         ).fetchone()
+        return int(stored) + len(self._pending)
 
 
 @contextlib.contextmanager

@@ -10,12 +10,12 @@ belongs to.
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Mapping, Sequence
 from typing import Literal
 
 import attrs
 
+from ds_grammar.dialogue.speech_acts import SpeechAct
 from ds_grammar.errors import GrammarError
 from tutoring.errors import TutoringError
 
@@ -37,7 +37,8 @@ __all__ = [
     "Values",
     "content_words",
     "exchange",
-    "parse_act",
+    "act_names",
+    "read_act",
     "values_of",
 ]
 
@@ -122,30 +123,27 @@ def values_of(mapping: Mapping[str, str], attributes: Sequence[str] = ATTRIBUTES
 # ------------------------------------------------------------------ acts
 
 
-def parse_act(act: str) -> tuple[str, dict[str, str | None]]:
-    name, slots = _parse_act(act)
-    return name, dict(slots)
+def read_act(act: SpeechAct) -> tuple[str, dict[str, str | None]]:
+    """An act as the context infers it: its name and its slots by attribute (names as
+    :data:`ATTRIBUTES`; a slot the act names without a value, ``ask(colour)``, is None).
 
-
-@functools.lru_cache(maxsize=4096)
-def _parse_act(act: str) -> tuple[str, tuple[tuple[str, str | None], ...]]:
-    """An act as the context infers it, read into its name and slots (attribute names as
-    :data:`ATTRIBUTES`).
-
-    >>> parse_act("info(colour=red, shape=square)")
+    >>> read_act(SpeechAct("info", (("colour", "red"), ("shape", "square"))))
     ('info', {'color': 'red', 'shape': 'square'})
-    >>> parse_act("ask(colour)"), parse_act("accept")
+    >>> read_act(SpeechAct("ask", ((None, "colour"),))), read_act(SpeechAct("accept"))
     (('ask', {'color': None}), ('accept', {}))
     """
-    name, _, rest = act.partition("(")
     slots: dict[str, str | None] = {}
-    for part in rest.rstrip(")").split(","):
-        part = part.strip()
-        if not part:
-            continue
-        k, eq, v = part.partition("=")
-        slots[ATTRIBUTE_OF_SLOT.get(k.strip(), k.strip())] = v.strip() if eq else None
-    return name.strip(), tuple(slots.items())
+    for k, v in act.slots:
+        if k is None:
+            slots[ATTRIBUTE_OF_SLOT.get(v, v)] = None
+        else:
+            slots[ATTRIBUTE_OF_SLOT.get(k, k)] = v
+    return act.name, slots
+
+
+def act_names(acts: Sequence[SpeechAct]) -> set[str]:
+    """The names of ``acts`` (``{"reject", "info"}``)."""
+    return {a.name for a in acts}
 
 
 def content_words(words: Sequence[str]) -> int:

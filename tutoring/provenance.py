@@ -97,6 +97,12 @@ def _defining_modules(package: str, name: str) -> set[str]:
 
 def _imports(module: str, path: Path) -> set[str]:
     """The modules of ours that ``module`` (at ``path``) imports anywhere in its code."""
+    st = path.stat()
+    return set(_imports_of(module, path, st.st_mtime_ns, st.st_size))
+
+
+@functools.lru_cache(maxsize=4096)
+def _imports_of(module: str, path: Path, mtime_ns: int, size: int) -> frozenset[str]:
     tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
     found: set[str] = set()
     package = module if _is_package(path) else module.rpartition(".")[0]
@@ -120,7 +126,7 @@ def _imports(module: str, path: Path) -> set[str]:
     for name in list(found):
         parts = name.split(".")
         found.update(".".join(parts[:i]) for i in range(1, len(parts)))
-    return {m for m in found if _ours(m)}
+    return frozenset(m for m in found if _ours(m))
 
 
 def imports_of_file(path: Path) -> tuple[str, ...]:
@@ -132,11 +138,7 @@ def imports_of_file(path: Path) -> tuple[str, ...]:
 def source_closure(modules: Iterable[str]) -> tuple[Path, ...]:
     """The source files of ``modules`` and of every module of ours they import,
     transitively (sorted, no repeats)."""
-    return _closure(tuple(sorted(set(modules))))
-
-
-@functools.lru_cache(maxsize=64)
-def _closure(modules: tuple[str, ...]) -> tuple[Path, ...]:
+    modules = sorted(set(modules))
     todo = list(modules)
     for m in modules:
         parts = m.split(".")

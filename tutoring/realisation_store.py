@@ -1,49 +1,108 @@
-"""Realisations kept on disk between runs: one file per fingerprint of the grammar and the
-code that decides the words (:meth:`tutoring.realiser.Language.fingerprint`).
+"""Realisations kept on disk between runs and shared by processes: the words a move got
+after a dialogue history, nothing that is derived from them.
 
-A store is only a place: nothing is read or written until :meth:`RealisationStore.load`
-or :meth:`RealisationStore.save` is called. A damaged or unreadable file is treated as
-empty (it is rebuilt, never trusted).
+A stored realisation (:class:`StoredRealisation`) is only what the generator's search
+found: the words of each part of the turn, which goal option they realise and how each
+part was made. Everything else (the acts, the dialogue context, the clauses established,
+the lessons) is derived again when it is loaded, by parsing the words in context and
+checking that they still realise the move's goals
+(:meth:`tutoring.realiser.Language.say`): a stored entry that no longer does is a miss,
+recomputed, never used. The entries live in a :class:`tutoring.memo.DiskMemo` (SQLite,
+JSON, a checksum and the producer's fingerprint per entry; nothing is unpickled), one
+file per grammar folder; the producer is :meth:`tutoring.realiser.Language.fingerprint`,
+so entries made by other code are misses too.
+
+>>> from tutoring.moves import Ask
+>>> history_key(True, (("L", Ask(("color",))),))
+'[true,[["L",{"move":"Ask","attributes":["color"]}]]]'
 """
 
 from __future__ import annotations
 
-import os
-import pickle
-import tempfile
-from collections.abc import Mapping
+import json
 from pathlib import Path
 from typing import Any
 
-__all__ = ["RealisationStore"]
+import attrs
+
+from tutoring.memo import DiskMemo
+from tutoring.moves import History
+
+__all__ = ["RealisationStore", "StoredRealisation", "history_key"]
+
+
+def _move(move: Any) -> dict[str, Any]:
+    return {"move": type(move).__name__, **attrs.asdict(move)}
+
+
+def history_key(cd: bool, history: History) -> str:
+    """The text key of a dialogue history (and its condition of context-dependency)."""
+    return json.dumps([cd, [[speaker, _move(m)] for speaker, m in history]],
+                      separators=(",", ":"))
+
+
+def _segments(raw: Any) -> tuple[tuple[str, ...], ...]:
+    return tuple(tuple(str(w) for w in seg) for seg in raw)
+
+
+def _plan(raw: Any) -> tuple[int, tuple[str, ...]]:
+    rank, hows = raw
+    return int(rank), tuple(str(h) for h in hows)
+
+
+@attrs.frozen
+class StoredRealisation:
+    """What the search found for a move: the words of each part (``segments``), the
+    fallback note, and ``plan`` (the goal option realised, how each part was made)."""
+
+    segments: tuple[tuple[str, ...], ...] = attrs.field(converter=_segments)
+    fallback: str = attrs.field(converter=str)
+    plan: tuple[int, tuple[str, ...]] = attrs.field(converter=_plan)
+
+    @property
+    def words(self) -> tuple[str, ...]:
+        return tuple(w for seg in self.segments for w in seg)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"segments": [list(s) for s in self.segments], "fallback": self.fallback,
+                "plan": [self.plan[0], list(self.plan[1])]}
+
+    @classmethod
+    def from_json(cls, d: Any) -> StoredRealisation:
+        return cls(d["segments"], d["fallback"], d["plan"])
 
 
 class RealisationStore:
-    """The realisations stored in the file ``path``: a mapping from ``(cd, history)`` to
-    the stored fields of a realisation."""
+    """The realisations of one producer in the SQLite file ``path``."""
 
-    def __init__(self, path: Path) -> None:
-        self.path = path
+    def __init__(self, path: Path | str, producer: str) -> None:
+        self.path = Path(path)
+        self.producer = producer
+        self.memo = DiskMemo(self.path, producer)
 
-    def load(self) -> dict[Any, tuple[Any, ...]]:
-        """What the file holds (empty when it is missing or unreadable)."""
-        if not self.path.exists():
-            return {}
+    def get(self, cd: bool, history: History) -> StoredRealisation | None:
+        """The stored realisation of the last move of ``history``, or None (a miss, also
+        for an entry that is damaged or of another producer)."""
+        raw = self.memo.get(history_key(cd, history))
+        if raw is None:
+            return None
         try:
-            with self.path.open("rb") as fh:
-                data = pickle.load(fh)
-            return data if isinstance(data, dict) else {}
-        except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError,
-                TypeError, ValueError):  # a damaged or stale cache is rebuilt, never trusted
-            return {}
+            return StoredRealisation.from_json(raw)
+        except (KeyError, TypeError, ValueError):
+            self.memo.damaged += 1
+            return None
 
-    def save(self, realisations: Mapping[Any, tuple[Any, ...]]) -> None:
-        """Merge ``realisations`` into the file (what it already holds stays) atomically."""
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        data = self.load()
-        for k, v in realisations.items():  # the first realisation stored stays
-            data.setdefault(k, v)
-        fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=self.path.name, suffix=".tmp")
-        with os.fdopen(fd, "wb") as fh:
-            pickle.dump(data, fh, protocol=pickle.HIGHEST_PROTOCOL)
-        os.replace(tmp, self.path)
+    def put(self, cd: bool, history: History, value: StoredRealisation) -> None:
+        """Store ``value`` at the next :meth:`save`."""
+        self.memo.put(history_key(cd, history), value.to_json())
+
+    @property
+    def unsaved(self) -> int:
+        return self.memo.pending
+
+    def save(self) -> None:
+        """Write what was put since the last save (the first realisation stored stays)."""
+        self.memo.flush()
+
+    def __len__(self) -> int:
+        return len(self.memo)

@@ -16,17 +16,21 @@ cannot realise the preferred goal the next-best one is tried (recorded in
 :class:`Language` memoises ``(cd, history of (speaker, move)) -> Node`` (the words, acts,
 new context and the clauses established), bounded in memory and, with a
 :class:`~tutoring.realisation_store.RealisationStore` (:meth:`Language.on_disk`), on disk
-under :func:`grounding.dataset.default_cache_dir`, keyed by a hash of the grammar folder
-and of the modules that decide the words.
+under :func:`grounding.dataset.default_cache_dir`. The disk keeps only the words the
+search found; each entry carries :meth:`Language.fingerprint` (a digest of the grammar
+folder and of the code of every module a realisation's words, acts and lessons depend
+on, :func:`key_sources`), and a stored realisation is used only after its words are
+parsed again in context and found to realise the move's goals, everything else being
+derived from that parse (law ``test_a_stored_realisation_is_checked_before_use``).
 
 >>> from tutoring.moves import Ask, Tell
 >>> lang = Language()
 >>> n = lang.say((), "L", Ask(("color",)), cd=True)
->>> n.acts
-('ask(colour)',)
+>>> [str(a) for a in n.acts]
+['ask(colour)']
 >>> a = lang.say(n.history, "T", Tell((("color", "red"),)), cd=True)
->>> a.acts, a.lessons[0].positives
-(('info(colour=red)',), ('red',))
+>>> [str(x) for x in a.acts], a.lessons[0].positives
+(['info(colour=red)'], ('red',))
 """
 
 from __future__ import annotations
@@ -43,15 +47,17 @@ import attrs
 
 from ds_grammar import DEFAULT_GRAMMAR
 from ds_grammar.dialogue.context import DialogueContext, combine
+from ds_grammar.dialogue.speech_acts import SpeechAct
 from ds_grammar.errors import GrammarError
 from ds_grammar.generation.generator import context_judge, equivalent, generate
 from grounding.dataset import default_cache_dir
 from ttr.alpha import alpha_equivalent
-from ttr.types import E, Field, RecordType, Singleton, Const, Type
+from ttr.types import Const, E, Field, RecordType, Singleton, Type
 from tutoring.goals import Goal, established, goal_parts
 from tutoring.grounded import Lesson, lesson
-from tutoring.moves import History, LanguageError, Move, exchange, parse_act
-from tutoring.realisation_store import RealisationStore
+from tutoring.moves import History, LanguageError, Move, act_names, exchange, read_act
+from tutoring.provenance import files_digest, folder_digest, source_closure
+from tutoring.realisation_store import RealisationStore, StoredRealisation
 
 __all__ = ["Language", "Node", "default_language", "key_sources"]
 
@@ -76,12 +82,12 @@ class Node:
     cd: bool
     speaker: str
     words: tuple[str, ...]
-    acts: tuple[str, ...]
+    acts: tuple[SpeechAct, ...]
     segments: tuple[tuple[str, ...], ...]  # the words of each part of the turn
     fallback: str = ""  # "" when the preferred goal was realised, else what was used
     plan: tuple[int, tuple[str, ...]] = (0, ())  # the option used, and how each part was made
-    # lazily known: a node loaded from the disk cache has its lessons and agreed text but
-    # parses its turn (to get its context and clauses) only when a longer dialogue needs it
+    # made with the node: its context and clauses; computed when first asked: its lessons
+    # and agreed text
     _ctx: list[DialogueContext | None] = attrs.field(factory=lambda: [None], repr=False)
     _books: list[tuple[tuple[RecordType, ...], tuple[RecordType, ...]] | None] = attrs.field(
         factory=lambda: [None], repr=False)
@@ -132,29 +138,11 @@ class Node:
 
 
 def key_sources() -> tuple[FsPath, ...]:
-    """The source files whose code decides a realisation, part of the disk cache's key:
-    every module of ``ds_grammar`` and ``ttr``, and the tutoring modules that build goals
-    and realise them."""
-    import ds_grammar
-    import ttr
-
-    out: list[FsPath] = []
-    for pkg in (ds_grammar, ttr):
-        assert pkg.__file__ is not None
-        root = FsPath(pkg.__file__).parent
-        out += sorted(root.rglob("*.py"), key=lambda p: p.relative_to(root).as_posix())
-    here = FsPath(__file__).parent
-    out += [here / name for name in ("moves.py", "goals.py", "grounded.py", "realiser.py")]
-    return tuple(out)
-
-
-@functools.lru_cache(maxsize=8)
-def _sources_digest(paths: tuple[FsPath, ...]) -> str:
-    h = hashlib.sha256()
-    for p in paths:
-        h.update(p.parent.name.encode() + b"/" + p.name.encode())
-        h.update(p.read_bytes())
-    return h.hexdigest()
+    """The source files whose code decides a realisation's words, acts and lessons, part
+    of the disk memo's key: this module and every module of ours it imports, transitively
+    (:func:`tutoring.provenance.source_closure`: the goals, the generator, parser and
+    context, TTR, and the grounding modules that make lessons)."""
+    return source_closure([__name__])
 
 
 class Language:
@@ -170,51 +158,40 @@ class Language:
         self._roots: dict[bool, DialogueContext] = {}
         self.misses = 0
         self.hits = 0
-        self._stored: dict[tuple[bool, History], tuple[Any, ...]] | None = None
-        self._dirty = False
-        self._unsaved = 0
 
     @classmethod
     def on_disk(cls, grammar: str | os.PathLike[str] = DEFAULT_GRAMMAR, *,
                 cache_dir: str | os.PathLike[str] | None = None, max_nodes: int = 200_000
                 ) -> Language:
         """A language whose realisations are also kept in a :class:`RealisationStore`
-        under ``cache_dir`` (default :func:`grounding.dataset.default_cache_dir`), in a
-        file named by :meth:`fingerprint`; read when first needed, written by
-        :meth:`save`."""
+        under ``cache_dir`` (default :func:`grounding.dataset.default_cache_dir`), one
+        file per grammar folder, each entry marked with :meth:`fingerprint`; read entry by
+        entry when needed, written by :meth:`save`."""
         lang = cls(grammar, max_nodes=max_nodes)
         d = FsPath(cache_dir) if cache_dir is not None else default_cache_dir()
-        lang.store = RealisationStore(d / f"tutoring-language-{lang.fingerprint()}.pkl")
+        name = f"tutoring-language-{FsPath(lang.grammar).name}-{folder_digest(lang.grammar)}"
+        lang.store = RealisationStore(d / f"{name}.sqlite", lang.fingerprint())
         return lang
 
-    def stored(self) -> dict[tuple[bool, History], tuple[Any, ...]]:
-        """The stored realisations (read from the store on first use)."""
-        if self._stored is None:
-            self._stored = self.store.load() if self.store is not None else {}
-        return self._stored
+    def stored(self) -> int:
+        """How many realisations of this code and grammar the store holds (0 without a
+        store)."""
+        return len(self.store) if self.store is not None else 0
 
     # ------------------------------------------------------------ cache keys
     def fingerprint(self) -> str:
-        """A hash of the grammar folder's files, of the source files that decide a
-        realisation (:func:`key_sources`: the generator, parser and context, TTR, this
-        module) and of :data:`VERSION` (a stored realisation is also parsed again when
-        loaded, and dropped if its acts differ)."""
+        """A digest of :data:`VERSION`, of the grammar folder's files and of the code of
+        :func:`key_sources` (docstrings and comments aside), which every stored entry
+        carries: entries of other code or another grammar are misses."""
         h = hashlib.sha256(f"tutoring.realiser {VERSION}".encode())
-        folder = FsPath(self.grammar)
-        for p in sorted(folder.rglob("*")):
-            if p.is_file():
-                h.update(p.relative_to(folder).as_posix().encode())
-                h.update(p.read_bytes())
-        h.update(_sources_digest(key_sources()).encode())
+        h.update(folder_digest(self.grammar).encode())
+        h.update(files_digest(key_sources()).encode())
         return h.hexdigest()[:16]
 
     def save(self) -> None:
-        """Write the new realisations to the store (merged with what is there)."""
-        if self.store is None or not self._dirty:
-            return
-        self.store.save(self.stored())
-        self._dirty = False
-        self._unsaved = 0
+        """Write the new realisations to the store."""
+        if self.store is not None:
+            self.store.save()
 
     # ------------------------------------------------------------ contexts
     def root(self, cd: bool) -> DialogueContext:
@@ -224,23 +201,11 @@ class Language:
         return r
 
     def context(self, node: Node | None, cd: bool) -> DialogueContext:
-        """The dialogue context after ``node`` (rebuilt by parsing when it came from disk)."""
+        """The dialogue context after ``node``."""
         if node is None:
             return self.root(cd)
         ctx = node._ctx[0]
-        if ctx is None:
-            parent = self._parent(node.history, cd)
-            ctx = self.context(parent, cd)
-            parsed: list[str] = []
-            for seg in node.segments:
-                ctx = ctx.turn(node.speaker, seg)
-                parsed.extend(ctx.turns[-1].acts)
-            if tuple(parsed) != node.acts:
-                raise LanguageError(
-                    f"stale language cache: {node.text!r} now has the acts {tuple(parsed)}, "
-                    f"stored {node.acts} (delete {self.store.path if self.store else 'the store'})")
-            node._ctx[0] = ctx
-            node._books[0] = self._bookkeeping(cd, node.acts, ctx, parent)
+        assert ctx is not None, "every node is made with its context"
         return ctx
 
     def _parent(self, history: History, cd: bool) -> Node | None:
@@ -251,7 +216,7 @@ class Language:
             parent = self.say(history[:-2], history[-2][0], history[-2][1], cd=cd)
         return parent
 
-    def _bookkeeping(self, cd: bool, acts: tuple[str, ...], ctx: DialogueContext,
+    def _bookkeeping(self, cd: bool, acts: tuple[SpeechAct, ...], ctx: DialogueContext,
                      parent: Node | None) -> tuple[tuple[RecordType, ...], tuple[RecordType, ...]]:
         """(the clauses this turn established, every clause established so far)."""
         if cd:
@@ -262,7 +227,7 @@ class Language:
             return (), est
         turn_est = established(ctx)
         before = parent.established if parent is not None else ()
-        if "reject" in acts and parent is not None and parent.turn_established:
+        if "reject" in act_names(acts) and parent is not None and parent.turn_established:
             before = before[:len(before) - len(parent.turn_established)]
         return turn_est, before + turn_est
 
@@ -279,35 +244,40 @@ class Language:
             self.hits += 1
             return hit
         parent = self._parent(new, cd)
-        stored = self.stored().get(key)
-        node = self._from_stored(new, cd, speaker, stored, parent) if stored is not None else None
+        stored = self.store.get(cd, new) if self.store is not None else None
+        node = self._from_stored(new, cd, speaker, move, stored, parent) if stored else None
         if node is None:
             self.misses += 1
             node = self._realise(new, cd, speaker, move, parent)
-            self.stored()[key] = (node.words, node.acts, node.segments, node.fallback, node.plan,
-                                 node.lessons, node.agreed)
-            self._dirty = True
-            self._unsaved += 1
-            if self.store is not None and self._unsaved >= SAVE_EVERY:
-                self.save()
+            if self.store is not None:
+                self.store.put(cd, new, StoredRealisation(node.segments, node.fallback,
+                                                          node.plan))
+                if self.store.unsaved >= SAVE_EVERY:
+                    self.save()
         if len(self._nodes) >= self.max_nodes:
             self._nodes.clear()
         self._nodes[key] = node
         return node
 
-    def _from_stored(self, history: History, cd: bool, speaker: str, stored: tuple[Any, ...],
-                     parent: Node | None) -> Node | None:
-        if len(stored) != 7:
+    def _from_stored(self, history: History, cd: bool, speaker: str, move: Move,
+                     stored: StoredRealisation, parent: Node | None) -> Node | None:
+        """The node of a stored realisation, if its words still realise the goals of the
+        option it stands for, parsed in this context (else None: it is made afresh)."""
+        ctx0 = self.context(parent, cd)
+        previous = next((m for s, m in reversed(history[:-1]) if s != speaker), None)
+        options = goal_parts(move, ctx0, speaker, previous)
+        rank = stored.plan[0]
+        if not 0 <= rank < len(options) or len(options[rank]) != len(stored.segments):
             return None
-        words, acts, segments, fallback, plan, lessons, agreed = stored
-        node = Node(history, cd, speaker, words, acts, segments, fallback, plan)
-        node._lessons[0] = lessons
-        node._agreed[0] = agreed
-        node._owner[0] = self
-        return node
+        done = self._replay(options[rank], stored.segments, ctx0, speaker)
+        if done is None:
+            return None
+        acts, ctx = done
+        return self._make(history, cd, speaker, stored.words, acts, stored.segments,
+                          stored.fallback, ctx, parent, stored.plan)
 
     def _make(self, history: History, cd: bool, speaker: str, words: tuple[str, ...],
-              acts: tuple[str, ...], segments: tuple[tuple[str, ...], ...], fallback: str,
+              acts: tuple[SpeechAct, ...], segments: tuple[tuple[str, ...], ...], fallback: str,
               ctx: DialogueContext, parent: Node | None,
               plan: tuple[int, tuple[str, ...]] = (0, ())) -> Node:
         node = Node(history, cd, speaker, words, acts, segments, fallback, plan)
@@ -362,7 +332,7 @@ class Language:
     def _replay(self, option: Sequence[Goal], segments: Sequence[tuple[str, ...]],
                 ctx: DialogueContext, speaker: str
                 ) -> tuple[tuple[str, ...], DialogueContext] | None:
-        acts: list[str] = []
+        acts: list[SpeechAct] = []
         for goal, words in zip(option, segments, strict=True):
             after = ctx.turn(speaker, words)
             if _check(goal, words, after) is not None:
@@ -381,7 +351,7 @@ class Language:
         the segments, acts, context after, the fallbacks taken and how each part was
         made."""
         segments: list[tuple[str, ...]] = []
-        acts: list[str] = []
+        acts: list[SpeechAct] = []
         notes: list[str] = []
         made: list[str] = []
         for i, goal in enumerate(option):
@@ -427,18 +397,22 @@ def _check(goal: Goal, words: Sequence[str], after: DialogueContext) -> str | No
     text = " ".join(words)
     if not turn.ok:
         return f"{text!r} does not parse as a turn in context"
-    read = [parse_act(a) for a in turn.acts]
+    read = [read_act(a) for a in turn.acts]
     names = [n for n, _ in read]
     if not all(_has_act(names, a) for a in goal.acts):
-        return f"{text!r} has the acts {turn.acts}, not {goal.acts}"
+        return f"{text!r} has the acts {_printed(turn.acts)}, not {goal.acts}"
     if goal.attributes is not None:
         named = {k for n, slots in read if n in ("info", "polar", "ask") for k in slots}
         if named != goal.attributes:
-            return (f"{text!r} has the acts {turn.acts}, which name {sorted(named)}, "
+            return (f"{text!r} has the acts {_printed(turn.acts)}, which name {sorted(named)}, "
                     f"not {sorted(goal.attributes)}")
     if goal.mode == "agreed" and not equivalent(_agreed(after), goal.type):
         return f"{text!r} does not establish {goal.type}"
     return None
+
+
+def _printed(acts: Sequence[SpeechAct]) -> list[str]:
+    return [str(a) for a in acts]
 
 
 def _has_act(names: Sequence[str], wanted: str) -> bool:
@@ -463,7 +437,7 @@ def _judge(ctx: DialogueContext, goal: Goal, speaker: str) -> Callable[[Any], Ty
         # as ``ctx.turn(speaker, words)`` takes the words: the turn released, -CD full
         # sentences only (a clause left unreleased is not yet agreed)
         return context_judge(ctx, speaker)
-    before = set(base._trees(base.state))
+    before = set(base.trees(base.state))
 
     def turn(st: Any) -> Type:
         c2 = attrs.evolve(base, state=st)

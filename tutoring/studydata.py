@@ -28,7 +28,7 @@ import numpy as np
 
 from ds_grammar import DEFAULT_GRAMMAR, load_grammar
 from ds_grammar.errors import GrammarError
-from grounding.dataset import Dataset, builtin_dataset, load_dataset
+from grounding.dataset import Dataset, builtin_dataset, load_folder
 from grounding.errors import DatasetError
 from grounding.features import FeatureExtractor
 from tutoring.moves import ATTRIBUTES
@@ -167,11 +167,11 @@ def check_labels(columns: Sequence[str], labels: Sequence[Sequence[str]], vocab:
 
 def load_image_folder(folder: Path | str, *, grammar: str | Path | None = None,
                       cache_dir: Path | str | None = None, n_jobs: int = -1) -> StudyData:
-    """An image folder with a ``labels.csv`` (:func:`grounding.dataset.load_dataset`), its
+    """An image folder with a ``labels.csv`` (:func:`grounding.dataset.load_folder`), its
     labels checked against the grammar (:func:`check_labels`) before any feature is
     computed, then its features (cached)."""
     try:
-        ds = load_dataset(folder)
+        ds = load_folder(folder)
     except DatasetError as exc:
         raise StudyDataError(f"images {exc.where}", exc.problems) from None
     return _with_features(ds, grammar, cache_dir, n_jobs, source=str(Path(folder).resolve()))

@@ -2,16 +2,20 @@
 omniscient, with one policy for every condition.
 
 It knows every object's labels; it answers any question asked (with the true values),
-confirms or rejects what the learner proposes (a polar question, a hedge, a statement),
-and always corrects an erroneous statement with the true values. Under tutor initiative
-it drives the dialogue: it asks about each attribute not agreed yet ("what colour is
-this ?"), colour first unless an explicit seeded ``rng`` shuffles the order; after a
-rejected hedge or an "i don't know" it tells the value itself. How each move is worded
-(+CD "yes", -CD "this is red") is the language side's business.
+confirms what the learner proposes rightly, and always corrects what it proposes wrongly,
+with the true values: a wrong polar question or hedge ("is this red ?", "red ?") and a
+wrong statement ("this is red") alike get "no , it is blue", whoever drives the dialogue
+(the paper keeps the tutor's policy constant across conditions and has it "always
+correct the learner when it describes an object erroneously"). Under tutor initiative it
+drives the dialogue: it asks about each attribute not agreed yet ("what colour is
+this ?"), colour first unless an explicit seeded ``rng`` shuffles the order; after an "i
+don't know" it tells the value. A learner's request for the next object ends the
+dialogue (nothing to answer). How each move is worded (+CD "yes", -CD "this is red") is
+the language side's business.
 
 >>> t = Tutor()
 >>> t.respond({"color": "red", "shape": "square"}, Check((("color", "blue"),)), initiative="learner")
-Reject()
+Correct(values=(('color', 'red'),))
 >>> t.respond({"color": "red", "shape": "square"}, Tell((("color", "blue"),)), initiative="tutor")
 Correct(values=(('color', 'red'),))
 """
@@ -60,17 +64,14 @@ class Tutor:
 
     def respond(self, truth: Mapping[str, str], move: Move, *,
                 initiative: str) -> Move | None:
-        """The tutor's answer to the learner's ``move`` (``None``: nothing to answer)."""
+        """The tutor's answer to the learner's ``move`` (``None``: nothing to answer).
+
+        ``initiative`` (who drives) is part of the tutor protocol; this tutor answers the
+        same either way (law ``test_the_policy_does_not_depend_on_the_initiative``)."""
         match move:
             case Ask(attributes=attributes):
                 return Tell(values_of(truth, attributes))
-            case Check(values=values):
-                if all(truth.get(a) == v for a, v in values):
-                    return Accept()
-                if initiative == "tutor":  # it drives: it gives the value at once
-                    return Correct(values_of(truth, [a for a, _ in values]))
-                return Reject()
-            case Tell(values=values):
+            case Check(values=values) | Tell(values=values):
                 if all(truth.get(a) == v for a, v in values):
                     return Accept()
                 return Correct(values_of(truth, [a for a, _ in values]))

@@ -25,6 +25,13 @@ Three "." tokens in a row (DyLan's tokeniser splits "...") are read as the gramm
 word ``...``, a trail-off (:func:`join_trail`); the turn's clause then stays open for the
 other speaker to complete, and an unfinished clause has no act yet.
 
+A word that fails does not swallow the next turn: when a turn in which some word failed
+ends with a clause the release-turn word cannot close, that clause is dropped
+(``Turn.dropped``) and the context goes back to the end of the turn's last finished clause
+(or to where the turn began). Law ``a_failed_word_does_not_poison_the_next_turn``: after
+"what is this?" / "this is a <unknown word> ." the next turn is read as it would be
+without that failed turn.
+
 Laws (Hypothesis tests of the same names): ``answer_establishes_the_value``: after "what
 is this?" / "a C S." the agreed record type is a subtype of "this is a C S" and of no
 other colour's value; ``correction_replaces_the_value``: after "is this C?" / "no, D."
@@ -35,8 +42,8 @@ turn that is not a sequence of full clauses (a fragment such as "a square" or "r
 split utterance) is not accepted: its ``ok`` is False and the context is left as it was.
 
 >>> ctx = DialogueContext.new().turn("T", "what colour is this?").turn("L", "red.")
->>> ctx.turns[-1].acts
-('info(colour=red)',)
+>>> [str(a) for a in ctx.turns[-1].acts]
+['info(colour=red)']
 >>> print(ctx.agreed())  # doctest: +NORMALIZE_WHITESPACE
 [x3==red : e|p5==color(x3) : t|pred1==color(x3) : cn|p1==attr(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x3) : t]
 """
@@ -50,7 +57,7 @@ from typing import Any
 import attrs
 
 from ds_grammar import DEFAULT_GRAMMAR
-from ds_grammar.dialogue.speech_acts import SpeechActs, site_semantics
+from ds_grammar.dialogue.speech_acts import SpeechAct, SpeechActs, site_semantics
 from ds_grammar.engine import labels as EL
 from ds_grammar.engine.actions import Env
 from ds_grammar.engine.compiled import Order
@@ -59,6 +66,8 @@ from ds_grammar.engine.semantics import reported_semantics
 from ds_grammar.engine.tokenize import tokenize
 from ds_grammar.engine.tree import Tree
 from ds_grammar.grammar.folder import Parser as FolderParser
+from ds_grammar.grammar.folder import folder_stamp
+from ttr.memo import IdentityMemo, Memo
 from ttr.relabel import relabel_apart
 from ttr.types import BasicType, Field, Path, RecordType, Singleton, Type
 
@@ -69,18 +78,19 @@ RELEASE = "<rt>"
 TRAIL = "..."
 _QUESTION = (EL.Feature("+Q"), EL.Feature("+wq"))
 _REQ = EL.Req
+_AXIOM = EL.Req(EL.Ty("t"))
 
-_PARSERS: dict[tuple[str, tuple[str, ...], str], Parser] = {}
+_PARSERS: Memo[tuple[Any, ...], Parser] = Memo(64)
 
 
 def parser_for(grammar: str | os.PathLike[str], participants: Sequence[str],
                order: Order = "oldest-first") -> Parser:
-    """One shared :class:`Parser` per (folder, participants, search order): its closure
-    memo then serves every dialogue of a study."""
-    key = (os.path.abspath(os.fspath(grammar)), tuple(participants), order)
+    """One shared :class:`Parser` per (folder, participants, search order), while the
+    folder's files stay the same: its closure memo then serves every dialogue of a study."""
+    key = (folder_stamp(grammar), tuple(participants), order)
     p = _PARSERS.get(key)
     if p is None:
-        p = _PARSERS[key] = FolderParser(key[0], participants=key[1], order=order)
+        p = _PARSERS.put(key, FolderParser(key[0][0], participants=key[1], order=order))
     return p
 
 
@@ -92,7 +102,12 @@ class Clause:
     closed: bool
     question: bool
     semantics: Type
-    acts: tuple[str, ...]
+    acts: tuple[SpeechAct, ...]
+
+    @property
+    def complete(self) -> bool:
+        """No requirement is left on the clause's tree."""
+        return _complete(self.tree)
 
     @property
     def particle_only(self) -> bool:
@@ -122,8 +137,9 @@ class Turn:
     tokens: tuple[str, ...]
     word_ok: tuple[bool, ...]
     states: tuple[ParseState, ...]  # after each word (lazy semantics)
-    acts: tuple[str, ...]
+    acts: tuple[SpeechAct, ...]
     accepted: bool = True  # False only under -CD for a turn that is not full sentences
+    dropped: bool = False  # a failed word left a clause open, and the context dropped it
 
     @property
     def ok(self) -> bool:
@@ -141,7 +157,8 @@ class Turn:
         return [s.semantics() for s in self.states]
 
 
-_CLAUSES: dict[Tree, Clause] = {}
+# a clause by the identity of its tree and of the rules that read its acts
+_CLAUSES: IdentityMemo[Clause] = IdentityMemo(50_000)
 
 
 @attrs.frozen(eq=False)
@@ -166,7 +183,7 @@ class DialogueContext:
         unfinished one, which stays open for a completion); DyLan's golden turns do not
         have it, so the parity bench switches it off. ``order`` is the parser's search
         order (:class:`~ds_grammar.engine.parser.Parser`; the parity bench uses DyLan's,
-        ``"newest-first"``)."""
+        ``"dylan"``)."""
         p = parser_for(grammar, participants, order)
         return cls(p, p.start(), SpeechActs.for_folder(grammar), (), cd, release_turns)
 
@@ -190,7 +207,7 @@ class DialogueContext:
         if TRAIL in self.parser.grammar.lexicon:
             tokens = join_trail(tokens)
         start = self.state if self.cd else self._fresh_clause()
-        before = set(self._trees(start))
+        before = set(self.trees(start))
         state = start
         oks: list[bool] = []
         states: list[ParseState] = []
@@ -198,25 +215,29 @@ class DialogueContext:
             state = state.advance(w, speaker, unknown="fail")
             oks.append(state.last_ok)
             states.append(state)
+        dropped = False
         if self.release_turns and RELEASE in self.parser.grammar.lexicon:
             released = state.advance(RELEASE, speaker, unknown="fail")
             if released.last_ok:
                 state = attrs.evolve(released, words=state.words)
                 states.append(state) if not states else states.__setitem__(-1, state)
+            elif not all(oks):  # a failed word left its clause open: drop that clause
+                state = next((s for s in reversed(states) if _ends_clause(s)), start)
+                dropped = True
         if not states:
             states.append(state)
         env = Env(speaker=speaker, addressee=self.addressee(speaker))
-        new_trees = [t for t in self._trees(state) if t not in before]
+        new_trees = [t for t in self.trees(state) if t not in before]
         # a clause the release-turn word could not close is unfinished (a split utterance
         # waiting for its completion): it has no act yet
-        acts = tuple(str(a) for a in self.acts_rules.of_trees(
+        acts = tuple(self.acts_rules.of_trees(
             new_trees, env, closed_only=self.release_turns and RELEASE in self.parser.grammar.lexicon)) \
             if new_trees else ()
         accepted = True
-        if not self.cd and not self._full_sentences(state):
+        if not self.cd and not self.full_sentences(state):
             accepted = False
         turn = Turn(speaker, self.addressee(speaker), tokens, tuple(oks), tuple(states), acts,
-                    accepted)
+                    accepted, dropped)
         if not accepted:
             return attrs.evolve(self, turns=self.turns + (turn,))
         return attrs.evolve(self, state=state, turns=self.turns + (turn,))
@@ -231,26 +252,32 @@ class DialogueContext:
     # ------------------------------------------------------------ the record
     def clauses(self) -> list[Clause]:
         """The clauses of the dialogue so far (first hypothesis), oldest first."""
-        return [self._clause(t) for t in self._trees(self.state)]
+        return [self._clause(t) for t in self.trees(self.state)]
 
-    def agreed(self) -> RecordType:
-        """The record type jointly established so far (see the module docstring)."""
-        established: list[Type] = []
+    def established(self) -> list[Clause]:
+        """The clauses whose content is jointly established so far, oldest first (see the
+        module docstring): what :meth:`agreed` combines."""
+        established: list[Clause] = []
         for c in self.clauses():
             if c.question:
                 continue
             if not c.closed and not _complete(c.tree):
                 continue
             if c.particle_only:
-                if "reject" in c.acts and established:
+                if any(a.name == "reject" for a in c.acts) and established:
                     established.pop()
                 continue
-            established.append(c.semantics)
-        return combine(established)
+            established.append(c)
+        return established
 
-    # ------------------------------------------------------------ internals
+    def agreed(self) -> RecordType:
+        """The record type jointly established so far (see the module docstring)."""
+        return combine([c.semantics for c in self.established()])
+
     @staticmethod
-    def _trees(state: ParseState) -> list[Tree]:
+    def trees(state: ParseState) -> list[Tree]:
+        """The clause trees of ``state``'s first hypothesis, in order (a fresh axiom after
+        the last closed clause left out)."""
         h = state.first
         trees = list(h.context) + [h.tree]
         if len(trees) > 1 and len(h.tree) == 1 and not h.tree.root.labels - {EL.Req(EL.Ty("t"))}:
@@ -260,10 +287,10 @@ class DialogueContext:
     def _fresh_clause(self) -> ParseState:
         return self.parser.start()
 
-    def _full_sentences(self, state: ParseState) -> bool:
+    def full_sentences(self, state: ParseState) -> bool:
         """-CD: every clause of the turn is a whole clause read at its root, none a fragment,
         and the turn ends with no clause left open."""
-        trees = self._trees(state)
+        trees = self.trees(state)
         for t in trees:
             if t.pointer != "0":
                 return False
@@ -272,19 +299,15 @@ class DialogueContext:
         return True
 
     def _clause(self, tree: Tree) -> Clause:
-        c = _CLAUSES.get(tree)
+        c = _CLAUSES.get((tree, self.acts_rules))
         if c is not None:
             return c
         closed = _EOC in tree.pointed.labels
         node = tree.pointed if closed else tree.root
         question = any(q in node.labels for q in _QUESTION)
         sem = site_semantics(tree)
-        acts = tuple(str(a) for a in self.acts_rules.of_tree(tree)) if closed else ()
-        c = Clause(tree, closed, question, sem, acts)
-        if len(_CLAUSES) > 50000:
-            _CLAUSES.clear()
-        _CLAUSES[tree] = c
-        return c
+        acts = tuple(self.acts_rules.of_tree(tree)) if closed else ()
+        return _CLAUSES.put((tree, self.acts_rules), Clause(tree, closed, question, sem, acts))
 
 
 def join_trail(tokens: Sequence[str]) -> tuple[str, ...]:
@@ -306,6 +329,12 @@ def join_trail(tokens: Sequence[str]) -> tuple[str, ...]:
             out.append(tokens[i])
             i += 1
     return tuple(out)
+
+
+def _ends_clause(state: ParseState) -> bool:
+    """The state is between clauses: its clause is closed, or not begun."""
+    tree = state.first.tree
+    return _EOC in tree.pointed.labels or (len(tree) == 1 and not tree.root.labels - {_AXIOM})
 
 
 def _complete(tree: Tree) -> bool:

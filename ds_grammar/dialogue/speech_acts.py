@@ -39,13 +39,14 @@ import attrs
 
 from ds_grammar import DEFAULT_GRAMMAR
 from ds_grammar.engine import labels as EL
-from ds_grammar.grammar import syntax as S
-from ds_grammar.grammar.compile import engine_label
-from ds_grammar.grammar.loader import load_grammar
 from ds_grammar.engine.actions import Env
 from ds_grammar.engine.conditions import check
 from ds_grammar.engine.semantics import maximal_semantics
 from ds_grammar.engine.tree import Tree
+from ds_grammar.grammar import syntax as S
+from ds_grammar.grammar.compile import engine_label
+from ds_grammar.grammar.folder import engine_grammar
+from ttr.memo import IdentityMemo
 from ttr.parse import parse as parse_rt
 from ttr.types import (
     Apply,
@@ -71,7 +72,16 @@ RELEASE = "<rt>"
 
 @attrs.frozen
 class SpeechAct:
-    """One inferred act: ``info(colour=red, shape=square)``, ``ask(shape)``, ``ack``."""
+    """One inferred act: ``info(colour=red, shape=square)``, ``ask(shape)``, ``ack``.
+
+    Printed (``str``) at the edges, JSON and the command line; read back from there with
+    :meth:`from_text`. Law ``act_text_round_trips``: ``SpeechAct.from_text(str(a)) == a``.
+
+    >>> SpeechAct.from_text("info(colour=red, shape=square)")
+    SpeechAct(name='info', slots=(('colour', 'red'), ('shape', 'square')))
+    >>> SpeechAct.from_text("dontknow(colour)"), SpeechAct.from_text("ack")
+    (SpeechAct(name='dontknow', slots=((None, 'colour'),)), SpeechAct(name='ack', slots=()))
+    """
 
     name: str
     slots: tuple[tuple[str | None, str], ...] = ()
@@ -79,9 +89,29 @@ class SpeechAct:
     def __str__(self) -> str:
         return format_act(self.name, self.slots)
 
+    def value(self, slot: str) -> str | None:
+        """The value of ``slot`` (``info(colour=red)``: ``red``), or None."""
+        return next((v for k, v in self.slots if k == slot), None)
+
+    @classmethod
+    def from_text(cls, text: str) -> SpeechAct:
+        """The act printed as ``text`` (``name`` or ``name(slot=value, value, ...)``)."""
+        m = _ACT_TEXT.fullmatch(text.strip())
+        if m is None:
+            raise ValueError(f"not a speech act: {text!r}")
+        slots: list[tuple[str | None, str]] = []
+        for part in (m.group(2) or "").split(","):
+            if part.strip():
+                k, eq, v = part.partition("=")
+                slots.append((k.strip(), v.strip()) if eq else (None, k.strip()))
+        return cls(m.group(1), tuple(slots))
+
+
+_ACT_TEXT = re.compile(r"([^\s(),=]+)(?:\((.*)\))?")
+
 
 def format_act(name: str, slots: Sequence[tuple[str | None, str]]) -> str:
-    """The issue's act string.
+    """The printed form of an act.
 
     >>> format_act("info", [("colour", "red"), ("shape", "square")])
     'info(colour=red, shape=square)'
@@ -214,9 +244,6 @@ def match_pattern(pattern: RecordType, w: Type, meta: Binds) -> Iterator[Binds]:
 # ------------------------------------------------------------------ running the rules
 
 
-_RULES: dict[str, SpeechActs] = {}
-
-
 @attrs.frozen
 class _Site:
     tree: Tree
@@ -234,13 +261,15 @@ class SpeechActs:
 
     @classmethod
     def for_folder(cls, folder: str | os.PathLike[str]) -> SpeechActs:
-        """The rules of ``folder`` (loaded once per process)."""
-        key = os.path.abspath(os.fspath(folder))
-        hit = _RULES.get(key)
-        if hit is None:
-            hit = cls(load_grammar(key).speech_act_rules)
-            _RULES[key] = hit
-        return hit
+        """The rules of ``folder`` (read with the folder's grammar, once while its files
+        stay the same: :func:`~ds_grammar.grammar.folder.engine_grammar`)."""
+        return cls.of_rules(engine_grammar(folder).speech_act_rules)
+
+    @classmethod
+    def of_rules(cls, rules: tuple[S.ComputationalAction, ...]) -> SpeechActs:
+        """The runner of ``rules`` (one per rules tuple, memoised by its identity)."""
+        hit = _BY_RULES.get((rules,))
+        return hit if hit is not None else _BY_RULES.put((rules,), cls(rules))
 
     # ------------------------------------------------------------ public
     def of_tree(self, tree: Tree, env: Env | None = None) -> list[SpeechAct]:
@@ -392,14 +421,10 @@ def site_semantics(tree: Tree) -> Type:
         return maximal_semantics(tree)
 
 
-def acts_of_state(state: Any) -> list[str]:
-    """The act strings of a parser state, by the speech-act rules its grammar was compiled
+def acts_of_state(state: Any) -> list[SpeechAct]:
+    """The speech acts of a parser state, by the speech-act rules its grammar was compiled
     with (none for a grammar folder without a speech-act inference file)."""
-    rules = state.parser.grammar.speech_act_rules
-    hit = _BY_RULES.get(id(rules))
-    if hit is None or hit[0] is not rules:
-        hit = _BY_RULES[id(rules)] = (rules, SpeechActs(rules))
-    return [str(a) for a in hit[1].of_state(state)]
+    return SpeechActs.of_rules(state.parser.grammar.speech_act_rules).of_state(state)
 
 
-_BY_RULES: dict[int, tuple[tuple[Any, ...], SpeechActs]] = {}
+_BY_RULES: IdentityMemo[SpeechActs] = IdentityMemo(64)

@@ -139,7 +139,8 @@ Effect: TypeAlias = (
 class Env:
     """What actions may read beyond the tree: the dialogue context.
 
-    ``context`` holds earlier trees (for ``</\\C>``); speakers are names or None.
+    ``context`` holds the tree ``</\\C>`` reads, last (the parser chooses it: DyLan looks
+    at one tree); speakers are names or None.
     """
 
     speaker: str | None = "usr"

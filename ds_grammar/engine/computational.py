@@ -32,6 +32,7 @@ from ds_grammar.engine.actions import Abort, Effect, Env, IfThenElse
 from ds_grammar.engine.conditions import ATOMIC_LABELS, has_metavariables
 from ds_grammar.engine.interpreter import execute
 from ds_grammar.engine.tree import Tree
+from ttr.memo import IdentityMemo
 
 __all__ = [
     "CompAction",
@@ -98,8 +99,8 @@ def dylan_order(names: Sequence[str]) -> list[str]:
 def first_order(names: Sequence[str]) -> list[str]:
     """The order of the parser's ``oldest-first`` search: a 16-bucket ``HashMap``'s.
 
-    Empirical: with the oldest edge explored first, this order agrees best with the parses
-    DyLan reports (2017 golden inputs: 93% against 85% for the grown table).
+    Empirical: with the oldest edge explored first, this order agrees better with the
+    parses DyLan reports than the grown table (``bench/parity.py --order oldest-first``).
     """
     return java_hashmap_order(names, 16, grow=False)
 
@@ -204,7 +205,7 @@ def _needs(ite: IfThenElse) -> _Needs | None:
                   tuple(sorted(ends)), tuple(sorted(below, key=key)))
 
 
-_NEEDS: dict[int, tuple[IfThenElse, _Needs | None]] = {}
+_NEEDS: IdentityMemo[tuple[_Needs | None]] = IdentityMemo(50_000)
 
 
 def may_succeed(action: IfThenElse, tree: Tree) -> bool:
@@ -221,13 +222,10 @@ def may_succeed(action: IfThenElse, tree: Tree) -> bool:
     >>> may_succeed(act, Tree.axiom()), may_succeed(act, Tree.axiom(read_label("?ty(t)")))
     (False, True)
     """
-    hit = _NEEDS.get(id(action))
-    if hit is None or hit[0] is not action:
-        hit = (action, _needs(action))
-        if len(_NEEDS) >= 50_000:  # actions of grammars no longer used
-            _NEEDS.clear()
-        _NEEDS[id(action)] = hit
-    needs = hit[1]
+    hit = _NEEDS.get((action,))
+    if hit is None:
+        hit = _NEEDS.put((action,), (_needs(action),))
+    needs = hit[0]
     if needs is None:
         return False
     pointer = tree.pointer

@@ -4,7 +4,6 @@ modalities, existentials, negation, disjunction and the dialogue context."""
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Iterator, Sequence
 from typing import Any
 
@@ -13,6 +12,7 @@ from ds_grammar.engine.actions import Bindings, Env
 from ds_grammar.engine.modality import Modality, path_to, reach
 from ds_grammar.engine.modality import go as modal_go
 from ds_grammar.engine.tree import Node, Tree
+from ttr.memo import Memo, memoised
 
 __all__ = ["ATOMIC_LABELS", "bind", "check", "check_all", "check_at", "has_meta", "has_metavariables", "instantiate",
            "is_requirement", "match_type"]
@@ -124,21 +124,42 @@ def is_fixed(address: str) -> bool:
     return "*" not in address and "U" not in address
 
 
+_PARTICIPANTS = ("Speaker", "PrevSpeaker", "Addressee")
+
+
 def check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> Iterator[Bindings]:
-    node = tree.get(addr)
+    """Every extension of the bindings ``b`` under which ``label`` holds at ``addr``."""
+    match label:
+        case L.Not() | L.Modal() | L.MetaModal() | L.Or() | L.And():
+            yield from _check_compound(label, tree, addr, b, env)
+        case L.Complete() | L.Equals() | L.Subsumes():
+            yield from _check_relation(label, tree, addr, b)
+        case L.Pred(f, args) if f in _PARTICIPANTS:
+            yield from _check_participant(f, args, b, env)
+        case L.Meta(name) if name in b and not isinstance(b[name], (str, Modality)):
+            yield from check_at(b[name], tree, addr, b, env)
+        case L.Pred("tn", args):
+            yield from _check_address(args, tree, addr, b)
+        case _:
+            node = tree.get(addr)
+            if node is not None:
+                yield from _check_on_node(label, node, addr, b)
+
+
+def _check_compound(label: L.Label, tree: Tree, addr: str, b: Bindings,
+                    env: Env) -> Iterator[Bindings]:
+    """``¬L``, ``<M>L``, ``<X>L`` (a modality metavariable), ``(A || B)``, ``(A & B)``."""
     match label:
         case L.Not(inner):
             for _ in check_at(inner, tree, addr, b, env):
                 return
             yield b
-            return
         case L.Modal(mod, inner):
             if mod.is_context:
                 yield from _check_context(mod, inner, tree, addr, b, env)
                 return
             for a in reach(tree, addr, mod):
                 yield from check_at(inner, tree, a, b, env)
-            return
         case L.MetaModal(meta, inner):
             bound = b.get(meta.name)
             if bound is not None:
@@ -150,75 +171,82 @@ def check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> It
                 nb = dict(b)
                 nb[meta.name] = path_to(addr, a)
                 yield from check_at(inner, tree, a, nb, env)
-            return
         case L.Or(options):
             for o in options:
                 yield from check_at(o, tree, addr, b, env)
-            return
         case L.And(parts):
             yield from check_all(parts, tree, addr, b, env)
-            return
+        case _:
+            raise TypeError(f"not a compound label: {label!r}")
+
+
+def _check_relation(label: L.Label, tree: Tree, addr: str, b: Bindings) -> Iterator[Bindings]:
+    """``complete``, ``X=Y`` and ``subsumes(Y)``."""
+    match label:
         case L.Complete():
             if tree.is_complete(is_requirement):
                 yield b
-            return
         case L.Equals(left, right):
             lv, rv = b.get(left.name), b.get(right.name)
             if lv is not None and lv == rv:
                 yield b
-            return
         case L.Subsumes(meta):
             y = b.get(meta.name)
             if isinstance(y, Modality):
                 ya = modal_go(tree, addr, y)
                 if ya is not None and _address_subsumes(ya, addr):
                     yield b
-            return
-        case L.Pred(f, args) if f in ("Speaker", "PrevSpeaker", "Addressee"):
-            who = {"Speaker": env.speaker, "PrevSpeaker": env.prev_speaker,
-                   "Addressee": env.addressee}[f]
-            if who is None or len(args) != 1:
-                return
-            who_arg = args[0]
-            if isinstance(who_arg, L.Meta):
-                wb = bind(b, who_arg.name, who)
-                if wb is not None:
-                    yield wb
-            elif who_arg == who:
-                yield b
-            return
-        case L.Meta(name) if name in b and not isinstance(b[name], (str, Modality)):
-            yield from check_at(b[name], tree, addr, b, env)
-            return
-        case L.Pred("tn", args):
-            if node is None or len(args) != 1:
-                return
-            arg = args[0]
-            if isinstance(arg, L.Meta):
-                nb = dict(b)
-                nb[arg.name] = addr
-                yield nb
-            elif arg == addr:
-                yield b
-            return
         case _:
-            pass
-    if node is None:
+            raise TypeError(f"not a relational label: {label!r}")
+
+
+def _check_participant(role: str, args: tuple[Any, ...], b: Bindings,
+                       env: Env) -> Iterator[Bindings]:
+    """``Speaker(X)``, ``PrevSpeaker(X)``, ``Addressee(X)``: read against the context."""
+    who = {"Speaker": env.speaker, "PrevSpeaker": env.prev_speaker,
+           "Addressee": env.addressee}[role]
+    if who is None or len(args) != 1:
         return
+    who_arg = args[0]
+    if isinstance(who_arg, L.Meta):
+        wb = bind(b, who_arg.name, who)
+        if wb is not None:
+            yield wb
+    elif who_arg == who:
+        yield b
+
+
+def _check_address(args: tuple[Any, ...], tree: Tree, addr: str, b: Bindings) -> Iterator[Bindings]:
+    """``tn(A)``: the node's address (a metavariable is bound to it)."""
+    if tree.get(addr) is None or len(args) != 1:
+        return
+    arg = args[0]
+    if isinstance(arg, L.Meta):
+        nb = dict(b)
+        nb[arg.name] = addr
+        yield nb
+    elif arg == addr:
+        yield b
+
+
+def _check_on_node(label: L.Label, node: Node, addr: str, b: Bindings) -> Iterator[Bindings]:
+    """A decoration of the node itself: by membership when it has no metavariable, the
+    existentials, else matched against each decoration (in a fixed order)."""
     if type(label) in ATOMIC_LABELS and not has_metavariables(label):
         if label in node.labels:
             yield b
         return
     match label:
-        case L.Exists("x"):
-            yield b
+        case L.Exists("x"):  # DyLan: some label of the node matches ".*"
+            if node.labels:
+                yield b
             return
         case L.Exists("fo"):
             if any(isinstance(x, L.Fo) for x in node.labels):
                 yield b
             return
-        case L.Exists("tn"):
-            if is_fixed(addr):
+        case L.Exists("tn"):  # DyLan (ExistentialLabel.check): a locally fixed address
+            if not addr.endswith(("*", "U")):
                 yield b
             return
         case L.Exists("?"):
@@ -235,7 +263,6 @@ def check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> It
             return
         case _:
             pass
-    # generic: match against each decoration (deterministic order)
     seen: list[Bindings] = []
     for have in ordered_labels(node):
         mb = match_node_label(label, have, b)
@@ -250,7 +277,7 @@ def _label_key(x: Any) -> tuple[str, str]:
     return (type(x).__name__, str(x))
 
 
-_KEYS: dict[Any, tuple[str, str]] = {}
+_KEYS: Memo[Any, tuple[str, str]] = Memo(100_000)
 
 
 def ordered_labels(node: Node) -> list[Any]:
@@ -266,9 +293,7 @@ def ordered_labels(node: Node) -> list[Any]:
             continue
         k = keys.get(x)
         if k is None:
-            k = _label_key(x)
-            if len(keys) < 100_000:
-                keys[x] = k
+            k = keys.put(x, _label_key(x))
         out.append((k, x))
     out.sort(key=lambda kx: kx[0])
     return [x for _, x in out]
@@ -289,19 +314,16 @@ def _address_subsumes(unfixed: str, fixed: str) -> bool:
 
 def _check_context(mod: Modality, inner: L.Label, tree: Tree, addr: str, b: Bindings,
                    env: Env) -> Iterator[Bindings]:
-    """``</\\C>L``: L holds at some node of the context tree DyLan looks at.
-
-    DyLan (``ModalLabel.check``) walks back from the current tuple of its context DAG and
-    checks only the first *complete* tree it meets (search depth 1; incomplete trees are
-    skipped): here the most recent earlier clause whose tree is complete. Nodes are tried
-    in address order.
+    """``</\\C>L``: L holds at some node of the context tree, the last of ``env.context``
+    (DyLan's ``ModalLabel.check`` looks at one tree, search depth 1; which tree is the
+    parser's choice, see :class:`~ds_grammar.engine.parser.Parser`). Nodes are tried in
+    address order.
     """
-    for ctx_tree in reversed(env.context):
-        if not ctx_tree.is_complete(is_requirement):
-            continue
-        for a in ctx_tree.addresses:
-            yield from check_at(inner, ctx_tree, a, b, env)
+    if not env.context:
         return
+    ctx_tree = env.context[-1]
+    for a in ctx_tree.addresses:
+        yield from check_at(inner, ctx_tree, a, b, env)
 
 
 def check_all(labels: Sequence[L.Label], tree: Tree, addr: str, b: Bindings,
@@ -327,7 +349,7 @@ ATOMIC_LABELS = (L.Ty, L.Req, L.Feature, L.Pred, L.Fo)
 """The label classes a node carries as they are (checked by membership)."""
 
 
-@functools.lru_cache(maxsize=8192)
+@memoised(8192)
 def has_metavariables(label: Any) -> bool:
     """Does ``label`` mention a metavariable to bind (``ty(X)``; not ``?Ex.x``)? Cached."""
     if isinstance(label, L.Req) and isinstance(label.label, L.Exists):

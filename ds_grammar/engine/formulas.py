@@ -33,6 +33,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 
 from ttr.errors import TTRError
+from ttr.memo import IdentityMemo
 from ttr.merge import merge as ttr_merge
 from ttr.relabel import FreshLabels, prefix_of, relabel
 from ttr.restrict import remove
@@ -79,9 +80,9 @@ def _labels_in_order(t: Type, out: list[str]) -> None:
 _MEMO_SIZE = 20_000
 # freshen is called again and again on the same grammar formulas with the same new labels
 # (one lexical entry or underspecified formula, the same tree counters): memoised by the
-# formula's identity (the entry keeps the formula alive, so its id is not reused).
-_ORDER: dict[int, tuple[Type, tuple[str, ...]]] = {}
-_FRESHENED: dict[tuple[int, tuple[str, ...]], tuple[Type, Type]] = {}
+# formula's identity.
+_ORDER: IdentityMemo[tuple[str, ...]] = IdentityMemo(_MEMO_SIZE)
+_FRESHENED: IdentityMemo[Type] = IdentityMemo(_MEMO_SIZE)
 
 
 def freshen(t: Type, fresh: Callable[[str], str]) -> Type:
@@ -96,57 +97,26 @@ def freshen(t: Type, fresh: Callable[[str], str]) -> Type:
     >>> print(freshen(parse("[x:e|head==x:e|p==red(x):t]"), lambda r: f"{r}{next(n)}"))
     [x5 : e|head==x5 : e|p6==red(x5) : t]
     """
-    known = _ORDER.get(id(t))
-    if known is not None and known[0] is t:
-        order = known[1]
-    else:
+    order = _ORDER.get((t,))
+    if order is None:
         found: list[str] = []
         _labels_in_order(t, found)
-        order = tuple(dict.fromkeys(label for label in found if label != HEAD))
-        if len(_ORDER) >= _MEMO_SIZE:
-            _ORDER.clear()
-        _ORDER[id(t)] = (t, order)
+        order = _ORDER.put((t,), tuple(dict.fromkeys(label for label in found if label != HEAD)))
     mapping = {label: fresh(prefix_of(label)) for label in order}
-    key = (id(t), tuple(mapping.values()))
-    hit = _FRESHENED.get(key)
-    if hit is not None and hit[0] is t:
-        return hit[1]
-    out = relabel(t, mapping, deep=True)
-    if len(_FRESHENED) >= _MEMO_SIZE:
-        _FRESHENED.clear()
-    _FRESHENED[key] = (t, out)
-    return out
+    new = tuple(mapping.values())
+    hit = _FRESHENED.get((t,), new)
+    if hit is not None:
+        return hit
+    return _FRESHENED.put((t,), relabel(t, mapping, deep=True), new)
 
 
 # Memo of the pure operations below (apply, conjoin, remove_head), keyed by the
-# *identity* of their arguments, which the entry keeps alive (so an id is never reused
-# while its entry lives). Identity, not equality: record types are equal up to field
+# *identity* of their arguments. Identity, not equality: record types are equal up to field
 # order, and a memo keyed by value could hand back a result in another order. The same
 # formula objects recur (a node's formula stays the same object from word to word, and
 # freshen and these memos return the same object for the same input), so a tree's
 # semantics mostly re-applies what it applied one word before.
-_CALLS: dict[tuple[int, ...], tuple[tuple[Type, ...], Type]] = {}
-
-
-def _recall(key: tuple[int, ...], args: tuple[Type, ...]) -> Type | None:
-    hit = _CALLS.get(key)
-    if hit is not None and all(a is b for a, b in zip(hit[0], args)):
-        return hit[1]
-    return None
-
-
-def _remember(key: tuple[int, ...], args: tuple[Type, ...], out: Type) -> Type:
-    if len(_CALLS) >= _MEMO_SIZE:
-        _CALLS.clear()
-    _CALLS[key] = (args, out)
-    return out
-
-
-def _clear_memos() -> None:
-    """Forget every memoised result (benchmarks time cold parses with it)."""
-    _ORDER.clear()
-    _FRESHENED.clear()
-    _CALLS.clear()
+_CALLS: IdentityMemo[Type] = IdentityMemo(_MEMO_SIZE)
 
 
 # ------------------------------------------------------------------ identifying fields
@@ -307,11 +277,10 @@ def apply(functor: Type, arg: Type) -> Type:
     ...
     TypeError: cannot apply R^(R ++ [p==red(R.head) : t]) to []: path 'head' does not resolve in []
     """
-    key = (0, id(functor), id(arg))
-    hit = _recall(key, (functor, arg))
+    hit = _CALLS.get((functor, arg), 0)
     if hit is not None:
         return hit
-    return _remember(key, (functor, arg), _apply(functor, arg))
+    return _CALLS.put((functor, arg), _apply(functor, arg), 0)
 
 
 def _apply(functor: Type, arg: Type) -> Type:
@@ -342,11 +311,10 @@ def conjoin(left: Type, right: Type) -> Type:
     >>> print(conjoin(parse("[pred1:cn|head==pred1:cn]"), parse("[head:cn|p==shape(head):t]")))
     [pred1 : cn|head==pred1 : cn|p==shape(pred1) : t]
     """
-    key = (1, id(left), id(right))
-    hit = _recall(key, (left, right))
+    hit = _CALLS.get((left, right), 1)
     if hit is not None:
         return hit
-    return _remember(key, (left, right), _conjoin(left, right))
+    return _CALLS.put((left, right), _conjoin(left, right), 1)
 
 
 def _conjoin(left: Type, right: Type) -> Type:
@@ -381,11 +349,10 @@ def remove_head(t: Type) -> Type:
     >>> print(remove_head(parse("[x:e|head==x:e|p==red(head):t]")))
     [x : e|p==red(x) : t]
     """
-    key = (2, id(t))
-    hit = _recall(key, (t,))
+    hit = _CALLS.get((t,), 2)
     if hit is not None:
         return hit
-    return _remember(key, (t,), _remove_head(t))
+    return _CALLS.put((t,), _remove_head(t), 2)
 
 
 def _remove_head(t: Type) -> Type:

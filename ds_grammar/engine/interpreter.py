@@ -56,7 +56,7 @@ from ttr.types import (
     Type,
 )
 
-__all__ = ["execute", "wants_new_clause"]
+__all__ = ["execute", "run_effects", "wants_new_clause"]
 
 _Result: TypeAlias = Tree | None
 
@@ -244,6 +244,13 @@ def _seq(effects: Sequence[Effect], tree: Tree, b: Bindings, env: Env) -> _Resul
         if t is None:
             return None
     return t
+
+
+def run_effects(effects: Sequence[Effect], tree: Tree, bindings: Bindings, env: Env) -> _Result:
+    """The effects in order under ``bindings`` (a THEN or ELSE branch without its IF): the
+    tree after the last, or None when one aborts. Not on the parser's path: the seam
+    :mod:`ds_grammar.engine.explain` steps through actions with."""
+    return _seq(effects, tree, bindings, env)
 
 
 def _leaves(conds: Sequence[L.Label], tree: Tree, b: Bindings, env: Env) -> Iterator[tuple[bool, Bindings]]:

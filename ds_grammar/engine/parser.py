@@ -54,6 +54,8 @@ from ds_grammar.engine.computational import (
     closure_iter,
     may_succeed,
 )
+from ds_grammar.engine.display.jupyter import state_html
+from ds_grammar.engine.display.svg import tree_svg
 from ds_grammar.errors import GrammarError
 from ds_grammar.engine.semantics import maximal_semantics
 from ds_grammar.engine.tokenize import tokenize
@@ -93,10 +95,17 @@ class UnknownWord(GrammarError):
 
 @attrs.frozen(cache_hash=True)
 class Hypothesis:
-    """One live parse: the current tree and the earlier clauses (its context)."""
+    """One live parse: the current tree and the earlier clauses (its context).
+
+    ``ctx`` (DyLan's order only) is the tree ``</\\C>`` reads while this parse is extended:
+    DyLan's ``ModalLabel.check`` walks back from the current tuple of its parse graph to
+    the first tuple that is the first of a clause (then it reads the tree the clause's
+    ``trp`` was applied to) or whose tree is complete (then it reads that tree), see
+    :meth:`Parser._child`. It rides along (not part of equality)."""
 
     tree: Tree
     context: tuple[Tree, ...] = ()
+    ctx: Tree | None = attrs.field(default=None, eq=False)
 
 
 @attrs.frozen
@@ -195,6 +204,14 @@ class ParseState:
 
     def can_advance(self, word: str, speaker: str = "usr") -> bool:
         return self.advance(word, speaker, unknown="fail").last_ok
+
+    def _repr_svg_(self) -> str:
+        """Jupyter: the tree of the first hypothesis (:mod:`ds_grammar.engine.display`)."""
+        return tree_svg(self.tree)
+
+    def _repr_html_(self) -> str:
+        """Jupyter: the words, the semantics and the tree (:func:`~ds_grammar.engine.display.jupyter.state_html`)."""
+        return state_html(self)
 
 
 @attrs.frozen
@@ -307,21 +324,29 @@ class Parser:
         return others[0] if len(others) == 1 else None
 
     def _closure(self, hyp: Hypothesis, env: Env) -> _Memo:
-        """The closure of ``hyp`` under the computational actions: lazy and memoised."""
+        """The closure of ``hyp`` under the computational actions: lazy and memoised.
+
+        Each item's path is noted (:attr:`_Memo.trp`): the tree ``trp`` was applied to, if
+        it was on the path, and whether ``trp`` was its first action (then DyLan's edge
+        starts with it; otherwise DyLan splits the edge at ``trp`` into a ``CompletionEdge``
+        and a word edge, see :func:`dylan_edge_key`)."""
         key = (hyp, env)
         hit = self._closures.get(key)
         if hit is not None:
             return hit
         g = self.grammar
         envs: dict[int, Env] = {}  # by the identity of the context (kept alive by its Env)
+        dylan = self.order == "dylan"
 
         def env_of(context: tuple[Tree, ...]) -> Env:
-            if not context:
+            if dylan or not context:  # DyLan: every run reads the tuple's context tree
                 return env
             e = envs.get(id(context))
             if e is None or e.context is not context:
-                e = envs[id(context)] = attrs.evolve(env, context=context)
+                e = envs[id(context)] = attrs.evolve(env, context=_recent_complete(context))
             return e
+
+        trp: dict[int, tuple[Tree, bool]] = {}  # by id of the item (kept alive by the memo)
 
         def run(ca: CompAction, h: Hypothesis) -> Hypothesis | None:
             r = self._execute(ca.action, h.tree, env_of(h.context))
@@ -331,14 +356,24 @@ class Parser:
                 fresh = Tree.axiom(AXIOM_REQUIREMENT).with_counters(
                     tuple((k, v) for k, v in r.counters if k != "__addaxiom__"))
                 clean = r.with_counters(fresh.counters)
-                return Hypothesis(fresh, h.context + (clean,))
-            return Hypothesis(r, h.context)
+                nh = Hypothesis(fresh, h.context + (clean,), h.ctx)
+                trp[id(nh)] = trp.get(id(h), (clean, h is hyp))
+                return nh
+            nh = Hypothesis(r, h.context, h.ctx)
+            if id(h) in trp:
+                trp[id(nh)] = trp[id(h)]
+            return nh
 
         def adj(h: Hypothesis) -> Hypothesis:
             t = adjust(h.tree, g.nonoptional, env_of(h.context))
-            return h if t is h.tree else Hypothesis(t, h.context)
+            if t is h.tree:
+                return h
+            nh = Hypothesis(t, h.context, h.ctx)
+            if id(h) in trp:  # h is dropped for nh: its id may be reused
+                trp[id(nh)] = trp.pop(id(h))
+            return nh
 
-        out = _Memo(closure_iter(hyp, g.optional, run, adj))
+        out = _Memo(closure_iter(hyp, g.optional, run, adj), trp)
         if len(self._closures) > 20000:
             self._closures.clear()
         self._closures[key] = out
@@ -362,46 +397,90 @@ class Parser:
     def _children(self, hyp: Hypothesis, actions: Sequence[LexAction], env: Env) -> Iterator[Hypothesis]:
         """Every tree one word's edge leads to from ``hyp``, in the parser's order.
 
-        Edges are made as DyLan's ``applyAllPermutations`` makes them: for each closure tree
-        in order, each lexical entry of the word in order (the creation order, DyLan's edge
-        ids). ``"oldest-first"`` yields them in that order, lazily. DyLan's order
-        (``"dylan"``) sorts them first, see :func:`dylan_edge_key`.
+        Edges are made as DyLan's ``applyAllPermutations`` makes them: the word's entries
+        without left adjustment on the tree as it is, then for each closure tree in order,
+        each left-adjusted entry in order (the creation order, DyLan's edge ids).
+        ``"oldest-first"`` yields them in that order, lazily. DyLan's order (``"dylan"``)
+        sorts them first, see :func:`dylan_edge_key`.
         """
         seen: set[Hypothesis] = set()
-        edges = self._edges(hyp, actions, env)
         if self.order == "dylan":
-            depth = len(hyp.context)
-            made = list(edges)
+            made = list(self._edges(hyp, actions, env))
             order = sorted(range(len(made)), key=lambda i: dylan_edge_key(
-                made[i][1].tree, made[i][0] != depth, i))
-            edges = (made[i] for i in order)
-        for _, nh in edges:
+                made[i][1].tree, made[i][0], i))
+            edges: Iterator[Hypothesis] = (made[i][1] for i in order)
+        else:
+            edges = (nh for _, nh in self._edges(hyp, actions, env))
+        for nh in edges:
             if nh not in seen:
                 seen.add(nh)
                 yield nh
 
     def _edges(self, hyp: Hypothesis, actions: Sequence[LexAction],
-               env: Env) -> Iterator[tuple[int, Hypothesis]]:
-        """The word edges out of ``hyp`` in creation order: (context depth of the closure
-        tree the word was parsed on, the hypothesis the edge leads to)."""
-        for k, h in enumerate(self._closure(hyp, env)):
-            henv = attrs.evolve(env, context=h.context) if h.context else env
+               env: Env) -> Iterator[tuple[Tree | None, Hypothesis]]:
+        """The word edges out of ``hyp`` in creation order: (the tree before ``trp`` when
+        the edge is one DyLan splits into a ``CompletionEdge`` and a word edge, else None;
+        the hypothesis the edge leads to)."""
+        dylan = self.order == "dylan"
+        if dylan:
+            env = attrs.evolve(env, context=(hyp.ctx,)) if hyp.ctx is not None else env
             for la in actions:
-                src = h
                 if not la.left_adjust:
-                    if k:
-                        continue
-                    src = hyp
-                r = self._execute(la.action, src.tree, henv)
-                if r is None:
+                    nh = self._child(hyp, hyp, la, env, None)
+                    if nh is not None:
+                        yield None, nh
+        closure = self._closure(hyp, env)
+        for k, h in enumerate(closure):
+            henv = env if dylan or not h.context else \
+                attrs.evolve(env, context=_recent_complete(h.context))
+            via = closure.trp.get(id(h))
+            for la in actions:
+                if la.left_adjust:
+                    nh = self._child(hyp, h, la, henv, via)
+                elif dylan or k:
                     continue
-                if wants_new_clause(r):  # a word's addaxiom ("and", "no"): a new clause
-                    fresh = Tree.axiom(AXIOM_REQUIREMENT).with_counters(
-                        tuple((k, v) for k, v in r.counters if k != "__addaxiom__"))
-                    nh = Hypothesis(fresh, src.context + (r.with_counters(fresh.counters),))
                 else:
-                    nh = Hypothesis(r, src.context)
-                yield len(h.context), nh
+                    nh = self._child(hyp, hyp, la, env, None)
+                if nh is not None:
+                    yield (via[0] if via is not None and not via[1] else None), nh
+
+    def _child(self, hyp: Hypothesis, src: Hypothesis, la: LexAction, env: Env,
+               via: tuple[Tree, bool] | None) -> Hypothesis | None:
+        """The hypothesis ``la`` makes from the closure item ``src`` of ``hyp`` (None when
+        it aborts). In DyLan's order it carries the tree ``</\\C>`` will read
+        (:class:`Hypothesis`): the tree before ``trp`` when the edge started a clause
+        (``via``), else the new tree when complete, else ``hyp``'s."""
+        r = self._execute(la.action, src.tree, env)
+        if r is None:
+            return None
+        if wants_new_clause(r):  # a word's addaxiom ("and", "no"): a new clause
+            fresh = Tree.axiom(AXIOM_REQUIREMENT).with_counters(
+                tuple((k, v) for k, v in r.counters if k != "__addaxiom__"))
+            tree, context = fresh, src.context + (r.with_counters(fresh.counters),)
+        else:
+            tree, context = r, src.context
+        if self.order != "dylan":
+            return Hypothesis(tree, context)
+        if via is not None:
+            ctx: Tree | None = via[0]
+        elif tree.is_complete(_is_req):
+            ctx = tree
+        else:
+            ctx = hyp.ctx
+        return Hypothesis(tree, context, ctx)
+
+
+def _is_req(label: object) -> bool:
+    return isinstance(label, L.Req)
+
+
+def _recent_complete(context: tuple[Tree, ...]) -> tuple[Tree, ...]:
+    """The tree ``</\\C>`` reads in the ``oldest-first`` order: the most recent earlier
+    clause whose tree is complete (none: ``()``)."""
+    for t in reversed(context):
+        if t.is_complete(_is_req):
+            return (t,)
+    return ()
 
 
 def incompleteness(tree: Tree) -> float:
@@ -416,34 +495,42 @@ def incompleteness(tree: Tree) -> float:
     return open_ / len(nodes)
 
 
-def dylan_edge_key(tree: Tree, new_clause: bool, made: int) -> tuple[float, bool, int]:
+def dylan_edge_key(tree: Tree, completion: Tree | None, made: int) -> tuple[bool, float, int]:
     """The order in which DyLan's DAG explores the word edges out of one tuple
     (``WordLevelContextDAG.getOutEdgesForTraversal``: a ``TreeSet`` sorted by
-    ``EdgeComparatorByEndPointCompleteness``): the edge whose resulting ``tree`` is least
-    incomplete (:func:`incompleteness`) first; among equals the natural edge order
-    (``DAGEdge.compareTo``): an edge that started a new clause (``trp``, a
-    ``NewClauseEdge`` of weight 0.0 against 0.5) last, then the edge made first (lowest id).
+    ``EdgeComparatorByEndPointCompleteness``).
 
-    Law ``less_incomplete_edges_first``: an edge to a less incomplete tree comes first,
-    whatever its creation order and clause.
+    An edge whose computational actions apply ``trp`` after some other action is made by
+    DyLan as a ``CompletionEdge`` (the actions before ``trp``) to the tree ``trp`` was
+    applied to (``completion``), from which the word edge leaves; completion edges come
+    after every other edge, in the order of their own trees. Otherwise the edge whose
+    resulting ``tree`` is least incomplete (:func:`incompleteness`) first. Among equals
+    the edge made first (lowest id).
+
+    Law ``less_incomplete_edges_first``: of two edges of the same kind, the one to a less
+    incomplete tree comes first, whatever their creation order.
 
     >>> axiom, done = Tree.axiom(AXIOM_REQUIREMENT), Tree.axiom()
-    >>> dylan_edge_key(done, True, 7) < dylan_edge_key(axiom, False, 0)
+    >>> dylan_edge_key(done, None, 7) < dylan_edge_key(axiom, None, 0)
     True
-    >>> dylan_edge_key(axiom, False, 0) < dylan_edge_key(axiom, True, 0) < dylan_edge_key(axiom, True, 1)
+    >>> dylan_edge_key(axiom, None, 9) < dylan_edge_key(done, done, 0)
     True
     """
-    return incompleteness(tree), new_clause, made
+    if completion is not None:
+        return True, incompleteness(completion), made
+    return False, incompleteness(tree), made
 
 
 class _Memo:
     """A memoised lazy sequence (no de-duplication)."""
 
-    __slots__ = ("_items", "_source")
+    __slots__ = ("_items", "_source", "trp")
 
-    def __init__(self, source: Iterable[Hypothesis]) -> None:
+    def __init__(self, source: Iterable[Hypothesis],
+                 trp: dict[int, tuple[Tree, bool]] | None = None) -> None:
         self._items: list[Hypothesis] = []
         self._source: Iterator[Hypothesis] | None = iter(source)
+        self.trp = {} if trp is None else trp
 
     def __iter__(self) -> Iterator[Hypothesis]:
         i = 0

@@ -27,6 +27,7 @@ from ds_grammar.engine import labels as L
 from ds_grammar.engine.formulas import apply, conjoin, freshen, remove_head
 from ds_grammar.engine.tree import Node, Tree
 from ttr.errors import TTRError
+from ttr.memo import IdentityMemo
 from ttr.parse import parse
 from ttr.subtype import is_subtype
 from ttr.types import JoinType, Lambda, RecordType, Type
@@ -169,30 +170,19 @@ def _sem(nodes: dict[str, Node], addr: str, fresh: Callable[[str], str]) -> Any:
     return result
 
 
-_MEMO_SIZE = 4096
-# maximal_semantics by the identity of the tree (kept alive by the entry): a state whose
-# word failed or left the tree as it was, a dialogue turn and its last parse state all
-# ask for the same tree object again. (Not by equality: trees are equal whatever their
-# counters, which decide the fresh labels.)
-_MEMO: dict[tuple[int, str], tuple[Tree, Type]] = {}
-
-
-def _clear_memo() -> None:
-    """Forget every memoised semantics (benchmarks time cold parses with it)."""
-    _MEMO.clear()
+# maximal_semantics by the identity of the tree: a state whose word failed or left the
+# tree as it was, a dialogue turn and its last parse state all ask for the same tree
+# object again. (Not by equality: trees are equal whatever their counters, which decide
+# the fresh labels.)
+_MEMO: IdentityMemo[Type] = IdentityMemo(4096)
 
 
 def maximal_semantics(tree: Tree, root: str = "0") -> Type:
     """The record type (or disjunction of record types) a partial tree stands for."""
-    key = (id(tree), root)
-    hit = _MEMO.get(key)
-    if hit is not None and hit[0] is tree:
-        return hit[1]
-    out = _maximal_semantics(tree, root)
-    if len(_MEMO) >= _MEMO_SIZE:
-        _MEMO.clear()
-    _MEMO[key] = (tree, out)
-    return out
+    hit = _MEMO.get((tree,), root)
+    if hit is not None:
+        return hit
+    return _MEMO.put((tree,), _maximal_semantics(tree, root), root)
 
 
 def _maximal_semantics(tree: Tree, root: str) -> Type:

@@ -5,13 +5,13 @@ the words still needed (:func:`lower_bound`)."""
 
 from __future__ import annotations
 
-import re
 from collections import Counter
 from typing import Any
 
 import attrs
 
 from ds_grammar.engine import labels as EL
+from ttr.memo import Memo
 from ttr.types import (
     Apply,
     BasicType,
@@ -27,8 +27,8 @@ from ttr.types import (
 )
 
 __all__ = ["QUESTION_MARK", "QUESTION_SHAPE", "Shape", "action_shapes", "content_names",
-           "shape_distance", "fingerprint", "formula_shapes", "is_content", "lower_bound",
-           "provides", "same_content", "shape", "wild"]
+           "fingerprint", "formula_shapes", "is_content", "lower_bound", "name_counts",
+           "provides", "same_content", "shape", "shape_distance", "wild"]
 
 Shape = tuple[str, ...]
 
@@ -57,24 +57,31 @@ def fingerprint(t: Type) -> Counter[Shape]:
     return Counter(shape(f.type) for f in t.fields if f.label != "head")
 
 
-_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+def name_counts(t: Type) -> Counter[str]:
+    """How many fields of a record type have each constant, predicate and functor.
 
-
-def content_names(t: Type) -> frozenset[str]:
-    """Constants, predicates and functors of a record type (what words must say)."""
-    out: set[str] = set()
+    >>> from ttr.parse import parse
+    >>> sorted(name_counts(parse("[x==this : e|p==def(x) : t|y : e|q==def(y) : t]")).items())
+    [('def', 2), ('this', 1)]
+    """
+    out: Counter[str] = Counter()
     if isinstance(t, RecordType):
         for f in t.fields:
             match f.type:
                 case Singleton(value=Const(name=v)):
-                    out.add(v)
+                    out[v] += 1
                 case Singleton(value=Apply(functor=fn)):
-                    out.add(fn)
+                    out[fn] += 1
                 case PType(pred=p):
-                    out.add(p)
+                    out[p] += 1
                 case _:
                     pass
-    return frozenset(out)
+    return out
+
+
+def content_names(t: Type) -> frozenset[str]:
+    """Constants, predicates and functors of a record type (what words must say)."""
+    return frozenset(name_counts(t))
 
 
 def is_content(s: Shape) -> bool:
@@ -128,19 +135,17 @@ QUESTION_SHAPE: Shape = ("p", "question", "1")
 
 
 def formula_shapes(t: Any) -> frozenset[Shape]:
+    """Every field shape in the formula ``t`` (memoised by value: shapes forget labels
+    and field order)."""
     hit = _SHAPES.get(t)
     if hit is not None:
         return hit
     out: set[Shape] = set()
     _walk_shapes(t, out)
-    res = frozenset(out)
-    if len(_SHAPES) > 200000:
-        _SHAPES.clear()
-    _SHAPES[t] = res
-    return res
+    return _SHAPES.put(t, frozenset(out))
 
 
-_SHAPES: dict[Any, frozenset[Shape]] = {}
+_SHAPES: Memo[Any, frozenset[Shape]] = Memo(200_000)
 
 
 def _walk_shapes(t: Any, out: set[Shape]) -> None:
@@ -162,17 +167,14 @@ def _walk_shapes(t: Any, out: set[Shape]) -> None:
                         _walk_shapes(x, out)
 
 
-_VAR = re.compile(r"[A-Z][0-9]*")
-
-
 def wild(s: Shape) -> Shape:
     """A shape with a metavariable value as the wildcard ``*`` (any value)."""
     match s:
-        case ("m", b, v) if _VAR.fullmatch(v):
+        case ("m", b, v) if EL.is_meta_name(v):
             return ("m", b, "*")
-        case ("a", b, f, n) if _VAR.fullmatch(f):
+        case ("a", b, f, n) if EL.is_meta_name(f):
             return ("a", b, "*", n)
-        case ("p", p, n) if _VAR.fullmatch(p):
+        case ("p", p, n) if EL.is_meta_name(p):
             return ("p", "*", n)
         case _:
             return s

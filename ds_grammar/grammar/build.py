@@ -12,6 +12,7 @@ import attrs
 from lark import Token, Transformer, v_args
 
 from ds_grammar.engine.modality import Modality
+from ds_grammar.grammar.suggest import did_you_mean
 from ds_grammar.grammar.syntax import (
     Abort,
     Action,
@@ -191,7 +192,8 @@ class Build(Transformer[Token, Any]):
             raise LineProblem(
                 f"unknown DS type '{name}'",
                 tok.column or 1,
-                hint="DS basic types are " + ", ".join(sorted(BASIC_DS_TYPES)),
+                hint=did_you_mean(name, BASIC_DS_TYPES)
+                or "DS basic types are " + ", ".join(sorted(BASIC_DS_TYPES)),
             )
         return BasicDSType(name)
 

@@ -28,11 +28,11 @@ from typing import assert_never
 
 from ds_grammar.engine import actions as A
 from ds_grammar.engine import labels as L
-from ds_grammar.grammar import syntax as S
-from ds_grammar.engine.computational import CompAction, dylan_order
-from ds_grammar.errors import GrammarError
-from ds_grammar.engine.modality import Modality
 from ds_grammar.engine.compiled import EngineGrammar, LexAction
+from ds_grammar.engine.computational import CompAction, dylan_order
+from ds_grammar.engine.modality import Modality
+from ds_grammar.errors import GrammarError
+from ds_grammar.grammar import syntax as S
 from ttr.errors import TTRError
 from ttr.parse import parse as parse_formula
 from ttr.types import Type

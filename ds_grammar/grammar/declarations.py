@@ -20,6 +20,7 @@ from ds_grammar.grammar.files import (
 from ds_grammar.grammar.macros import action
 from ds_grammar.grammar.reader import Reader
 from ds_grammar.grammar.structure import computational_body, lexical_body
+from ds_grammar.grammar.suggest import did_you_mean
 from ds_grammar.grammar.syntax import (
     ComputationalAction,
     LexicalAction,
@@ -27,7 +28,13 @@ from ds_grammar.grammar.syntax import (
     LexiconEntry,
 )
 
-__all__ = ["check_unused", "read_computational", "read_lexicon", "read_templates"]
+__all__ = ["UnknownTemplate", "check_unused", "read_computational", "read_lexicon",
+           "read_templates"]
+
+
+class UnknownTemplate(GrammarError):
+    """A lexicon line naming a lexical action that ``lexical-actions.txt`` does not
+    define: DyLan skips the line, so loading reports a warning (lint, an error)."""
 
 
 def read_templates(r: Reader) -> dict[str, LexicalTemplate]:
@@ -100,12 +107,12 @@ def read_lexicon(r: Reader, templates: dict[str, LexicalTemplate]
             )
             continue
         if template is None:
-            close = [n for n in templates if n.lower() == template_name.lower()]
-            r.warn(
+            r.warnings.append(UnknownTemplate(
                 f"'{word}' left out: no lexical action '{template_name}' in "
-                f"{LEXICAL_ACTIONS_FILE} (DyLan skips such lines)", ln, file, offset=tcol,
-                note=f"did you mean '{close[0]}'?" if close else None,
-            )
+                f"{LEXICAL_ACTIONS_FILE} (DyLan skips such lines)",
+                file=file, line=ln.number, column=ln.column + tcol, text=ln.raw,
+                hint=did_you_mean(template_name, templates), severity="warning",
+            ))
             continue
         if len(args) > len(template.parameters):
             r.error(
@@ -132,6 +139,7 @@ def read_lexicon(r: Reader, templates: dict[str, LexicalTemplate]
                 word, template_name, args, body,
                 left_adjustment=template.left_adjustment,
                 location=template.location, entry_location=ln.at(file),
+                lines=tuple(bl.at(afile) for bl in body_lines),
             )
         )
     return tuple(entries), tuple(actions)
@@ -207,7 +215,8 @@ def read_computational(r: Reader, name: str, required: bool) -> tuple[Computatio
         actions = computational_body(r, body, file, None)
         if len(r.errors) > n_errors or not actions:
             continue
-        ca = ComputationalAction(text, actions, optional, exhaustive, location=head.at(file))
+        ca = ComputationalAction(text, actions, optional, exhaustive, location=head.at(file),
+                                 lines=tuple(ln.at(file) for ln in body))
         names[text] = ca
         out.append(ca)
     return tuple(out)

@@ -69,12 +69,15 @@ def _blank(s: str) -> str:
 
 
 def read_lines(
-    content: str, file: str, errors: list[GrammarError], comments: list[str] | None = None
+    content: str, file: str, errors: list[GrammarError], comments: list[str] | None = None,
+    whitespace: list[tuple[int, int]] | None = None,
 ) -> list[Line | None]:
     """DyLan's line reading: None for an empty line (ends a block), comment lines dropped.
 
     Comment text is blanked with spaces (columns stay right); the text is stripped. The
-    comment text itself is appended to ``comments`` when given.
+    comment text itself is appended to ``comments`` when given; a line of only spaces or
+    tabs (not empty) that ends a block is appended to ``whitespace`` when given, as its
+    number and the index of its None in the result.
     """
     keep = comments if comments is not None else []
     out: list[Line | None] = []
@@ -85,6 +88,8 @@ def read_lines(
         raw = raw.rstrip("\r")
         if not raw.strip():
             if not commented:
+                if raw and whitespace is not None:
+                    whitespace.append((number, len(out)))
                 out.append(None)
             continue
         line = _INLINE_BLOCK.sub(lambda m: _blank(m.group(0)), raw)

@@ -25,9 +25,11 @@ from lark import Lark
 
 from ds_grammar.errors import GrammarError, GrammarSyntaxError
 from ds_grammar.grammar.build import Build, LineProblem, MacroRef
+from ds_grammar.grammar.suggest import did_you_mean
 from ds_grammar.grammar.syntax import Action, Label, Location
+from ttr.memo import Memo
 
-__all__ = ["ACTION_HINT", "LABEL_HINT", "parse_action", "parse_label", "parse_text", "parses"]
+__all__ = ["ACTION_HINT", "ACTION_WORDS", "LABEL_HINT", "parse_action", "parse_label", "parse_text", "parses"]
 
 LABEL_HINT = (
     "labels are ty(..), fo(..), tn(..), +FEATURE, !, person/class/tense(..), Speaker(..), "
@@ -75,6 +77,8 @@ _ACTION_WORDS = frozenset(
     ["make", "go", "gofirst", "put", "delete", "freshput", "ttrput", "conjoin", "merge", "copy_content", "abort", "do_nothing", "beta-reduce", "addaxiom", "unreduce", "ground", "infer-sa"]
 )
 _KNOWN_WORDS = _LABEL_WORDS | _ACTION_WORDS
+ACTION_WORDS = _ACTION_WORDS
+"""The names of the atomic actions."""
 
 
 def _bracket_problem(text: str) -> tuple[str, int] | None:
@@ -97,6 +101,11 @@ def _bracket_problem(text: str) -> tuple[str, int] | None:
 
 
 _LABEL_STARTS = frozenset({"TY", "FO", "TN", "PREDICATE", "COMPLETE", "SUBSUMES"})
+
+
+def _hint(word: str, known: frozenset[str], general: str) -> str:
+    """"did you mean ...?" for a misspelt keyword, else the general hint."""
+    return did_you_mean(word, known) or general
 _ACTION_STARTS = frozenset({"PUT", "MAKE", "GO", "ACTION_NAME"})
 
 
@@ -125,14 +134,14 @@ def _explain(exc: lark.exceptions.UnexpectedInput, text: str, start: str) -> tup
         word = m.group(0)
         prefix = text[begin : col - 1]
         if prefix in _LABEL_WORDS or (not prefix and expected & _LABEL_STARTS):
-            return f"unknown label '{word}'", begin + 1, LABEL_HINT
+            return f"unknown label '{word}'", begin + 1, _hint(word, _LABEL_WORDS, LABEL_HINT)
         if prefix in _ACTION_WORDS or (not prefix and expected & _ACTION_STARTS):
-            return f"unknown action '{word}'", begin + 1, ACTION_HINT
+            return f"unknown action '{word}'", begin + 1, _hint(word, _ACTION_WORDS, ACTION_HINT)
     if start == "action":
         m = _IDENT.match(text)
         if m and m.group(0) not in _KNOWN_WORDS and text[m.end() : m.end() + 1] == "(":
-            return f"unknown action '{m.group(0)}'", 1, (
-                ACTION_HINT + " (macro arguments cannot contain brackets)"
+            return f"unknown action '{m.group(0)}'", 1, _hint(
+                m.group(0), _ACTION_WORDS, ACTION_HINT + " (macro arguments cannot contain brackets)"
             )
     bad = text[col - 1] if col - 1 < len(text) else "end of line"
     shown = ", ".join(sorted({_nice(e) for e in expected})[:8])
@@ -157,8 +166,7 @@ def _nice(name: str) -> str:
     return _NICE.get(name, name.lower())
 
 
-_LINE_CACHE: dict[tuple[Any, ...], Any] = {}
-_LINE_CACHE_SIZE = 50_000
+_LINE_CACHE: Memo[tuple[Any, ...], Any] = Memo(50_000)
 
 
 def parse_text(text: str, start: str, where: Location) -> Any:
@@ -175,7 +183,7 @@ def parse_text(text: str, start: str, where: Location) -> Any:
             hit = ("ok", value, placed)
         except _Failure as exc:
             hit = ("err", exc)
-        _remember((start, text), hit)
+        _LINE_CACHE.put((start, text), hit)
     if hit[0] == "err":
         fail: _Failure = hit[1]
         raise GrammarSyntaxError(
@@ -192,14 +200,8 @@ def parse_text(text: str, start: str, where: Location) -> Any:
     value = _LINE_CACHE.get(key)
     if value is None:
         value = _parse_uncached(text, start, where)[0]
-        _remember(key, value)
+        _LINE_CACHE.put(key, value)
     return value
-
-
-def _remember(key: tuple[Any, ...], value: Any) -> None:
-    if len(_LINE_CACHE) >= _LINE_CACHE_SIZE:
-        _LINE_CACHE.clear()
-    _LINE_CACHE[key] = value
 
 
 class _Failure(Exception):

@@ -1,15 +1,26 @@
 """Checking a DyLan grammar folder: every problem at once, not just the first.
 
-:func:`lint` reads the folder with :func:`ds_grammar.grammar.loader.read_grammar` (syntax errors,
-unknown labels and actions, unknown macros, argument-count mismatches, structure errors,
-bad TTR formulas) and adds checks the loader does not need:
+:func:`lint` reads the folder with :func:`ds_grammar.grammar.loader.read_grammar` (syntax
+errors, unknown labels, actions and macros with the closest known name, a missing macro
+file, argument-count mismatches, structure errors, bad TTR formulas) and adds what the
+loader lets pass because DyLan does, or does not need to know:
 
-- ``make(M)`` must be one downward step (``\\/0``, ``\\/1``, ``\\/*``, ``\\/L``, ``\\/U``);
-- a placeholder with spaces (``v(TENSE, PERSON)``): DyLan substitutes it with the space,
-  so ``PERSON`` alone is never replaced (warning).
+- the checks of :mod:`ds_grammar.grammar.lint_checks`: a lexicon line whose missing
+  arguments would leave a placeholder in its action, a lexicon line naming no template
+  (with "did you mean"), an empty lexicon or set of computational actions, a line of only
+  whitespace that cuts an entry in two, a macro named like an action or hiding another's
+  calls, a macro nothing calls (warning), ``make`` along anything but one downward step,
+  a placeholder with spaces (warning);
+- :func:`ds_grammar.grammar.tree_check.check_trees`: how the actions build trees (a node
+  with two types, a functor that does not fit, a node made without a type, a node left
+  with one fixed daughter, a ``go`` that cannot succeed, a function formula on a node of
+  basic type).
 
-Problems are :class:`~ds_grammar.errors.GrammarError` values with ``severity`` ``"error"``
-or ``"warning"``, sorted by file and line.
+A folder lint passes with no error loads, and the parser runs it on any input without
+failing inside the engine (tests/ds_grammar/grammar/test_fuzz.py checks both on mutated
+grammars). Problems are :class:`~ds_grammar.errors.GrammarError` values with ``severity``
+``"error"`` or ``"warning"``, one per place and message: problems of a whole file first,
+then by file and line.
 
 >>> import os
 >>> [p.message for p in lint(os.devnull)]
@@ -21,65 +32,45 @@ from __future__ import annotations
 from pathlib import Path
 
 from ds_grammar.errors import GrammarError
+from ds_grammar.grammar import lint_checks as checks
+from ds_grammar.grammar.declarations import UnknownTemplate
 from ds_grammar.grammar.loader import read_grammar
-from ds_grammar.grammar.syntax import Grammar, LexicalTemplate, Location, Make, walk_actions
+from ds_grammar.grammar.tree_check import check_trees
 
 __all__ = ["has_errors", "lint"]
 
 
 def lint(folder: str | Path) -> list[GrammarError]:
     """Every problem in the grammar folder (errors and warnings), in file/line order."""
-    grammar, errors = read_grammar(folder)
-    problems = list(errors) + list(grammar.warnings)
-    problems.extend(_make_steps(grammar))
-    for template in grammar.templates:
-        problems.extend(_placeholders(template))
-    problems.sort(key=lambda p: (p.file, p.line, p.column, p.message))
-    return problems
+    root = Path(folder)
+    grammar, errors = read_grammar(root)
+    problems = list(errors)
+    problems += [w for w in grammar.warnings if not isinstance(w, UnknownTemplate)]
+    if root.is_dir():
+        problems += checks.unknown_templates(grammar.warnings)
+        problems += checks.missing_arguments(grammar)
+        problems += checks.empty_files(root, grammar)
+        problems += checks.whitespace_lines(root)
+        problems += checks.macro_heads(grammar)
+        problems += checks.make_steps(grammar)
+        for template in grammar.templates:
+            problems += checks.spaced_placeholders(template)
+        problems += check_trees(grammar)
+    return _in_order(problems)
+
+
+def _in_order(problems: list[GrammarError]) -> list[GrammarError]:
+    seen: set[tuple[str, int, int, str]] = set()
+    out = []
+    for p in problems:
+        key = (p.file, p.line, p.column, p.message)
+        if key not in seen:
+            seen.add(key)
+            out.append(p)
+    out.sort(key=lambda p: (p.line > 0, p.file, p.line, p.column, p.message))
+    return out
 
 
 def has_errors(problems: list[GrammarError]) -> bool:
     """True when some problem is an error (not only warnings)."""
     return any(p.severity == "error" for p in problems)
-
-
-def _at(loc: Location | None, message: str, severity: str = "error") -> GrammarError:
-    if loc is None:
-        return GrammarError(message, severity=severity)
-    return GrammarError(
-        message, file=loc.file, line=loc.line, column=loc.column, text=loc.text,
-        severity=severity,
-    )
-
-
-def _make_steps(grammar: Grammar) -> list[GrammarError]:
-    out: list[GrammarError] = []
-    seen: set[tuple[str, int]] = set()
-    bodies = [(a.location, a.body) for a in grammar.lexical_actions]
-    bodies += [(a.location, a.body) for a in grammar.computational_actions]
-    for loc, body in bodies:
-        for action in walk_actions(body):
-            if isinstance(action, Make):
-                ops = action.modality.ops
-                if len(ops) != 1 or ops[0].up or ops[0].path not in ("0", "1", "*", "L", "U"):
-                    key = (loc.file if loc else "", loc.line if loc else 0)
-                    if key in seen:
-                        continue
-                    seen.add(key)
-                    out.append(
-                        _at(loc, f"make({str(action.modality)[1:-1]}) must be one downward step "
-                            "(\\/0, \\/1, \\/*, \\/L or \\/U)")
-                    )
-    return out
-
-
-def _placeholders(template: LexicalTemplate) -> list[GrammarError]:
-    out: list[GrammarError] = []
-    for p in template.parameters:
-        if p != p.strip():
-            out.append(
-                _at(template.location,
-                    f"placeholder {p!r} of '{template.name}' has spaces: DyLan substitutes it "
-                    f"with them, so {p.strip()!r} alone is never replaced", "warning")
-            )
-    return out

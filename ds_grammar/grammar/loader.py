@@ -40,15 +40,9 @@ IF      ?ty(e)
 THEN    put(ty(e))
         delete(?ty(e))
 ELSE    abort
->>> parse_label("¬<\\/1>Ex.x")
-NegatedLabel(label=ModalLabel(modality=Modality(ops=(Op(up=False, path='1'),)), label=ExistentialLabel(variable='x', label=BoundVariable(name='x')), universal=False))
->>> parse_label("tyy(e)")
-Traceback (most recent call last):
-...
-ds_grammar.errors.GrammarSyntaxError: <string>:1:1: unknown label 'tyy'
-    tyy(e)
-    ^
-hint: labels are ty(..), fo(..), tn(..), +FEATURE, !, person/class/tense(..), Speaker(..), sa:ACT(..), complete, subsumes(..), ?L, ¬L, Ex.L, <M>L, (A & B), (A || B)
+
+One line is parsed by :mod:`ds_grammar.grammar.lines` (``parse_label``, ``parse_action``,
+re-exported here).
 """
 
 from __future__ import annotations

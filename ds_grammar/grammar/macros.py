@@ -5,10 +5,19 @@ from __future__ import annotations
 
 import re
 
+from ds_grammar.errors import GrammarError
 from ds_grammar.grammar.build import MacroRef
-from ds_grammar.grammar.files import LEXICAL_MACROS_FILE, Line, blocks, call_args, instantiate, keyword
-from ds_grammar.grammar.lines import ACTION_HINT
+from ds_grammar.grammar.files import (
+    LEXICAL_MACROS_FILE,
+    Line,
+    blocks,
+    call_args,
+    instantiate,
+    keyword,
+)
+from ds_grammar.grammar.lines import ACTION_HINT, ACTION_WORDS
 from ds_grammar.grammar.reader import Reader
+from ds_grammar.grammar.suggest import did_you_mean
 from ds_grammar.grammar.syntax import Action, LexicalMacro, MacroCall
 
 __all__ = ["action", "expand", "read_macros"]
@@ -35,10 +44,12 @@ def expand(r: Reader, ref: MacroRef, ln: Line, file: str, note: str | None) -> A
     if macro is None or macro.parameters:
         macro = r.macros.get(ref.name)
         if macro is None or not macro.parameters:
-            r.error(
-                f"unknown action or macro '{text}'", ln, file,
-                hint=ACTION_HINT, note=note,
-            )
+            if not r.exists(LEXICAL_MACROS_FILE):
+                r.problem(GrammarError(
+                    f"missing file {LEXICAL_MACROS_FILE}: the macros the actions call are "
+                    "defined there", file=r.file(LEXICAL_MACROS_FILE)))
+            r.error(f"unknown action or macro '{text}'", ln, file,
+                    hint=_unknown_hint(r, ref, text), note=note)
             return None
         args = tuple((ref.args or "").split(","))
         if ref.args is None or len(args) < len(macro.parameters):
@@ -88,6 +99,16 @@ def expand(r: Reader, ref: MacroRef, ln: Line, file: str, note: str | None) -> A
         tuple(body),
         location=ln.at(file),
     )
+
+
+def _unknown_hint(r: Reader, ref: MacroRef, text: str) -> str:
+    """What to say about a call of an unknown macro: the file is missing, or the closest
+    macro or action name, or the list of actions."""
+    if not r.exists(LEXICAL_MACROS_FILE):
+        return f"there is no {LEXICAL_MACROS_FILE} in this folder, so no macro is defined"
+    bases = {m.name.split("(")[0] for m in r.macros.values()}
+    suggestion = did_you_mean(text, [k for k in r.macros if "(" in k]) if "(" in text else None
+    return suggestion or did_you_mean(ref.name, bases | ACTION_WORDS) or ACTION_HINT
 
 
 def read_macros(r: Reader) -> tuple[LexicalMacro, ...]:

@@ -74,8 +74,8 @@ from ds_grammar.grammar.label_syntax import (
     Label,
     LabelConjunction,
     LabelDisjunction,
-    ModalLabel,
     ModalityTerm,
+    ModalLabel,
     NegatedLabel,
     PredicateLabel,
     PrevSpeakerLabel,
@@ -368,6 +368,8 @@ class LexicalAction:
     ``body`` is the parsed action sequence: one IF/THEN/ELSE per top-level ``IF`` line, run
     in order (any failing makes the whole action fail). ``left_adjustment`` is False for
     DyLan's ``*``-prefixed templates (no computational actions before this word).
+    ``lines`` are the places of the body's lines (in ``lexical-actions.txt``), in order:
+    each condition and each atomic action or macro call is one line.
     """
 
     word: str
@@ -377,6 +379,7 @@ class LexicalAction:
     left_adjustment: bool = True
     location: Location | None = attrs.field(default=None, eq=False, repr=False, kw_only=True)
     entry_location: Location | None = attrs.field(default=None, eq=False, repr=False, kw_only=True)
+    lines: tuple[Location, ...] = attrs.field(default=(), eq=False, repr=False, kw_only=True)
 
     def __str__(self) -> str:
         return f"{self.word}: {self.name}({','.join(self.arguments)})"
@@ -388,7 +391,8 @@ class ComputationalAction:
 
     ``optional`` is False for DyLan's ``*`` prefix (always applied, to a fixpoint);
     ``exhaustive`` is True for the ``+`` prefix (applied for every successful metavariable
-    combination). ``name`` carries no prefix.
+    combination). ``name`` carries no prefix; ``lines`` are the places of the body's
+    lines, in order (one condition or atomic action each).
     """
 
     name: str
@@ -396,6 +400,7 @@ class ComputationalAction:
     optional: bool = True
     exhaustive: bool = False
     location: Location | None = attrs.field(default=None, eq=False, repr=False, kw_only=True)
+    lines: tuple[Location, ...] = attrs.field(default=(), eq=False, repr=False, kw_only=True)
 
     @property
     def prefix(self) -> str:

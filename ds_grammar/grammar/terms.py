@@ -3,7 +3,6 @@ constants, DS types and TTR formulas (kept as written, parsed on first use)."""
 
 from __future__ import annotations
 
-import functools
 from typing import Any, TypeAlias
 
 import attrs
@@ -11,6 +10,7 @@ import attrs
 from ds_grammar.engine.labels import arrow_text
 from ds_grammar.errors import GrammarError
 from ttr.errors import TTRError
+from ttr.memo import memoised
 from ttr.parse import parse as parse_ttr
 
 __all__ = ["Argument", "BasicDSType", "BoundVariable", "Const", "DSType", "Formula",
@@ -109,7 +109,7 @@ DSType: TypeAlias = "BasicDSType | FunctionDSType | MetaVariable | BoundVariable
 # --------------------------------------------------------------------------- formulas
 
 
-@functools.lru_cache(maxsize=4096)
+@memoised(4096)
 def _parse_ttr(text: str) -> Any:
     return parse_ttr(text)
 

@@ -2,13 +2,11 @@
 
 The grammar is data; these tests check the folder (data only, loads and lints clean, the
 domain vocabulary is there as plain lexicon lines), the record types the parser builds
-from it for the key tutoring utterances and exchanges, and the BURCHAK template extraction of ``bench/burchak_coverage.py``.
+from it for the key tutoring utterances and exchanges, and the BURCHAK template extraction of :mod:`tutoring.burchak`.
 """
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +16,7 @@ from ds_grammar import Parser
 from ds_grammar.dialogue.speech_acts import acts_of_state
 from ds_grammar.grammar.lint import lint
 from ttr.parse import parse as rt
+from tutoring import burchak
 from ttr.alpha import alpha_equivalent
 from ttr.subtype import is_subtype
 
@@ -26,17 +25,6 @@ GRAMMAR = ROOT / "lexicon" / "english"
 COLOURS = ("black", "blue", "green", "orange", "purple", "red")
 SHAPES = ("circle", "square", "triangle")
 
-
-def _bench() -> Any:
-    name = "burchak_coverage"
-    if name in sys.modules:
-        return sys.modules[name]
-    spec = importlib.util.spec_from_file_location(name, ROOT / "bench" / "burchak_coverage.py")
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    spec.loader.exec_module(mod)
-    return mod
 
 
 def _lexicon() -> list[list[str]]:
@@ -297,36 +285,43 @@ def test_speech_acts(parser: Any, text: str, expected: list[str]) -> None:
 
 
 def test_burchak_templates_and_fillings(shared_dir: Path) -> None:
-    b = _bench()
     corpus = shared_dir / "corpora" / "burchak"
-    values = b.read_slot_values(corpus / "slot-values.txt")
+    values = burchak.read_slot_values(corpus / "slot-values.txt")
     assert values["%colorvalue"] == ("red", "blue", "green", "black", "purple", "orange")
     assert values["%shapevalue"] == ("square", "triangle", "circle")
-    templates = b.read_templates(corpus / "dialogues.txt")
+    templates = burchak.read_templates(corpus / "dialogues.txt")
     texts = [t.text for t in templates]
     assert len(texts) == len(set(texts)) > 300
     assert "<none>" not in texts and all("<rt>" not in t for t in texts)
     by_text = {t.text: t for t in templates}
     assert by_text["yes."].label == "Ack()" and by_text["yes."].count > 50
     assert by_text["it is %colorvalue."].label == "Info(color=%colorvalue)"
-    filled = [f for t in templates for f in b.fill(t, values)]
+    filled = [f for t in templates for f in burchak.fill(t, values)]
     assert all("%" not in f.text for f in filled)
-    both = b.fill(by_text["a %colorvalue %shapevalue"], values)
+    both = burchak.fill(by_text["a %colorvalue %shapevalue"], values)
     assert [f.text for f in both][:3] == ["a red square", "a blue triangle", "a green circle"]
     assert len(both) == 6 and {f.values["%colorvalue"] for f in both} == set(COLOURS)
-    assert len(b.fill(by_text["yes."], values)) == 1
+    assert len(burchak.fill(by_text["yes."], values)) == 1
 
 
 def test_burchak_labels_as_acts() -> None:
-    b = _bench()
     vals = {"%colorvalue": "red", "%shapevalue": "square"}
-    assert [str(a) for a in b.label_acts("Reject()&&Info(color=%colorvalue)", vals)] == [
+    assert [str(a) for a in burchak.label_acts("Reject()&&Info(color=%colorvalue)", vals)] == [
         "reject", "info(colour=red)"]
-    assert [str(a) for a in b.label_acts("info(color&shape)", vals)] == [
+    assert [str(a) for a in burchak.label_acts("info(color&shape)", vals)] == [
         "info(colour=red, shape=square)"]
-    assert [str(a) for a in b.label_acts("Ask(shape)", vals)] == ["ask(shape)"]
-    assert [str(a) for a in b.label_acts("donotknow(color)", vals)] == ["dontknow(colour)"]
-    assert b.acts_match([b.parse_act("accept"), b.parse_act("info(colour=red)")],
-                        b.label_acts("Ack()&&Info(color=%colorvalue)", vals))
-    assert not b.acts_match([b.parse_act("info(colour=blue)")],
-                            b.label_acts("Info(color=%colorvalue)", vals))
+    assert [str(a) for a in burchak.label_acts("Ask(shape)", vals)] == ["ask(shape)"]
+    assert [str(a) for a in burchak.label_acts("donotknow(color)", vals)] == ["dontknow(colour)"]
+    assert burchak.acts_match([burchak.parse_act("accept"), burchak.parse_act("info(colour=red)")],
+                        burchak.label_acts("Ack()&&Info(color=%colorvalue)", vals))
+    assert not burchak.acts_match([burchak.parse_act("info(colour=blue)")],
+                            burchak.label_acts("Info(color=%colorvalue)", vals))
+
+
+def test_the_utterance_file_lists_the_utterances_of_these_tests() -> None:
+    """``lexicon/english/test-utterances.txt`` (what ``bench/ds_generate.py`` round-trips)."""
+    text = (GRAMMAR / "test-utterances.txt").read_text(encoding="utf-8")
+    listed = [line for line in text.splitlines() if line.strip() and not line.startswith("#")]
+    here = [row[0] for table in (SENTENCES, CONTAINS, ACTS) for row in table]
+    here += [text for turns, _ in DIALOGUES for _, text in turns]
+    assert listed == here

@@ -6,13 +6,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.ttr.helpers import nested_labels
+from ttr.antiunify import anti_unify, most_specific_common_supertype
 from ttr.strategies import (
     record_types,
     relabelled,
     subtypes_of,
     supertypes_of,
 )
-from ttr.antiunify import anti_unify, most_specific_common_supertype
 from ttr.subtype import is_equivalent, is_subtype
 from ttr.types import Const, E, Path, PType, RecordType, Singleton
 from ttr.unify import rename_top_labels

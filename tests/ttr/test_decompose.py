@@ -6,7 +6,6 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ttr.strategies import record_types
 from tests.ttr.test_of_type import witnesses_of
 from tests.ttr.test_relabel import nested_record_types
 from ttr.decompose import BASIC, PTYPE, AtomicJudgement, atomic_types, from_atomic, ptype_judgements
@@ -14,6 +13,7 @@ from ttr.errors import TTRError
 from ttr.flatten import flatten, flatten_record
 from ttr.of_type import evaluate_term
 from ttr.records import Record
+from ttr.strategies import record_types
 from ttr.types import (
     CN,
     Apply,

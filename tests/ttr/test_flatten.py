@@ -5,12 +5,12 @@ from __future__ import annotations
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ttr.strategies import record_types
 from tests.ttr.test_of_type import witnesses_of
 from tests.ttr.test_relabel import nested_record_types
 from ttr.flatten import flatten, flatten_paths, flatten_record
 from ttr.of_type import of_type
 from ttr.records import Record
+from ttr.strategies import record_types
 from ttr.types import Apply, E, Lambda, MeetType, Path, PType, RecordType, Singleton, Var
 
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ttr.strategies import record_types, related_pairs, subtypes_of
 from ttr.join import join
 from ttr.meet import meet
+from ttr.strategies import record_types, related_pairs, subtypes_of
 from ttr.subtype import is_equivalent, is_subtype
 from ttr.types import BOTTOM, TOP, Const, E, JoinType, Path, PType, RecordType, Singleton
 

@@ -8,10 +8,10 @@ import pytest
 from hypothesis import given
 
 from tests.ttr.notation_strategies import terms, types
-from ttr.strategies import record_types
 from ttr.errors import TTRError, TTRSyntaxError
 from ttr.json_form import dumps, from_json, to_json
 from ttr.parse import parse, parse_field
+from ttr.strategies import record_types
 from ttr.types import Path, RecordType, Term, Type
 
 

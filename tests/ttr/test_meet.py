@@ -1,19 +1,24 @@
-"""Laws of ``ttr.meet.meet``: one Hypothesis test per law, named after it."""
+"""Laws of ``ttr.meet``: the meet and the symmetric merge, one Hypothesis test per law,
+each on independently drawn pairs (nested record types included) and on related ones."""
 
 from __future__ import annotations
 
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
+from ttr.canonical import normalise
+from ttr.meet import meet, symmetric_merge
+from ttr.parse import parse
 from ttr.strategies import (
     BASIC_TYPES,
     CONSTS,
+    independent_pairs,
     record_types,
     related_pairs,
     subtypes_of,
     supertypes_of,
 )
-from ttr.meet import meet
+from ttr.substitute import evaluate_merges
 from ttr.subtype import is_equivalent, is_subtype
 from ttr.types import (
     BOTTOM,
@@ -49,14 +54,19 @@ def clashing_pairs(draw: st.DrawFn) -> tuple[RecordType, RecordType]:
     return draw(subtypes_of(base)), draw(subtypes_of(base))
 
 
-pairs = st.one_of(related_pairs(), clashing_pairs())
+related = st.one_of(related_pairs(max_depth=2), clashing_pairs())
+pairs = st.one_of(independent_pairs(), related)
+
+
+def _kind(m: object) -> str:
+    return "bottom" if m == BOTTOM else "meet node inside" if "&&" in str(m) else "record"
 
 
 @given(pairs)
 def test_meet_is_a_lower_bound(pair: tuple[RecordType, RecordType]) -> None:
     a, b = pair
     m = meet(a, b)
-    event("bottom" if m == BOTTOM else "record")
+    event(_kind(m))
     assert is_subtype(m, a) and is_subtype(m, b)
 
 
@@ -70,6 +80,21 @@ def test_meet_is_the_greatest_lower_bound(data: st.DataObject) -> None:
     assert is_subtype(c, meet(a, b))
 
 
+@given(independent_pairs(), st.data())
+def test_meet_is_the_greatest_lower_bound_on_independent_pairs(
+    pair: tuple[RecordType, RecordType], data: st.DataObject
+) -> None:
+    # a lower bound of two independent types, built without the meet: a subtype of one
+    # side that also has the other side's fields (when that is consistent)
+    a, b = pair
+    c = evaluate_merges(meet(a, b))
+    if isinstance(c, RecordType):
+        c = data.draw(subtypes_of(c))
+    event(_kind(c))
+    if is_subtype(c, a) and is_subtype(c, b):
+        assert is_subtype(c, meet(a, b))
+
+
 @given(pairs)
 def test_meet_commutative(pair: tuple[RecordType, RecordType]) -> None:
     a, b = pair
@@ -78,10 +103,10 @@ def test_meet_commutative(pair: tuple[RecordType, RecordType]) -> None:
 
 @given(st.data())
 def test_meet_associative(data: st.DataObject) -> None:
-    a, b = data.draw(clashing_pairs())
-    c = data.draw(st.one_of(subtypes_of(a), supertypes_of(b), record_types()))
+    a, b = data.draw(st.one_of(clashing_pairs(), independent_pairs()))
+    c = data.draw(st.one_of(subtypes_of(a), supertypes_of(b), record_types(max_depth=2)))
     left, right = meet(meet(a, b), c), meet(a, meet(b, c))
-    event("bottom" if left == BOTTOM else "record")
+    event(_kind(left))
     assert is_equivalent(left, right)
 
 
@@ -90,11 +115,39 @@ def test_meet_idempotent(a: RecordType) -> None:
     assert meet(a, a) == a
 
 
+@given(pairs)
+def test_symmetric_merge_is_normalised_meet(pair: tuple[RecordType, RecordType]) -> None:
+    s, t = pair
+    sm = symmetric_merge(s, t)
+    assert sm == normalise(meet(s, t))
+    assert is_subtype(sm, s) and is_subtype(sm, t)
+
+
+@given(pairs)
+def test_symmetric_merge_commutative(pair: tuple[RecordType, RecordType]) -> None:
+    s, t = pair
+    assert is_equivalent(symmetric_merge(s, t), symmetric_merge(t, s))
+
+
 @AUXILIARY
 @given(record_types())
 def test_meet_bottom_and_top(a: RecordType) -> None:
     assert meet(a, BOTTOM) == BOTTOM and meet(BOTTOM, a) == BOTTOM
     assert meet(a, TOP) == a and meet(TOP, a) == a
+
+
+def test_nested_meet_keeps_both_sides_where_a_label_would_capture() -> None:
+    a = parse("[p : [z : e]|z : e]")
+    b = parse("[z : e|p : [x==z : e]]")
+    m = meet(a, b)
+    assert m == parse("[p : ([z : e] && [x==z : e])|z : e]")
+    assert is_subtype(m, a) and is_subtype(m, b)
+    sm = symmetric_merge(a, b)
+    assert is_subtype(sm, a) and is_subtype(sm, b)
+    # a ground value is read into the nested record type instead
+    assert meet(parse("[z==o1 : e|p : [x==z : e]]"), parse("[p : [z : e]]")) == parse(
+        "[z==o1 : e|p : [x==o1 : e|z : e]]"
+    )
 
 
 def test_meet_examples() -> None:

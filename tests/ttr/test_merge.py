@@ -1,44 +1,27 @@
-"""Laws of ``ttr.merge``: asymmetric ``++``, symmetric merge, evaluating merge nodes."""
+"""Laws of ``ttr.merge``: DyLan's asymmetric ``++``, on independent and related pairs."""
 
 from __future__ import annotations
 
-from hypothesis import given, settings
+from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
-from ttr.strategies import record_types, related_pairs, subtypes_of
-from ttr.canonical import normalise
-from ttr.meet import meet, symmetric_merge
 from ttr.merge import merge
-from ttr.substitute import evaluate_merges
+from ttr.parse import parse
+from ttr.strategies import independent_pairs, pairs, record_types, subtypes_of, supertypes_of
 from ttr.subtype import is_equivalent, is_subtype
-from ttr.types import (
-    BOTTOM,
-    Const,
-    E,
-    Lambda,
-    MergeType,
-    Path,
-    PType,
-    RecordType,
-    Singleton,
-    Var,
-)
+from ttr.types import BOTTOM, TOP, Const, E, RecordType, Singleton, Var
+from ttr.wellformed import free_paths
 
 R = RecordType.of
-# checks of the strategies and of side properties: fewer examples than the laws
+# checks of side properties: fewer examples than the laws
 AUXILIARY = settings(max_examples=40)
 
 
-@st.composite
-def overlapping_pairs(draw: st.DrawFn) -> tuple[RecordType, RecordType]:
-    base = draw(record_types(min_fields=1))
-    return draw(subtypes_of(base)), draw(st.one_of(subtypes_of(base), record_types()))
+def _nested_shared(s: RecordType, t: RecordType) -> bool:
+    return any(isinstance(s.get(f.label), RecordType) and isinstance(f.type, RecordType) for f in t)
 
 
-pairs = st.one_of(related_pairs(), overlapping_pairs())
-
-
-@given(pairs)
+@given(pairs())
 def test_asymmetric_merge_right_side_wins(pair: tuple[RecordType, RecordType]) -> None:
     s, t = pair
     m = merge(s, t)
@@ -47,13 +30,35 @@ def test_asymmetric_merge_right_side_wins(pair: tuple[RecordType, RecordType]) -
     for f in t:
         old = s.get(f.label)
         if isinstance(old, RecordType) and isinstance(f.type, RecordType):
-            assert m.get(f.label) == merge(old, f.type)
+            inner = m.index[f.label]
+            assert isinstance(inner, RecordType) and set(f.type.labels) <= set(inner.labels)
         else:
             assert m.get(f.label) == f.type
     for f in s:
         if f.label not in t:
             assert m.get(f.label) == f.type
+    event("nested shared" if _nested_shared(s, t) else "flat")
     assert is_subtype(m, t)
+
+
+@given(independent_pairs())
+def test_asymmetric_merge_right_side_wins_on_independent_pairs(
+    pair: tuple[RecordType, RecordType],
+) -> None:
+    s, t = pair
+    m = merge(s, t)
+    event("nested shared" if _nested_shared(s, t) else "flat")
+    assert is_subtype(m, t)
+    assert not free_paths(m)  # nothing captured, nothing left dangling
+
+
+@given(st.data())
+def test_merge_with_a_subtype_is_the_subtype(data: st.DataObject) -> None:
+    a = data.draw(record_types(max_depth=2))
+    b = data.draw(supertypes_of(a))
+    assert is_equivalent(merge(b, a), a)
+    c = data.draw(subtypes_of(a))
+    assert is_equivalent(merge(a, c), c)
 
 
 @AUXILIARY
@@ -63,32 +68,41 @@ def test_merge_with_empty_is_identity(a: RecordType) -> None:
     assert merge(RecordType.EMPTY, a) == a
 
 
-@given(pairs)
-def test_symmetric_merge_is_normalised_meet(pair: tuple[RecordType, RecordType]) -> None:
-    s, t = pair
-    sm = symmetric_merge(s, t)
-    assert sm == normalise(meet(s, t))
-    assert is_equivalent(sm, symmetric_merge(t, s))
-
-
 @AUXILIARY
-@given(pairs)
-def test_evaluate_merges_reduces_record_merges(pair: tuple[RecordType, RecordType]) -> None:
-    s, t = pair
-    assert evaluate_merges(MergeType(s, t)) == merge(s, t)
-    nested = R(("r", MergeType(s, t)))
-    assert evaluate_merges(nested) == R(("r", merge(s, t)))
-    assert evaluate_merges(s) is s
+@given(record_types(max_depth=2))
+def test_merge_bottom_absorbs_top_is_neutral(a: RecordType) -> None:
+    assert merge(a, BOTTOM) == BOTTOM == merge(BOTTOM, a)
+    assert merge(a, TOP) == a == merge(TOP, a)
+
+
+def test_nested_merge_renames_inner_labels_apart() -> None:
+    # the inner p.z of a would capture b's x==z, which reads the outer z
+    a = parse("[p : [z : e]|z : e]")
+    b = parse("[z : e|p : [x==z : e]]")
+    m = merge(a, b)
+    assert m == parse("[z : e|p : [z1 : e|x==z : e]]")
+    assert is_subtype(m, b)
+
+
+def test_nested_merge_keeps_or_drops_captured_fields_of_the_left() -> None:
+    # a's p.x reads the outer z, which b's p.z would capture: its value is inlined ...
+    assert merge(parse("[z==o1 : e|p : [x==z : e]]"), parse("[p : [z : e]]")) == parse(
+        "[z==o1 : e|p : [x==o1 : e|z : e]]"
+    )
+    # ... or, when the outer z has no ground value, the field goes
+    assert merge(parse("[z : e|p : [x==z : e]]"), parse("[p : [z : e]]")) == parse(
+        "[z : e|p : [z : e]]"
+    )
 
 
 def test_merge_examples() -> None:
-    s = R(("x", E), ("head", Singleton(E, Path.of("x"))))
-    t = R(("x", Singleton(E, Const("john"))), ("p", PType("man", (Path.of("x"),))))
-    assert merge(s, t) == R(("head", Singleton(E, Path.of("x"))), *[(f.label, f.type) for f in t])
+    s = parse("[x : e|head==x : e]")
+    t = parse("[x==john : e|p==man(x) : t]")
+    assert merge(s, t) == parse("[head==x : e|x==john : e|p==man(x) : t]")
     assert merge(BOTTOM, t) == BOTTOM
-    lam = Lambda("R", None, MergeType(Var("R"), t))
-    assert evaluate_merges(lam) == lam
     # nested record types merge recursively, right winning inside
     a = R(("r", R(("x", E), ("y", E))))
     b = R(("r", R(("x", Singleton(E, Const("o1"))))))
     assert merge(a, b) == R(("r", R(("y", E), ("x", Singleton(E, Const("o1"))))))
+    # a side that is not a record type leaves the merge unevaluated
+    assert str(merge(Var("R"), t)) == "(@R ++ [x==john : e|p==man(x) : t])"

@@ -5,15 +5,16 @@ from __future__ import annotations
 from collections.abc import Hashable
 
 import pytest
-from hypothesis import assume, given
+from hypothesis import given
 from hypothesis import strategies as st
 
-from ttr.strategies import record_types, subtypes_of, supertypes_of
+from tests.ttr.helpers import witnesses_of
 from ttr.errors import TTRError
 from ttr.judgement import Model
 from ttr.merge import merge
-from ttr.of_type import evaluate_term, of_type
-from ttr.records import MISSING, Record, Value
+from ttr.of_type import of_type
+from ttr.records import Record
+from ttr.strategies import record_types, subtypes_of, supertypes_of
 from ttr.types import (
     BOTTOM,
     CN,
@@ -38,105 +39,6 @@ from ttr.types import (
     Type,
     Var,
 )
-
-OBJECTS = ("o1", "o2", "o3", "john", "mary")
-
-
-class _Builder:
-    """Builds a value of a type, collecting the basic-type members and facts it needs."""
-
-    def __init__(self, draw: st.DrawFn) -> None:
-        self.draw = draw
-        self.basic: dict[str, set[Hashable]] = {}
-        self.facts: set[tuple[str, tuple[Hashable, ...]]] = set()
-        self.fresh = 0
-
-    def obj(self) -> str:
-        if self.draw(st.booleans()):
-            return self.draw(st.sampled_from(OBJECTS))
-        self.fresh += 1
-        return f"w{self.fresh}"
-
-    def value(
-        self, t: Type, frames: tuple[tuple[RecordType, Record], ...], given: Value = MISSING
-    ) -> Value:
-        """A value of ``t``; with ``given``, make ``given`` one (extending the model) or
-        reject the example when it cannot be (a clashing manifest value)."""
-        match t:
-            case BasicType(name):
-                v = self.obj() if given is MISSING else given
-                self.basic.setdefault(name, set()).add(v)
-                return v
-            case Singleton(base, term):
-                v = evaluate_term(term, frames)
-                assume(v is not MISSING and (given is MISSING or given == v))
-                return self.value(base, frames, v)
-            case PType(pred, args):
-                objs = tuple(evaluate_term(a, frames) for a in args)
-                assume(all(o is not MISSING for o in objs))
-                self.facts.add((pred, objs))
-                if given is not MISSING:
-                    return given
-                return self.draw(st.sampled_from(["prf", "e1", "s1"]))
-            case RecordType():
-                if given is MISSING:
-                    return self.record(t, Record.EMPTY, frames)
-                assume(isinstance(given, Record))
-                assert isinstance(given, Record)
-                return self.record(t, given, frames)
-            case MeetType(left, right):
-                return self.value(right, frames, self.value(left, frames, given))
-            case JoinType(left, right):
-                return self.value(self.draw(st.sampled_from([left, right])), frames, given)
-            case ListType(element):
-                if given is MISSING:
-                    n = self.draw(st.integers(0, 2))
-                    return tuple(self.value(element, frames) for _ in range(n))
-                assume(isinstance(given, tuple))
-                assert isinstance(given, tuple)
-                return tuple(self.value(element, frames, v) for v in given)
-            case Top():
-                return self.obj() if given is MISSING else given
-            case Bottom():
-                assume(False)
-                raise AssertionError("unreachable")
-            case _:
-                raise NotImplementedError(f"no witnesses generated for {t}")
-
-    def record(
-        self, t: RecordType, start: Record, frames: tuple[tuple[RecordType, Record], ...]
-    ) -> Record:
-        rec = start
-        for f in t.fields:
-            inner = frames + ((t, rec),)
-            rec = rec.set(f.label, self.value(f.type, inner, rec.get(f.label, MISSING)))
-        if start is Record.EMPTY and self.draw(st.integers(0, 3)) == 0:
-            label = self.draw(st.sampled_from(["extra", "zz"]))  # records may have more fields
-            if label not in rec:
-                rec = rec.set(label, self.obj())
-        return rec
-
-
-@st.composite
-def witnesses_of(draw: st.DrawFn, t: Type) -> tuple[Value, Model]:
-    """A value and a model in which the value is of type ``t``.
-
-    Basic types the witness uses are *closed* in the model (they hold exactly the objects
-    drawn, plus distractors); ptypes it needs are facts, plus distractor facts.
-    """
-    b = _Builder(draw)
-    value = b.value(t, ())
-    for name in list(b.basic):
-        b.basic[name] |= set(draw(st.lists(st.sampled_from(OBJECTS), max_size=2)))
-    noise = draw(
-        st.lists(
-            st.tuples(st.sampled_from(["red", "man", "square"]), st.sampled_from(OBJECTS)),
-            max_size=3,
-        )
-    )
-    facts = b.facts | {(p, (o,)) for p, o in noise}
-    return value, Model.of(basic=b.basic, facts=facts)
-
 
 # ------------------------------------------------------------------------------ laws
 

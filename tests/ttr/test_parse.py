@@ -8,10 +8,12 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from tests.ttr.notation_strategies import terms, types
-from ttr.strategies import record_types
+from ttr.depth import depth
 from ttr.errors import TTRError, TTRSyntaxError
-from ttr.parse import is_dylan_variable, parse, parse_field, parse_term
+from ttr.lexer import MAX_CHAIN
+from ttr.parse import MAX_DEPTH, is_dylan_variable, parse, parse_field, parse_term
 from ttr.printing import to_dylan
+from ttr.strategies import record_types
 from ttr.types import (
     BOTTOM,
     CN,
@@ -35,6 +37,7 @@ from ttr.types import (
     Singleton,
     Var,
 )
+from ttr.wellformed import check
 
 
 def rt(*pairs: tuple[str, object]) -> RecordType:
@@ -284,14 +287,82 @@ def test_term_round_trip(term: object) -> None:
 
 
 _NOTATION = st.sampled_from(
-    list("[]()|:=^.,@_{}\"#\n xyRpe") + ["==", "++", "||", "&&", "->", "list(", "Top", "head"]
+    list("[]()|:=^.,@_{}\"#\n xyRpeλ∧∨→⊤⊥")
+    + ["==", "++", "||", "&&", "->", "list(", "Top", "head", "∧."]
 )
 
 
 @given(st.one_of(st.text(), st.lists(_NOTATION, max_size=30).map("".join)))
 def test_parse_raises_only_syntax_errors(text: str) -> None:
-    for read in (parse, parse_term, parse_field):
+    for read in (parse, parse_term, parse_field, lambda x: parse(x, strict=True)):
         try:
             read(text)
         except TTRSyntaxError as err:
             assert err.line >= 1 and err.column >= 1
+
+
+@given(st.one_of(record_types(max_depth=2), types()))
+def test_parse_strict_accepts_exactly_the_well_formed(t: object) -> None:
+    text = to_dylan(t)  # type: ignore[arg-type]
+    if check(parse(text)):
+        with pytest.raises(TTRSyntaxError):
+            parse(text, strict=True)
+    else:
+        assert parse(text, strict=True) == t
+
+
+# ------------------------------------------------------------------ Cooper's notation
+
+
+def test_cooper_notation_reads_as_the_same_types() -> None:
+    assert parse("[x = john : e, c1 : man(x)]") == parse("[x==john : e|c1==man(x) : t]")
+    assert parse("λr:[x : e] . [c : man(r.x)]") == parse("r:[x : e]^[c==man(r.x) : t]")
+    assert parse("λR . (R ∧. [p : red(R.head)])") == parse("R^(R ++ [p==red(R.head) : t])")
+    assert parse("((A ∧ B) ∨ (C → ⊤))") == parse("((A && B) || (C -> Top))")
+    assert parse("⊥") == BOTTOM
+    # commas inside a ptype's arguments do not separate fields
+    assert parse("[p : near(x, y), x : e, y : e]") == parse("[p==near(x, y) : t|x : e|y : e]")
+
+
+def test_stray_commas_are_errors() -> None:
+    with pytest.raises(TTRSyntaxError, match="stray ','"):
+        parse("[x : e,, y : e]")
+    with pytest.raises(TTRSyntaxError, match="stray ','"):
+        parse("[, x : e]")
+
+
+# ---------------------------------------------------------------------- strictness
+
+
+def test_strict_names_the_unbound_label_at_its_place() -> None:
+    with pytest.raises(TTRSyntaxError) as err:
+        parse("[c : man(x)]", strict=True)
+    assert (err.value.line, err.value.column) == (1, 10)
+    assert "the path x is bound by no record type" in err.value.message
+    assert parse("[c : man(x)]") == parse("[c==man(x) : t]")  # open, when not strict
+    assert parse("R^[p==red(R.head) : t]", strict=True) is not None
+
+
+# --------------------------------------------------------------------------- depth
+
+
+def test_deep_input_is_rejected_naming_the_limit() -> None:
+    ok = "[x : e]"
+    for _ in range(MAX_DEPTH - 2):
+        ok = f"[r : {ok}]"
+    assert depth(parse(ok)) == MAX_DEPTH
+    with pytest.raises(TTRSyntaxError, match=f"at most {MAX_DEPTH} levels"):
+        parse(f"[r : {ok}]")
+    with pytest.raises(TTRSyntaxError, match=f"at most {MAX_DEPTH} levels"):
+        parse("[" * 300 + "]" * 300)
+    with pytest.raises(TTRSyntaxError, match=f"at most {MAX_DEPTH} levels"):
+        parse(" ++ ".join(["[x : e]"] * (MAX_DEPTH + 5)))
+
+
+def test_long_operator_chains_are_rejected_before_parsing() -> None:
+    text = " ++ ".join(["[x : e]"] * 20_000)
+    with pytest.raises(TTRSyntaxError) as err:
+        parse(text)
+    # the scanner stops at the operator that makes the chain too long
+    assert err.value.column == text.index("++") + 1 + MAX_CHAIN * len("[x : e] ++ ")
+    assert parse(" && ".join(["[x : e]"] * 50)) is not None

@@ -5,9 +5,9 @@ from __future__ import annotations
 from hypothesis import given
 
 from tests.ttr.notation_strategies import types
-from ttr.strategies import record_types
 from ttr.parse import parse
 from ttr.pretty import to_pretty, to_readable
+from ttr.strategies import record_types
 from ttr.types import RecordType, Type
 
 

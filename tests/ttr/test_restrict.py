@@ -6,12 +6,12 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ttr.canonical import path_heads
-from ttr.strategies import record_types
 from tests.ttr.test_of_type import witnesses_of
+from ttr.canonical import path_heads
 from ttr.errors import TTRError
 from ttr.of_type import of_type
 from ttr.restrict import dependencies, remove, restrict
+from ttr.strategies import record_types
 from ttr.types import Apply, Const, E, Lambda, Path, PType, RecordType, Singleton, Term, Type, Var
 
 

@@ -6,10 +6,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ttr.strategies import record_types
 from ttr.errors import TTRError
 from ttr.merge import merge
 from ttr.relabel import names
+from ttr.strategies import record_types
 from ttr.substitute import beta_reduce, normalise, path_value, substitute
 from ttr.types import (
     ES,

@@ -2,25 +2,19 @@
 
 from __future__ import annotations
 
-import time
-
-import pytest
-from hypothesis import event, given, settings
+from hypothesis import assume, event, given, settings
 from hypothesis import strategies as st
 
-from tests.ttr.helpers import nested_labels
-from ttr.unify import rename_top_labels
+from ttr.canonical import normalise
+from ttr.parse import parse
 from ttr.strategies import (
     equivalents_of,
+    independent_pairs,
     record_types,
-    relabelled,
-    relabellings,
     related_pairs,
     subtypes_of,
     supertypes_of,
 )
-from ttr.canonical import normalise
-from ttr.relabelling import RelabellingBudgetExceeded, find_relabelling
 from ttr.subtype import is_equivalent, is_subtype
 from ttr.types import (
     BOTTOM,
@@ -29,6 +23,7 @@ from ttr.types import (
     BasicType,
     Const,
     E,
+    Field,
     FunctionType,
     JoinType,
     ListType,
@@ -60,6 +55,28 @@ def ptype(pred: str, *args: str) -> PType:
 def test_reflexivity(a: RecordType) -> None:
     assert is_subtype(a, a)
     assert is_subtype(a, a, relabel=True)
+
+
+@given(independent_pairs(), record_types(max_depth=2))
+def test_transitivity_on_independent_types(pair: tuple[RecordType, RecordType], c: RecordType) -> None:
+    a, b = pair
+    for x, y, z in ((a, b, c), (a, c, b), (b, a, c)):
+        if is_subtype(x, y) and is_subtype(y, z):
+            event("antecedent true")
+            assert is_subtype(x, z)
+
+
+@given(st.data())
+def test_ptype_fields_are_fields_of_type_t(data: st.DataObject) -> None:
+    # DyLan: p==man(x) : t is a field of type t with a value, p : t the same without one
+    a = data.draw(record_types(max_depth=1))
+    ptypes = [f.label for f in a.fields if isinstance(f.type, PType)]
+    assume(ptypes)
+    label = data.draw(st.sampled_from(ptypes))
+    b = RecordType(tuple(Field(f.label, T) if f.label == label else f for f in a.fields))
+    assert is_subtype(a, b)
+    assert not is_subtype(b, a)
+    assert is_subtype(a, b, relabel=True)
 
 
 @given(st.data())
@@ -118,32 +135,6 @@ def test_subtypes_of_are_subtypes(data: st.DataObject) -> None:
     assert is_subtype(a, data.draw(supertypes_of(a)))
 
 
-@given(st.data())
-def test_subtyping_modulo_relabelling_invariant_under_relabelling(data: st.DataObject) -> None:
-    a, b = data.draw(related_pairs())
-    b2, _ = data.draw(relabellings(b))
-    plain = is_subtype(a, b)
-    r1 = is_subtype(a, b, relabel=True)
-    r2 = is_subtype(a, b2, relabel=True)
-    event(f"relabel answer {r1}")
-    assert r1 == r2
-    if plain:
-        assert r1
-    # a found relabelling is a witness: renaming right by it gives a plain subtype (when
-    # the renaming does not make a nested label capture a path: that is inexpressible)
-    sigma = find_relabelling(a, b2)
-    if sigma is not None and not set(sigma.values()) & nested_labels(b2):
-        assert is_subtype(a, rename_top_labels(b2, sigma))
-
-
-@AUXILIARY
-@given(st.data())
-def test_relabelled_supertype_is_found(data: st.DataObject) -> None:
-    a = data.draw(record_types())
-    b = data.draw(relabelled(data.draw(supertypes_of(a))))
-    assert is_subtype(a, b, relabel=True)
-
-
 @AUXILIARY
 @given(st.data())
 def test_independent_of_field_order(data: st.DataObject) -> None:
@@ -154,6 +145,13 @@ def test_independent_of_field_order(data: st.DataObject) -> None:
 
 
 # -------------------------------------------------------------------------- examples
+
+
+def test_dylan_t_fields() -> None:
+    assert is_subtype(parse("[x==john : e|p==man(x) : t]"), parse("[x : e|p : t]"))
+    assert not is_subtype(parse("[x : e|p : t]"), parse("[x==john : e|p==man(x) : t]"))
+    assert is_subtype(parse("[x==john : e|p==man(x) : t]"), parse("[y : e|q : t]"), relabel=True)
+    assert not is_subtype(parse("[p==man(x) : t]"), parse("[p : e]"))
 
 
 def test_fig2_examples() -> None:
@@ -208,54 +206,3 @@ def test_function_list_meet_join() -> None:
     assert is_subtype(big, JoinType(E, big))
     assert not is_subtype(JoinType(E, big), big)
     assert is_subtype(R(("x", BOTTOM)), R(("z", E)))
-
-
-def test_relabel_fixed_head() -> None:
-    left = R(("head", E), ("x", E), ("p", ptype("red", "x")))
-    right = R(("head", E), ("c", ptype("red", "head")))
-    assert find_relabelling(left, right) is not None
-    assert find_relabelling(left, right, fixed={"head"}) is None
-
-
-def _pigeonhole(n: int) -> tuple[RecordType, RecordType]:
-    """n entities on the right, all red; on the left only n - 1 red entities."""
-    left = [(f"x{i}", E) for i in range(n)]
-    left += [(f"p{i}", ptype("red", f"x{min(i, n - 2)}")) for i in range(n)]
-    right = [(f"y{i}", E) for i in range(n)] + [(f"q{i}", ptype("red", f"y{i}")) for i in range(n)]
-    return R(*left), R(*right)
-
-
-def test_relabel_false_case_is_fast() -> None:
-    left, right = _pigeonhole(8)  # 16 fields on each side
-    start = time.perf_counter()
-    assert not is_subtype(left, right, relabel=True)
-    assert time.perf_counter() - start < 1.0
-
-
-def test_relabel_budget() -> None:
-    # the greedy first pass maps y1 to x0 and fails; the search proper needs another node
-    left = R(
-        ("x0", E),
-        ("x1", E),
-        ("p0", ptype("red", "x0")),
-        ("s0", ptype("square", "x0")),
-        ("p1", ptype("red", "x1")),
-    )
-    right = R(("y0", E), ("y1", E), ("q", ptype("red", "y1")), ("r", ptype("square", "y0")))
-    with pytest.raises(RelabellingBudgetExceeded):
-        find_relabelling(left, right, budget=1)
-    assert find_relabelling(left, right, budget=1, on_budget="none") is None
-    sigma = find_relabelling(left, right)
-    assert sigma == {"y0": "x0", "y1": "x1", "q": "p1", "r": "s0"}
-
-
-def test_relabel_symmetric_problem() -> None:
-    n = 6
-    left = R(
-        *[(f"x{i}", E) for i in range(n)], *[(f"p{i}", ptype("red", f"x{i}")) for i in range(n)]
-    )
-    right = R(
-        *[(f"y{i}", E) for i in range(n)], *[(f"q{i}", ptype("red", f"y{i}")) for i in range(n)]
-    )
-    sigma = find_relabelling(left, right)
-    assert sigma is not None and is_subtype(left, rename_top_labels(right, sigma))

@@ -1,6 +1,7 @@
 """One tutoring dialogue in each condition, end to end through the grammar: what is
-agreed is learned, the cost is the table's, -CD is full sentences, +UC skips the tutor
-when confident, a wrong confident statement is corrected at C_crt.
+agreed is learned, the cost is the table's, -CD is full sentences, +UC asks for the next
+object when confident, a wrong confident statement is corrected at C_crt + C_inf, and
+what is learned does not depend on context-dependency.
 
 The language side is memoised (on disk too: the first run generates, later runs replay)."""
 
@@ -10,11 +11,12 @@ import numpy as np
 import pytest
 
 from ds_grammar.dialogue.context import DialogueContext
+from grounding.classifiers import ClassifierSettings
 from grounding.learning import update
 from tutoring.conditions import CONDITIONS, Condition, Thresholds
 from tutoring.costs import DEFAULT_COSTS, CostTable
 from tutoring.dialogue import DialogueRecord, tutoring_dialogue
-from tutoring.moves import PUNCTUATION, parse_act
+from tutoring.moves import PUNCTUATION, read_act
 from tutoring.realiser import default_language
 from tutoring.learner import DEFAULT_THRESHOLDS, Learner
 from tutoring.tutor import Tutor
@@ -22,6 +24,7 @@ from tutoring.tutor import Tutor
 RS, BC = np.array([1.0, 0, 1, 0]), np.array([0, 1.0, 0, 1])
 RED_SQUARE = {"color": "red", "shape": "square"}
 BLUE_CIRCLE = {"color": "blue", "shape": "circle"}
+CATEGORY = ClassifierSettings(negatives="category")
 
 
 def words(text: str) -> int:
@@ -29,12 +32,12 @@ def words(text: str) -> int:
 
 
 def acts(record: DialogueRecord, speaker: str) -> list[tuple[str, dict[str, str | None]]]:
-    return [parse_act(a) for t in record.turns if t.speaker == speaker for a in t.acts]
+    return [read_act(a) for t in record.turns if t.speaker == speaker for a in t.acts]
 
 
 def trained(condition: str, thresholds: Thresholds = DEFAULT_THRESHOLDS, n: int = 40,
             only_red_square: bool = False) -> Learner:
-    learner = Learner(Condition.parse(condition), thresholds)
+    learner = Learner(Condition.parse(condition), thresholds, CATEGORY)
     cs = learner.classifiers
     known = (("red", "color"), ("square", "shape")) if only_red_square else (
         ("red", "color"), ("blue", "color"), ("square", "shape"), ("circle", "shape"))
@@ -97,7 +100,10 @@ def test_plus_cd_answers_are_short(lang) -> None:
 def test_a_confident_learner_with_initiative_and_uc_skips_the_tutor(lang) -> None:
     learner = trained("L+UC+CD")
     r = tutoring_dialogue(learner, Tutor(), RS, RED_SQUARE, language=lang)
-    assert (r.turns, r.cost, r.updates) == ((), 0.0, 0)
+    # confident about everything: it asks for the next object, which the tutor parses
+    assert [t.speaker for t in r.turns] == ["L"] and [n for n, _ in acts(r, "L")] == ["next"]
+    assert r.cost == pytest.approx(DEFAULT_COSTS.parse_word * words(r.turns[0].text))
+    assert r.updates == 0
     # more sure of the colour than of the shape, the positive threshold between the two:
     # the colour is not discussed, the shape is checked, then it asks for the next object
     for _ in range(20):
@@ -107,24 +113,25 @@ def test_a_confident_learner_with_initiative_and_uc_skips_the_tutor(lang) -> Non
     learner.thresholds = Thresholds(0.5, (dc + ds) / 2)
     unsure = "shape"
     r = tutoring_dialogue(learner, Tutor(), RS, RED_SQUARE, language=lang)
-    mentioned = {k for t in r.turns for a in t.acts for k in parse_act(a)[1]}
+    mentioned = {k for t in r.turns for a in t.acts for k in read_act(a)[1]}
     assert mentioned == {unsure}
     assert [n for n, _ in acts(r, "L")] == ["polar", "next"]
     assert [n for n, _ in acts(r, "T")] in (["accept"], ["info"])  # -CD-style restating too
 
 
 @pytest.mark.parametrize("name", ["L-UC+CD", "L-UC-CD", "T-UC+CD", "T-UC-CD"])
-def test_a_wrong_confident_statement_is_corrected_at_c_crt(name, lang) -> None:
+def test_a_wrong_confident_statement_is_corrected_at_c_crt_and_c_inf(name, lang) -> None:
     # only red and square known: the learner is sure a blue circle is a red square
     learner = trained(name, n=1, only_red_square=True)
     r = tutoring_dialogue(learner, Tutor(), BC, BLUE_CIRCLE, language=lang)
     corrections = [t for t in r.turns if t.speaker == "T"
-                   and any(parse_act(a)[0] == "reject" for a in t.acts)
-                   and any(parse_act(a)[0] == "info" for a in t.acts)]
+                   and any(read_act(a)[0] == "reject" for a in t.acts)
+                   and any(read_act(a)[0] == "info" for a in t.acts)]
     assert corrections, r.text
     for t in corrections:
-        corrected = sum(len(parse_act(a)[1]) for a in t.acts if parse_act(a)[0] == "info")
-        assert t.cost == pytest.approx(words(t.text) + corrected * DEFAULT_COSTS.correct)
+        corrected = sum(len(read_act(a)[1]) for a in t.acts if read_act(a)[0] == "info")
+        per = DEFAULT_COSTS.correct + DEFAULT_COSTS.inform
+        assert t.cost == pytest.approx(words(t.text) + corrected * per)
     expensive = CostTable(correct=5.0)
     learner2 = trained(name, n=1, only_red_square=True)
     r2 = tutoring_dialogue(learner2, Tutor(), BC, BLUE_CIRCLE, language=lang, costs=expensive)
@@ -171,3 +178,36 @@ def test_a_learner_move_the_grammar_cannot_realise_is_replaced_by_a_question(lan
     assert [n for n, _ in acts(r, "L")] == ["ask", "ask"]
     assert len(r.fallbacks) == 2 and "no checks today" in r.fallbacks[0]
     assert "red" in r.agreed and "square" in r.agreed
+
+
+def test_minus_cd_corrections_say_what_is_rejected_in_full(lang) -> None:
+    learner = trained("L+UC-CD", Thresholds(0.0, 1.0), n=1, only_red_square=True)
+    r = tutoring_dialogue(learner, Tutor(), BC, BLUE_CIRCLE, language=lang)
+    correction = next(t for t in r.turns if t.speaker == "T")
+    assert correction.text.startswith("this is not red") and "blue" in correction.text
+    assert [read_act(a)[0] for a in correction.acts] == ["reject", "info"]
+    assert correction.cost == pytest.approx(words(correction.text) + DEFAULT_COSTS.ack
+                                            + DEFAULT_COSTS.inform)
+    assert learner.classifiers.counts("red")[1] == 1  # the negative, as under +CD
+
+
+def _learner_states() -> list[tuple[str, Thresholds, int, bool]]:
+    return [(cond, th, n, only) for cond in ("L+UC", "L-UC", "T+UC", "T-UC")
+            for th, n, only in ((Thresholds(0.5, 1.0), 1, True), (Thresholds(0.0, 1.0), 1, True),
+                                (DEFAULT_THRESHOLDS, 40, False), (Thresholds(0.5, 1.0), 3, False))]
+
+
+@pytest.mark.parametrize("state", _learner_states(), ids=str)
+def test_what_is_learned_does_not_depend_on_context_dependency(state, lang) -> None:
+    """Law: the same learner, the same object, +CD and -CD: the same evidence learned
+    (context-dependency changes the words, not what the dialogue establishes)."""
+    cond, th, n, only = state
+    learned = []
+    for cd in ("+CD", "-CD"):
+        learner = trained(cond + cd, th, n=n, only_red_square=only)
+        before = {c: learner.classifiers.counts(c) for c in ("red", "blue", "square", "circle")}
+        r = tutoring_dialogue(learner, Tutor(), BC, BLUE_CIRCLE, language=lang,
+                              rng=np.random.default_rng(0))
+        after = {c: learner.classifiers.counts(c) for c in ("red", "blue", "square", "circle")}
+        learned.append((before, after, r.updates))
+    assert learned[0] == learned[1]

@@ -5,18 +5,20 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from grounding.learning import update
+from grounding.classifiers import ClassifierSettings
+from grounding.learning import Evidence, update
 from tutoring.conditions import Condition, Thresholds
 from tutoring.grounded import Lesson
-from tutoring.moves import Ask, Check, DontKnow, Next, Tell
 from tutoring.learner import DEFAULT_THRESHOLDS, Learner
+from tutoring.moves import Ask, Check, DontKnow, Next, Tell
 
 RS, BC = np.array([1.0, 0, 1, 0]), np.array([0, 1.0, 0, 1])
 NONE: dict[str, set[str]] = {"color": set(), "shape": set()}
+CATEGORY = ClassifierSettings(negatives="category")
 
 
 def trained(condition: str, thresholds: Thresholds = DEFAULT_THRESHOLDS, n: int = 40) -> Learner:
-    learner = Learner(Condition.parse(condition), thresholds)
+    learner = Learner(Condition.parse(condition), thresholds, CATEGORY)
     cs = learner.classifiers
     for c, g in (("red", "color"), ("blue", "color"), ("square", "shape"), ("circle", "shape")):
         cs.set_category(c, g)
@@ -60,7 +62,7 @@ def test_learner_initiative_plus_uc() -> None:
     learner = Learner(Condition.parse("L+UC+CD"))
     assert learner.initiate(RS, {}, NONE, talked=False) == Ask(("color", "shape"))
     learner = trained("L+UC+CD")
-    assert learner.initiate(RS, {}, NONE, talked=False) is None  # confident: no tutor at all
+    assert learner.initiate(RS, {}, NONE, talked=False) == Next()  # confident: next object
     assert learner.initiate(RS, {"color": "red"}, NONE, talked=True) == Next()
     learner.thresholds = Thresholds(0.5, 1.0)
     assert learner.initiate(RS, {}, NONE, talked=False) == Check((("color", "red"),))
@@ -87,7 +89,7 @@ def test_tutor_initiative_answers() -> None:
 
 
 def test_learning_applies_the_lessons_with_their_categories() -> None:
-    learner = Learner(Condition.parse("L+UC+CD"))
+    learner = Learner(Condition.parse("L+UC+CD"), settings=CATEGORY)
     n = learner.learn(RS, [Lesson(("red", "square"), (), (("red", "color"), ("square", "shape")))])
     assert n == 2
     cs = learner.classifiers
@@ -96,6 +98,15 @@ def test_learning_applies_the_lessons_with_their_categories() -> None:
                            Lesson((), ("square",), (("square", "shape"),))])
     # blue positive, red its category's exclusion, square the rejection
     assert n == 3 and cs.counts("red") == (1, 1) and cs.counts("square") == (1, 1)
+
+
+def test_by_default_only_what_the_dialogue_rejects_is_a_negative() -> None:
+    learner = Learner(Condition.parse("L+UC+CD"))
+    learner.learn(RS, [Lesson(("red",), (), (("red", "color"),))])
+    n = learner.learn(BC, [Evidence(("blue",), ("circle",), (("blue", "color"),
+                                                            ("circle", "shape")))])
+    cs = learner.classifiers
+    assert n == 2 and cs.counts("red") == (1, 0) and cs.counts("circle") == (0, 1)
 
 
 @pytest.mark.parametrize("name", ["L+UC+CD", "T-UC-CD"])

@@ -8,6 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from ds_grammar.dialogue.context import DialogueContext
+from ds_grammar.dialogue.speech_acts import SpeechAct
 from ds_grammar.generation.generator import equivalent
 from ttr.restrict import remove
 from ttr.subtype import is_subtype
@@ -32,7 +33,7 @@ from tutoring.moves import (
     Reject,
     Tell,
     exchange,
-    parse_act,
+    read_act,
 )
 from tutoring.realiser import Language, default_language
 
@@ -135,7 +136,7 @@ def test_a_short_answer_in_plus_cd_a_sentence_in_minus_cd(lang) -> None:
         q = lang.say((), "L", Ask(("color",)), cd=cd)
         assert q.acts == ("ask(colour)",)
         a = lang.say(q.history, "T", Tell(R), cd=cd)
-        assert [parse_act(x) for x in a.acts] == [("info", {"color": "red"})]
+        assert [read_act(x) for x in a.acts] == [("info", {"color": "red"})]
         assert ("is" not in a.words) == short, a.text
         assert a.lessons == (Lesson(("red",), (), (("red", "color"),)),)
 
@@ -182,7 +183,7 @@ def test_an_answer_after_dont_know_is_generated_in_context(fresh, attribute, val
     h = fresh.say(h, "L", DontKnow((attribute,)), cd=True).history
     n = fresh.say(h, "T", Tell(((attribute, value),)), cd=True)
     assert n.fallback == "", n.fallback
-    assert [parse_act(a) for a in n.acts] == [("info", {attribute: value})]
+    assert [read_act(a) for a in n.acts] == [("info", {attribute: value})]
     assert len(n.words) <= words
     assert n.lessons[-1] == Lesson((value,), (), ((value, attribute),))
 
@@ -197,17 +198,15 @@ def test_the_disk_cache_is_keyed_by_the_code(tmp_path, monkeypatch) -> None:
 
     before = Language().fingerprint()
     fake = tmp_path / "generator.py"
-    fake.write_text("# one version\n")
+    fake.write_text("WORDS = 1\n")
     sources = (*L.key_sources(), fake)
     monkeypatch.setattr(L, "key_sources", lambda: sources)
-    L._sources_digest.cache_clear()
     a = Language.on_disk(cache_dir=tmp_path)
     assert a.fingerprint() != before
     q = a.say((), "L", Ask(("color",)), cd=False)
     a.save()
     assert Language.on_disk(cache_dir=tmp_path).stored()  # same code: reused
-    fake.write_text("# a third version\n")
-    L._sources_digest.cache_clear()
+    fake.write_text("WORDS = 3  # another version of the code\n")
     b = Language.on_disk(cache_dir=tmp_path)
     assert not b.stored() and b.say((), "L", Ask(("color",)), cd=False).words == q.words
     assert b.misses == 1
@@ -234,9 +233,9 @@ def test_exchanges() -> None:
     assert exchange(h[:2]) == h[:2]
 
 
-def test_parse_act() -> None:
-    assert parse_act("polar(shape=square)") == ("polar", {"shape": "square"})
-    assert parse_act("dontknow(colour)") == ("dontknow", {"color": None})
+def test_read_act() -> None:
+    assert read_act(SpeechAct.from_text("polar(shape=square)")) == ("polar", {"shape": "square"})
+    assert read_act(SpeechAct.from_text("dontknow(colour)")) == ("dontknow", {"color": None})
 
 
 def test_lesson_of_a_negated_statement() -> None:

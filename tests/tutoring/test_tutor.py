@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from tutoring.moves import Accept, Ask, Check, Correct, DontKnow, Next, Reject, Tell
 from tutoring.tutor import Tutor
@@ -30,16 +32,37 @@ def test_it_confirms_what_is_right() -> None:
                          initiative=initiative) == Accept()
 
 
-def test_it_rejects_a_wrong_polar_question_and_corrects_a_wrong_statement() -> None:
+def test_it_corrects_a_wrong_polar_question_and_a_wrong_statement_alike() -> None:
     t = Tutor()
-    assert t.respond(TRUTH, Check(B), initiative="learner") == Reject()
+    assert t.respond(TRUTH, Check(B), initiative="learner") == Correct(R)
     assert t.respond(TRUTH, Tell(B), initiative="learner") == Correct(R)
     assert t.respond(TRUTH, Tell((("color", "red"), ("shape", "circle"))),
                      initiative="learner") == Correct((("color", "red"), ("shape", "square")))
 
 
-def test_driving_it_gives_the_value_after_a_wrong_hedge() -> None:
-    assert Tutor().respond(TRUTH, Check(B), initiative="tutor") == Correct(R)
+_COLOURS = ("red", "blue", "green")
+_SHAPES = ("square", "circle")
+_moves = st.one_of(
+    st.sampled_from([Ask(("color",)), Ask(("shape",)), Ask(("color", "shape")),
+                     DontKnow(("color",)), DontKnow(("shape",)), Next(), Accept(), Reject()]),
+    st.builds(lambda c: Check((("color", c),)), st.sampled_from(_COLOURS)),
+    st.builds(lambda s: Check((("shape", s),)), st.sampled_from(_SHAPES)),
+    st.builds(lambda c, s: Tell((("color", c), ("shape", s))), st.sampled_from(_COLOURS),
+              st.sampled_from(_SHAPES)),
+)
+
+
+@given(_moves, st.sampled_from(_COLOURS), st.sampled_from(_SHAPES))
+def test_the_policy_does_not_depend_on_the_initiative(move: object, colour: str,
+                                                      shape: str) -> None:
+    truth = {"color": colour, "shape": shape}
+    t = Tutor()
+    reply = t.respond(truth, move, initiative="learner")  # type: ignore[arg-type]
+    assert reply == t.respond(truth, move, initiative="tutor")  # type: ignore[arg-type]
+    # truthful: whatever it states is the truth; it never merely rejects
+    if isinstance(reply, (Tell, Correct)):
+        assert all(truth[a] == v for a, v in reply.values)
+    assert not isinstance(reply, Reject)
 
 
 def test_nothing_to_answer_after_next() -> None:

@@ -22,6 +22,8 @@ from typing import Any
 import numpy as np
 
 from ds_grammar import DialogueContext, GrammarError, generate
+from ds_grammar.dialogue.speech_acts import SpeechAct
+from tutoring.moves import act_names
 from tutoring.app.errors import AppError
 from tutoring.app.newwords import category_claims, is_a_goal, uses, what_is_goal
 from tutoring.app.study import (
@@ -57,9 +59,9 @@ Turn = dict[str, Any]
 """A turn as stored and sent: speaker, text, ok, acts, semantics, cost, note."""
 
 
-def _turn(speaker: str, text: str, ok: bool, acts: Sequence[str] = (), semantics: str = "",
+def _turn(speaker: str, text: str, ok: bool, acts: Sequence[SpeechAct] = (), semantics: str = "",
           cost: float = 0.0, note: str = "") -> Turn:
-    return {"speaker": speaker, "text": text, "ok": ok, "acts": list(acts),
+    return {"speaker": speaker, "text": text, "ok": ok, "acts": [str(a) for a in acts],
             "semantics": semantics, "cost": cost, "note": note}
 
 
@@ -77,7 +79,8 @@ class DialogueRun:
         self.agreed: dict[str, str] = dict(state.get("agreed", {}))
         self.excluded: dict[str, set[str]] = {a: set(v) for a, v in state.get("excluded", {}).items()}
         self.last: Move | None = move_from_json(state["last"]) if state.get("last") else None
-        self.learner_acts: tuple[str, ...] = tuple(state.get("learner_acts", ()))
+        self.learner_acts: tuple[SpeechAct, ...] = tuple(
+            SpeechAct.from_text(a) for a in state.get("learner_acts", ()))
         self.pending: dict[str, Any] | None = state.get("pending")
         self.done = bool(state.get("done", False))
         self.updates = int(state.get("updates", 0))
@@ -97,7 +100,7 @@ class DialogueRun:
         return {"history": [[s, move_json(m)] for s, m in self.history],
                 "agreed": self.agreed, "excluded": {a: sorted(v) for a, v in self.excluded.items()},
                 "last": move_json(self.last) if self.last is not None else None,
-                "learner_acts": list(self.learner_acts), "pending": self.pending,
+                "learner_acts": [str(a) for a in self.learner_acts], "pending": self.pending,
                 "done": self.done, "updates": self.updates}
 
     def _grammar(self) -> str:
@@ -309,11 +312,11 @@ class DialogueRun:
         vocab: Vocabulary = self.agent.vocabulary
         found: list[tuple[str, str]] = []
         for c in after.clauses():
-            if id(c.tree) in old or c.question or "reject" in c.acts:
+            if id(c.tree) in old or c.question or "reject" in act_names(c.acts):
                 continue
             found += [(word, cat) for w, cat in category_claims(
                 c.semantics, [word, FOCUS_NAME], vocab.attribute_class)]
-        acts = set(after.turns[-1].acts)
+        acts = act_names(after.turns[-1].acts)
         if not found and asking and acts & {"accept", "ack"} and "reject" not in acts:
             found = [(word, asking)]
         if not found:

@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from ds_grammar.dialogue.speech_acts import SpeechAct
 from tutoring.costs import DEFAULT_COSTS, CostTable, turn_cost
 from tutoring.dialogue import next_best
 from tutoring.goals import established
@@ -51,7 +52,8 @@ from tutoring.moves import (
     Next,
     Reject,
     Tell,
-    parse_act,
+    act_names,
+    read_act,
 )
 from tutoring.realiser import Language, default_language
 from tutoring.learner import Learner
@@ -111,13 +113,13 @@ def move_from_json(data: Sequence[Any]) -> Move:
 
 
 # ------------------------------------------------------------------ the tutor's move
-def _read(acts: Sequence[str]) -> tuple[set[str], dict[str, str], list[str], dict[str, str]]:
+def _read(acts: Sequence[SpeechAct]) -> tuple[set[str], dict[str, str], list[str], dict[str, str]]:
     names: set[str] = set()
     info: dict[str, str] = {}
     asked: list[str] = []
     polar: dict[str, str] = {}
     for act in acts:
-        name, slots = parse_act(act)
+        name, slots = read_act(act)
         names.add(name)
         if name == "info":
             info.update({k: v for k, v in slots.items() if v is not None})
@@ -132,7 +134,7 @@ def _values(d: Mapping[str, str]) -> tuple[tuple[str, str], ...]:
     return tuple((a, d[a]) for a in ATTRIBUTES if a in d)
 
 
-def tutor_move(acts: Sequence[str], last: Move | None,
+def tutor_move(acts: Sequence[SpeechAct], last: Move | None,
                about: Collection[str] | None = None) -> Move | None:
     """The move a tutor turn with ``acts`` makes after the learner's move ``last``
     (``None``: a turn that is no move of the study, such as "good job" with nothing to
@@ -280,7 +282,7 @@ def lessons_of(contexts: Sequence[Any], cd: bool) -> tuple[Lesson, ...]:
         for ctx in contexts:
             own = tuple(established(ctx))
             acts = ctx.turns[-1].acts if ctx.turns else ()
-            if "reject" in acts and previous:
+            if "reject" in act_names(acts) and previous:
                 del parts[len(parts) - len(previous):]
             parts += own
             previous = own

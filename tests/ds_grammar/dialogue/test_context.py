@@ -1,5 +1,6 @@
-"""The dialogue context (ds_grammar/dialogue/context.py) with our English grammar: every phenomenon
-of issue 4 is checked on the record type the context establishes, not just "it parsed"."""
+"""The dialogue context (ds_grammar/dialogue/context.py) with our English grammar: every dialogue
+phenomenon (short answers, corrections, split utterances, ellipsis, self-repair) is checked
+on the record type the context establishes, not just "it parsed"."""
 
 from __future__ import annotations
 
@@ -15,6 +16,11 @@ from ttr.subtype import is_subtype
 
 COLOURS = ("black", "blue", "green", "orange", "purple", "red")
 SHAPES = ("circle", "square", "triangle")
+
+
+def _printed(turn) -> tuple[str, ...]:  # type: ignore[no-untyped-def]
+    """A turn's speech acts as printed (the edge form)."""
+    return tuple(str(a) for a in turn.acts)
 
 
 def _run(*turns: tuple[str, str], cd: bool = True) -> DialogueContext:
@@ -66,14 +72,14 @@ def test_wh_question_and_short_answer() -> None:
     assert alpha_equivalent(got, rt(
         "[x3 : e|pred1==square(x3) : cn|p4==shape(pred1) : t|x2==this : e|e1==eq : es|"
         "head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x2) : t|p3==obj(e1, x3) : t]")), str(got)
-    assert [t.acts for t in c.turns] == [("ask",), ("info(shape=square)",)]
+    assert [_printed(t) for t in c.turns] == [("ask",), ("info(shape=square)",)]
 
 
 def test_attribute_question_and_short_answer() -> None:
     c = _run(("T", "what colour is this?"), ("L", "red"))
     assert _has(c.agreed(), COLOUR % "red") and _has(c.agreed(), THIS_IS)
-    assert c.turns[0].acts == ("ask(colour)",)
-    assert c.turns[1].acts == ("info(colour=red)",)
+    assert _printed(c.turns[0]) == ("ask(colour)",)
+    assert _printed(c.turns[1]) == ("info(colour=red)",)
 
 
 def test_open_question_is_not_established() -> None:
@@ -87,15 +93,15 @@ def test_polar_question_accepted(answer: str) -> None:
     got = c.agreed()
     assert _has(got, COLOUR % "red") and _has(got, THIS_IS)
     assert not _has(got, NEG)
-    assert c.turns[0].acts == ("polar(colour=red)",)
-    assert c.turns[1].acts == ("accept",)
+    assert _printed(c.turns[0]) == ("polar(colour=red)",)
+    assert _printed(c.turns[1]) == ("accept",)
 
 
 def test_polar_question_rejected() -> None:
     c = _run(("T", "is this red?"), ("L", "no"))
     got = c.agreed()
     assert _has(got, COLOUR % "red") and _has(got, NEG), str(got)
-    assert c.turns[1].acts == ("reject",)
+    assert _printed(c.turns[1]) == ("reject",)
 
 
 @pytest.mark.parametrize("turns, kept, denied, acts", [
@@ -122,7 +128,7 @@ def test_corrections_negate_and_replace(turns, kept: str, denied: str, acts) -> 
     got = c.agreed()
     assert _asserts(got, kept), str(got)
     assert _denies(got, denied) and not _asserts(got, denied), str(got)
-    assert c.turns[-1].acts == acts
+    assert _printed(c.turns[-1]) == acts
 
 
 def test_fragment_correction_is_the_rejected_clause_with_the_new_value() -> None:
@@ -136,7 +142,7 @@ def test_fragment_correction_is_the_rejected_clause_with_the_new_value() -> None
 
 def test_a_bare_no_denies_the_statement() -> None:
     c = _run(("L", "this is red."), ("T", "no"))
-    assert _denies(c.agreed(), THIS_IS_COLOUR % "red") and c.turns[1].acts == ("reject",)
+    assert _denies(c.agreed(), THIS_IS_COLOUR % "red") and _printed(c.turns[1]) == ("reject",)
 
 
 def test_a_later_fragment_is_no_correction() -> None:
@@ -144,14 +150,14 @@ def test_a_later_fragment_is_no_correction() -> None:
     c = _run(("T", "is this red ?"), ("L", "no"), ("T", "what is this ?"), ("L", "a square ."))
     got = c.agreed()
     assert _asserts(got, THIS_IS_A % "square") and _denies(got, THIS_IS_COLOUR % "red")
-    assert c.turns[-1].acts == ("info(shape=square)",)
+    assert _printed(c.turns[-1]) == ("info(shape=square)",)
 
 
 def test_correction_of_a_polar_question_keeps_the_negation() -> None:
     c = _run(("T", "is this red?"), ("L", "no, it is blue."))
     got = c.agreed()
     assert _has(got, COLOUR % "blue") and _has(got, NEG)
-    assert c.turns[1].acts == ("reject", "info(colour=blue)")
+    assert _printed(c.turns[1]) == ("reject", "info(colour=blue)")
 
 
 @pytest.mark.parametrize("opening, completion, clause", [
@@ -163,7 +169,7 @@ def test_correction_of_a_polar_question_keeps_the_negation() -> None:
 ])
 def test_trailing_off_invites_the_completion(opening: str, completion: str, clause: str) -> None:
     c = _run(("T", opening))
-    assert c.turns[0].acts == () and c.agreed() == rt("[]")  # unfinished: no act, nothing agreed
+    assert _printed(c.turns[0]) == () and c.agreed() == rt("[]")  # unfinished: no act, nothing agreed
     c = c.turn("L", completion)
     assert _asserts(c.agreed(), clause), str(c.agreed())
     assert len(c.clauses()) == 1  # one clause, built by both speakers
@@ -181,24 +187,24 @@ def test_so_this_is_dots_then_red() -> None:
     assert alpha_equivalent(c.agreed(), rt(
         "[x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|"
         "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")), str(c.agreed())
-    assert [t.acts for t in c.turns] == [(), ("info(colour=red)",)]
+    assert [_printed(t) for t in c.turns] == [(), ("info(colour=red)",)]
 
 
 def test_split_utterance_completed_by_the_other_speaker() -> None:
     c = _run(("T", "so this one is"), ("L", "red"))
-    assert c.turns[0].acts == ()  # nothing finished yet
+    assert _printed(c.turns[0]) == ()  # nothing finished yet
     assert _has(c.agreed(), COLOUR % "red")
     assert _has(c.agreed(), "[x : e|p==here(x) : t|e==eq : es|p1==subj(e, x) : t]")
-    assert c.turns[1].acts == ("info(colour=red)",)
+    assert _printed(c.turns[1]) == ("info(colour=red)",)
 
 
 @pytest.mark.parametrize("opening", ["this is a red", "this is a red ..."])
 def test_split_utterance_completion_of_a_noun_phrase(opening: str) -> None:
     c = _run(("L", opening), ("T", "square."))
-    assert c.turns[0].acts == ()
+    assert _printed(c.turns[0]) == ()
     got = c.agreed()
     assert _has(got, COLOUR_ADJ % "red") and _has(got, SHAPE % "square") and _has(got, THIS_IS)
-    assert c.turns[1].acts == ("info(colour=red, shape=square)",)
+    assert _printed(c.turns[1]) == ("info(colour=red, shape=square)",)
 
 
 def test_unfinished_turn_is_not_established() -> None:
@@ -209,7 +215,7 @@ def test_unfinished_turn_is_not_established() -> None:
                                             ("what about this colour?", "ask(colour)")])
 def test_continuations_ask_without_changing_what_is_agreed(follow_up: str, act: str) -> None:
     c = _run(("L", "this is red."), ("T", follow_up))
-    assert c.turns[1].acts == (act,)
+    assert _printed(c.turns[1]) == (act,)
     assert alpha_equivalent(c.agreed(), _run(("L", "this is red.")).agreed())
 
 
@@ -228,24 +234,24 @@ def test_continuation_questions_are_answered(follow_up: str, answer: str, clause
     c = _run(("L", "this is red."), ("T", follow_up), ("L", answer))
     got = c.agreed()
     assert _asserts(got, THIS_IS_COLOUR % "red") and _asserts(got, clause), str(got)
-    assert c.turns[1].acts == ("ask(shape)",)
+    assert _printed(c.turns[1]) == ("ask(shape)",)
 
 
 def test_accept_and_continue_in_one_turn() -> None:
     c = _run(("T", "is this red?"), ("L", "yes. and the shape is square"))
     got = c.agreed()
     assert _has(got, COLOUR % "red") and _has(got, "[x==square : e|p==shape(x) : t]"), str(got)
-    assert c.turns[1].acts == ("accept", "info(shape=square)")
+    assert _printed(c.turns[1]) == ("accept", "info(shape=square)")
 
 
 def test_hedged_answer_is_a_question_not_an_assertion() -> None:
     """The learner offers an answer as a question; the tutor confirms (or corrects, see
     test_corrections_negate_and_replace)."""
     c = _run(("T", "what is this?"), ("L", "errm, maybe a square?"))
-    assert c.turns[1].acts == ("polar(shape=square)",)
+    assert _printed(c.turns[1]) == ("polar(shape=square)",)
     assert c.agreed() == rt("[]")
     c = c.turn("T", "yes")
-    assert c.turns[-1].acts == ("accept",)
+    assert _printed(c.turns[-1]) == ("accept",)
     assert alpha_equivalent(c.agreed(), rt(
         "[x3 : e|pred1==square(x3) : cn|p4==shape(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|"
         "p1==pres(e1) : t|p2==subj(e1, x2) : t|p3==obj(e1, x3) : t]")), str(c.agreed())
@@ -276,7 +282,7 @@ KNOW_NOT = "[x==L : e|e==know : es|p==subj(e, x) : t|p1==neg(e) : t]"
 ])
 def test_not_knowing(question: str, text: str, act: str, unknown: str) -> None:
     c = _run(("T", question), ("L", text))
-    assert c.turns[1].acts == (act,)
+    assert _printed(c.turns[1]) == (act,)
     got = c.agreed()
     assert _has(got, KNOW_NOT) and _has(got, unknown), str(got)
     assert _claims_no_value(got), str(got)
@@ -293,9 +299,9 @@ def test_not_knowing_a_colour_exactly() -> None:
 def test_not_knowing_takes_the_latest_open_question() -> None:
     c = _run(("T", "what colour is this ?"), ("L", "red"), ("T", "yes . what shape is this ?"),
              ("L", "I don't know"))
-    assert c.turns[-1].acts == ("dontknow(shape)",)
+    assert _printed(c.turns[-1]) == ("dontknow(shape)",)
     c = _run(("L", "i don't know"))  # no question: plain "know"
-    assert c.turns[0].acts == ("dontknow",)
+    assert _printed(c.turns[0]) == ("dontknow",)
     assert alpha_equivalent(c.agreed(), rt(
         "[x1==L : e|e1==know : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x1) : t|"
         "p1==neg(e1) : t]")), str(c.agreed())
@@ -316,7 +322,7 @@ def test_prepositional_phrase_joins_the_noun_phrase() -> None:
                                  "yeah"])
 def test_acknowledgements_keep_the_assertion(ack: str) -> None:
     c = _run(("L", "this is a red square."), ("T", ack))
-    assert c.turns[1].acts in (("ack",), ("accept",)), c.turns[1].acts
+    assert _printed(c.turns[1]) in (("ack",), ("accept",)), _printed(c.turns[1])
     assert alpha_equivalent(c.agreed(), _run(("L", "this is a red square.")).agreed())
 
 
@@ -332,9 +338,9 @@ def test_self_repair_in_one_turn(text: str, keep: str, drop: str) -> None:
 def test_self_repair_in_an_answer() -> None:
     c = _run(("T", "what is this ?"), ("L", "a square sorry circle"))
     assert _asserts(c.agreed(), THIS_IS_A % "circle") and not _has(c.agreed(), SHAPE % "square")
-    assert c.turns[1].acts == ("info(shape=circle)",)
+    assert _printed(c.turns[1]) == ("info(shape=circle)",)
     c = _run(("L", "this is a red uh blue square"))
-    assert c.turns[0].acts == ("info(colour=blue, shape=square)",)
+    assert _printed(c.turns[0]) == ("info(colour=blue, shape=square)",)
 
 
 def test_speaker_and_addressee_labels() -> None:
@@ -389,7 +395,7 @@ def test_correction_replaces_the_value(asked: str, said: str, form: str) -> None
     got = c.agreed()
     assert _asserts(got, THIS_IS_COLOUR % said), str(got)
     assert _denies(got, THIS_IS_COLOUR % asked), str(got)
-    assert c.turns[1].acts == ("reject", f"info(colour={said})")
+    assert _printed(c.turns[1]) == ("reject", f"info(colour={said})")
 
 
 def test_combine_keeps_labels_apart() -> None:

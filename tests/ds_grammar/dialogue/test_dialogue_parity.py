@@ -1,42 +1,31 @@
 """Dialogue parity with Java DyLan on the ``dlg-*`` records of golden_2017.jsonl.
 
 Every golden dialogue is parsed turn by turn, with its speakers, in one
-:class:`ds_grammar.dialogue.context.DialogueContext`, by ``bench/dialogue_parity.py``'s harness; the
+:class:`ds_grammar.dialogue.context.DialogueContext`, by :func:`ds_grammar.dialogue.golden.compare_dialogue`; the
 test fails if the share of turns that agree with DyLan (same success, same semantics up to
 relabelling) drops below the floor measured when the harness was last improved.
 """
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
-from types import ModuleType
 
 from ds_grammar.dialogue.context import DialogueContext
 from ds_grammar.engine.semantics import reported_semantics
+from ds_grammar.dialogue import golden
 from ttr.types import JoinType
 
-ROOT = Path(__file__).resolve().parents[3]
 
-# measured 172/173 = 99.4%, success 173/173 (H15; H14: 153; H12: 146, 172); no slack
+# the figures bench/dialogue_parity.py prints; no slack
 FLOOR_AGREE = 172
 FLOOR_OK = 173
 
 
-def _harness() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("dialogue_parity",
-                                                  ROOT / "bench" / "dialogue_parity.py")
-    assert spec and spec.loader
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
 
 def _turns(shared_dir: Path) -> list[dict[str, object]]:
-    h = _harness()
     grammar = shared_dir / "dylan-grammars" / "2017-english-ttr"
-    recs = h.dialogues(shared_dir / "golden" / "golden_2017.jsonl")
-    return [t for r in recs for t in h.compare(r, grammar)]
+    recs = golden.dialogue_records(shared_dir / "golden" / "golden_2017.jsonl")
+    return [t for r in recs for t in golden.compare_dialogue(r, grammar)]
 
 
 def test_dialogue_parity_floor(shared_dir: Path) -> None:

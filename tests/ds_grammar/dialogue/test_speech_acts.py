@@ -31,7 +31,7 @@ def parser() -> Parser:
 
 
 def _acts(parser: Parser, text: str) -> list[str]:
-    acts = acts_of_state(parser.parse(tokenize(text), speaker="T").state)
+    acts = [str(a) for a in acts_of_state(parser.parse(tokenize(text), speaker="T").state)]
     assert acts is not None
     return acts
 
@@ -77,7 +77,7 @@ def test_rules_come_from_the_grammar_folder(tmp_path: Path) -> None:
     (tmp_path / "speech-act-inference-grammar.txt").write_text(
         "greet\nIF\t\t+ack\nTHEN\tput(sa:hello)\nELSE\tabort\n", encoding="utf-8")
     p = Parser(str(tmp_path))
-    assert acts_of_state(p.parse(tokenize("ok.")).state) == ["hello"]
+    assert acts_of_state(p.parse(tokenize("ok.")).state) == [SpeechAct("hello")]
     assert acts_of_state(p.parse(tokenize("this is red.")).state) == []
 
 
@@ -119,3 +119,12 @@ def test_parse_json_has_acts() -> None:
     out = subprocess.run([sys.executable, "-m", "tutoring.cli", "parse", "--json", "is this red?"],
                          capture_output=True, text=True, check=True)
     assert json.loads(out.stdout)["acts"] == ["polar(colour=red)"]
+
+
+_WORD = st.text(alphabet="abcdefghijklmnopqrstuvwxyz_", min_size=1, max_size=8)
+
+
+@given(_WORD, st.lists(st.tuples(st.none() | _WORD, _WORD), max_size=4))
+def test_act_text_round_trips(name: str, slots: list[tuple[str | None, str]]) -> None:
+    act = SpeechAct(name, tuple(slots))
+    assert SpeechAct.from_text(str(act)) == act

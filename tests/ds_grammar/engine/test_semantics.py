@@ -58,8 +58,8 @@ def test_memos_are_transparent() -> None:
     ``formulas.apply``/``conjoin``/``remove_head`` by argument identity): what a memo hands
     back is what computing afresh gives, to the printed field order, and one tree asked
     twice gives the same object."""
-    from ds_grammar.engine import formulas, semantics
     from ds_grammar import Parser
+    from ttr.memo import clear_caches
 
     from .test_parser import GRAMMAR
 
@@ -73,6 +73,5 @@ def test_memos_are_transparent() -> None:
     memo = [str(maximal_semantics(t)) for t in trees]
     assert all(maximal_semantics(t) is maximal_semantics(t) for t in trees)
     for t, want in zip(trees, memo):
-        formulas._clear_memos()
-        semantics._clear_memo()
+        clear_caches()
         assert str(maximal_semantics(t)) == want

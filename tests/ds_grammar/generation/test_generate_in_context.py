@@ -11,15 +11,14 @@ before it) are realised by the shortest words with that goal: shortest wins.
 
 from __future__ import annotations
 
-from collections import OrderedDict
 from functools import cache
 
 import pytest
 
-from ds_grammar.generation import generator as G
 from ds_grammar.dialogue.context import DialogueContext
-from ds_grammar.generation.generator import NoSentence, equivalent, generate
+from ds_grammar.generation.generator import Generator, NoSentence, equivalent, generate
 from ds_grammar.engine.tokenize import tokenize
+from ttr.memo import clear_caches
 
 COLOURS = ("black", "blue", "green", "orange", "purple", "red")
 SHAPES = ("circle", "square", "triangle")
@@ -179,22 +178,34 @@ def test_repeated_generation_is_cached() -> None:
     assert generate(goal, ctx, speaker="T") is not first
 
 
-def test_no_sentence_is_cached_too() -> None:
+def test_no_sentence_is_cached_too(monkeypatch: pytest.MonkeyPatch) -> None:
     ctx = _context(True, (("T", "what colour is this ?"),))
     from ttr.parse import parse
 
+    searches: list[object] = []
+    search = Generator.generate
+
+    def counted(self: Generator, goal: object, *args: object, **kwargs: object) -> object:
+        searches.append(goal)
+        return search(self, goal, *args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(Generator, "generate", counted)
+    clear_caches()
     goal = parse("[x1==blorp : e|head==x1 : e]")
     for _ in range(2):
         with pytest.raises(NoSentence):
             generate(goal, ctx, speaker="L")
+    assert len(searches) == 1  # the second answer came from the cache
+    with pytest.raises(NoSentence):
+        generate(parse("[x1==blorp2 : e|head==x1 : e]"), ctx, speaker="L")
+    assert len(searches) == 2
 
 
-def test_cache_is_bounded(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(G, "CACHE_SIZE", 2)
-    monkeypatch.setattr(G, "_RESULTS", OrderedDict())
+def test_the_cache_never_changes_a_result() -> None:
     ctx = _context(True, (("T", "what colour is this ?"),))
-    for v in COLOURS[:4]:
+    for v in COLOURS[:3]:
         goal = ctx.turn("L", v).agreed()
-        r = generate(goal, ctx, speaker="L")
-        assert len(G._RESULTS) <= 2 and generate(goal, ctx, speaker="L") is r
-    assert generate(ctx.turn("L", COLOURS[0]).agreed(), ctx, speaker="L").words == (COLOURS[0],)
+        cached = generate(goal, ctx, speaker="L")
+        clear_caches()
+        fresh = generate(goal, ctx, speaker="L")
+        assert fresh is not cached and fresh.words == cached.words == (v,)

@@ -123,7 +123,7 @@ def test_generate_round_trip(colour: str, shape: str) -> None:
     assert len(words) <= len(tokenize(text))
 
 
-# H15: generated sentences are sentences a speaker would say. The grammar reads a second
+# Generated sentences are sentences a speaker would say. The grammar reads a second
 # value of the same class at the same place as a self-repair ("the shape shape is square
 # square" parses to the semantics of "the shape is square"), so the round trip alone does
 # not rule such strings out; the generator never says a word twice in a row, and a

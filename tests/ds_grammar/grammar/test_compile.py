@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
-from types import ModuleType
 
 import pytest
 
@@ -13,17 +11,10 @@ from ds_grammar.grammar.compile import compile_action, compile_grammar
 from ds_grammar.engine.computational import dylan_order
 from ds_grammar.grammar.loader import load_grammar, parse_actions
 from ds_grammar import Parser
+from ds_grammar.dialogue import golden
 
 G2016 = "2016-english-ttr-attribute-learning"
-ROOT = Path(__file__).resolve().parents[3]
 
-
-def _harness() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("parity", ROOT / "bench" / "parity.py")
-    assert spec and spec.loader
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 def test_compile_action_sequences_top_level_ifs() -> None:
@@ -54,8 +45,7 @@ def test_compiled_grammar_keeps_every_entry_in_dylan_order(shared_dir: Path) -> 
 def test_compiled_grammar_parses_as_dylan(shared_dir: Path, rec_id: str) -> None:
     """The compiled route against DyLan's golden output ('this is red .', 'what color is
     this ?', and the rejected 'what color ?')."""
-    h = _harness()
-    (rec,) = [r for r in h.load_golden(str(shared_dir), "2016") if r["id"] == rec_id]
+    (rec,) = [r for r in golden.load_golden(str(shared_dir), "2016") if r["id"] == rec_id]
     grammar = compile_grammar(load_grammar(shared_dir / "dylan-grammars" / G2016, check_formulas=False))
-    result = h.compare(Parser(grammar, order="dylan"), rec)
+    result = golden.compare_input(Parser(grammar, order="dylan"), rec)
     assert result["input_pass"] and result["word_ok"] == result["n_words"], result["first_bad"]

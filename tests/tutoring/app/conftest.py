@@ -30,11 +30,12 @@ def make_app(tmp_path: Path, source: ImageSource):  # type: ignore[no-untyped-de
 
 def truthful(acts: list[str], truth: dict[str, str]) -> str:
     """What a truthful person answers to a learner turn with ``acts``."""
-    from tutoring.moves import parse_act
+    from ds_grammar.dialogue.speech_acts import SpeechAct
+    from tutoring.moves import read_act
 
     c, s = truth["color"], truth["shape"]
     for act in acts:
-        name, slots = parse_act(act)
+        name, slots = read_act(SpeechAct.from_text(act))
         if name == "ask":
             return c if set(slots) == {"color"} else f"a {s}" if set(slots) == {"shape"} \
                 else f"this is a {c} {s}"

@@ -1,0 +1,107 @@
+"""What every ``dsttr`` command of the DS layer shares: one line and exit 1 for every
+failure that is not a usage error, never a traceback.
+
+:func:`command` wraps a command function ``func(args) -> int``: a grammar problem
+(:class:`~ds_grammar.errors.GrammarError`) is printed as the library words it; an
+operating-system failure (a file where a folder should be, a folder where a file should
+be, no permission, a full disk, standard output closed) is one line naming the file and
+the reason; input that is not UTF-8 text is one line saying where. Standard output is
+flushed inside the wrapper, so a full disk is reported there too. :func:`input_lines`
+reads standard input or a file as text lines.
+
+>>> import argparse
+>>> @command("demo")
+... def run(args: argparse.Namespace) -> int:
+...     open("/nonexistent/folder/file.txt", "w")
+...     return 0
+>>> import contextlib, io
+>>> err = io.StringIO()
+>>> with contextlib.redirect_stderr(err):
+...     run(argparse.Namespace())
+1
+>>> print(err.getvalue().strip())
+dsttr demo: /nonexistent/folder/file.txt: No such file or directory
+"""
+
+from __future__ import annotations
+
+import argparse
+import errno
+import functools
+import os
+import sys
+from collections.abc import Callable, Iterator
+
+from ds_grammar.errors import GrammarError
+from ttr.errors import clip
+
+__all__ = ["command", "fail", "input_lines", "os_failure"]
+
+Command = Callable[[argparse.Namespace], int]
+
+
+def fail(name: str, message: str) -> int:
+    """Print ``dsttr NAME: message`` (cut to a window) on standard error; exit code 1."""
+    print(f"dsttr {name}: {clip(message)}", file=sys.stderr)
+    return 1
+
+
+def os_failure(exc: OSError) -> str:
+    """An operating-system failure in one line: the file and the reason."""
+    reason = exc.strerror or exc.__class__.__name__
+    if exc.filename is not None:
+        return f"{exc.filename}: {reason}"
+    if exc.errno in (errno.EPIPE, errno.ENOSPC, errno.EIO, errno.EBADF):
+        return f"cannot write the output: {reason}"
+    return reason
+
+
+def _silence_stdout() -> None:
+    """Standard output cannot be written: point it at the null device, so that the
+    interpreter's own flush at exit does not fail again."""
+    try:
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+
+
+def command(name: str) -> Callable[[Command], Command]:
+    """Wrap the command ``dsttr NAME`` (see the module docstring)."""
+
+    def wrap(func: Command) -> Command:
+        @functools.wraps(func)
+        def run(args: argparse.Namespace) -> int:
+            try:
+                status = func(args)
+                sys.stdout.flush()
+                return status
+            except BrokenPipeError:
+                _silence_stdout()
+                return 0
+            except GrammarError as exc:
+                print(exc, file=sys.stderr)
+                return 1
+            except UnicodeDecodeError as exc:
+                return fail(name, f"the input is not UTF-8 text (byte {exc.object[exc.start:exc.start + 1]!r} "
+                                  f"at offset {exc.start})")
+            except OSError as exc:
+                if exc.filename is None:
+                    _silence_stdout()
+                return fail(name, os_failure(exc))
+
+        return run
+
+    return wrap
+
+
+def input_lines(source: str) -> Iterator[str]:
+    """The lines of ``source`` (``-``: standard input, read as it comes; else a file),
+    without their line ends."""
+    if source == "-":
+        for line in sys.stdin:
+            yield line.rstrip("\r\n")
+        return
+    with open(source, encoding="utf-8") as fh:
+        for line in fh:
+            yield line.rstrip("\r\n")
