@@ -1,24 +1,28 @@
 """Generation benchmark: round trip and speed of ``ds_grammar.generation.generator`` on our grammar.
 
-Utterances: every utterance our grammar (lexicon/english/) parses among the tutoring
-tests (the sentences, fragments and speech-act examples of
-tests/ds_grammar/test_english_grammar.py and the test modules of ds_grammar's context,
-speech acts and generator) and the BURCHAK templates (one filling per template, filled as
-bench/burchak_coverage.py does). For each: the goal is the final semantics of its parse;
-generate from a fresh state; the round trip holds when the generated words parse back to
-a record type equivalent to the goal (subtype both ways up to relabelling). Prints the
-round-trip rate (target 100%), how often the sentence is no longer than the original,
-median / p90 generation ms per utterance (target median <= 20 ms) and, as the peer
-measured in the same run, the median ms to parse the original utterance (the ratio says
-how many parses one generation costs). Times are CPU time (``time.process_time``: the
-machine is shared); the wall-clock median is printed beside it.
+Utterances: every utterance our grammar (lexicon/english/) parses among those its tests
+parse (lexicon/english/test-utterances.txt) and the BURCHAK templates (one filling per
+template, filled as bench/burchak_coverage.py does). For each: the goal is the final semantics of its parse;
+generate from a fresh state, worded as lexicon/english's example utterances prefer; the
+round trip holds when the generated words parse back to a record type equivalent to the
+goal (subtype both ways up to relabelling). Prints the round-trip rate (target 100%), how
+often the sentence is no longer than the original (the others are longer by the article
+or the conventional question the wording prefers: "this is red square" becomes "this is a
+red square"), median / p90 generation ms per utterance (targets: median <= 10 ms, p90 <=
+50 ms) and, as the peer measured in the same run, the median ms to parse the original
+utterance (the ratio says how many parses one generation costs). Times are CPU time
+(``time.process_time``: the machine is shared); the wall-clock median is printed beside it.
 
 ``--context`` also times generating study moves in a dialogue context (+CD and -CD), cold
 and from the cache (``ds_grammar.generation.generator.generate`` keys its results by the context's
 turns, so a new dialogue reaching the same point pays nothing).
 
+``--dylan`` also generates with DyLan's 2017 grammar (``../shared/dylan-grammars``), worded
+by the BURCHAK utterances (``--corpus``: its dialogues and slot values), for the same
+utterances where that grammar parses them: the generator knows no particular grammar.
+
 Run: ``.venv/bin/python bench/ds_generate.py [--limit N] [--failures N] [--corpus DIR]
-[--warm] [--context]``.
+[--warm] [--context] [--dylan]``.
 """
 
 from __future__ import annotations
@@ -92,12 +96,52 @@ def _context_moves() -> None:
           f"{statistics.median(warm) / statistics.median(peer):.3f}")
 
 
+def _percentile(xs: list[float], q: float) -> float:
+    return sorted(xs)[int(q * (len(xs) - 1))] if xs else 0.0
+
+
+def _dylan(corpus: Path, utts: list[tuple[str, ...]]) -> None:
+    """Round trip and speed with DyLan's 2017 grammar and the BURCHAK utterances."""
+    folder = ROOT.parent / "shared" / "dylan-grammars" / "2017-english-ttr"
+    if not folder.is_dir() or not (corpus / "dialogues.txt").is_file():
+        print(f"\n(DyLan's 2017 grammar or the BURCHAK corpus not found: {folder}, {corpus})")
+        return
+    parser = parser_for(folder, ("usr", "sys"))
+    gen = generator_for(parser, [corpus / "dialogues.txt", corpus / "slot-values.txt"])
+    gen_ms, parse_ms, good, short, n = [], [], 0, 0, 0
+    for toks in utts:
+        c0 = time.process_time()
+        r = parser.parse(list(toks), unknown="fail")
+        parse_ms.append((time.process_time() - c0) * 1000)
+        if not r.ok:
+            continue
+        n += 1
+        goal = r.state.semantics()
+        c0 = time.process_time()
+        try:
+            words: tuple[str, ...] | None = gen.generate(goal).words
+        except NoSentence:
+            words = None
+        gen_ms.append((time.process_time() - c0) * 1000)
+        if words is not None and equivalent(parser.parse(list(words)).state.semantics(), goal):
+            good += 1
+            short += len(words) <= len(toks)
+    goal = parser.parse(tokenize("this is a red square")).state.semantics()
+    print(f"\nDyLan 2017 + BURCHAK wording: {n} of the utterances parsed; round trip {good}/{n}"
+          f", no longer than the original {short}/{n}; generation median "
+          f"{statistics.median(gen_ms) if gen_ms else 0:.1f} ms, p90 {_percentile(gen_ms, 0.9):.1f}"
+          f" ms; peer (parsing): median {statistics.median(parse_ms):.2f} ms; \"this is a red "
+          f"square\" -> {' '.join(gen.generate(goal).words)!r}")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--corpus", type=Path, default=ROOT.parent / "shared" / "corpora" / "burchak")
     ap.add_argument("--limit", type=int, default=None)
     ap.add_argument("--failures", type=int, default=20)
     ap.add_argument("--warm", action="store_true", help="time a second pass as well")
+    ap.add_argument("--dylan", action="store_true",
+                    help="also generate with DyLan's 2017 grammar, worded by the BURCHAK corpus")
     ap.add_argument("--context", action="store_true",
                     help="also time generation of tutoring moves in dialogue context, cold and "
                          "cached")
@@ -154,7 +198,7 @@ def main(argv: list[str] | None = None) -> int:
     good = sum(r[2] for r in rows)
     short = sum(1 for r in rows if r[2] and r[1] is not None and len(r[1]) <= len(r[0]))
     med = statistics.median(gen_ms) if gen_ms else 0.0
-    p90 = sorted(gen_ms)[int(0.9 * (len(gen_ms) - 1))] if gen_ms else 0.0
+    p90 = _percentile(gen_ms, 0.9)
     pmed = statistics.median(parse_ms) if parse_ms else 0.0
     print(f"utterances: {len(utts)} distinct; parsed by our grammar: {n}")
     print(f"round trip: {good}/{n} = {good / max(n, 1):.1%}; no longer than the original: "
@@ -168,6 +212,8 @@ def main(argv: list[str] | None = None) -> int:
               f"repeats its goals): median {statistics.median(warm):.1f} ms")
     if args.context:
         _context_moves()
+    if args.dylan:
+        _dylan(args.corpus, utts)
     bad = [r for r in rows if not r[2]]
     if bad:
         print(f"\nround-trip failures ({len(bad)}):")

@@ -3,14 +3,22 @@ package ``dynamicsyntax`` (DyLan's ``TTRRecordType`` subsumption), on the same r
 
 Usage::
 
-    .venv/bin/python bench/ttr_subtype.py            # 10, 16, 50, 200, 800 fields, cap 20 s
-    .venv/bin/python bench/ttr_subtype.py --quick    # 10, 16, 50 fields, cap 2 s
+    .venv/bin/python bench/ttr_subtype.py            # all sizes, cap 20 s
+    .venv/bin/python bench/ttr_subtype.py --quick    # 10, 16, 50 fields and up to 16 objects, cap 2 s
 
 Scenes are DyLan-style record types: objects ``xK==oK : e`` with a colour ``cK==red(xK) : t``
 and a shape ``sK==square(xK) : t``. The right-hand side of a *true* case drops manifest
 values and some shape fields (a supertype); a *false* case also gives the last object a
 colour it does not have (one that other objects do have, so that no signature filter alone
 rules it out). The relabelled cases rename every right label (``xK`` to ``yK`` ...).
+
+Symmetric cases are what a dialogue context accumulates: ``n`` objects of one shape,
+``[x_i : e|p_i==man(x_i) : t]``, against a relabelled copy (true) and against a copy in
+which two ``man`` fields are about one object (false); and ``n`` objects in two cycles of
+``near(x_i, x_(i+1))`` against one cycle of all ``n`` (false: every object has the same
+degrees, only the search can tell) or a relabelled copy (true). For each relabelled case
+the ``nodes`` column is the smallest search-node budget (a power of two) under which
+``find_relabelling`` answers.
 
 The peer: plain is ``right.subsumes_strict_label_identity(left)``, relabelled is
 ``right.subsumes_mapped(left, {})`` (both mean ``left <= right``). Every peer call runs in
@@ -30,6 +38,7 @@ import time
 from collections.abc import Callable
 from functools import partial
 
+from ttr.relabelling import RelabellingBudgetExceeded, find_relabelling
 from ttr.subtype import is_subtype
 from ttr.types import Const, E, Field, Path, PType, RecordType, Singleton, Type
 
@@ -84,6 +93,50 @@ def cases(n: int) -> dict[str, tuple[RecordType, RecordType]]:
         "relabel true": (left, widen(base, False, True)),
         "relabel false": (left, widen(base, True, True)),
     }
+
+
+def _objects(n: int, x: str, p: str, man_of: list[int] | None = None) -> RecordType:
+    targets = man_of if man_of is not None else list(range(n))
+    fields = [Field(f"{x}{i}", E) for i in range(n)]
+    fields += [Field(f"{p}{i}", PType("man", (Path.of(f"{x}{j}"),))) for i, j in enumerate(targets)]
+    return RecordType(tuple(fields))
+
+
+def _cycles(sizes: list[int], x: str, p: str) -> RecordType:
+    n = sum(sizes)
+    fields = [Field(f"{x}{i}", E) for i in range(n)]
+    start = 0
+    for size in sizes:
+        for i in range(size):
+            a, b = start + i, start + (i + 1) % size
+            near = PType("near", (Path.of(f"{x}{a}"), Path.of(f"{x}{b}")))
+            fields.append(Field(f"{p}{a}", near))
+        start += size
+    return RecordType(tuple(fields))
+
+
+def symmetric_cases(n: int) -> dict[str, tuple[RecordType, RecordType]]:
+    """``n`` objects of one shape, and ``n`` objects in cycles (all relabelled)."""
+    left = _objects(n, "x", "p")
+    two_on_one = _objects(n, "y", "q", [*range(n - 1), n - 2])
+    halves = _cycles([n // 2, n - n // 2], "x", "p")
+    return {
+        "symmetric true": (left, _objects(n, "y", "q")),
+        "symmetric false": (left, two_on_one),
+        "cycles true": (halves, _cycles([n // 2, n - n // 2], "y", "q")),
+        "cycles false": (halves, _cycles([n], "y", "q")),
+    }
+
+
+def nodes_needed(left: RecordType, right: RecordType) -> int:
+    """The smallest power-of-two search-node budget under which the search answers."""
+    budget = 1
+    while True:
+        try:
+            find_relabelling(left, right, budget=budget)
+            return budget
+        except RelabellingBudgetExceeded:
+            budget *= 2
 
 
 def best_time(fn: Callable[[], object], budget: float = 0.3) -> tuple[float, object]:
@@ -168,39 +221,53 @@ def fmt(seconds: float | None, cap: float) -> str:
     return f"{seconds:.2f}s"
 
 
+def row(
+    label: str, name: str, left: RecordType, right: RecordType, cap: float, peer: bool
+) -> str:
+    relabel = name.startswith(("relabel", "symmetric", "cycles"))
+    ours, answer = best_time(partial(is_subtype, left, right, relabel=relabel))
+    expected = name.endswith("true")
+    assert answer == expected, (name, label, answer)
+    if peer:
+        theirs, peer_answer = peer_time("mapped" if relabel else "plain", left, right, cap)
+    else:
+        theirs, peer_answer = None, "-"
+    if theirs is None:
+        ratio = f">{cap / ours:.0f}x" if peer_answer == "?" else "-"
+    else:
+        ratio = f"{theirs / ours:.0f}x"
+    note = "" if peer_answer in ("?", "-", str(answer)) else f"  (peer says {peer_answer})"
+    nodes = str(nodes_needed(left, right)) if relabel else "-"
+    peer_text = fmt(theirs, cap) if peer_answer != "-" else "-"
+    return (
+        f"{label:>8} {name:<16} {answer!s:<6} {nodes:>6} {fmt(ours, cap):>10} "
+        f"{peer_text:>14} {ratio:>10}{note}"
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="sizes 10, 16, 50 and a 2 s cap")
+    ap.add_argument("--quick", action="store_true", help="small sizes and a 2 s cap")
     ap.add_argument("--cap", type=float, default=None, help="peer time cap in seconds")
-    ap.add_argument("--sizes", type=int, nargs="*", default=None)
+    ap.add_argument("--sizes", type=int, nargs="*", default=None, help="scene sizes (fields)")
+    ap.add_argument("--objects", type=int, nargs="*", default=None, help="symmetric sizes")
     ap.add_argument("--no-peer", action="store_true", help="time dsttr only")
     args = ap.parse_args(argv)
     sizes = args.sizes or ([10, 16, 50] if args.quick else [10, 16, 50, 200, 800])
+    objects = args.objects or ([4, 8, 16] if args.quick else [4, 8, 16, 25])
     cap = args.cap if args.cap is not None else (2.0 if args.quick else 20.0)
-
+    peer = not args.no_peer
     print(
-        f"{'fields':>6} {'case':<14} {'answer':<6} {'dsttr':>10} {'dynamicsyntax':>14} {'ratio':>10}"
+        f"{'size':>8} {'case':<16} {'answer':<6} {'nodes':>6} {'dsttr':>10} "
+        f"{'dynamicsyntax':>14} {'ratio':>10}"
     )
     for n in sizes:
         for name, (left, right) in cases(n).items():
-            relabel = name.startswith("relabel")
-            ours, answer = best_time(partial(is_subtype, left, right, relabel=relabel))
-            expected = name.endswith("true")
-            assert answer == expected, (name, n, answer)
-            if args.no_peer:
-                theirs, peer_answer = None, "-"
-            else:
-                theirs, peer_answer = peer_time("mapped" if relabel else "plain", left, right, cap)
-            if theirs is None:
-                ratio = f">{cap / ours:.0f}x" if peer_answer == "?" else "-"
-            else:
-                ratio = f"{theirs / ours:.0f}x"
-            note = "" if peer_answer in ("?", "-", str(answer)) else f"  (peer says {peer_answer})"
-            print(
-                f"{n:>6} {name:<14} {answer!s:<6} {fmt(ours, cap):>10} "
-                f"{fmt(theirs, cap) if peer_answer != '-' else '-':>14} {ratio:>10}{note}",
-                flush=True,
-            )
+            print(row(f"{n} fl", name, left, right, cap, peer), flush=True)
+    for n in objects:
+        for name, (left, right) in symmetric_cases(n).items():
+            label = f"{n} ob"
+            print(row(label, name, left, right, cap, peer), flush=True)
     return 0
 
 

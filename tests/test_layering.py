@@ -88,8 +88,19 @@ def test_checker_sees_module_paths_in_lazy_export_tables(tmp_path: Path) -> None
 
 # ------------------------------------------------------------------ inside ds_grammar
 
-# The parts of ds_grammar in import order: a part may import itself and the parts before it.
-DS_PARTS = ("errors", "engine", "grammar", "dialogue", "generation", "cli")
+# The parts of ds_grammar and the parts each may import (besides itself): engine <- grammar,
+# engine <- dialogue <- generation; testing (grammar test files) beside generation; the CLI
+# above all. A new part must be placed here.
+_BELOW_DIALOGUE = {"errors", "engine", "grammar"}
+DS_PARTS: dict[str, set[str]] = {
+    "errors": set(),
+    "engine": {"errors"},
+    "grammar": {"errors", "engine"},
+    "dialogue": _BELOW_DIALOGUE,
+    "testing": _BELOW_DIALOGUE | {"dialogue"},
+    "generation": _BELOW_DIALOGUE | {"dialogue"},
+    "cli": {"errors", "engine", "grammar", "dialogue", "testing", "generation"},
+}
 
 
 def _part(module: str) -> str | None:
@@ -97,7 +108,13 @@ def _part(module: str) -> str | None:
     parts = module.split(".")
     if parts[0] != "ds_grammar" or len(parts) < 2:
         return None
-    return parts[1] if parts[1] in DS_PARTS else None
+    return parts[1]
+
+
+def test_every_part_of_ds_grammar_has_its_place() -> None:
+    found = {p.name.removesuffix(".py") for p in (ROOT / "ds_grammar").iterdir()
+             if (p.is_dir() and (p / "__init__.py").exists()) or p.suffix == ".py"}
+    assert found - {"__init__"} <= set(DS_PARTS), found - {"__init__"} - set(DS_PARTS)
 
 
 def _imported_modules(path: Path, module: str) -> set[tuple[str, int]]:
@@ -137,15 +154,18 @@ def _modules() -> dict[str, Path]:
     return out
 
 
-def test_ds_grammar_parts_import_only_the_parts_before_them() -> None:
+def test_ds_grammar_parts_import_only_the_parts_they_may() -> None:
     offences = []
-    for module, path in _modules().items():
+    modules = _modules()
+    for module, path in modules.items():
         mine = _part(module)
         if mine is None:
             continue
         for target, line in _imported_modules(path, module):
+            while target and target not in modules:  # a name imported from a module
+                target = target.rpartition(".")[0]
             theirs = _part(target)
-            if theirs is not None and DS_PARTS.index(theirs) > DS_PARTS.index(mine):
+            if theirs is not None and theirs != mine and theirs not in DS_PARTS.get(mine, set()):
                 offences.append(f"{path.relative_to(ROOT)}:{line}: {mine} imports {target}")
     assert not offences, "ds_grammar layering violated:\n" + "\n".join(offences)
 
@@ -224,3 +244,4 @@ def test_checker_sees_function_local_and_relative_imports(tmp_path: Path) -> Non
     found = {m for m, _ in _imported_modules(source, "ds_grammar.engine.m")}
     assert {"ds_grammar.engine.tree", "ds_grammar.grammar.loader"} <= found
     assert _part("ds_grammar.grammar.loader") == "grammar" and _part("ds_grammar") is None
+    assert "grammar" not in DS_PARTS["engine"] and "engine" in DS_PARTS["grammar"]

@@ -196,10 +196,12 @@ class _Problem:
         self.deps: dict[str, frozenset[str]] = {}
         self.largs: dict[str, tuple[CTerm, ...]] = {}
         self.verified: dict[tuple[object, ...], bool] = {}
+        self.calls: dict[tuple[str, tuple[CTerm, ...]], list[str]] | None = None
         self.by_sig: dict[tuple[object, ...], list[str]] = {}
         self.wild: list[str] = []
+        self.lsig: dict[str, tuple[object, ...]] = {}
         for f in left.fields:
-            sig = signature(f.type)
+            sig = self.lsig[f.label] = signature(f.type)
             if sig == WILD:
                 self.wild.append(f.label)
             else:
@@ -278,9 +280,16 @@ class _Problem:
         return out
 
     def left_args(self, l1: str, t1: PType) -> tuple[CTerm, ...]:
+        """The canonical values of the arguments of left field ``l1``'s ptype ``t1``."""
         cargs = self.largs.get(l1)
         if cargs is None:
-            cargs = tuple(self.checker.left.canon_term((l1,), a1) for a1 in t1.args)
+            canon, lindex = self.canon, self.lindex
+            cargs = tuple(
+                canon[a.labels[0]]  # a top-level label: its canonical value is known
+                if type(a) is Path and len(a.labels) == 1 and a.labels[0] in lindex
+                else self.checker.left.canon_term((l1,), a)
+                for a in t1.args
+            )
             self.largs[l1] = cargs
         return cargs
 
@@ -343,30 +352,71 @@ class _Problem:
         self.tick()
         sigma: dict[str, str] = {}
         used: set[str] = set()
+        settled: set[str] = set()  # fields whose check the bindings made are
         order = sorted(self.right.fields, key=lambda f: not isinstance(f.type, (PType, Singleton)))
         for f in order:
             if f.label in sigma:
                 continue
-            cands = self.candidates(f.label)
-            own = self.lindex.get(f.label)
-            if own is not None and f.label in cands:
-                cands = [f.label, *cands]
-            for l1 in cands:
-                picks = None if l1 in used else self._greedy_picks(f.label, l1, sigma, used)
-                if picks is not None:
-                    sigma[f.label] = l1
-                    used.add(l1)
-                    for x, pick in picks.items():
-                        sigma[x] = pick
-                        used.add(pick)
-                    break
-            else:
+            exact = self._bound_candidates(f.type, sigma)
+            if exact is not None:  # a ptype about objects already placed: look it up
+                pick = next((x for x in exact if x not in used), None)
+                if pick is None:
+                    return None
+                sigma[f.label] = pick
+                used.add(pick)
+                settled.add(f.label)
+                continue
+            if not self._greedy_field(f.label, sigma, used):
                 return None
+        rindex, lindex, lsig = self.rindex, self.lindex, self.lsig
         for label in self.rlabels:
-            exact = _captured(self.rindex[label], self.lindex[sigma[label]])
-            if not exact and not self.verify(sigma, label):
+            if label in settled:
+                continue
+            t2, l1 = rindex[label], sigma[label]
+            if type(t2) is BasicType and lsig[l1] == ("b", t2.name):
+                continue  # (the common case of _captured, inlined)
+            if not _captured(t2, lindex[l1]) and not self.verify(sigma, label):
                 return None
         return sigma
+
+    def _greedy_field(self, label: str, sigma: dict[str, str], used: set[str]) -> bool:
+        """Place right field ``label`` (and the labels it binds) greedily; False if no
+        candidate agrees with ``sigma``."""
+        cands = self.candidates(label)
+        if label in self.lindex and label in cands:
+            cands = [label, *cands]
+        for l1 in cands:
+            picks = None if l1 in used else self._greedy_picks(label, l1, sigma, used)
+            if picks is not None:
+                sigma[label] = l1
+                used.add(l1)
+                for x, pick in picks.items():
+                    sigma[x] = pick
+                    used.add(pick)
+                return True
+        return False
+
+    def _bound_candidates(self, t2: Type, sigma: Mapping[str, str]) -> list[str] | None:
+        """For a ptype whose arguments are all labels ``sigma`` has bound already (or
+        constants), the left ptype fields that state exactly it (``None``: not such a
+        ptype). Found in an index, so the greedy pass stays linear."""
+        if type(t2) is not PType or self.wild:
+            return None
+        cargs: list[CTerm] = []
+        for a in t2.args:  # type: ignore[union-attr]
+            if type(a) is Const:
+                cargs.append(("c", a.name))
+            elif type(a) is Path and len(a.labels) == 1 and a.labels[0] in sigma:
+                cargs.append(self.canon[sigma[a.labels[0]]])
+            else:
+                return None
+        if self.calls is None:
+            self.calls = {}
+            for f in self.left.fields:
+                if type(f.type) is PType:
+                    key = (f.type.pred, self.left_args(f.label, f.type))
+                    self.calls.setdefault(key, []).append(f.label)
+        return self.calls.get((t2.pred, tuple(cargs)), [])  # type: ignore[union-attr]
 
     def _greedy_picks(
         self, f2: str, l1: str, sigma: Mapping[str, str], used: set[str]
@@ -412,24 +462,26 @@ class _Problem:
                     if isinstance(a, Path) and len(a.labels) == 1 and a.labels[0] in self.rindex:
                         key = (f.type.pred, len(f.type.args), k)
                         need.setdefault(a.labels[0], Counter())[key] += 1
-        have: dict[CTerm, Counter[tuple[object, ...]]] = {}
+        # per predicate and place, the classes of the objects read there, and how often
+        have: dict[tuple[object, ...], Counter[CTerm]] = {}
         for f in self.left.fields:
             t = f.type.base if isinstance(f.type, Singleton) else f.type
             if isinstance(t, PType):
                 for k, c in enumerate(self.left_args(f.label, t)):
-                    have.setdefault(c, Counter())[(t.pred, len(t.args), k)] += 1
+                    have.setdefault((t.pred, len(t.args), k), Counter())[c] += 1
         spare = len(self.wild)
         by_profile: dict[frozenset[tuple[tuple[object, ...], int]], frozenset[CTerm] | None] = {}
         out: dict[str, frozenset[CTerm] | None] = {}
         for x, counts in need.items():
             profile = frozenset(counts.items())
             if profile not in by_profile:
-                if all(n <= spare for n in counts.values()):
-                    by_profile[profile] = None
-                else:
-                    by_profile[profile] = frozenset(
-                        c for c, got in have.items() if all(got[k] + spare >= n for k, n in profile)
-                    )
+                allowed: set[CTerm] | None = None
+                for key, n in sorted(profile, key=repr):
+                    if n <= spare:
+                        continue
+                    ok = {c for c, got in have.get(key, {}).items() if got + spare >= n}
+                    allowed = ok if allowed is None else allowed & ok
+                by_profile[profile] = None if allowed is None else frozenset(allowed)
             out[x] = by_profile[profile]
         return out
 

@@ -132,14 +132,16 @@ def record_types(
     """Record types of up to ``max_fields`` fields, nested up to ``max_depth`` deep.
 
     Dependent fields only read labels in scope: defined earlier in this record type or,
-    for nested ones, in an enclosing one (``outer``).
+    for nested ones, in an enclosing one (``outer``) that this one does not shadow.
     """
     labels = draw(
         st.lists(st.sampled_from(LABELS), min_size=min_fields, max_size=max_fields, unique=True)
     )
     fields: list[Field] = []
+    # an outer label this record type also has is shadowed here (lexical scoping)
+    visible = tuple(x for x in outer if x not in labels)
     for label in labels:
-        scope = outer + tuple(f.label for f in fields)
+        scope = visible + tuple(f.label for f in fields)
         fields.append(Field(label, draw(_field_type(scope, max_depth))))
     return RecordType(tuple(fields))
 

@@ -107,6 +107,8 @@ def is_subtype(left: Type, right: Type, relabel: bool = False) -> bool:
     True
     """
     if relabel and isinstance(left, RecordType) and isinstance(right, RecordType):
+        # (the plain check first: an uninhabited left side is below anything, relabelled
+        # or not, even a right side with more labels than it has)
         return SubtypeChecker().check(left, right) or find_relabelling(left, right) is not None
     return SubtypeChecker().check(left, right)
 

@@ -14,7 +14,8 @@ from collections.abc import Sequence
 
 # Layer CLI modules, imported in this order; a layer whose module is absent is skipped.
 _LAYERS = ("ttr.cli", "ds_grammar.cli.parse_cli", "ds_grammar.cli.lint_cli",
-           "ds_grammar.cli.dialogue_cli", "grounding.cli", "tutoring.experiment_cli",
+           "ds_grammar.cli.dialogue_cli", "ds_grammar.cli.grammar_test_cli",
+           "grounding.cli", "tutoring.experiment_cli",
            "tutoring.sweep_cli",
            "tutoring.app.cli")
 

@@ -50,7 +50,8 @@ STEPS_COLUMNS = (*ARM_COLUMNS, "fold", "step", "instances", "accuracy", "cost", 
                  "updates")
 SUMMARY_COLUMNS = (*ARM_COLUMNS, "folds", "accuracy", "accuracy_sd", "cost", "cost_sd",
                    "performance", "performance_sd")
-ANOVA_COLUMNS = ("test", "effect", "df", "ss", "ms", "F", "p", "partial_eta_squared")
+ANOVA_COLUMNS = ("test", "effect", "df", "ss", "ms", "F", "p", "partial_eta_squared",
+                 "contrast", "contrast_label")
 
 
 def _arm_cells(arm: ArmInfo) -> list[Any]:
@@ -124,7 +125,8 @@ def _num(x: float) -> str:
 def anova_rows(tables: Iterable[AnovaTable]) -> list[list[Any]]:
     """The rows of ``anova.csv`` (:data:`ANOVA_COLUMNS`): every effect, Error and Total
     line of every table; partial eta squared ``SS_effect / (SS_effect + SS_error)`` on
-    the effect lines."""
+    the effect lines, and the signed contrast where the table gives one (a factor of
+    two levels: the difference of the level means, named by ``contrast_label``)."""
     rows = []
     for t in tables:
         errors = [r.ss for r in t.rows if r.effect == "Error"]
@@ -132,7 +134,8 @@ def anova_rows(tables: Iterable[AnovaTable]) -> list[list[Any]]:
         for r in t.rows:
             eta = _partial_eta(r, error_ss) if r.effect not in ("Error", "Total") else math.nan
             rows.append([t.title, r.effect, r.df, _num(r.ss), _num(r.ms), _num(r.f),
-                         _num(r.p), _num(eta)])
+                         _num(r.p), _num(eta), _num(getattr(r, "contrast", math.nan)),
+                         getattr(r, "contrast_label", "")])
     return rows
 
 

@@ -82,6 +82,9 @@ def command(name: str) -> Callable[[Command], Command]:
             except GrammarError as exc:
                 print(exc, file=sys.stderr)
                 return 1
+            except UnicodeEncodeError as exc:
+                return fail(name, f"the output's encoding ({exc.encoding}) cannot write "
+                                  f"{exc.object[exc.start:exc.end]!r}")
             except UnicodeDecodeError as exc:
                 return fail(name, f"the input is not UTF-8 text (byte {exc.object[exc.start:exc.start + 1]!r} "
                                   f"at offset {exc.start})")

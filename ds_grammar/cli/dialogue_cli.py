@@ -2,8 +2,9 @@
 
 ``dsttr generate "<record type>" [--grammar DIR] [--corpus FILE ...] [--minus-cd]`` prints
 the generated words, worded as the example utterances of the grammar folder (or of the
-``--corpus`` files, one utterance a line) prefer; ``dsttr generate --json -`` reads one record type (DyLan notation) per line and
-writes ``{"goal", "ok", "words", "text", "semantics"}`` per line. Exit 1 when some goal has
+``--corpus`` files, one utterance a line) prefer; ``dsttr generate --json -`` reads one
+record type (DyLan notation) per line and writes ``{"goal", "ok", "words", "text",
+"semantics"}`` per line. Exit 1 when some goal has
 no sentence (the reason on stderr).
 
 ``dsttr dialogue [--grammar DIR] [--order dylan|oldest-first] [--pretokenized]

@@ -2,8 +2,9 @@
 
 Each turn is printed under a speaker header (``T: what is this?``; left out when the
 person just typed it at a terminal) with the speech acts the grammar's rules inferred and
-what the turn changed in the agreed record type (``+``/``-`` fields, with labels that stay
-the same from turn to turn: :class:`~ds_grammar.dialogue.view.AgreedView`); the agreed
+what the turn changed in the agreed record type (``+`` a clause established, ``-`` one
+withdrawn, as the record type of its fields, with labels that stay the same from turn to
+turn: :class:`~ds_grammar.dialogue.view.AgreedView`); the agreed
 record type is printed at the end of each dialogue. ``--words`` adds each word's
 semantics, ``--pretty`` draws record types as boxes (:func:`ttr.pretty.to_pretty`).
 
@@ -117,12 +118,12 @@ class Session:
         self.view, diff = self.view.after(self.ctx)
         return diff
 
-    def undo(self) -> bool:
+    def undo(self) -> tuple[str, str] | None:
+        """Take back the last turn: the turn (speaker, text), or None when there is none."""
         if not self.history:
-            return False
+            return None
         self.ctx, self.view = self.history.pop()
-        self.said.pop()
-        return True
+        return self.said.pop()
 
 
 def _record(t: Any, pretty: bool, indent: str) -> str:
@@ -152,9 +153,9 @@ def _print_turn(out: TextIO, session: Session, line: str, diff: Any, header: boo
     if not turn.accepted:
         print("   not accepted (-CD: not a full sentence)", file=out)
     print(f"   acts    {', '.join(map(str, turn.acts)) or '-'}", file=out)
-    for sign, fields in (("-", diff.retracted), ("+", diff.added)):
-        for f in fields:
-            print(f"   {sign} {f}", file=out)
+    for sign, clauses in (("-", diff.retracted), ("+", diff.added)):
+        for clause in clauses:
+            print(f"   {sign} {_record(clause, args.pretty, '     ')}", file=out)
 
 
 def _command(out: TextIO, session: Session, name: str) -> bool:
@@ -163,7 +164,8 @@ def _command(out: TextIO, session: Session, name: str) -> bool:
 
     match name:
         case "undo":
-            print("   (took back the last turn)" if session.undo() else "   (nothing to undo)",
+            undone = session.undo()
+            print(f"   (took back {undone[0]}: {undone[1]})" if undone else "   (nothing to undo)",
                   file=out)
         case "reset":
             session.reset()

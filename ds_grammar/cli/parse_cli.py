@@ -156,7 +156,7 @@ def _json_utterance(run: _Run, text: str, tokens: list[str], line: int | None) -
             run.picture(new.tree, svg_name(i, w, len(str(len(tokens))), line), _caption(i, w, new))
         if not new.last_ok:
             if not parser.knows(w):
-                print(f"dsttr parse: unknown word {w!r}", file=sys.stderr)
+                fail("parse", f"unknown word {w!r}")
             if args.explain:
                 explained.append(_explanation_json(run, run.explanation(state, w)))
         state = new
@@ -213,7 +213,7 @@ def _text_utterance(run: _Run, text: str, tokens: list[str], line: int | None) -
         if not new.last_ok:
             status = 1
             if not parser.knows(w):
-                print(f"dsttr parse: unknown word {w!r}", file=sys.stderr)
+                fail("parse", f"unknown word {w!r}")
             if args.explain:
                 why = run.explanation(state, w)
                 print("\n".join("     " + row for row in explanation_lines(why, run.sources)))

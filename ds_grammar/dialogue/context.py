@@ -67,7 +67,7 @@ from ds_grammar.engine.tokenize import tokenize
 from ds_grammar.engine.tree import Tree
 from ds_grammar.grammar.folder import Parser as FolderParser
 from ds_grammar.grammar.folder import folder_stamp
-from ttr.memo import IdentityMemo, Memo
+from ttr.memo import Memo
 from ttr.relabel import relabel_apart
 from ttr.types import BasicType, Field, Path, RecordType, Singleton, Type
 
@@ -157,8 +157,9 @@ class Turn:
         return [s.semantics() for s in self.states]
 
 
-# a clause by the identity of its tree and of the rules that read its acts
-_CLAUSES: IdentityMemo[Clause] = IdentityMemo(50_000)
+# a clause by its tree (with the counters, which decide the fresh labels of its semantics)
+# and the rules that read its acts
+_CLAUSES: Memo[tuple[Tree, tuple[tuple[str, int], ...], SpeechActs], Clause] = Memo(50_000)
 
 
 @attrs.frozen(eq=False)
@@ -299,7 +300,8 @@ class DialogueContext:
         return True
 
     def _clause(self, tree: Tree) -> Clause:
-        c = _CLAUSES.get((tree, self.acts_rules))
+        key = (tree, tree.counters, self.acts_rules)
+        c = _CLAUSES.get(key)
         if c is not None:
             return c
         closed = _EOC in tree.pointed.labels
@@ -307,7 +309,7 @@ class DialogueContext:
         question = any(q in node.labels for q in _QUESTION)
         sem = site_semantics(tree)
         acts = tuple(self.acts_rules.of_tree(tree)) if closed else ()
-        return _CLAUSES.put((tree, self.acts_rules), Clause(tree, closed, question, sem, acts))
+        return _CLAUSES.put(key, Clause(tree, closed, question, sem, acts))
 
 
 def join_trail(tokens: Sequence[str]) -> tuple[str, ...]:

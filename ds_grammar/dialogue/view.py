@@ -6,8 +6,8 @@ retracted, with labels that stay the same from turn to turn.
 remembers how each established clause was first shown: a new clause is renamed apart
 from every label shown before in the dialogue, and keeps those labels while it stays
 established. :meth:`AgreedView.after` gives the next view and the :class:`AgreedDiff` of
-the turn: the fields of the clauses it established (``added``) and of those it withdrew
-(``retracted``), ``head`` fields left out.
+the turn: the clauses it established (``added``) and those it withdrew (``retracted``),
+each as the record type of its fields (``head`` left out).
 
 Laws (Hypothesis tests of the same names): ``shown_agreed_is_the_agreed``: the shown
 record type is the context's agreed record type up to relabelling;
@@ -20,8 +20,8 @@ after the next one, unless that turn retracted it.
 >>> diff.added, diff.retracted
 ((), ())
 >>> view, diff = view.after(ctx.turn("L", "yes."))
->>> print(", ".join(map(str, diff.added)))
-x2==red : e, p4==color(x2) : t, x1==this : e, e1==eq : es, p1==pres(e1) : t, p2==subj(e1, x1) : t, p3==obj(e1, x2) : t
+>>> print(*diff.added)
+[x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]
 """
 
 from __future__ import annotations
@@ -40,19 +40,29 @@ __all__ = ["AgreedDiff", "AgreedView"]
 
 @attrs.frozen
 class AgreedDiff:
-    """What one turn changed in the agreed record type, in the labels shown."""
+    """What one turn changed in the agreed record type, in the labels shown: the clauses
+    established and withdrawn, each as the record type of its fields (no ``head``)."""
 
-    added: tuple[Field, ...]
-    retracted: tuple[Field, ...]
+    added: tuple[RecordType, ...]
+    retracted: tuple[RecordType, ...]
     agreed: RecordType
 
     @property
     def changed(self) -> bool:
         return bool(self.added or self.retracted)
 
+    @property
+    def added_fields(self) -> tuple[Field, ...]:
+        return tuple(f for t in self.added for f in t.fields)
 
-def _fields(t: Type) -> tuple[Field, ...]:
-    return tuple(f for f in t.fields if f.label != "head") if isinstance(t, RecordType) else ()
+    @property
+    def retracted_fields(self) -> tuple[Field, ...]:
+        return tuple(f for t in self.retracted for f in t.fields)
+
+
+def _fields(t: Type) -> RecordType:
+    fields = t.fields if isinstance(t, RecordType) else (Field("content", t),)
+    return RecordType(tuple(f for f in fields if f.label != "head"))
 
 
 @attrs.frozen
@@ -79,7 +89,7 @@ class AgreedView:
         unclaimed = [(k, t) for k, t in self.shown if k not in keys]
         used = self.used
         now: list[tuple[tuple[object, int], Type]] = []
-        added: list[Field] = []
+        added: list[RecordType] = []
         for key, semantics in keyed:
             shown = before.get(key)
             if shown is None:
@@ -90,9 +100,9 @@ class AgreedView:
                 else:
                     shown = relabel_apart(semantics, used)
                     used = used | names(shown)
-                    added.extend(_fields(shown))
+                    added.append(_fields(shown))
             now.append((key, shown))
-        retracted = [f for _, t in unclaimed for f in _fields(t)]
+        retracted = [_fields(t) for _, t in unclaimed]
         agreed = combine([t for _, t in now])
         return (AgreedView(tuple(now), used),
                 AgreedDiff(tuple(added), tuple(retracted), agreed))

@@ -5,9 +5,9 @@
 parses) and then walks back from the reported parse, the first hypothesis of the last
 state: for each word it finds the hypothesis of the state before that the word's edge came
 from (the first in the parser's order) and replays that edge with recording (the closure
-under the computational actions, :func:`traced_closure`, and each entry of the word). So
-tracing costs nothing when it is not asked for, and a derivation is a real path: replayed,
-it gives the reported tree.
+under the computational actions, :func:`traced_closure`, and each entry of the word:
+:func:`attempts`, in the parser's order and environments). So tracing costs nothing when it
+is not asked for, and a derivation is a real path: replayed, it gives the reported tree.
 
 Law (a Hypothesis test of the same name): ``derivation_reaches_the_parse``: the tree of a
 derivation's last step is the tree of the parse state it explains.
@@ -34,11 +34,12 @@ derivation's last step is the tree of the parse state it explains.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Protocol
 
 import attrs
 
+from ds_grammar.engine import labels as L
 from ds_grammar.engine.actions import Env
 from ds_grammar.engine.compiled import LexAction
 from ds_grammar.engine.computational import (
@@ -58,8 +59,8 @@ from ds_grammar.engine.parser import (
 )
 from ds_grammar.engine.tree import Tree
 
-__all__ = ["Derivation", "Fired", "Reached", "Step", "Where", "derivation_lines", "derive",
-           "fired_text", "traced_closure", "word_env"]
+__all__ = ["Attempt", "Derivation", "Fired", "Reached", "Step", "Where", "attempts",
+           "derivation_lines", "derive", "fired_text", "traced_closure", "word_env"]
 
 
 @attrs.frozen
@@ -111,8 +112,21 @@ def word_env(parser: Parser, speaker: str, prev_speaker: str | None) -> Env:
                addressee=others[0] if len(others) == 1 else None)
 
 
-def _in_context(env: Env, context: tuple[Tree, ...]) -> Env:
-    return attrs.evolve(env, context=context) if context else env
+def _recent_complete(context: tuple[Tree, ...]) -> tuple[Tree, ...]:
+    for t in reversed(context):
+        if t.is_complete(lambda x: isinstance(x, L.Req)):
+            return (t,)
+    return ()
+
+
+def _closure_env(parser: Parser, env: Env, hyp: Hypothesis) -> Callable[[tuple[Tree, ...]], Env]:
+    """The environment the parser runs actions in on the closure items of ``hyp`` (by the
+    item's context): in DyLan's order every run reads the tree ``hyp`` carries for
+    ``</\\C>``; otherwise the most recent complete earlier clause."""
+    if parser.order == "dylan":
+        fixed = attrs.evolve(env, context=(hyp.ctx,)) if hyp.ctx is not None else env
+        return lambda context: fixed
+    return lambda context: attrs.evolve(env, context=_recent_complete(context)) if context else env
 
 
 def _adjust(tree: Tree, actions: Sequence[CompAction], env: Env) -> tuple[Tree, list[Fired]]:
@@ -135,36 +149,41 @@ def _adjust(tree: Tree, actions: Sequence[CompAction], env: Env) -> tuple[Tree, 
     return tree, fired
 
 
-def _new_clause(r: Tree, context: tuple[Tree, ...]) -> Hypothesis:
+def _new_clause(r: Tree, h: Hypothesis) -> Hypothesis:
     """The hypothesis after a tree asked for a new clause (``addaxiom``), as the parser
     makes it: a fresh axiom, the finished tree appended to the context."""
     fresh = Tree.axiom(AXIOM_REQUIREMENT).with_counters(
         tuple((k, v) for k, v in r.counters if k != "__addaxiom__"))
-    return Hypothesis(fresh, context + (r.with_counters(fresh.counters),))
+    return attrs.evolve(h, tree=fresh, context=h.context + (r.with_counters(fresh.counters),))
+
+
+def _after(r: Tree, h: Hypothesis) -> Hypothesis:
+    return _new_clause(r, h) if wants_new_clause(r) else attrs.evolve(h, tree=r)
 
 
 def traced_closure(parser: Parser, hyp: Hypothesis, env: Env) -> Iterator[Reached]:
     """The closure of ``hyp`` under the parser's computational actions, in the parser's
     order (:func:`~ds_grammar.engine.computational.closure_iter`), each hypothesis with the
-    actions that led to it from ``hyp``."""
+    actions that led to it from ``hyp`` (``env``: the word's environment)."""
     g = parser.grammar
+    env_of = _closure_env(parser, env, hyp)
     trail: list[tuple[Hypothesis | None, Fired | None, list[Fired]]] = []
     last: list[tuple[Hypothesis, Fired]] = []
 
     def run(ca: CompAction, h: Hypothesis) -> Hypothesis | None:
         if not may_succeed(ca.action, h.tree):
             return None
-        r = execute(ca.action, h.tree, _in_context(env, h.context))
+        r = execute(ca.action, h.tree, env_of(h.context))
         if r is None:
             return None
         last.append((h, Fired(ca.name, True, h.tree.pointer)))
-        return _new_clause(r, h.context) if wants_new_clause(r) else Hypothesis(r, h.context)
+        return _after(r, h)
 
     def adj(h: Hypothesis) -> Hypothesis:
-        t, fired = _adjust(h.tree, g.nonoptional, _in_context(env, h.context))
+        t, fired = _adjust(h.tree, g.nonoptional, env_of(h.context))
         source, action = last.pop() if last else (None, None)
         trail.append((source, action, fired))
-        return h if t is h.tree else Hypothesis(t, h.context)
+        return h if t is h.tree else attrs.evolve(h, tree=t)
 
     paths: dict[int, tuple[Fired, ...]] = {}
     for n, reached in enumerate(closure_iter(hyp, g.optional, run, adj)):
@@ -175,24 +194,46 @@ def traced_closure(parser: Parser, hyp: Hypothesis, env: Env) -> Iterator[Reache
         yield Reached(reached, path)
 
 
-def _edges(parser: Parser, hyp: Hypothesis, word: str,
-           env: Env) -> Iterator[tuple[Hypothesis, Step]]:
-    """Every edge ``word`` makes out of ``hyp``, in creation order (the parser's ``_edges``
-    with the path of each recorded)."""
+@attrs.frozen
+class Attempt:
+    """A lexical entry tried on a tree, as the parser tries it: the entry (the ``index``-th
+    of the word's), the hypothesis it is applied to (a closure item, or ``hyp`` itself for
+    an entry without left adjustment), the environment, and the actions fired before."""
+
+    index: int
+    entry: LexAction
+    source: Hypothesis
+    env: Env
+    fired: tuple[Fired, ...]
+
+
+def attempts(parser: Parser, hyp: Hypothesis, word: str, env: Env) -> Iterator[Attempt]:
+    """Every application of ``word``'s entries the parser makes from ``hyp``, in its
+    creation order (entries without left adjustment on ``hyp`` itself)."""
     entries = parser.grammar.lexicon.get(word, ())
+    if parser.order == "dylan":
+        fixed = _closure_env(parser, env, hyp)(())
+        for index, la in enumerate(entries):
+            if not la.left_adjust:
+                yield Attempt(index, la, hyp, fixed, ())
+    env_of = _closure_env(parser, env, hyp)
     for k, reached in enumerate(traced_closure(parser, hyp, env)):
         h = reached.hypothesis
         for index, la in enumerate(entries):
-            src, fired = h, reached.fired
-            if not la.left_adjust:
-                if k:
-                    continue
-                src, fired = hyp, ()
-            r = execute(la.action, src.tree, _in_context(env, src.context))
-            if r is None:
-                continue
-            nh = _new_clause(r, src.context) if wants_new_clause(r) else Hypothesis(r, src.context)
-            yield nh, Step(word, True, la, index, fired, nh.tree, wants_new_clause(r))
+            if la.left_adjust:
+                yield Attempt(index, la, h, env_of(h.context), reached.fired)
+            elif k == 0 and parser.order != "dylan":
+                yield Attempt(index, la, hyp, env, ())
+
+
+def _edges(parser: Parser, hyp: Hypothesis, word: str,
+           env: Env) -> Iterator[tuple[Hypothesis, Step]]:
+    """Every edge ``word`` makes out of ``hyp``, with its path."""
+    for a in attempts(parser, hyp, word, env):
+        r = execute(a.entry.action, a.source.tree, a.env)
+        if r is not None:
+            nh = _after(r, a.source)
+            yield nh, Step(word, True, a.entry, a.index, a.fired, nh.tree, wants_new_clause(r))
 
 
 def _step_to(parser: Parser, before: ParseState, word: str, speaker: str,
@@ -204,7 +245,7 @@ def _step_to(parser: Parser, before: ParseState, word: str, speaker: str,
         if n >= MAX_PARENTS:
             return None
         for child, step in _edges(parser, parent, word, env):
-            if child == target:
+            if child.tree == target.tree and child.context == target.context:
                 return parent, step
     return None
 

@@ -38,7 +38,7 @@ from ds_grammar.engine import labels as L
 from ds_grammar.engine.actions import Abort, Bindings, Effect, Env, IfThenElse
 from ds_grammar.engine.compiled import LexAction
 from ds_grammar.engine.conditions import check_at
-from ds_grammar.engine.derivation import Fired, Where, fired_text, traced_closure, word_env
+from ds_grammar.engine.derivation import Fired, Where, attempts, fired_text, word_env
 from ds_grammar.engine.display.decorations import decorations
 from ds_grammar.engine.interpreter import run_effects
 from ds_grammar.engine.parser import Parser, ParseState
@@ -137,7 +137,7 @@ def _ite(ite: IfThenElse, tree: Tree, b: Bindings, env: Env,
     n = len(ite.conditions)
     for held, nb in _leaves(ite.conditions, tree, b, env):
         if held == n:
-            out = (_seq(ite.then, tree, nb, env, where + ("THEN",), (n + 1,)) if ite.then
+            out = (_seq(ite.then, tree, nb, env, where, "THEN", (n + 1,)) if ite.then
                    else _fail(where, "an empty THEN", tree, 0, (n + 1,)))
         else:
             if tried_else:
@@ -145,7 +145,7 @@ def _ite(ite: IfThenElse, tree: Tree, b: Bindings, env: Env,
             tried_else = True
             out = _fail(where, ite.conditions[held], tree, held + 1, (held,))
             if ite.else_ and ite.else_[0] != Abort():
-                inner = _seq(ite.else_, tree, b, env, where + ("ELSE",), (held,))
+                inner = _seq(ite.else_, tree, b, env, where, "ELSE", (held,))
                 out = inner if isinstance(inner, Tree) else out
         if isinstance(out, Tree):
             return out
@@ -155,19 +155,21 @@ def _ite(ite: IfThenElse, tree: Tree, b: Bindings, env: Env,
     return best
 
 
-def _seq(effects: Sequence[Effect], tree: Tree, b: Bindings, env: Env,
-         where: tuple[str, ...], progress: tuple[int, ...]) -> Tree | Failure:
+def _seq(effects: Sequence[Effect], tree: Tree, b: Bindings, env: Env, where: tuple[str, ...],
+         branch: str, progress: tuple[int, ...]) -> Tree | Failure:
+    """Run a branch's effects in order: the tree after the last, or where it stopped."""
     t = tree
     for j, e in enumerate(effects, 1):
+        here = where + (f"{branch} effect {j}",)
         if isinstance(e, IfThenElse):
-            out = _ite(e, t, b, env, where[:-1] + (f"{where[-1]} effect {j}",))
+            out = _ite(e, t, b, env, here)
             if isinstance(out, Failure):
                 return attrs.evolve(out, progress=progress + (j,) + out.progress)
             t = out
             continue
         r = run_effects((e,), t, b, env)
         if r is None:
-            return _fail(where, e, t, 0, progress + (j,))
+            return _fail(here, e, t, 0, progress + (j,))
         t = r
     return t
 
@@ -185,22 +187,15 @@ def explain(parser: Parser, state: ParseState, word: str, speaker: str = "usr") 
         if h_index >= MAX_HYPOTHESES:
             break
         hypotheses += 1
-        for k, reached in enumerate(traced_closure(parser, hyp, env)):
-            for index, la in enumerate(entries):
-                if not la.left_adjust and k:
-                    continue
-                src = reached if la.left_adjust else None
-                h = src.hypothesis if src is not None else hyp
-                henv = attrs.evolve(env, context=h.context) if h.context else env
-                out = _ite(la.action, h.tree, {}, henv, ())
-                failure = None if isinstance(out, Tree) else out
-                old = best.get(index)
-                tried = (old.tried if old else 0) + 1
-                if old is None or _better(failure, old.failure):
-                    best[index] = EntryAttempt(index, la, failure, h_index,
-                                               src.fired if src is not None else (), tried)
-                else:
-                    best[index] = attrs.evolve(old, tried=tried)
+        for a in attempts(parser, hyp, word, env):
+            out = _ite(a.entry.action, a.source.tree, {}, a.env, ())
+            failure = None if isinstance(out, Tree) else out
+            old = best.get(a.index)
+            tried = (old.tried if old else 0) + 1
+            if old is None or _better(failure, old.failure):
+                best[a.index] = EntryAttempt(a.index, a.entry, failure, h_index, a.fired, tried)
+            else:
+                best[a.index] = attrs.evolve(old, tried=tried)
     return WordExplanation(word, False, (), tuple(best[i] for i in sorted(best)), hypotheses)
 
 
@@ -217,9 +212,9 @@ def explanation_lines(why: WordExplanation, where: Where | None = None) -> list[
         close = f" (did you mean {', '.join(why.close)}?)" if why.close else ""
         return [f"{why.word}: not in the lexicon{close}"]
     trees = sum(a.tried for a in why.entries)
-    out = [f"{why.word}: no entry applies ({len(why.entries)} entr"
-           f"{'y' if len(why.entries) == 1 else 'ies'} tried on {trees} trees of "
-           f"{why.hypotheses} hypothes{'is' if why.hypotheses == 1 else 'es'})"]
+    entries = f"{len(why.entries)} entr{'y' if len(why.entries) == 1 else 'ies'}"
+    hypotheses = f"{why.hypotheses} hypothes{'is' if why.hypotheses == 1 else 'es'}"
+    out = [f"{why.word}: no entry applies ({entries} tried on {trees} trees of {hypotheses})"]
     for a in why.entries:
         place = where.entry(why.word, a.index) if where is not None else None
         out.append(f"  {a.entry.name}" + (f": {place}" if place else ""))

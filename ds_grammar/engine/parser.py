@@ -130,12 +130,13 @@ class _Lazy:
     backtracks (into earlier words too) only when that path dies.
     """
 
-    __slots__ = ("_items", "_seen", "_source")
+    __slots__ = ("_items", "_seen", "_source", "_dedup")
 
-    def __init__(self, source: Iterable[Hypothesis] | None, items: Sequence[Hypothesis] = ()) -> None:
+    def __init__(self, source: Iterable[Hypothesis] | None, items: Sequence[Hypothesis] = (), dedup: bool = True) -> None:
         self._items: list[Hypothesis] = list(items)
         self._source = iter(source) if source is not None else None
         self._seen: set[Hypothesis] = set(self._items)
+        self._dedup = dedup
 
     def get(self, i: int) -> Hypothesis | None:
         while len(self._items) <= i and self._source is not None:
@@ -144,7 +145,7 @@ class _Lazy:
             except StopIteration:
                 self._source = None
                 break
-            if h not in self._seen:
+            if not self._dedup or h not in self._seen:
                 self._seen.add(h)
                 self._items.append(h)
         return self._items[i] if i < len(self._items) else None
@@ -159,6 +160,25 @@ class _Lazy:
             i += 1
 
 
+class _EdgeIds:
+    """DyLan's edge id pool (``DAG.idPoolEdges``) for one line of parse states: the count of
+    word edges made so far. Ids break ties in DyLan's edge order (:func:`java_hashset_order`).
+    ``head`` is the number of words of the last state made with it: advancing an earlier
+    state (trying another word from it) starts a new pool there."""
+
+    __slots__ = ("count", "head")
+
+    def __init__(self, count: int = 0, head: int = 0) -> None:
+        self.count = count
+        self.head = head
+
+    def take(self, n: int) -> int:
+        """The first of ``n`` new ids (they are ``first .. first + n - 1``)."""
+        first = self.count + 1
+        self.count += n
+        return first
+
+
 @attrs.frozen(eq=False)
 class ParseState:
     """An immutable parse state: the live hypotheses after the words so far (lazily)."""
@@ -168,6 +188,9 @@ class ParseState:
     words: tuple[str, ...] = ()
     prev_speaker: str | None = None
     last_ok: bool = True
+    edge_ids: _EdgeIds = attrs.field(factory=_EdgeIds, repr=False)
+    edges_made: int = 0
+    """DyLan's edge count when this state was made (where a new pool starts from it)."""
 
     @property
     def first(self) -> Hypothesis:
@@ -272,8 +295,8 @@ class Parser:
                             "(ds_grammar.Parser reads a grammar folder)")
         self.participants = tuple(participants)
         self.order: Order = order
-        self._closures: dict[tuple[Hypothesis, Env], _Memo] = {}
-        self._runs: dict[tuple[int, Tree, Env], Tree | None] = {}
+        self._closures: dict[tuple[Hypothesis, tuple[tuple[str, int], ...], Env], _Memo] = {}
+        self._runs: dict[tuple[int, Tree, tuple[tuple[str, int], ...], Env], Tree | None] = {}
         self.grammar = in_order(grammar, order)
 
     def knows(self, word: str) -> bool:
@@ -296,14 +319,20 @@ class Parser:
     # ------------------------------------------------------------ the step
     def _advance(self, state: ParseState, word: str, speaker: str,
                  unknown: Literal["error", "fail"]) -> ParseState:
+        words = state.words + (word,)
+        ids = state.edge_ids
+        if ids.head != len(state.words):  # another word was tried from this state
+            ids = _EdgeIds(state.edges_made, len(state.words))
+        ids.head = len(words)
         if word in PASS_THROUGH_WORDS:
-            return attrs.evolve(state, words=state.words + (word,), last_ok=True,
-                                prev_speaker=speaker)
+            return attrs.evolve(state, words=words, last_ok=True, prev_speaker=speaker,
+                                edge_ids=ids, edges_made=ids.count)
         actions = self.grammar.lexicon.get(word)
         if not actions:
             if unknown == "error":
                 raise UnknownWord(word)
-            return attrs.evolve(state, words=state.words + (word,), last_ok=False)
+            return attrs.evolve(state, words=words, last_ok=False, edge_ids=ids,
+                                edges_made=ids.count)
         env = Env(speaker=speaker, prev_speaker=state.prev_speaker,
                   addressee=self._addressee(speaker))
         parents = state.level
@@ -312,12 +341,13 @@ class Parser:
             for n, hyp in enumerate(parents):
                 if n >= MAX_PARENTS:  # bounded search: a word that needs more fails
                     return
-                yield from self._children(hyp, actions, env)
+                yield from self._children(hyp, actions, env, ids)
 
-        level = _Lazy(children_of_all())
+        level = _Lazy(children_of_all(), dedup=self.order != "dylan")
         if level.get(0) is None:
-            return attrs.evolve(state, words=state.words + (word,), last_ok=False)
-        return ParseState(self, level, state.words + (word,), speaker, True)
+            return attrs.evolve(state, words=words, last_ok=False, edge_ids=ids,
+                                edges_made=ids.count)
+        return ParseState(self, level, words, speaker, True, ids, ids.count)
 
     def _addressee(self, speaker: str) -> str | None:
         others = [p for p in self.participants if p != speaker]
@@ -330,7 +360,7 @@ class Parser:
         it was on the path, and whether ``trp`` was its first action (then DyLan's edge
         starts with it; otherwise DyLan splits the edge at ``trp`` into a ``CompletionEdge``
         and a word edge, see :func:`dylan_edge_key`)."""
-        key = (hyp, env)
+        key = (hyp, hyp.tree.counters, env)  # the counters decide the fresh variables
         hit = self._closures.get(key)
         if hit is not None:
             return hit
@@ -384,7 +414,7 @@ class Parser:
         a run :func:`~ds_grammar.engine.computational.may_succeed` rules out is not made."""
         if not may_succeed(action, tree):
             return None
-        key = (id(action), tree, env)
+        key = (id(action), tree, tree.counters, env)  # the counters decide the fresh variables
         runs = self._runs
         if key in runs:
             return runs[key]
@@ -394,7 +424,8 @@ class Parser:
         runs[key] = r
         return r
 
-    def _children(self, hyp: Hypothesis, actions: Sequence[LexAction], env: Env) -> Iterator[Hypothesis]:
+    def _children(self, hyp: Hypothesis, actions: Sequence[LexAction], env: Env,
+                  ids: _EdgeIds | None = None) -> Iterator[Hypothesis]:
         """Every tree one word's edge leads to from ``hyp``, in the parser's order.
 
         Edges are made as DyLan's ``applyAllPermutations`` makes them: the word's entries
@@ -406,13 +437,20 @@ class Parser:
         seen: set[Hypothesis] = set()
         if self.order == "dylan":
             made = list(self._edges(hyp, actions, env))
-            order = sorted(range(len(made)), key=lambda i: dylan_edge_key(
-                made[i][1].tree, made[i][0], i))
+            # DyLan's ids: a completion edge takes one before its word edge takes another
+            first = (ids or _EdgeIds()).take(sum(2 if c is not None else 1 for c, _ in made))
+            own: list[int] = []
+            for c, _ in made:
+                own.append(first)
+                first += 2 if c is not None else 1
+            by_id = {e: i for i, e in enumerate(own)}
+            hashed = [by_id[e] for e in java_hashset_order(own)]
+            order = sorted(hashed, key=lambda i: dylan_edge_key(made[i][1].tree, made[i][0], 0))
             edges: Iterator[Hypothesis] = (made[i][1] for i in order)
         else:
             edges = (nh for _, nh in self._edges(hyp, actions, env))
         for nh in edges:
-            if nh not in seen:
+            if self.order == "dylan" or nh not in seen:
                 seen.add(nh)
                 yield nh
 
@@ -481,6 +519,27 @@ def _recent_complete(context: tuple[Tree, ...]) -> tuple[Tree, ...]:
         if t.is_complete(_is_req):
             return (t,)
     return ()
+
+
+def java_hashset_order(ids: Sequence[int]) -> list[int]:
+    """The iteration order of a ``java.util.HashSet<Long>`` after adding ``ids`` in order
+    (DyLan's parse graph keeps a tuple's out-edges in one, keyed by edge id): by bucket
+    (``hash ^ hash >>> 16`` modulo the table size, 16 doubling past a 0.75 load), then in
+    insertion order.
+
+    >>> java_hashset_order([14, 15, 16, 17])
+    [16, 17, 14, 15]
+    >>> java_hashset_order(list(range(1, 14)))[:3]  # 13 entries: 32 buckets
+    [1, 2, 3]
+    """
+    cap = 16
+    while len(ids) > cap * 0.75:
+        cap *= 2
+    buckets: dict[int, list[int]] = {}
+    for i in ids:
+        h = (i ^ (i >> 32)) & 0xFFFFFFFF
+        buckets.setdefault((h ^ (h >> 16)) & (cap - 1), []).append(i)
+    return [i for b in sorted(buckets) for i in buckets[b]]
 
 
 def incompleteness(tree: Tree) -> float:

@@ -103,8 +103,12 @@ def _reachable(unfixed: str, address: str) -> bool:
     return unfixed.endswith("*") or (rest.endswith("0") and set(rest[:-1]) <= {"1"})
 
 
-def _merge_unfixed(nodes: dict[str, Node]) -> dict[str, Node]:
-    for u in sorted(a for a in nodes if a.endswith("*")):
+def _merge_unfixed(nodes: dict[str, Node]) -> tuple[dict[str, Node], tuple[str, str] | None]:
+    """DyLan's ``Tree.mergeUnfixed``: each unfixed node (``*`` or ``U``, here in address
+    order) merged into the first fixed daughterless node (address order) it is unifiable
+    with; the nodes after it and the last merge done (unfixed address, merge point)."""
+    last: tuple[str, str] | None = None
+    for u in sorted(a for a in nodes if a.endswith(("*", "U"))):
         if u not in nodes:
             continue
         un = nodes[u]
@@ -123,8 +127,9 @@ def _merge_unfixed(nodes: dict[str, Node]) -> dict[str, Node]:
                     n = nodes.pop(d)
                     new = a + d[len(u):]
                     nodes[new] = Node(new, n.labels)
+                last = (u, a)
                 break
-    return nodes
+    return nodes, last
 
 
 def _add_underspecified(nodes: dict[str, Node], fresh: Callable[[str], str]) -> None:
@@ -193,45 +198,38 @@ def _maximal_semantics(tree: Tree, root: str) -> Type:
         counter[r] = n
         return f"{r}{n}"
 
-    nodes = dict(tree.by_address)
-    nodes = _merge_unfixed(nodes)
+    nodes, _ = _merge_unfixed(dict(tree.by_address))
     _add_underspecified(nodes, fresh)
     out: Type = _sem(nodes, root, fresh)
     return out
 
 
 def _late(unfixed: str) -> bool:
-    """An unfixed node below a non-root node (late ``*``-adjunction, as in short answers
-    to wh-questions): DyLan reports only its merged reading."""
-    mother = unfixed[:-1]
-    return mother != "0" and not mother.endswith("L")
+    """DyLan's ``NodeAddress.isLateUnfixed``: a ``*`` node below a non-root node, not the
+    ``L*`` of a LINKed tree (late ``*``-adjunction, as in short answers to wh-questions)."""
+    return unfixed.endswith("*") and not unfixed.endswith("L*") and unfixed != "0*"
 
 
 def reported_semantics(tree: Tree) -> Type:
     """The semantics DyLan reports for a parse state whose tree is ``tree``.
 
     This is :func:`maximal_semantics` except in one case, taken from
-    DyLan's ``Tree.getMaximalSemantics``: a tree with exactly one unfixed node that can be
-    merged (into a fixed daughterless node of its type other than the predicate node
-    ``01``) stands for two readings, the tree as it is and the tree with the node merged,
-    and DyLan reports their disjunction ``( unmerged || merged )``. With no unfixed node,
-    with several, when the merge point is ``01`` or when the node hangs from a non-root
-    node (late ``*``-adjunction), there is one reading.
+    DyLan's ``Tree.getMaximalSemantics``: when an unfixed node was merged (into a fixed
+    daughterless node it is unifiable with) the tree stands for two readings, the tree as
+    it is and the tree with its unfixed nodes merged, and DyLan reports their disjunction
+    ``( unmerged || merged )``; unless the last node merged went to the predicate node
+    ``01`` or is a late ``*`` node (:func:`_late`): then only the merged reading.
 
     >>> axiom = Tree.axiom(L.Req(L.Ty("t")))
     >>> reported_semantics(axiom) == maximal_semantics(axiom)
     True
     """
     nodes = dict(tree.by_address)
-    unfixed = [a for a in nodes if a.endswith(("*", "U"))]
     merged_sem = maximal_semantics(tree)
-    if len(unfixed) != 1:
+    if not any(a.endswith(("*", "U")) for a in nodes):
         return merged_sem
-    merged = _merge_unfixed(dict(nodes))
-    if unfixed[0] in merged:  # nowhere to merge it
-        return merged_sem
-    points = [a for a in merged if a in nodes and merged[a] != nodes[a]]
-    if points[:1] == ["01"] or _late(unfixed[0]):
+    _, last = _merge_unfixed(dict(nodes))
+    if last is None or last[1] == "01" or _late(last[0]):
         return merged_sem
     counter = dict(tree.counters)
 

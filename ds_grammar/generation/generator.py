@@ -45,9 +45,9 @@ the closest semantics), which is not cheapest-first. The search:
   with ``+Q`` only for a question), that changes the tree at all ("so", "called" never
   do), and whose individual is the speaker or addressee ("i", "you") only for a goal
   naming a participant; one word per group of words whose lexical actions are the same
-  up to labels no condition of the grammar reads ("is" for "'s"; "of" for "for",
-  "with") and, for the goal, up to the names their template's entries differ in that the
-  goal lacks ("did" for "can", "will"), a word whose entries begin with another's
+  up to labels no condition of the grammar reads ("is" for "'s") and, for the goal, up
+  to the names their template's entries differ in that the goal lacks ("did" for "can",
+  "will"), a word whose entries begin with another's
   standing for both ("color" for "colors"); of a group, the word the wording prefers.
   In a dialogue context a particle ("yes", "no", "ok": an entry whose own name is only
   the value of an event, which a particle-only clause establishes nothing with) is
@@ -148,7 +148,8 @@ class Generator:
         lexicon = parser.grammar.lexicon
         self.wording = wording if wording is not None else \
             Wording.estimate(word_classes(lexicon), Corpus())
-        vocabulary = word_vocabulary(parser.grammar, lambda w: self.wording.cost([w]))
+        self.vocabulary = vocabulary = word_vocabulary(parser.grammar,
+                                                       lambda w: self.wording.cost([w]))
         self._vocab = vocabulary.entries
         self._order, self._particle_order = vocabulary.order, vocabulary.particle_order
         self._tests = vocabulary.tests

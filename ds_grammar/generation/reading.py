@@ -207,11 +207,15 @@ def inert(label: Any, tests: frozenset[Test]) -> bool:
 
 def mask(x: Any, hidden: frozenset[str], tests: frozenset[Test]) -> Any:
     """A hashable signature of ``x``: its class and fields, recursively, every name in
-    ``hidden`` and every argument of an :func:`inert` label written ``_``."""
+    ``hidden`` and every argument of an :func:`inert` label written ``_``; the arguments
+    of a label some condition reads are kept even when hidden (``person(s3)`` and
+    ``person(pl)`` make "is" and "are" differ)."""
     if isinstance(x, str):
         return "_" if x in hidden else x
-    if isinstance(x, EL.Pred) and inert(x, tests):
-        return ("Pred", x.functor, ("_",) * len(x.args))
+    if isinstance(x, EL.Pred):
+        if inert(x, tests):
+            return ("Pred", x.functor, ("_",) * len(x.args))
+        return ("Pred", x.functor, x.args)
     if isinstance(x, (tuple, list)):
         return tuple(mask(v, hidden, tests) for v in x)
     if attrs.has(type(x)):

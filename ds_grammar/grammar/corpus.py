@@ -139,9 +139,12 @@ def _read_file(path: str | os.PathLike[str]) -> Corpus:
         if hit is not None:
             return hit
         text = Path(name).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        raise GrammarError(f"cannot read the example utterances: {e}", file=os.fspath(path)) \
-            from None
+    except OSError as e:
+        raise GrammarError(f"cannot read the example utterances: {e.strerror or e}",
+                           file=os.fspath(path)) from None
+    except UnicodeDecodeError as e:
+        raise GrammarError(f"the example utterances are not UTF-8 text: {e.reason}",
+                           file=os.fspath(path)) from None
     return _FILES.put(key, corpus_of_text(text, os.fspath(path)))
 
 

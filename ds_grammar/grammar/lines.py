@@ -10,7 +10,12 @@ Traceback (most recent call last):
 ds_grammar.errors.GrammarSyntaxError: <string>:1:1: unknown label 'tyy'
     tyy(e)
     ^
-hint: labels are ty(..), fo(..), tn(..), +FEATURE, !, person/class/tense(..), Speaker(..), sa:ACT(..), complete, subsumes(..), ?L, ¬L, Ex.L, <M>L, (A & B), (A || B)
+hint: did you mean 'ty'?
+>>> try:
+...     parse_label("xyzzy(e)")
+... except GrammarSyntaxError as e:
+...     print(e.hint)
+labels are ty(..), fo(..), tn(..), +FEATURE, !, person/class/tense(..), Speaker(..), sa:ACT(..), complete, subsumes(..), ?L, ¬L, Ex.L, <M>L, (A & B), (A || B)
 """
 
 from __future__ import annotations

@@ -80,11 +80,12 @@ def field_diff(expected: RecordType, actual: RecordType) -> FieldDiff:
             different.append((f, g))
     extra = [g for g in actual.fields if g.label not in used]
     for f in list(missing):
-        g = next((g for g in extra if _same_kind(f.type, g.type)), None)
-        if g is not None:
+        scored = [(_kinship(f, g, sigma, expected, actual), -i, g) for i, g in enumerate(extra)]
+        best = max(scored, key=lambda s: s[:2], default=None)
+        if best is not None and best[0] > 0:
             missing.remove(f)
-            extra.remove(g)
-            different.append((f, g))
+            extra.remove(best[2])
+            different.append((f, best[2]))
     return FieldDiff(tuple(missing), tuple(extra), tuple(different), sigma)
 
 
@@ -152,11 +153,22 @@ def _term(x: Term, y: Term, sigma: dict[str, str], taken: set[str],
             return False
 
 
-def _same_kind(a: Type, b: Type) -> bool:
-    match a, b:
+def _kinship(f: Field, g: Field, sigma: dict[str, str], expected: RecordType,
+             actual: RecordType) -> int:
+    """How surely two left-over fields say the same kind of thing (0: not at all): a
+    manifest value of one basic type or a ptype of one predicate (2, 3 with the label
+    lined up), a ptype of the same arguments (1)."""
+    same_label = 1 if sigma.get(f.label, f.label) == g.label else 0
+    match f.type, g.type:
         case Singleton(ba, _), Singleton(bb, _):
-            return ba == bb
-        case PType(pa, _), PType(pb, _):
-            return pa == pb
-        case _:
-            return type(a) is type(b) and not isinstance(a, (Singleton, PType))
+            return 2 + same_label if ba == bb else 0
+        case PType(pa, aa), PType(pb, ab):
+            if pa == pb:
+                return 2 + same_label
+            taken = set(sigma.values())
+            trial = dict(sigma)
+            same_args = len(aa) == len(ab) and all(
+                _term(x, y, trial, taken, expected, actual) for x, y in zip(aa, ab))
+            return 1 if same_args else 0
+        case a, b:
+            return 2 + same_label if type(a) is type(b) else 0

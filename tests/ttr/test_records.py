@@ -9,17 +9,35 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from ttr.errors import TTRError
-from ttr.records import MISSING, Record
+from ttr.records import MAX_RECORD_DEPTH, MISSING, Record, parse_record
 
 labels = st.sampled_from(["x", "y", "head", "p", "r"])
 leaf = st.sampled_from(["o1", "o2", "john", "e1"])
 records = st.recursive(
     st.dictionaries(labels, leaf, max_size=4).map(Record.from_mapping),
-    lambda inner: st.dictionaries(labels, st.one_of(leaf, inner), max_size=4).map(
-        Record.from_mapping
-    ),
+    lambda inner: st.dictionaries(
+        labels, st.one_of(leaf, inner, st.tuples(leaf, leaf)), max_size=4
+    ).map(Record.from_mapping),
     max_leaves=8,
 )
+
+
+@given(records)
+def test_parse_record_round_trip(r: Record) -> None:
+    assert parse_record(str(r)) == r
+
+
+@pytest.mark.parametrize("text", ["", "[x=o1", "[x o1]", "[x=o1||y=o2]", "x=o1", "[x=]", "[x=o1]]"])
+def test_parse_record_rejects_what_is_not_a_record(text: str) -> None:
+    with pytest.raises(TTRError, match="not a record"):
+        parse_record(text)
+
+
+def test_parse_record_depth_is_bounded() -> None:
+    deep = "[r=" * (MAX_RECORD_DEPTH + 1) + "o1" + "]" * (MAX_RECORD_DEPTH + 1)
+    with pytest.raises(TTRError, match="nested deeper"):
+        parse_record(deep)
+    assert parse_record('[x="a b"|y=(o1, o2)]') == Record.of(x="a b", y=("o1", "o2"))
 
 
 @given(records, st.randoms(use_true_random=False))

@@ -10,7 +10,16 @@ from ttr.errors import TTRError
 from ttr.merge import merge
 from ttr.relabel import names
 from ttr.strategies import record_types
-from ttr.substitute import beta_reduce, normalise, path_value, substitute
+from ttr.parse import parse
+from ttr.records import Record
+from ttr.substitute import (
+    apply_to_record,
+    beta_reduce,
+    manifest_type,
+    normalise,
+    path_value,
+    substitute,
+)
 from ttr.types import (
     ES,
     Application,
@@ -252,3 +261,35 @@ def test_beta_reduce_stuck_and_typed() -> None:
     assert normalise(Application(shape, arg)) == RecordType.of(
         ("pred", Singleton(BasicType("cn"), Apply("square", (Const("o1"),))))
     )
+
+
+# ------------------------------------------------------------------ lambdas and records
+
+
+@given(record_types(max_fields=4, max_depth=1), st.data())
+def test_apply_to_record_is_beta_with_manifest_argument(domain: RecordType, data: st.DataObject) -> None:
+    # a dependent type over the domain: a ptype reading each object field of the record
+    objects = [f.label for f in domain.fields if isinstance(f.type, BasicType)]
+    body = RecordType(
+        tuple(Field(f"c{i}", PType("man", (Path(("r", x)),))) for i, x in enumerate(objects))
+    )
+    f = Lambda("r", domain, body)
+    values = {x: data.draw(st.sampled_from(["o1", "o2", "john"])) for x in objects}
+    record = Record.from_mapping({**{label: "v" for label in domain.labels}, **values})
+    try:
+        argument = manifest_type(domain, record)
+    except TTRError:
+        return  # (a nested record type the flat record does not fill)
+    assert apply_to_record(f, record) == normalise(Application(f, argument))
+
+
+def test_apply_to_record_examples() -> None:
+    f = parse("r:[x : e|y : e]^[c==near(r.x, r.y) : t]")
+    assert apply_to_record(f, Record.of(x="o1", y="o2")) == parse("[c==near(o1, o2) : t]")
+    assert apply_to_record(parse("r^[c==man(r.x) : t]"), Record.of(x="john")) == parse(
+        "[c==man(john) : t]"
+    )
+    with pytest.raises(TTRError, match="no field 'y'"):
+        apply_to_record(f, Record.of(x="o1"))
+    with pytest.raises(TTRError, match="not an object"):
+        apply_to_record(f, Record.of(x="o1", y=("a", "b")))

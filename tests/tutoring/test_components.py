@@ -103,7 +103,8 @@ def test_the_joint_check_learner_asks_about_both_at_once(real_data: Any) -> None
     move = learner.initiate(np.asarray(real_data.X[5], dtype=float), {}, {}, False)
     assert isinstance(move, Check) and len(move.values) == 2
     r = tutoring_dialogue(learner, Tutor(), real_data.X[5], real_data.truth(5))
-    assert r.turns[0].acts[0].startswith("polar(colour=") and "shape=" in r.turns[0].acts[0]
+    first = str(r.turns[0].acts[0])
+    assert first.startswith("polar(colour=") and "shape=" in first
 
 
 def test_a_custom_learner_does_not_reuse_the_default_folds(real_data: Any) -> None:

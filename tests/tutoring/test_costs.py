@@ -96,7 +96,8 @@ def test_a_wrong_statement_costs_more_than_a_wrong_question_by_crt_minus_ack(
     polar = turn_cost("T", acts, words, answering=(f"polar(colour={proposed})",), costs=table)
     if proposed != true:
         assert statement - polar == pytest.approx(table.correct - table.ack)
-        assert (statement > polar) == (table.correct > table.ack)
+        if abs(table.correct - table.ack) > 1e-9:  # a smaller difference drowns in the sum
+            assert (statement > polar) == (table.correct > table.ack)
 
 
 def test_questions_cost_their_words_only() -> None:

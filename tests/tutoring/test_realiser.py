@@ -41,6 +41,11 @@ R, S = (("color", "red"),), (("shape", "square"),)
 RS = (("color", "red"), ("shape", "square"))
 
 
+def _printed(node: object) -> tuple[str, ...]:
+    """A node's speech acts as printed."""
+    return tuple(str(a) for a in node.acts)  # type: ignore[attr-defined]
+
+
 def root(cd: bool = True) -> DialogueContext:
     return DialogueContext.new(participants=("T", "L"), cd=cd)
 
@@ -134,7 +139,7 @@ def test_polar_questions_and_statements() -> None:
 def test_a_short_answer_in_plus_cd_a_sentence_in_minus_cd(lang) -> None:
     for cd, short in ((True, True), (False, False)):
         q = lang.say((), "L", Ask(("color",)), cd=cd)
-        assert q.acts == ("ask(colour)",)
+        assert _printed(q) == ("ask(colour)",)
         a = lang.say(q.history, "T", Tell(R), cd=cd)
         assert [read_act(x) for x in a.acts] == [("info", {"color": "red"})]
         assert ("is" not in a.words) == short, a.text
@@ -157,7 +162,7 @@ def test_the_attribute_noun_is_not_learned(lang) -> None:
 
 def test_next(lang) -> None:
     n = lang.say((), "L", Next(), cd=True)
-    assert n.acts == ("next",) and n.lessons == ()
+    assert _printed(n) == ("next",) and n.lessons == ()
 
 
 def test_yes_after_a_polar_question_is_generated_in_context(fresh) -> None:
@@ -266,7 +271,7 @@ def test_a_hedge_is_the_answer_asked(fresh) -> None:
     assert equivalent(g, ctx.turn("L", "errm , maybe a square ?").clauses()[-1].semantics)
     h = fresh.say((), "T", Ask(("shape",)), cd=True).history
     n = fresh.say(h, "L", Check(S), cd=True)
-    assert n.fallback == "" and "is" not in n.words and n.acts == ("polar(shape=square)",)
+    assert n.fallback == "" and "is" not in n.words and _printed(n) == ("polar(shape=square)",)
     wrong = fresh.say(n.history, "T", Correct((("shape", "circle"),)), cd=True)
     assert wrong.lessons == (Lesson((), ("square",), (("square", "shape"),)),
                              Lesson(("circle",), (), (("circle", "shape"),)))

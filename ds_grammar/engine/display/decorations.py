@@ -20,7 +20,7 @@ unfixed (``U``). Daughters are drawn left to right: unfixed nodes (as papers dra
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Literal, TypeAlias
 
 import attrs
@@ -66,10 +66,9 @@ def _decoration(label: L.Label) -> Decoration:
             return Decoration("requirement", str(label))
         case L.Ty():
             return Decoration("type", str(label))
-        case L.Fo(formula=L.Meta()):
-            return Decoration("formula", str(label))
         case L.Fo(formula=formula):
-            return Decoration("formula", str(label), formula)
+            return Decoration("formula", str(label),
+                              None if isinstance(formula, L.Meta) else formula)
         case _:
             return Decoration("label", str(label))
 
@@ -105,8 +104,13 @@ def hierarchy(tree: Tree) -> dict[str | None, list[str]]:
         out.setdefault(mother(tree, a), []).append(a)
     for m, found in out.items():
         if m is not None:
-            found.sort(key=lambda a, n=len(m): (_DRAWING_ORDER.get(a[n], 5), a))
+            found.sort(key=_drawing_key(len(m)))
     return out
+
+
+def _drawing_key(n: int) -> Callable[[str], tuple[int, str]]:
+    """Daughters of a node whose address has ``n`` characters, by the step to them."""
+    return lambda a: (_DRAWING_ORDER.get(a[n], 5), a)
 
 
 def daughters(tree: Tree, address: str) -> list[str]:

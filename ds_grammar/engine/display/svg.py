@@ -204,7 +204,7 @@ def _edge(address: str, mother: Box, box: Box) -> str:
         cx, cy = (x0 + x1) / 2 + 30, (y0 + y1) / 2 - 10
         return (f'<path d="M{x0:.1f},{y0:.1f} Q{cx:.1f},{cy:.1f} {x1:.1f},{y1 - 2:.1f}" '
                 f'stroke="#6a3d9a" stroke-width="1.4" fill="none" marker-end="url(#ds-link-arrow)"/>'
-                + _text((x0 + x1) / 2 + 18, (y0 + y1) / 2, "L", "#6a3d9a", FONT_SIZE, "bold"))
+                + _text((x0 + x1) / 2 + 14, (y0 + y1) / 2 - 9, "L", "#6a3d9a", FONT_SIZE, "bold"))
     dash = f' stroke-dasharray="{_DASH[kind]}"' if kind in _DASH else ""
     return (f'<line x1="{mother.centre:.1f}" y1="{mother.bottom:.1f}" x2="{box.centre:.1f}" '
             f'y2="{box.y:.1f}" stroke="#444444" stroke-width="1.2"{dash}/>')
@@ -220,24 +220,25 @@ def tree_svg(tree: Tree, caption: str | None = None) -> str:
     size = {a: (max(c.columns * CHAR, (len(a) + 3) * CHAR * 0.8 + CHAR * 2) + 2 * PAD,
                 c.rows * LINE + HEADER + 2 * PAD + 0.3 * FONT_SIZE)
             for a, c in contents.items()}
-    boxes = layout(below.get(None, []), below, size, gap=CHAR * 3, level_gap=LINE * 2)
+    kids = {a: k for a, k in below.items() if a is not None}
+    boxes = layout(below.get(None, []), kids, size, gap=CHAR * 3, level_gap=LINE * 2)
     dx, dy = MARGIN, MARGIN + (CAPTION if caption else 0.0)
     boxes = {a: attrs.evolve(b, x=b.x + dx, y=b.y + dy) for a, b in boxes.items()}
     w, h = width_and_height(boxes)
     if caption:
         w = max(w, MARGIN + _columns(caption) * CHAR)
     w, h = w + MARGIN, h + MARGIN
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0f}" height="{h:.0f}" '
-           f'viewBox="0 0 {w:.0f} {h:.0f}" font-family="{_FONT}" font-size="{FONT_SIZE:g}">',
-           '<defs><marker id="ds-link-arrow" viewBox="0 0 10 10" refX="9" refY="5" '
-           'markerWidth="7" markerHeight="7" orient="auto-start-reverse">'
-           '<path d="M0,0 L10,5 L0,10 z" fill="#6a3d9a"/></marker></defs>',
+    out = [(f'<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0f}" height="{h:.0f}" '
+            f'viewBox="0 0 {w:.0f} {h:.0f}" font-family="{_FONT}" font-size="{FONT_SIZE:g}">'),
+           ('<defs><marker id="ds-link-arrow" viewBox="0 0 10 10" refX="9" refY="5" '
+            'markerWidth="7" markerHeight="7" orient="auto-start-reverse">'
+            '<path d="M0,0 L10,5 L0,10 z" fill="#6a3d9a"/></marker></defs>'),
            f'<rect width="{w:.0f}" height="{h:.0f}" fill="#fbfbf8"/>']
     if caption:
         out.append(_text(MARGIN, MARGIN + FONT_SIZE, caption, "#222222"))
-    for mother, kids in below.items():
+    for mother, daughters in below.items():
         if mother is not None:
-            out.extend(_edge(k, boxes[mother], boxes[k]) for k in kids)
+            out.extend(_edge(k, boxes[mother], boxes[k]) for k in daughters)
     for a in tree.addresses:
         out.extend(_node(a, boxes[a], contents[a], a == tree.pointer))
     out.append("</svg>")

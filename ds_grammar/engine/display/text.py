@@ -35,9 +35,15 @@ _CONNECTOR = {"argument": "──", "functor": "──", "unfixed": "┄┄", "l
               "link": "L→", "root": "──"}
 
 
+_CONTROLS = {**{c: 0x2400 + c for c in range(0x20)}, 0x7F: 0x2421, 0x85: 0x2424,
+             0x2028: 0x2424, 0x2029: 0x2424}
+
+
 def _labels(tree: Tree, address: str) -> str:
+    """The node's labels on one line (a control character shown as its Unicode picture)."""
     node = tree.get(address)
-    return ", ".join(d.text for d in decorations(node)) if node is not None else ""
+    text = ", ".join(d.text for d in decorations(node)) if node is not None else ""
+    return text.translate(_CONTROLS)
 
 
 def tree_text(tree: Tree) -> str:

@@ -48,18 +48,67 @@ def test_dialogue_pretokenized_and_failure_exit(monkeypatch: pytest.MonkeyPatch,
     assert recs[1]["acts"] == ["info(colour=red)"]  # the unknown word is skipped
 
 
-def test_dialogue_bad_line_is_usage(monkeypatch: pytest.MonkeyPatch,
-                                   capsys: pytest.CaptureFixture[str]) -> None:
+def test_dialogue_bad_line_is_bad_input(monkeypatch: pytest.MonkeyPatch,
+                                        capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = _run(monkeypatch, capsys, ["dialogue", "--json", "-"], "no speaker\n")
-    assert code == 2 and "SPEAKER" in err
+    assert code == 1 and "SPEAKER" in err and err.count("\n") == 1
+    code, _, err = _run(monkeypatch, capsys, ["dialogue", "--json", "-"], "x " * 500_000 + "\n")
+    assert code == 1 and len(err) < 300
 
 
-def test_dialogue_interactive(monkeypatch: pytest.MonkeyPatch,
-                              capsys: pytest.CaptureFixture[str]) -> None:
+def test_dialogue_for_people(monkeypatch: pytest.MonkeyPatch,
+                             capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = _run(monkeypatch, capsys, ["dialogue"], "T: is this red?\nL: yes.\n")
     assert code == 0
-    assert "acts:    polar(colour=red)" in out and "acts:    accept" in out
-    assert "context: [" in out and "ok   red" in out
+    lines = out.splitlines()
+    assert lines[:2] == ["T: is this red?", "   acts    polar(colour=red)"]
+    assert lines[2:4] == ["L: yes.", "   acts    accept"]
+    assert lines[4].startswith("   + [x2==red : e|") and lines[-1].startswith("agreed: [")
+
+
+def test_dialogue_words_pretty_and_order(monkeypatch: pytest.MonkeyPatch,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = _run(monkeypatch, capsys, ["dialogue", "--pretty", "--words", "--order",
+                                               "dylan"], "T: is this red?\nL: yes.\n")
+    assert code == 0 and "   ok   red " in out and "agreed: ⎡" in out
+
+
+def test_a_failed_word_does_not_swallow_the_next_turn(monkeypatch: pytest.MonkeyPatch,
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = _run(monkeypatch, capsys, ["dialogue"],
+                        "T: what is this?\nL: this is a squre.\nT: is it red?\n")
+    assert code == 1
+    assert "   failed  squre (not in the lexicon), ." in out
+    assert "   dropped the clause the failed word left open" in out
+    assert out.splitlines()[-2:] == ["   acts    polar(colour=red)", "agreed: []"]
+
+
+def test_commands_undo_reset_tree_help(monkeypatch: pytest.MonkeyPatch,
+                                       capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = _run(monkeypatch, capsys, ["dialogue"],
+                          "T: what colour is this?\nL: red.\n:undo\n:agreed\nL: blue.\n"
+                          ":tree\n:help\n:reset\n:undo\n:nope\n")
+    assert code == 1 and ":nope" in err
+    assert "   (took back L: red.)" in out and "agreed: []" in out
+    assert "info(colour=blue)" in out and "\n0 " in out and "◊" in out
+    assert ":undo                take back the last turn" in out
+    assert "-- new dialogue" in out and "   (nothing to undo)" in out
+
+
+def test_participants_are_the_first_two_speakers(monkeypatch: pytest.MonkeyPatch,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = _run(monkeypatch, capsys, ["dialogue"], "usr: is this red?\nsys: yes.\n")
+    assert code == 0 and "   acts    accept" in out
+
+
+def test_dialogue_reads_a_file(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+                               tmp_path) -> None:  # type: ignore[no-untyped-def]
+    turns = tmp_path / "turns.txt"
+    turns.write_text("T: what is this?\nL: a square.\n")
+    code, out, _ = _run(monkeypatch, capsys, ["dialogue", str(turns), "--json"])
+    assert code == 0 and len(out.splitlines()) == 2
+    code, _, err = _run(monkeypatch, capsys, ["dialogue", str(tmp_path / "none.txt")])
+    assert code == 1 and err.endswith("none.txt: No such file or directory\n")
 
 
 def test_dialogue_minus_cd(monkeypatch: pytest.MonkeyPatch,

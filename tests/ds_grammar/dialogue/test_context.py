@@ -403,3 +403,26 @@ def test_combine_keeps_labels_apart() -> None:
     got = combine([a, b])
     assert _has(got, "[x==this : e|y==red : e]")
     assert combine([]) == rt("[]")
+
+
+@given(st.sampled_from(["squre", "blorf", "redd"]), st.sampled_from(COLOURS),
+       st.sampled_from(SHAPES))
+def test_a_failed_word_does_not_poison_the_next_turn(unknown: str, colour: str, shape: str) -> None:
+    start = DialogueContext.new().turn("T", "what is this?")
+    failed = start.turn("L", f"this is a {unknown} .")
+    assert not failed.turns[-1].ok and failed.turns[-1].dropped
+    for ctx in (failed, start):
+        ctx = ctx.turn("T", f"is it {colour}?").turn("L", f"yes, it is a {shape}.")
+        assert [[str(a) for a in t.acts] for t in ctx.turns[-2:]] == [
+            [f"polar(colour={colour})"], ["accept", f"info(shape={shape})"]]
+    with_failure = failed.turn("T", f"is it {colour}?").agreed()
+    without = start.turn("T", f"is it {colour}?").agreed()
+    assert is_subtype(with_failure, without, relabel=True) and is_subtype(without, with_failure, relabel=True)
+
+
+def test_a_failed_word_keeps_the_clauses_its_turn_finished() -> None:
+    ctx = DialogueContext.new().turn("T", "what is this?").turn("L", "this is red . is it squre ?")
+    turn = ctx.turns[-1]
+    assert turn.dropped and [str(a) for a in turn.acts] == ["info(colour=red)"]
+    assert "red" in str(ctx.agreed())
+    assert not DialogueContext.new().turn("T", "so this is ...").turns[-1].dropped

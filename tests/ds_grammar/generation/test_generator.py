@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from itertools import pairwise
+from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
@@ -11,6 +12,7 @@ from hypothesis import strategies as st
 from ds_grammar.dialogue.context import DialogueContext, parser_for
 from ds_grammar.errors import GrammarError
 from ds_grammar.generation.generator import Generator, NoSentence, equivalent, generate, generator_for
+from ds_grammar.grammar.corpus import CORPUS_FILE, Corpus, corpus_of_text
 from ds_grammar.dialogue.speech_acts import DEFAULT_GRAMMAR
 from ds_grammar.engine.tokenize import tokenize
 from ttr.parse import parse as rt
@@ -212,28 +214,48 @@ def test_no_sentence_when_no_word_can_put_a_shape(gen: Generator) -> None:
     assert gen.estimate(rt("[x1==blorp : e|head==x1 : e]")) is None
 
 
-# ------------------------------------------------------------------ preferences
+# ------------------------------------------------------------------ wording preferences
 
 
 @pytest.mark.parametrize("text, first", [
     ("what colour is this ?", "what"),  # the wh-word first, then the copula
     ("this is what colour ?", "what"),
     ("is this blue ?", "is"),
-    ("this is ?", "what"),  # "what is it ?": longer, but no question without its wh-word
+    ("this is ?", "what"),  # "what is this ?": a word more, but the conventional question
+    ("is it a red square ?", "is"),  # a polar question ends with "?"
 ])
 def test_the_conventional_question_is_preferred(gen: Generator, text: str, first: str) -> None:
     words = _round_trip(gen, text)
     assert words[0] == first and words[-1] == "?", words
-    assert gen.dispreference(words, True) == 0
 
 
-def test_dispreferences_are_read_off_the_lexical_entries(gen: Generator) -> None:
+@pytest.mark.parametrize("text", ["this is a red square .", "this is red square"])
+def test_the_article_is_kept(gen: Generator, text: str) -> None:
+    """English word order with its article, though "this is red square" parses to the
+    same record type with a word less."""
+    assert _round_trip(gen, text) == ["this", "is", "a", "red", "square"]
+
+
+def test_the_wording_comes_from_the_example_utterances(gen: Generator) -> None:
+    """The folder's example utterances rank the realisations; without them every word
+    costs one and nothing is dispreferred."""
     d = gen.dispreference
-    assert d(["this", "is", "what", "color", "?"], True) > 0  # wh in situ, uninverted
-    assert d(["what", "color", "this", "is", "?"], True) > 0  # uninverted
-    assert d(["is", "it", "blue", "."], True) > 0  # a question ending in "."
-    assert d(["red", "square"], False) > d(["a", "red", "square"], False) == 0
-    assert d(["correct"], False) > d(["yes"], False) == 0
+    assert d("this is what color ?".split()) > d("what color is this ?".split())
+    assert d("what color this is ?".split()) > d("what color is this ?".split())
+    assert d("is it blue".split()) > d("is it blue ?".split())
+    assert gen.wording.cost("red square".split()) > gen.wording.cost("a red square".split())
+    assert d(["correct"]) > d(["yes"])
+    plain = generator_for(gen.parser, Corpus())
+    assert plain is not gen and plain.wording.cost("square is this".split()) == 3
+    assert plain.dispreference("this is what color ?".split()) == 0
+
+
+def test_the_generator_is_memoised_by_the_corpus_content(gen: Generator) -> None:
+    folder = corpus_of_text(open(f"{DEFAULT_GRAMMAR}/{CORPUS_FILE}").read())
+    assert generator_for(gen.parser, folder) is gen  # the same utterances, read again
+    other = corpus_of_text("this is red\nthis is a square")
+    assert generator_for(gen.parser, other) is not gen
+    assert generator_for(gen.parser, other) is generator_for(gen.parser, other + Corpus())
 
 
 def test_in_context_the_preferred_words_among_the_cheapest() -> None:
@@ -242,3 +264,53 @@ def test_in_context_the_preferred_words_among_the_cheapest() -> None:
     ctx = DialogueContext.new(participants=("T", "L")).turn("L", "what is this ?")
     r = generate(ctx.turn("T", "a red square").agreed(), ctx, speaker="T")
     assert r.words == ("a", "red", "square")  # not "red square": the article is kept
+
+
+def test_words_are_said_as_often_as_the_goal_has_them(gen: Generator) -> None:
+    """"the" twice for two definite noun phrases; a value once ("square square" would be
+    a self-repair)."""
+    words = _round_trip(gen, "the shape of the object is square")
+    assert words.count("the") == 2 and words.count("square") == 1
+
+
+# ------------------------------------------------------------------ DyLan's grammar
+
+
+def _dylan(shared_dir: Path) -> tuple[Path, list[Path]]:
+    burchak = shared_dir / "corpora" / "burchak"
+    return (shared_dir / "dylan-grammars" / "2017-english-ttr",
+            [burchak / "dialogues.txt", burchak / "slot-values.txt"])
+
+
+def test_dylan_2017_in_english_word_order(shared_dir: Path) -> None:
+    """DyLan's 2017 grammar knows nothing of our templates; the BURCHAK utterances give
+    the word order ("red square this is" parses to the same record type)."""
+    folder, corpus = _dylan(shared_dir)
+    p = parser_for(folder, ("usr", "sys"))
+    goal = p.parse(tokenize("this is a red square")).state.semantics()
+    r = generator_for(p, corpus).generate(goal)
+    assert r.words == ("this", "is", "a", "red", "square")
+    assert p.parse(list(r.words)).ok
+    again = generate(goal, grammar=folder, corpus=corpus)
+    assert again.words == r.words
+    assert generator_for(p, corpus).dispreference("red square this is".split()) > \
+        generator_for(p, corpus).dispreference(list(r.words))
+
+
+def test_dylan_2017_questions(shared_dir: Path) -> None:
+    folder, corpus = _dylan(shared_dir)
+    p = parser_for(folder, ("usr", "sys"))
+    for text in ("what is this ?", "what color is this ?"):
+        goal = p.parse(tokenize(text)).state.semantics()
+        words = generator_for(p, corpus).generate(goal).words
+        assert words[0] == "what" and words[-1] == "?", words
+
+
+def test_results_are_cached_per_corpus(gen: Generator) -> None:
+    """The cache of :func:`generate` is keyed by the wording too: without examples the
+    shortest words win."""
+    goal = _goal(gen, "this is a red square .")
+    assert generate(goal).words == ("this", "is", "a", "red", "square")
+    shortest = generate(goal, corpus=Corpus())
+    assert len(shortest.words) == 4 and generate(goal, corpus=Corpus()) is shortest
+    assert generate(goal).words == ("this", "is", "a", "red", "square")

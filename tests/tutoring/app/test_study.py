@@ -2,12 +2,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from tutoring.app.study import learner_move, move_from_json, move_json, settle, tutor_move
+from ds_grammar.dialogue.speech_acts import SpeechAct
+from tutoring.app import study
+from tutoring.app.study import learner_move, move_from_json, move_json, settle
 from tutoring.conditions import Condition
 from tutoring.learner import Learner
 from tutoring.moves import Accept, Ask, Check, Correct, DontKnow, Next, Reject, Tell
 
 RED = (("color", "red"),)
+
+
+def tutor_move(acts: tuple[str, ...], *args: object, **kwargs: object) -> object:
+    """:func:`tutoring.app.study.tutor_move` with the acts written as printed."""
+    return study.tutor_move(tuple(SpeechAct.from_text(a) for a in acts), *args, **kwargs)
 
 
 def test_the_tutors_move_is_read_off_the_acts_relative_to_the_learners_move() -> None:
