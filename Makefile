@@ -4,8 +4,10 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
+DOCS_STAMP := $(VENV)/.docs-installed
+MKDOCS := NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet
 
-.PHONY: demo test study bench lint clean
+.PHONY: demo test study bench lint clean docs
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -24,8 +26,17 @@ study: $(STAMP)
 	$(VENV)/bin/dsttr train-policy --episodes 100 --out study/policy.json
 	$(VENV)/bin/dsttr experiment --folds 20 --policy study/policy.json --out study
 
-test: $(STAMP)
+test: $(DOCS_STAMP)
 	$(PY) -m pytest -q -p no:cacheprovider
+	$(MKDOCS)
+
+$(DOCS_STAMP): $(STAMP)
+	$(PY) -m pip install --quiet -e '.[test,docs]'
+	touch $(DOCS_STAMP)
+
+# The documentation site (mkdocs.yml) into build/site; every warning is an error.
+docs: $(DOCS_STAMP)
+	$(MKDOCS)
 
 BENCH_STAMP := $(VENV)/.bench-installed
 

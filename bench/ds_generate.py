@@ -34,9 +34,9 @@ import time
 from pathlib import Path
 
 from ds_grammar.dialogue.context import parser_for
-from ds_grammar.generation.generator import NoSentence, equivalent, generator_for
 from ds_grammar.dialogue.speech_acts import DEFAULT_GRAMMAR
 from ds_grammar.engine.tokenize import tokenize
+from ds_grammar.generation.generator import NoSentence, equivalent, generator_for
 from tutoring.burchak import fill, read_slot_values, read_templates
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -36,14 +36,17 @@ import numpy as np
 BUDGET = 600.0  # seconds: the full protocol's target on 2 cores
 
 
-def _timed_folds(args: argparse.Namespace, data: Any, conditions: Any) -> dict[str, float]:
+def _timed_folds(args: argparse.Namespace, data: Any, conditions: Any
+                 ) -> dict[str, tuple[float, float]]:
+    """Per condition: the first fold's time (this process realises or loads, and checks,
+    every dialogue history it meets for the first time) and a second fold's on another
+    split (the steady state of a worker that has run folds before)."""
     from grounding.dataset import split
     from tutoring.conditions import ConstantThreshold
     from tutoring.costs import DEFAULT_COSTS
     from tutoring.fold import fold_outcome, real_agents
     from tutoring.learner import Learner
 
-    train, test = split(len(data), args.train, 0)
     spent: dict[tuple[str, str], float] = defaultdict(float)
     current = [""]
     wrapped = {"initiate": "decide", "respond": "decide", "learn": "learn"}
@@ -62,24 +65,32 @@ def _timed_folds(args: argparse.Namespace, data: Any, conditions: Any) -> dict[s
         return timed
 
     print(f"{'condition':<10} {'fold s':>7} {'dlg/s':>7} {'language s':>10} {'decide s':>8} "
-          f"{'learn s':>8} {'test s':>7} {'accuracy':>8} {'cost':>8} {'updates':>7}")
-    fold_seconds: dict[str, float] = {}
+          f"{'learn s':>8} {'test s':>7} {'accuracy':>8} {'cost':>8} {'updates':>7} "
+          f"{'2nd fold s':>10}")
+    fold_seconds: dict[str, tuple[float, float]] = {}
     for m in wrapped:
         setattr(Learner, m, timer(m))
     try:
         for c in conditions:
             current[0] = c.name
-            t0 = time.perf_counter()
-            out = fold_outcome(c, data, train, test, ConstantThreshold(), args.step, 0,
-                               DEFAULT_COSTS, real_agents())
-            total = fold_seconds[c.name] = time.perf_counter() - t0
-            decide, learn = spent[(c.name, "decide")], spent[(c.name, "learn")]
-            lang = out.dialogue_seconds - decide - learn
-            curve = out.curve
-            print(f"{c.name:<10} {total:7.2f} {args.train / out.dialogue_seconds:7.1f} "
-                  f"{lang:10.2f} {decide:8.2f} {learn:8.2f} {out.test_seconds:7.2f} "
-                  f"{curve.final_accuracy:8.3f} {curve.total_cost:8.1f} {curve.updates[-1]:7d}",
-                  flush=True)
+            times = []
+            for k in (0, 1):
+                train, test = split(len(data), args.train, k)
+                spent.clear()
+                t0 = time.perf_counter()
+                out = fold_outcome(c, data, train, test, ConstantThreshold(), args.step, k,
+                                   DEFAULT_COSTS, real_agents())
+                times.append(time.perf_counter() - t0)
+                if k == 0:
+                    first = out
+                    decide, learn = spent[(c.name, "decide")], spent[(c.name, "learn")]
+            fold_seconds[c.name] = (times[0], times[1])
+            lang = first.dialogue_seconds - decide - learn
+            curve = first.curve
+            print(f"{c.name:<10} {times[0]:7.2f} {args.train / first.dialogue_seconds:7.1f} "
+                  f"{lang:10.2f} {decide:8.2f} {learn:8.2f} {first.test_seconds:7.2f} "
+                  f"{curve.final_accuracy:8.3f} {curve.total_cost:8.1f} {curve.updates[-1]:7d} "
+                  f"{times[1]:10.2f}", flush=True)
     finally:
         for m, f in originals.items():
             setattr(Learner, m, f)
@@ -169,19 +180,21 @@ def main(argv: list[str] | None = None) -> int:
     print(f"peer: fully supervised learning curve over {args.train} images: {supervised:.2f} s\n")
 
     fold_seconds = _timed_folds(args, data, conditions)
-    per_fold = list(fold_seconds.values())
-    print(f"mean fold {np.mean(per_fold):.2f} s = {np.mean(per_fold) / supervised:.1f}x the "
-          "supervised peer")
-    study = sum(per_fold) * args.folds * (8 / len(per_fold)) / args.jobs
-    l_fold = fold_seconds.get("L+UC+CD", float(np.mean(per_fold)))
-    policy = args.episodes * l_fold
-    adaptive = args.folds * l_fold / args.jobs
+    first = [a for a, _ in fold_seconds.values()]
+    steady = [b for _, b in fold_seconds.values()]
+    print(f"mean fold {np.mean(first):.2f} s first, {np.mean(steady):.2f} s later = "
+          f"{np.mean(steady) / supervised:.1f}x the supervised peer")
+    scale = 8 / len(first)
+    study = (sum(first) + (args.folds - 1) * sum(steady)) * scale / args.jobs
+    l_first, l_steady = fold_seconds.get("L+UC+CD", (np.mean(first), np.mean(steady)))
+    policy = l_first + (args.episodes - 1) * l_steady
+    adaptive = args.folds * l_steady / args.jobs
     # make study trains the policy first, then runs the study on every core.
     total = policy + study + adaptive
     print(f"\nprojected full protocol ({args.train} training images, {args.jobs} workers, "
-          f"ideal speed-up):\n  policy training, {args.episodes} sequential episodes: "
-          f"{policy / 60:6.1f} min\n  8 conditions x {args.folds} folds: {study / 60:6.1f} min\n"
-          f"  adaptive arm, {args.folds} folds: {adaptive / 60:6.1f} min\n"
+          f"ideal speed-up, warm memo):\n  policy training, {args.episodes} sequential "
+          f"episodes: {policy / 60:6.1f} min\n  8 conditions x {args.folds} folds: "
+          f"{study / 60:6.1f} min\n  adaptive arm, {args.folds} folds: {adaptive / 60:6.1f} min\n"
           f"  total: {total / 60:6.1f} min = {total / BUDGET:.2f} of the 10-minute budget")
     if args.parallel:
         _parallel(args, data, conditions)

@@ -1,8 +1,9 @@
 """A tutor that sometimes errs: an example of a plugged-in tutor (docs/extending.md).
 
-It is the package's tutor (:class:`tutoring.tutor.Tutor`), except that it answers a
-question with a wrong value with probability ``error_rate``: another value of the same
-attribute that it has seen on an earlier object. Its randomness comes from a generator
+It is the package's tutor (:class:`tutoring.tutor.Tutor`), except that with probability
+``error_rate`` it gives a wrong value when it answers a question or corrects the learner:
+another value of the same attribute that it has seen on an earlier object (never the one
+the learner proposed). Its randomness comes from a generator
 seeded with the fold's seed (the study passes ``seed=`` because the constructor takes
 it), so a fold gives the same result every time.
 
@@ -16,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from tutoring.moves import ATTRIBUTES, Ask, DontKnow, Tell
+from tutoring.moves import ATTRIBUTES, Correct, Tell
 from tutoring.tutor import Tutor
 
 
@@ -45,14 +46,16 @@ class ErringTutor:
             if value not in values:
                 values.append(value)
         reply = self._tutor.respond(truth, move, initiative=initiative)
-        if isinstance(move, (Ask, DontKnow)) and isinstance(reply, Tell) \
-                and self._rng.random() < self.error_rate:
-            wrong = tuple((a, self._other(a, v)) for a, v in reply.values)
+        if isinstance(reply, (Tell, Correct)) and self._rng.random() < self.error_rate:
+            proposed = dict(getattr(move, "values", ()))
+            wrong = tuple((a, self._other(a, v, proposed.get(a))) for a, v in reply.values)
             if wrong != reply.values:
                 self.errors += 1
-                return Tell(wrong)
+                return type(reply)(wrong)
         return reply
 
-    def _other(self, attribute: str, value: str) -> str:
-        others = [v for v in self._seen.get(attribute, []) if v != value]
-        return others[int(self._rng.integers(len(others)))] if others else value
+    def _other(self, attribute: str, true: str, proposed: str | None) -> str:
+        """A value of ``attribute`` seen before, neither the true one nor the one the
+        learner proposed (the true one when there is none)."""
+        others = [v for v in self._seen.get(attribute, []) if v not in (true, proposed)]
+        return others[int(self._rng.integers(len(others)))] if others else true

@@ -19,44 +19,33 @@ rounding, ~1e-15). ``ClassifierSettings(engine="sklearn")`` uses ``partial_fit``
 ``average=True`` (averaged SGD) is only served that way. ``learn_many`` updates many
 concepts with one row at once; ``degrees`` of all concepts is one matrix product.
 
-**The settings live here, in** :class:`ClassifierSettings` **and nowhere else.** Chosen by
-measurement (``bench/features.py`` prints the calibration table for them and for the
-alternatives; numbers below):
+**The settings live here, in** :class:`ClassifierSettings` **and nowhere else**, with
+named presets in :data:`PRESETS`.
 
-- ``learning_rate="constant"`` with a small ``eta0``: each example moves the weights by a
-  bounded step, so one positive example lifts the probability on *everything* only a
-  little above 0.5 instead of to 1.0 (the ``"optimal"`` schedule starts with huge steps:
-  after one example P > 0.9 on almost every object);
-- class weighting: a concept sees far more negatives than positives (one colour in six),
-  and ``partial_fit`` cannot use ``class_weight="balanced"``, so each update is weighted by
-  the inverse frequency of its class among the examples this concept has seen so far
-  (counts kept per concept); without it the rare positives are drowned and confidence
-  rarely passes 0.9;
-- a light L2 penalty ``alpha`` keeps the weights from growing without bound, so P > 0.9 is
-  reached by repeated agreement, not by a single large step (a large alpha, 1e-2, caps the
-  confidence so that 0.9 is hardly ever reached).
+The paper names its learner (incremental logistic regression by SGD; a footnote points at
+WEKA's incremental SGD) and no hyper-parameter. The default is that learner as plainly as
+it comes: log loss, a light L2 penalty (``alpha`` 1e-4, WEKA's and scikit-learn's default),
+no class weighting (neither library weights an incremental update by class), a constant
+learning rate (WEKA's schedule). The one number left open, the learning rate, is chosen
+by a criterion measured on the built-in set, the one quantity the paper reports for its
+classifiers' confidence at work: **the rate at which L+UC+CD's total tutoring cost over
+500 dialogues (the thresholds 0.5 / 0.9) is closest to the paper's roughly 1000**
+(:data:`PAPER_L_UC_CD_COST`; Discussion: "the first 1000 units of cost (roughly the total
+cost in L+UC+CD condition)"), among :data:`CRITERION_RATES`. ``bench/classifiers.py``
+measures it; the README shows the table. The rate has the property the paper describes:
+confidence is unreliable early. One positive example moves the weights by a large step, so
+after a few examples a concept is above 0.9 on many objects it does not fit, and a +UC
+learner that trusts it stops asking; slower rates (below about 3) keep confidence under
+0.9 long enough for the learner to ask about almost everything, faster ones (5 and over)
+make it certain of the first concepts it hears on every object.
 
-With these settings the share of predictions above 0.9 grows with training and those
-predictions are mostly right, so thresholds such as the paper's 0.5 (base) and 0.9
-(positive) mean something early in learning. Measured on the built-in set (100 test
-images x 9 concepts, fully supervised, one pass; "right": the concept is the label)::
-
-    after n   P>0.9 share  right   P>0.5 share  right   accuracy colour  shape
-    chosen: constant eta0=0.5, alpha 1e-4, class-weighted
-        1        0.000       -        0.222    0.250           0.19   0.31
-       10        0.000       -        0.437    0.265           0.22   0.49
-       50        0.007     0.33       0.393    0.364           0.36   0.56
-      500        0.119     0.95       0.256    0.787           0.90   0.85
-    'optimal' schedule, alpha 1e-4 (scikit-learn's default schedule)
-        1        0.222     0.25       0.222    0.250           0.19   0.31
-       50        0.164     0.50       0.231    0.442           0.25   0.63
-      500        0.191     0.92       0.231    0.846           0.89   0.87
-
-(0.222 is the share of true pairs, two labels in nine concepts.) The default schedule is
-certain of everything it has seen once; the chosen one is never above 0.9 after one
-example, and above 0.9 is 95 % right after 500. Known weakness: class weighting makes
-P > 0.5 generous (only about a third right up to 50 examples); without it P > 0.5 is
-right 97 % of the time at 50 examples but P > 0.9 almost never happens (4 % at 500).
+``PRESETS["calibrated"]`` is the setting tuned for reliable confidence: a constant
+learning rate of 0.5 with class weighting (each update weighted by the inverse frequency
+of its class among the examples the concept has seen so far: ``partial_fit`` cannot use
+``class_weight="balanced"``), so that confidence above 0.9 is rare and then right.
+``bench/features.py`` prints, for every preset and some alternatives, the share of test
+predictions above 0.9 and above 0.5 after 1, 10, 50 and 500 fully supervised examples and
+how many of them are right.
 
 >>> import numpy as np
 >>> cs = ClassifierSet()
@@ -66,12 +55,18 @@ True
 >>> cs.learn("red", x_red, [True])
 >>> cs.concepts
 ('red',)
->>> 0.5 < cs.degree("red", x_red[0]) < 0.9   # one example: leaning, not certain
+>>> cs.degree("red", x_red[0]) > 0.9         # one example: certain already
 True
+>>> round(cs.degree("red", x_blue[0]), 2)     # and leaning red on what it never saw
+0.85
 >>> for _ in range(40):
 ...     cs.learn("red", np.vstack([x_red, x_blue]), [True, False])
 >>> cs.degree("red", x_red[0]) > 0.9, cs.degree("red", x_blue[0]) < 0.1
 (True, True)
+>>> calibrated = ClassifierSet(PRESETS["calibrated"])
+>>> calibrated.learn("red", x_red, [True])
+>>> 0.5 < calibrated.degree("red", x_red[0]) < 0.9   # one example: leaning, not certain
+True
 """
 
 from __future__ import annotations
@@ -89,7 +84,14 @@ from grounding.errors import GroundingError
 if TYPE_CHECKING:
     from sklearn.linear_model import SGDClassifier
 
-__all__ = ["DEFAULT_SETTINGS", "PRESETS", "ClassifierSet", "ClassifierSettings"]
+__all__ = [
+    "CRITERION_RATES",
+    "DEFAULT_SETTINGS",
+    "PAPER_L_UC_CD_COST",
+    "PRESETS",
+    "ClassifierSet",
+    "ClassifierSettings",
+]
 
 _RATES = ("constant", "optimal", "invscaling", "adaptive")
 _NEGATIVES = ("dialogue", "category")
@@ -105,12 +107,12 @@ class ClassifierSettings:
 
     alpha: float = 1e-4
     """L2 penalty per update."""
-    eta0: float = 0.5
-    """The constant learning rate."""
+    eta0: float = 3.5
+    """The constant learning rate (chosen by the module docstring's criterion)."""
     learning_rate: str = "constant"
     """``"constant"``, ``"optimal"``, ``"invscaling"`` or ``"adaptive"`` (scikit-learn's
     schedules; within ``partial_fit`` ``"adaptive"`` never adapts, so it is constant)."""
-    class_weighting: bool = True
+    class_weighting: bool = False
     """Weight each update by the inverse frequency of its class for this concept so far."""
     average: bool = False
     """Averaged SGD (scikit-learn's ``average=True``); needs the ``"sklearn"`` engine."""
@@ -168,15 +170,21 @@ class ClassifierSettings:
 
 DEFAULT_SETTINGS = ClassifierSettings()
 
+PAPER_L_UC_CD_COST = 1000.0
+"""The paper's total tutoring cost of L+UC+CD over 500 dialogues ("roughly 1000"), the
+target of the criterion that chose :attr:`ClassifierSettings.eta0`."""
+CRITERION_RATES = (1.0, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0)
+"""The constant learning rates the criterion compares (``bench/classifiers.py``)."""
+
 PRESETS: Mapping[str, ClassifierSettings] = {
     "default": DEFAULT_SETTINGS,
     "calibrated": ClassifierSettings(
         alpha=1e-4, eta0=0.5, learning_rate="constant", class_weighting=True
     ),
 }
-"""Named classifier settings: ``"default"`` (:data:`DEFAULT_SETTINGS`) and
-``"calibrated"`` (constant learning rate 0.5 with class weighting, tuned so that
-confidence above 0.9 is rare and then right; see the module docstring)."""
+"""Named classifier settings: ``"default"`` (:data:`DEFAULT_SETTINGS`, chosen by the
+criterion of the module docstring) and ``"calibrated"`` (constant learning rate 0.5 with
+class weighting, tuned so that confidence above 0.9 is rare and then right)."""
 
 _CLASSES = np.array([0, 1])
 _F64 = np.dtype(np.float64)

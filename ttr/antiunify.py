@@ -86,92 +86,113 @@ def anti_unify(a: RecordType, b: RecordType) -> AntiUnification:
         return _above(b)
     if is_subtype(b, a):
         return _above(a)
-    pairs: dict[str, str] = {}
-    used: set[str] = set()
-    aside, bside = Canonicaliser.of(a), Canonicaliser.of(b)
+    pairing = _Pairing(a, b)
+    pairing.ptypes()
+    pairing.others()
+    return _prune(a, b, pairing.common(), pairing.pairs)
 
-    def canon(side: Canonicaliser, term: Term) -> CTerm:
-        return side.canon_term((), term)
 
-    def try_pair(la: str, lb: str) -> bool:
-        if la in pairs:
-            return pairs[la] == lb
-        if lb in used:
+class _Pairing:
+    """The one-to-one pairing of ``a``'s fields with ``b``'s that :func:`anti_unify` builds."""
+
+    def __init__(self, a: RecordType, b: RecordType) -> None:
+        self.a, self.b = a, b
+        self.pairs: dict[str, str] = {}
+        self.used: set[str] = set()
+        self.aside, self.bside = Canonicaliser.of(a), Canonicaliser.of(b)
+        self.border = {label: i for i, label in enumerate(b.labels)}
+
+    def canon_a(self, term: Term) -> CTerm:
+        return self.aside.canon_term((), term)
+
+    def canon_b(self, term: Term) -> CTerm:
+        return self.bside.canon_term((), term)
+
+    def try_pair(self, la: str, lb: str) -> bool:
+        if la in self.pairs:
+            return self.pairs[la] == lb
+        if lb in self.used:
             return False
-        ta, tb = a.index.get(la), b.index.get(lb)
+        ta, tb = self.a.index.get(la), self.b.index.get(lb)
         if ta is None or tb is None or signature(ta) != signature(tb):
             return False
-        pairs[la] = lb
-        used.add(lb)
+        self.pairs[la] = lb
+        self.used.add(lb)
         return True
 
-    def args_agree(pa: PType, pb: PType) -> bool:
-        saved = dict(pairs)
+    def args_agree(self, pa: PType, pb: PType) -> bool:
+        saved = dict(self.pairs)
         for x, y in zip(pa.args, pb.args):
             if isinstance(x, Path) and isinstance(y, Path) and len(x.labels) == len(y.labels) == 1:
-                if not try_pair(x.labels[0], y.labels[0]):
-                    _restore(pairs, used, saved)
+                if not self.try_pair(x.labels[0], y.labels[0]):
+                    _restore(self.pairs, self.used, saved)
                     return False
-            elif canon(aside, x) != canon(bside, y):
-                _restore(pairs, used, saved)
+            elif self.canon_a(x) != self.canon_b(y):
+                _restore(self.pairs, self.used, saved)
                 return False
         return True
 
-    def order(candidates: list[str], la: str) -> list[str]:
-        return sorted(candidates, key=lambda lb: (lb != la, b.labels.index(lb)))
+    def ptypes(self) -> None:
+        """``a``'s ptype fields, each with the first ``b`` ptype field that agrees."""
+        for fa in self.a.fields:
+            if not isinstance(fa.type, PType):
+                continue
+            pa = fa.type
+            cands = [
+                f.label
+                for f in self.b.fields
+                if isinstance(f.type, PType)
+                and f.type.pred == pa.pred
+                and len(f.type.args) == len(pa.args)
+                and f.label not in self.used
+            ]
+            la = fa.label
+            for lb in sorted(cands, key=lambda x: (x != la, self.border[x])):  # noqa: B023
+                pb = self.b.index[lb]
+                assert isinstance(pb, PType)
+                saved = dict(self.pairs)
+                if self.try_pair(fa.label, lb) and self.args_agree(pa, pb):
+                    break
+                _restore(self.pairs, self.used, saved)
 
-    for fa in a.fields:
-        if not isinstance(fa.type, PType):
-            continue
-        pa = fa.type
-        cands = [
-            f.label
-            for f in b.fields
-            if isinstance(f.type, PType)
-            and f.type.pred == pa.pred
-            and len(f.type.args) == len(pa.args)
-            and f.label not in used
-        ]
-        for lb in order(cands, fa.label):
-            pb = b.index[lb]
-            assert isinstance(pb, PType)
-            saved = dict(pairs)
-            if try_pair(fa.label, lb) and args_agree(pa, pb):
-                break
-            _restore(pairs, used, saved)
-    for fa in a.fields:
-        if fa.label in pairs:
-            continue
-        sig = signature(fa.type)
-        cands = [f.label for f in b.fields if f.label not in used and signature(f.type) == sig]
-        # a manifest field prefers a partner with the same value
-        value = canon(aside, fa.type.value) if isinstance(fa.type, Singleton) else None
+    def others(self) -> None:
+        """``a``'s other fields, each with the first unpaired ``b`` field of its signature
+        (a manifest field preferring a partner with the same value, then the same label)."""
+        for fa in self.a.fields:
+            if fa.label in self.pairs:
+                continue
+            sig = signature(fa.type)
+            cands = [
+                f.label for f in self.b.fields if f.label not in self.used and signature(f.type) == sig
+            ]
+            value = self.canon_a(fa.type.value) if isinstance(fa.type, Singleton) else None
 
-        def rank(lb: str, la: str = fa.label, value: CTerm | None = value) -> tuple[int, int, int]:
-            tb = b.index[lb]
-            same = (
-                value is not None and isinstance(tb, Singleton) and canon(bside, tb.value) == value
+            def rank(lb: str, la: str = fa.label, value: CTerm | None = value) -> tuple[int, int, int]:
+                tb = self.b.index[lb]
+                same = value is not None and isinstance(tb, Singleton) and self.canon_b(tb.value) == value
+                return (not same, lb != la, self.border[lb])
+
+            for lb in sorted(cands, key=rank):
+                if self.try_pair(fa.label, lb):
+                    break
+
+    def common(self) -> RecordType:
+        """What each pair has in common, in ``a``'s labels."""
+        fields = []
+        for fa in self.a.fields:
+            partner = self.pairs.get(fa.label)
+            if partner is None:
+                continue
+            t = _pair_type(
+                fa.type,
+                self.b.index[partner],
+                self.canon_a(Path((fa.label,))),
+                self.canon_b(Path((partner,))),
+                self.pairs,
             )
-            return (not same, lb != la, b.labels.index(lb))
-
-        for lb in sorted(cands, key=rank):
-            if try_pair(fa.label, lb):
-                break
-    fields = []
-    for fa in a.fields:
-        partner = pairs.get(fa.label)
-        if partner is None:
-            continue
-        t = _pair_type(
-            fa.type,
-            b.index[partner],
-            canon(aside, Path((fa.label,))),
-            canon(bside, Path((partner,))),
-            pairs,
-        )
-        if t is not None and not isinstance(t, Top):
-            fields.append(Field(fa.label, t))
-    return _prune(a, b, RecordType(tuple(fields)), pairs)
+            if t is not None and not isinstance(t, Top):
+                fields.append(Field(fa.label, t))
+        return RecordType(tuple(fields))
 
 
 def _restore(pairs: dict[str, str], used: set[str], saved: dict[str, str]) -> None:

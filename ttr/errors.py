@@ -1,13 +1,20 @@
-"""The one exception tree of ``ttr``: :class:`TTRError` and its syntax-error subclass, and
-:func:`excerpt`, how an error quotes the offending line under a caret (shared by every
-package's syntax errors)."""
+"""The one exception tree of ``ttr``: :class:`TTRError`, its syntax-error subclass and the
+relabelling search's :class:`RelabellingBudgetExceeded`, and :func:`excerpt`, how an error quotes
+the offending line under a caret (shared by every package's syntax errors)."""
 
 from __future__ import annotations
 
 import re
 import unicodedata
 
-__all__ = ["EXCERPT_WIDTH", "TTRError", "TTRSyntaxError", "clip", "excerpt"]
+__all__ = [
+    "EXCERPT_WIDTH",
+    "RelabellingBudgetExceeded",
+    "TTRError",
+    "TTRSyntaxError",
+    "clip",
+    "excerpt",
+]
 
 EXCERPT_WIDTH = 100
 """Characters of the offending line an error message quotes at most."""
@@ -96,6 +103,10 @@ def clip(text: str) -> str:
     if len(text) > 600:
         text = f"{text[:400]}...({len(text) - 500} more characters)...{text[-100:]}"
     return text
+
+
+class RelabellingBudgetExceeded(TTRError):
+    """The relabelling search visited more nodes than its budget allowed."""
 
 
 class TTRSyntaxError(TTRError):

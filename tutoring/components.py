@@ -106,8 +106,9 @@ class LearnerAgent(Protocol):
         ...
 
     def learn(self, x: np.ndarray, lessons: Sequence[Any]) -> int:
-        """Train on what the dialogue established (:class:`tutoring.grounded.Lesson`
-        values); the number of classifier updates made."""
+        """Train on what the dialogue established: each of ``lessons`` has
+        ``positives``, ``negatives`` and ``categories`` (a
+        :class:`grounding.learning.Evidence`); the number of classifier updates made."""
         ...
 
 

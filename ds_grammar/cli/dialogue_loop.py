@@ -80,6 +80,7 @@ class Session:
 
     def reset(self) -> None:
         self.said = []
+        self.agreed_shown = 0  # the number of turns when the agreed record type was last shown
         self.history: list[tuple[Any, Any]] = []
         self.ctx = self._new(_DEFAULT_SPEAKERS)
         self.view = self._view()
@@ -182,6 +183,7 @@ def _command(out: TextIO, session: Session, name: str) -> bool:
 
 
 def _print_agreed(out: TextIO, session: Session) -> None:
+    session.agreed_shown = len(session.said)
     agreed = session.view.after(session.ctx)[1].agreed
     print(f"agreed: {_record(agreed, session.args.pretty, ' ' * 8)}", file=out)
 
@@ -213,7 +215,8 @@ def run_loop(lines: Iterable[str], out: TextIO, err: TextIO, folder: str,
         text = line.strip()
         if not text:
             if session.said and not interactive:
-                _print_agreed(out, session)
+                if session.agreed_shown != len(session.said):
+                    _print_agreed(out, session)
                 print("-- new dialogue", file=out)
                 session.reset()
             continue
@@ -232,6 +235,6 @@ def run_loop(lines: Iterable[str], out: TextIO, err: TextIO, folder: str,
         _print_turn(out, session, text, diff, header=not interactive)
         if not session.ctx.turns[-1].ok:
             status = 1
-    if session.said and not interactive:
+    if session.said and not interactive and session.agreed_shown != len(session.said):
         _print_agreed(out, session)
     return status

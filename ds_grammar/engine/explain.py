@@ -214,7 +214,8 @@ def explanation_lines(why: WordExplanation, where: Where | None = None) -> list[
     trees = sum(a.tried for a in why.entries)
     entries = f"{len(why.entries)} entr{'y' if len(why.entries) == 1 else 'ies'}"
     hypotheses = f"{why.hypotheses} hypothes{'is' if why.hypotheses == 1 else 'es'}"
-    out = [f"{why.word}: no entry applies ({entries} tried on {trees} trees of {hypotheses})"]
+    tried = f"{trees} tree{'' if trees == 1 else 's'}"
+    out = [f"{why.word}: no entry applies ({entries} tried on {tried} of {hypotheses})"]
     for a in why.entries:
         place = where.entry(why.word, a.index) if where is not None else None
         out.append(f"  {a.entry.name}" + (f": {place}" if place else ""))

@@ -57,9 +57,10 @@ the closest semantics), which is not cheapest-first. The search:
   context) does not (a content shape) is pruned, since parsing on never takes content
   back;
 - *no self-repair, no wasted clause*: a word is never said twice in a row, and words
-  that put the same content shapes are said at most as often as the goal has the
-  commonest of them ("the shape shape is square square" means "the shape is square" in a
-  grammar that reads a second value of a class as a self-repair);
+  that put the same content names ("color", "colors") are said at most as often as the
+  goal has the commonest of them: "the" twice for two definite noun phrases, "square"
+  once ("the shape shape is square square" means "the shape is square" in a grammar that
+  reads a second value of a class as a self-repair);
 - *stalls*: a path on which ``MAX_STALL`` + 1 words in a row (in a context, one more:
   "it is a" before "circle" after "i don't know") bring no goal content closer is given
   up ("is colour this square square ...");
@@ -104,6 +105,7 @@ from ds_grammar import DEFAULT_GRAMMAR
 from ds_grammar.dialogue.context import RELEASE, DialogueContext, parser_for
 from ds_grammar.engine import labels as EL
 from ds_grammar.engine.parser import Parser, ParseState
+from ds_grammar.generation.reading import mask
 from ds_grammar.generation.results import Generation, NoSentence, equivalent
 from ds_grammar.generation.search import MAX_STATES, Search
 from ds_grammar.generation.shapes import (
@@ -117,7 +119,6 @@ from ds_grammar.generation.shapes import (
     lower_bound,
     provides,
 )
-from ds_grammar.generation.reading import mask
 from ds_grammar.generation.vocabulary import template_names, usable, word_vocabulary
 from ds_grammar.generation.wording import WEIGHT, Wording, word_classes
 from ds_grammar.grammar.corpus import Corpus, folder_corpus, read_corpus
@@ -156,7 +157,7 @@ class Generator:
         self._sem: Memo[Any, Type] = Memo(_MEMO)
         self._proxy: Memo[Any, frozenset[Shape]] = Memo(_MEMO)
         self._trees: Memo[Any, frozenset[Shape]] = Memo(_MEMO)
-        self._signatures: dict[tuple[str, frozenset[str]], tuple[Any, ...]] = {}
+        self._signatures: Memo[tuple[str, frozenset[str]], tuple[Any, ...]] = Memo(_MEMO)
         # per template, the names its entries differ in (its arguments: "red", "color")
         self._varying = {t: frozenset.union(*ns) - frozenset.intersection(*ns)
                          for t, ns in template_names(lexicon).items()}
@@ -237,14 +238,10 @@ class Generator:
         and the labels no condition reads masked."""
         las = self.parser.grammar.lexicon[w]
         hidden = frozenset().union(*(self._varying.get(la.name, frozenset()) for la in las))
-        key = (w, hidden - have)
-        hit = self._signatures.get(key)
-        if hit is None:
-            hit = self._signatures[key] = tuple(
-                (la.name, la.left_adjust,
-                 mask(la.action, self._varying.get(la.name, frozenset()) - have, self._tests))
-                for la in las)
-        return hit
+        return self._signatures.lookup((w, hidden - have), lambda: tuple(
+            (la.name, la.left_adjust,
+             mask(la.action, self._varying.get(la.name, frozenset()) - have, self._tests))
+            for la in las))
 
     def semantics(self, state: ParseState) -> Type:
         """The maximal semantics of ``state`` (memoised by its first parse)."""

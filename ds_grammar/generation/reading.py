@@ -162,15 +162,15 @@ def _conditions(x: Any) -> Iterator[Any]:
     """Every condition of an action, nested IFs included."""
     if isinstance(x, IfThenElse):
         yield from x.conditions
-        for e in (*x.then, *x.else_):
-            yield from _conditions(e)
+        for effect in (*x.then, *x.else_):
+            yield from _conditions(effect)
     elif isinstance(x, S.IfThenElse):
         yield from x.conditions
-        for e in (*x.then, *x.orelse):
-            yield from _conditions(e)
+        for action in (*x.then, *x.orelse):
+            yield from _conditions(action)
     elif isinstance(x, S.MacroCall):
-        for e in x.body:
-            yield from _conditions(e)
+        for action in x.body:
+            yield from _conditions(action)
 
 
 def label_tests(actions: Iterable[Any]) -> frozenset[Test]:

@@ -57,13 +57,15 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections import Counter
+from collections import Counter, defaultdict
 from collections.abc import Iterator, Mapping, Sequence
+from typing import Protocol
 
 from ds_grammar.grammar.corpus import Corpus
 from ttr.memo import Memo
 
-__all__ = ["BOS", "DISCOUNT", "EOS", "ORDER", "UNKNOWN", "WEIGHT", "Wording", "word_classes"]
+__all__ = ["BOS", "DISCOUNT", "EOS", "ORDER", "UNKNOWN", "WEIGHT", "Named", "Wording",
+           "word_classes"]
 
 #: words per bit of surprisal: what a realisation's improbability costs against its length
 WEIGHT = 0.5
@@ -76,7 +78,14 @@ BOS, EOS, UNKNOWN = "<s>", "</s>", "<unk>"
 _History = tuple[str, ...]
 
 
-def word_classes(lexicon: Mapping[str, Sequence[object]]) -> dict[str, str]:
+class Named(Protocol):
+    """A lexical entry as far as its class goes: its template's name."""
+
+    @property
+    def name(self) -> str: ...
+
+
+def word_classes(lexicon: Mapping[str, Sequence[Named]]) -> dict[str, str]:
     """Each word's class: the names of its lexical entries' templates, sorted and joined by
     ``+`` (``name`` attributes, as :class:`~ds_grammar.engine.compiled.LexAction` has).
 
@@ -84,7 +93,7 @@ def word_classes(lexicon: Mapping[str, Sequence[object]]) -> dict[str, str]:
     >>> word_classes({"red": [E(name="VALUE"), E(name="ADJ")], "blue": [E(name="ADJ")]})
     {'red': 'ADJ+VALUE', 'blue': 'ADJ'}
     """
-    return {w: "+".join(sorted({str(getattr(e, "name")) for e in entries}))
+    return {w: "+".join(sorted({e.name for e in entries}))
             for w, entries in lexicon.items()}
 
 
@@ -128,8 +137,8 @@ class Wording:
         self._vocabulary = len(self._members) + 2  # the classes, </s> and <unk>
         # the histories of :meth:`_histories`: first and last class, then by length
         self._levels = [_Counts() for _ in range(ORDER + 1)]
-        self._words: Counter[str] = Counter()
-        self._in_class: Counter[str] = Counter()
+        self._words: defaultdict[str, float] = defaultdict(float)  # counts in the examples
+        self._in_class: defaultdict[str, float] = defaultdict(float)
         self._bits: Memo[tuple[str, ...], float] = Memo(200_000)
         for sequence, weight_ in self._sequences(corpus):
             first = sequence[0] if sequence else BOS
@@ -157,7 +166,7 @@ class Wording:
         values = [v for v in corpus.values(token) if v in self._class]
         if not values:
             return [(UNKNOWN, 1.0)]
-        shares: Counter[str] = Counter()
+        shares: defaultdict[str, float] = defaultdict(float)
         for v in values:
             self._words[v] += 1 / len(values)
             self._in_class[self._class[v]] += 1 / len(values)

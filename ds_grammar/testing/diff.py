@@ -117,26 +117,38 @@ def _align(expected: RecordType, actual: RecordType) -> dict[str, str]:
 
 
 def _match(a: Type, b: Type, sigma: dict[str, str], taken: set[str],
-           expected: RecordType, actual: RecordType) -> bool:
+           expected: RecordType, actual: RecordType, inner: frozenset[str] = frozenset()
+           ) -> bool:
     """Do ``a`` and ``b`` agree with ``sigma`` extended (in place) by the label pairs their
-    paths need?"""
+    paths need? (``inner``: the labels of the nested record types around them, which
+    are not renamed.)"""
     match a, b:
         case Singleton(ba, va), Singleton(bb, vb):
-            return ba == bb and _term(va, vb, sigma, taken, expected, actual)
+            return (_match(ba, bb, sigma, taken, expected, actual, inner)
+                    and _term(va, vb, sigma, taken, expected, actual, inner))
         case PType(pa, aa), PType(pb, ab):
             return pa == pb and len(aa) == len(ab) and all(
-                _term(x, y, sigma, taken, expected, actual) for x, y in zip(aa, ab))
+                _term(x, y, sigma, taken, expected, actual, inner) for x, y in zip(aa, ab))
+        case RecordType(), RecordType():
+            if set(a.labels) != set(b.labels):
+                return False
+            scope = inner | set(a.labels)
+            return all(_match(f.type, b.index[f.label], sigma, taken, expected, actual, scope)
+                       for f in a.fields)
         case _:
             return a == b
 
 
 def _term(x: Term, y: Term, sigma: dict[str, str], taken: set[str],
-          expected: RecordType, actual: RecordType) -> bool:
+          expected: RecordType, actual: RecordType, inner: frozenset[str] = frozenset()
+          ) -> bool:
     match x, y:
         case Path(lx), Path(ly):
             if lx[1:] != ly[1:]:
                 return False
             head, other = lx[0], ly[0]
+            if head in inner or other in inner:
+                return head == other
             if head in sigma:
                 return sigma[head] == other
             if head in expected and other in actual and other not in taken:
@@ -148,7 +160,7 @@ def _term(x: Term, y: Term, sigma: dict[str, str], taken: set[str],
             return x == y
         case Apply(fx, ax), Apply(fy, ay):
             return fx == fy and len(ax) == len(ay) and all(
-                _term(s, t, sigma, taken, expected, actual) for s, t in zip(ax, ay))
+                _term(s, t, sigma, taken, expected, actual, inner) for s, t in zip(ax, ay))
         case _:
             return False
 
@@ -162,6 +174,8 @@ def _kinship(f: Field, g: Field, sigma: dict[str, str], expected: RecordType,
     match f.type, g.type:
         case Singleton(ba, _), Singleton(bb, _):
             return 2 + same_label if ba == bb else 0
+        case (Singleton(base, _), other) | (other, Singleton(base, _)) if base == other:
+            return 2 + same_label
         case PType(pa, aa), PType(pb, ab):
             if pa == pb:
                 return 2 + same_label

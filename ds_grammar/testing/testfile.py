@@ -172,7 +172,15 @@ def _syntax_error(exc: lark.exceptions.UnexpectedInput, lines: list[str], file: 
     raw = lines[line - 1] if line - 1 < len(lines) else ""
     word = raw[column - 1:].split(" ")[0].split("\t")[0]
     at_start = not raw[:column - 1].strip()
-    if at_start and word.endswith(":") and word[:-1].islower():
+    name = word[:-1]
+    if at_start and word.endswith(":") and name in _KEYS + _ITEMS:
+        message = f"'{word}' cannot come here"
+        hint = "a check goes after the parse: item or the turn it checks"
+    elif at_start and word.endswith(":") and name[:1].isupper():
+        message = f"a turn '{word}' outside a dialogue"
+        hint = did_you_mean(word.lower(), [k + ":" for k in _KEYS + _ITEMS]) or (
+            "a dialogue: line goes before its turns")
+    elif at_start and word.endswith(":"):
         message = f"unknown key '{word}'"
         hint = did_you_mean(word, [k + ":" for k in _KEYS + _ITEMS])
     elif at_start:

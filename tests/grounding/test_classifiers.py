@@ -10,7 +10,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from grounding.classifiers import DEFAULT_SETTINGS, ClassifierSet, ClassifierSettings
+from grounding.classifiers import (
+    CRITERION_RATES,
+    DEFAULT_SETTINGS,
+    PRESETS,
+    ClassifierSet,
+    ClassifierSettings,
+)
 from grounding.errors import GroundingError
 from tests.grounding.conftest import toy_blobs
 
@@ -40,19 +46,32 @@ def test_concepts_are_created_on_first_use_and_unknown_ones_have_no_opinion() ->
         cs.degrees(np.ones((1, 3)), ["blue"])
 
 
-def test_one_example_does_not_make_the_learner_certain() -> None:
-    """The early-overconfidence problem: with the chosen settings one positive example
-    leans towards yes on everything but is nowhere near the 0.9 positive threshold."""
+def test_the_calibrated_preset_is_not_certain_after_one_example() -> None:
+    """With the calibrated preset one positive example leans towards yes on everything but
+    is nowhere near the 0.9 positive threshold; the default's larger step makes it
+    certain of many objects at once (confidence unreliable early), scikit-learn's
+    'optimal' schedule of nearly all."""
     rng = np.random.default_rng(0)
     X = np.abs(rng.normal(size=(50, 64)))
     X /= np.linalg.norm(X, axis=1, keepdims=True)
-    cs = ClassifierSet()
-    cs.learn("red", X[:1], [True])
-    p = cs.degrees(X[1:], ["red"])[:, 0]
-    assert (p < 0.9).all()
-    hasty = ClassifierSet(ClassifierSettings(learning_rate="optimal", class_weighting=False))
-    hasty.learn("red", X[:1], [True])
-    assert (hasty.degrees(X[1:], ["red"])[:, 0] > 0.9).mean() > 0.9  # the default schedule
+
+    def certain(settings: ClassifierSettings) -> float:
+        cs = ClassifierSet(settings)
+        cs.learn("red", X[:1], [True])
+        return float((cs.degrees(X[1:], ["red"])[:, 0] > 0.9).mean())
+
+    assert certain(PRESETS["calibrated"]) == 0.0
+    assert 0.3 < certain(DEFAULT_SETTINGS)
+    assert certain(ClassifierSettings(learning_rate="optimal")) > 0.9
+
+
+def test_the_default_is_plain_logistic_sgd() -> None:
+    d = DEFAULT_SETTINGS
+    assert (d.learning_rate, d.class_weighting, d.alpha, d.negatives) == (
+        "constant", False, 1e-4, "dialogue")
+    assert d.eta0 in CRITERION_RATES and PRESETS["default"] == d
+    c = PRESETS["calibrated"]
+    assert (c.learning_rate, c.eta0, c.class_weighting) == ("constant", 0.5, True)
 
 
 def test_settings_are_in_one_place_and_used() -> None:

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from tests.ttr.helpers import nested_labels
 from ttr.antiunify import anti_unify, most_specific_common_supertype
 from ttr.strategies import (
+    independent_pairs,
     record_types,
     relabelled,
     subtypes_of,
@@ -32,7 +33,7 @@ def siblings(draw: st.DrawFn) -> tuple[RecordType, RecordType]:
     return a, b
 
 
-@given(siblings())
+@given(st.one_of(siblings(), independent_pairs()))
 def test_anti_unification_result_is_a_supertype_of_both(
     pair: tuple[RecordType, RecordType],
 ) -> None:

@@ -7,9 +7,8 @@ import unicodedata
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ttr.errors import EXCERPT_WIDTH, clip, excerpt
+from ttr.errors import EXCERPT_WIDTH, TTRSyntaxError, clip, excerpt
 from ttr.parse import parse
-from ttr.errors import TTRSyntaxError
 
 ODD = st.sampled_from(["\t", "\r", "\f", "\v", "\u2028", "\u2029", "\x85", "\x00", "\x1b",
                        "\u4e2d", "\uff21", "e\u0301", "\u200b", "\u202e", "\ud800", "a", " "])

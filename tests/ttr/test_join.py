@@ -1,4 +1,5 @@
-"""Laws of ``ttr.join.join``: one Hypothesis test per law, named after it."""
+"""Laws of ``ttr.join.join``: one Hypothesis test per law, named after it, each on
+independently drawn pairs (nested record types included) and on related ones."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from hypothesis import strategies as st
 
 from ttr.join import join
 from ttr.meet import meet
-from ttr.strategies import record_types, related_pairs, subtypes_of
+from ttr.strategies import independent_pairs, record_types, related_pairs, subtypes_of
 from ttr.subtype import is_equivalent, is_subtype
 from ttr.types import BOTTOM, TOP, Const, E, JoinType, Path, PType, RecordType, Singleton
 
@@ -22,7 +23,7 @@ def sibling_pairs(draw: st.DrawFn) -> tuple[RecordType, RecordType]:
     return draw(subtypes_of(base)), draw(subtypes_of(base))
 
 
-pairs = st.one_of(related_pairs(), sibling_pairs())
+pairs = st.one_of(independent_pairs(), related_pairs(max_depth=2), sibling_pairs())
 
 
 @given(pairs)
@@ -34,11 +35,21 @@ def test_join_is_an_upper_bound(pair: tuple[RecordType, RecordType]) -> None:
 
 @given(st.data())
 def test_join_is_the_least_upper_bound(data: st.DataObject) -> None:
-    c = data.draw(record_types())
+    c = data.draw(record_types(max_depth=2))
     a = data.draw(subtypes_of(c))
     b = data.draw(subtypes_of(c))
     assert is_subtype(a, c) and is_subtype(b, c)  # antecedent, by construction
     assert is_subtype(join(a, b), c)
+
+
+@given(independent_pairs(), record_types(max_depth=2))
+def test_join_is_the_least_upper_bound_on_independent_types(
+    pair: tuple[RecordType, RecordType], c: RecordType
+) -> None:
+    a, b = pair
+    for upper in (c, join(a, b), RecordType.EMPTY):
+        if is_subtype(a, upper) and is_subtype(b, upper):
+            assert is_subtype(join(a, b), upper)
 
 
 @given(pairs)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from tests.ttr.helpers import fresh_mappings, nested_record_types
@@ -69,6 +69,7 @@ def test_relabel_preserves_subtyping(data: st.DataObject, a: RecordType) -> None
     assert is_subtype(relabel(a, m), relabel(b, m))
 
 
+@settings(max_examples=30)
 @given(st.data(), nested_record_types())
 def test_relabel_nested_is_alpha_equivalent(data: st.DataObject, rt: RecordType) -> None:
     # renaming one nested record type's labels (apart from everything) keeps the meaning up

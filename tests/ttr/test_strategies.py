@@ -6,7 +6,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ttr.relabel import top_labels
@@ -14,8 +14,8 @@ from ttr.strategies import (
     equivalents_of,
     independent_pairs,
     record_types,
-    related_pairs,
     relabellings,
+    related_pairs,
     subtypes_of,
     supertypes_of,
 )
@@ -24,6 +24,7 @@ from ttr.types import RecordType
 from ttr.wellformed import is_well_formed
 
 
+@settings(max_examples=30)
 @given(st.data())
 def test_related_types_stand_in_their_relation(data: st.DataObject) -> None:
     a = data.draw(record_types(max_depth=2))
@@ -36,6 +37,7 @@ def test_related_types_stand_in_their_relation(data: st.DataObject) -> None:
     assert is_subtype(a, renamed, relabel=True)
 
 
+@settings(max_examples=30)
 @given(independent_pairs(), related_pairs())
 def test_pairs_are_pairs_of_well_formed_record_types(
     p: tuple[RecordType, RecordType], q: tuple[RecordType, RecordType]

@@ -111,6 +111,14 @@ def test_antisymmetry(data: st.DataObject) -> None:
         assert normalise(a) != normalise(b)
 
 
+@given(independent_pairs())
+def test_antisymmetry_on_independent_types(pair: tuple[RecordType, RecordType]) -> None:
+    a, b = pair
+    if is_subtype(a, b) and is_subtype(b, a):
+        event("mutual subtypes")
+        assert normalise(a) == normalise(b)
+
+
 @AUXILIARY
 @given(record_types())
 def test_antisymmetry_equivalents_are_mutual_subtypes(a: RecordType) -> None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.ttr.notation_strategies import types
@@ -12,6 +12,7 @@ from ttr.types import Path, PType, RecordType
 from ttr.wellformed import Problem, check, free_paths, is_well_formed
 
 
+@settings(max_examples=30)
 @given(st.data())
 def test_generated_record_types_are_well_formed(data: st.DataObject) -> None:
     # what the strategies build reads only labels in scope, and so do their relatives

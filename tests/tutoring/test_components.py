@@ -84,7 +84,7 @@ def real_data() -> Any:
 def test_the_erring_tutor_errs_and_costs_accuracy(real_data: Any) -> None:
     cls = load_component(ERRING, "tutor")
     train, test = split(len(real_data), 40, 0)
-    c = Condition.parse("L+UC+CD")  # it asks, and some answers are wrong
+    c = Condition.parse("T-UC+CD")  # it corrects, and some corrections are wrong
     honest = run_fold(c, real_data, train, test, step=20, seed=1)
     erring = run_fold(c, real_data, train, test, step=20, seed=1, agents=real_agents(tutor=cls))
     assert erring != honest

@@ -16,10 +16,9 @@ True
 
 from __future__ import annotations
 
-import html
 from typing import TYPE_CHECKING, Any
 
-from ds_grammar.engine.display.svg import tree_svg
+from ds_grammar.engine.display.svg import escape, tree_svg
 from ds_grammar.engine.display.text import tree_text
 from ds_grammar.engine.tree import Tree
 from ttr.pretty import to_pretty
@@ -37,11 +36,11 @@ def tree_html(tree: Tree, caption: str | None = None) -> str:
 
 def state_html(state: ParseState) -> str:
     """A parse state as an HTML fragment (see the module docstring)."""
-    words = " ".join(html.escape(w) for w in state.words) or "<i>(no words yet)</i>"
+    words = " ".join(escape(w) for w in state.words) or "<i>(no words yet)</i>"
     status = "" if state.last_ok else ' <b style="color:#b3261e">(the last word failed)</b>'
     done = "complete" if state.complete else "incomplete"
     parts = [f"<p><b>{words}</b>{status} &middot; {done}</p>",
-             f'<pre style="line-height:1.15">{html.escape(to_pretty(state.semantics()))}</pre>']
+             f'<pre style="line-height:1.15">{escape(to_pretty(state.semantics()))}</pre>']
     earlier = state.first.context
     for i, clause in enumerate(earlier, 1):
         parts.append(tree_html(clause, f"clause {i} of {len(earlier) + 1}"))

@@ -25,9 +25,9 @@ True
 
 from __future__ import annotations
 
-import re
 import unicodedata
 from collections.abc import Iterable
+from typing import NamedTuple
 
 import attrs
 
@@ -37,7 +37,7 @@ from ds_grammar.engine.display.text import POINTER
 from ds_grammar.engine.tree import Tree
 from ttr.pretty import to_pretty
 
-__all__ = ["tree_svg"]
+__all__ = ["escape", "tree_svg"]
 
 FONT_SIZE = 13.0
 CHAR = 0.6 * FONT_SIZE  # the advance of a monospace character
@@ -53,11 +53,9 @@ _COLOUR = {"requirement": "#b3261e", "type": "#111111", "formula": "#0b4f8a",
 _DASH = {"unfixed": "6 4", "local-unfixed": "2 3"}
 _FONT = "DejaVu Sans Mono, Menlo, Consolas, Liberation Mono, monospace"
 _LEFT, _RIGHT = "⎡⎢⎣", "⎤⎥⎦"
-_NOT_XML = re.compile("[^\t\n\r\u0020-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
 
 
-@attrs.frozen
-class _Run:
+class _Run(NamedTuple):
     """Text at a column of a row of a box, in the colour of its kind."""
 
     row: int
@@ -66,8 +64,7 @@ class _Run:
     kind: str
 
 
-@attrs.frozen
-class _Stroke:
+class _Stroke(NamedTuple):
     """A bracket drawn at a column of a row (``⎡``: a vertical line with a tick on top)."""
 
     row: int
@@ -75,8 +72,7 @@ class _Stroke:
     glyph: str
 
 
-@attrs.frozen
-class _Content:
+class _Content(NamedTuple):
     runs: tuple[_Run, ...]
     strokes: tuple[_Stroke, ...]
     columns: int
@@ -150,8 +146,21 @@ def _content(decorated: tuple[Decoration, ...]) -> _Content:
     return _Content(tuple(runs), tuple(strokes), columns, row)
 
 
-def _escape(text: str) -> str:
-    text = _NOT_XML.sub("\ufffd", text)
+def _xml_char(ch: str) -> str:
+    o = ord(ch)
+    ok = o in (9, 10, 13) or 0x20 <= o <= 0xD7FF or 0xE000 <= o <= 0xFFFD or o >= 0x10000
+    return ch if ok else "\ufffd"
+
+
+def escape(text: str) -> str:
+    """``text`` as XML character data or attribute value: ``& < > "`` escaped, and the
+    characters XML cannot hold (most control characters, lone surrogates) as ``\ufffd``.
+
+    >>> escape('a<b & "c"\\x00')
+    'a&lt;b &amp; &quot;c&quot;\ufffd'
+    """
+    if not text.isprintable():
+        text = "".join(_xml_char(ch) for ch in text)
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace('"', "&quot;")
 
 
@@ -161,7 +170,7 @@ def _text(x: float, y: float, text: str, colour: str, size: float = FONT_SIZE,
     bold = f' font-weight="{weight}"' if weight else ""
     return (f'<text x="{x:.1f}" y="{y:.1f}" fill="{colour}" font-size="{size:g}"{bold} '
             f'textLength="{length:.1f}" lengthAdjust="spacingAndGlyphs" xml:space="preserve">'
-            f'{_escape(text)}</text>')
+            f'{escape(text)}</text>')
 
 
 def _stroke(s: _Stroke, left: float, top: float) -> str:
@@ -177,7 +186,7 @@ def _stroke(s: _Stroke, left: float, top: float) -> str:
 
 
 def _node(address: str, box: Box, content: _Content, pointed: bool) -> list[str]:
-    out = [f'<g data-address="{_escape(address)}">',
+    out = [f'<g data-address="{escape(address)}">',
            f'<rect x="{box.x:.1f}" y="{box.y:.1f}" width="{box.width:.1f}" '
            f'height="{box.height:.1f}" rx="4" fill="#ffffff" '
            + (f'stroke="{_COLOUR["pointer"]}" stroke-width="2.2"/>' if pointed

@@ -12,8 +12,8 @@ from ds_grammar.cli.dialogue_loop import participants, run_loop, split_turn, ter
 
 
 def _args(**kw: object) -> argparse.Namespace:
-    base = dict(minus_cd=False, no_release=False, order="oldest-first", pretokenized=False,
-                words=False, pretty=False)
+    base: dict[str, object] = {"minus_cd": False, "no_release": False, "order": "oldest-first",
+                               "pretokenized": False, "words": False, "pretty": False}
     base.update(kw)
     return argparse.Namespace(**base)
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -42,7 +44,7 @@ def test_shown_agreed_is_the_agreed(turns: list[tuple[str, str]]) -> None:
 @given(TURNS)
 def test_shown_labels_are_stable(turns: list[tuple[str, str]]) -> None:
     views = _views(turns)
-    for (_, before), (_, after) in zip(views, views[1:]):
+    for (_, before), (_, after) in pairwise(views):
         kept = set(after.agreed.fields)
         retracted = set(after.retracted_fields)
         for f in before.agreed.fields:

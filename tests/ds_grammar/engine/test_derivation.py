@@ -5,7 +5,6 @@ from __future__ import annotations
 from functools import cache
 
 import attrs
-
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -52,7 +51,7 @@ def test_derivation_reaches_the_parse(text: str) -> None:
 def test_derivation_replays_to_its_trees(text: str) -> None:
     """Each step, run again from the previous step's tree (the actions that fired, then
     the entry), gives that step's tree."""
-    words, d = _derivation(text)
+    _, d = _derivation(text)
     g = parser().grammar
     actions = {ca.name: ca.action for ca in g.optional + g.nonoptional}
     tree, context = Tree.axiom(AXIOM_REQUIREMENT), ()

@@ -5,9 +5,9 @@ from __future__ import annotations
 from ds_grammar import DEFAULT_GRAMMAR, Parser
 from ds_grammar.engine.compiled import EngineGrammar
 from ds_grammar.engine.explain import explain, explanation_lines
+from ds_grammar.engine.parser import Parser as EngineParser
 from ds_grammar.grammar.compile import compile_grammar
 from ds_grammar.grammar.loader import load_grammar_texts
-from ds_grammar.engine.parser import Parser as EngineParser
 
 NESTED = {
     "lexicon.txt": "john name john\nruns verb run",

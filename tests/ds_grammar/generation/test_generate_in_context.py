@@ -16,8 +16,8 @@ from functools import cache
 import pytest
 
 from ds_grammar.dialogue.context import DialogueContext
-from ds_grammar.generation.generator import Generator, NoSentence, equivalent, generate
 from ds_grammar.engine.tokenize import tokenize
+from ds_grammar.generation.generator import Generator, NoSentence, equivalent, generate
 from ttr.memo import clear_caches
 
 COLOURS = ("black", "blue", "green", "orange", "purple", "red")

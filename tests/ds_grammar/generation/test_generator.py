@@ -10,12 +10,24 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ds_grammar.dialogue.context import DialogueContext, parser_for
-from ds_grammar.errors import GrammarError
-from ds_grammar.generation.generator import Generator, NoSentence, equivalent, generate, generator_for
-from ds_grammar.grammar.corpus import CORPUS_FILE, Corpus, corpus_of_text
 from ds_grammar.dialogue.speech_acts import DEFAULT_GRAMMAR
 from ds_grammar.engine.tokenize import tokenize
+from ds_grammar.errors import GrammarError
+from ds_grammar.generation.generator import (
+    Generator,
+    NoSentence,
+    equivalent,
+    generate,
+    generator_for,
+)
+from ds_grammar.grammar.corpus import CORPUS_FILE, Corpus, corpus_of_text
 from ttr.parse import parse as rt
+
+
+def _ws(text: str) -> list[str]:
+    """The words of ``text``."""
+    return text.split()
+
 
 COLOURS = ("black", "blue", "green", "orange", "purple", "red")
 SHAPES = ("circle", "square", "triangle")
@@ -183,8 +195,10 @@ def test_no_wasted_clause_or_bare_value_pp(gen: Generator) -> None:
 
 
 ADMISSIBLE_SENTENCES = (
-    *FLUENCY_GOALS, "what is the color of this square ?", "do you know the color of this object ?",
-    "what about the color of this object ?", "no , it is a red circle .", "this is not a blue triangle .",
+    *FLUENCY_GOALS, "what is the color of this square ?",
+    "do you know the color of this object ?",
+    "what about the color of this object ?", "no , it is a red circle .",
+    "this is not a blue triangle .",
     "what 's the name of the shape ?", "do you know what color this object is ?",
 )
 
@@ -240,18 +254,18 @@ def test_the_wording_comes_from_the_example_utterances(gen: Generator) -> None:
     """The folder's example utterances rank the realisations; without them every word
     costs one and nothing is dispreferred."""
     d = gen.dispreference
-    assert d("this is what color ?".split()) > d("what color is this ?".split())
-    assert d("what color this is ?".split()) > d("what color is this ?".split())
-    assert d("is it blue".split()) > d("is it blue ?".split())
-    assert gen.wording.cost("red square".split()) > gen.wording.cost("a red square".split())
+    assert d(_ws("this is what color ?")) > d(_ws("what color is this ?"))
+    assert d(_ws("what color this is ?")) > d(_ws("what color is this ?"))
+    assert d(_ws("is it blue")) > d(_ws("is it blue ?"))
+    assert gen.wording.cost(_ws("red square")) > gen.wording.cost(_ws("a red square"))
     assert d(["correct"]) > d(["yes"])
     plain = generator_for(gen.parser, Corpus())
-    assert plain is not gen and plain.wording.cost("square is this".split()) == 3
-    assert plain.dispreference("this is what color ?".split()) == 0
+    assert plain is not gen and plain.wording.cost(_ws("square is this")) == 3
+    assert plain.dispreference(_ws("this is what color ?")) == 0
 
 
 def test_the_generator_is_memoised_by_the_corpus_content(gen: Generator) -> None:
-    folder = corpus_of_text(open(f"{DEFAULT_GRAMMAR}/{CORPUS_FILE}").read())
+    folder = corpus_of_text((Path(DEFAULT_GRAMMAR) / CORPUS_FILE).read_text())
     assert generator_for(gen.parser, folder) is gen  # the same utterances, read again
     other = corpus_of_text("this is red\nthis is a square")
     assert generator_for(gen.parser, other) is not gen
@@ -293,7 +307,7 @@ def test_dylan_2017_in_english_word_order(shared_dir: Path) -> None:
     assert p.parse(list(r.words)).ok
     again = generate(goal, grammar=folder, corpus=corpus)
     assert again.words == r.words
-    assert generator_for(p, corpus).dispreference("red square this is".split()) > \
+    assert generator_for(p, corpus).dispreference(_ws("red square this is")) > \
         generator_for(p, corpus).dispreference(list(r.words))
 
 
@@ -314,3 +328,13 @@ def test_results_are_cached_per_corpus(gen: Generator) -> None:
     shortest = generate(goal, corpus=Corpus())
     assert len(shortest.words) == 4 and generate(goal, corpus=Corpus()) is shortest
     assert generate(goal).words == ("this", "is", "a", "red", "square")
+
+
+def test_agreement_is_the_grammar_s(gen: Generator) -> None:
+    """The generator says only what the grammar parses: words whose entries differ in a
+    label a condition reads (person, number) are tried apart, so once the grammar rejects
+    "john like mary" the generator says "john likes mary"."""
+    words = _round_trip(gen, "john likes mary")
+    assert gen.parser.parse(words, unknown="fail").ok
+    if not gen.parser.parse(["john", "like", "mary"], unknown="fail").ok:
+        assert words == ["john", "likes", "mary"]

@@ -5,6 +5,7 @@ from __future__ import annotations
 from ds_grammar import DEFAULT_GRAMMAR
 from ds_grammar.dialogue.context import parser_for
 from ds_grammar.engine import labels as EL
+from ds_grammar.generation.generator import generator_for
 from ds_grammar.generation.reading import (
     formula_names,
     inert,
@@ -15,11 +16,10 @@ from ds_grammar.generation.reading import (
     puts_speaker,
     ways,
 )
-from ds_grammar.generation.generator import generator_for
 from ds_grammar.grammar.readers import read_action
 
 
-def _action(*lines: str):  # noqa: ANN202 - an engine action
+def _action(*lines: str):
     return read_action(list(lines))
 
 
@@ -61,6 +61,15 @@ def test_a_label_no_condition_reads_is_masked() -> None:
     only_obj = label_tests([_action("IF ¬class(obj)", "THEN put(+a)", "ELSE abort")])
     assert inert(EL.Pred("class", ("of",)), only_obj)
     assert not inert(EL.Pred("class", ("obj",)), only_obj)
+
+
+def test_a_label_a_condition_reads_keeps_its_names() -> None:
+    s3 = _action("IF ?ty(e)", "THEN put(person(s3))", "ELSE abort")
+    nons3 = _action("IF ?ty(e)", "THEN put(person(nons3))", "ELSE abort")
+    read = label_tests([_action("IF person(s3)", "THEN put(+a)", "ELSE abort")])
+    hidden = frozenset({"s3", "nons3"})
+    assert mask(s3, hidden, read) != mask(nons3, hidden, read)
+    assert mask(s3, hidden, frozenset()) == mask(nons3, hidden, frozenset())
 
 
 def test_mask_hides_the_names_asked_for() -> None:

@@ -11,6 +11,12 @@ from ds_grammar.dialogue.context import parser_for
 from ds_grammar.generation.wording import EOS, UNKNOWN, Wording, word_classes
 from ds_grammar.grammar.corpus import Corpus, corpus_of_text, folder_corpus
 
+
+def _ws(text: str) -> list[str]:
+    """The words of ``text``."""
+    return text.split()
+
+
 CLASSES = {"this": "pro", "it": "pro", "is": "cop", "a": "det", "red": "adj", "blue": "adj",
            "square": "noun", "circle": "noun", "?": "q", "what": "wh"}
 WORDS = sorted(CLASSES)
@@ -68,8 +74,8 @@ def test_prefix_costs_grow(corpus: Corpus, words: list[str], more: str) -> None:
 def test_examples_generalise_over_a_class() -> None:
     """"blue" is never in the examples, but "red" is, in the same class."""
     w = Wording.estimate(CLASSES, corpus_of_text("this is a red square\nit is a circle"))
-    assert w.cost("this is a blue square".split()) < w.cost("this is blue square".split())
-    assert w.cost("this is a blue square".split()) < w.cost("a blue square this is".split())
+    assert w.cost(_ws("this is a blue square")) < w.cost(_ws("this is blue square"))
+    assert w.cost(_ws("this is a blue square")) < w.cost(_ws("a blue square this is"))
 
 
 def test_a_slot_stands_for_its_values() -> None:
@@ -86,7 +92,7 @@ def test_how_an_utterance_began_decides_its_end() -> None:
     a statement's."""
     w = Wording.estimate(CLASSES, corpus_of_text(
         "is this a red square ?\nis it a circle ?\nthis is a red square\nit is a circle"))
-    question, statement = "is it a blue square".split(), "it is a blue square".split()
+    question, statement = _ws("is it a blue square"), _ws("it is a blue square")
     assert w.probability(EOS, question) < w.probability(EOS, statement)
     assert w.probability("?", question) > w.probability("?", statement)
     assert w.probability(EOS, question + ["?"]) > w.probability(EOS, question)

@@ -9,6 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from ds_grammar import DEFAULT_GRAMMAR
+from ds_grammar.dialogue.context import parser_for
 from ds_grammar.errors import GrammarError, GrammarSyntaxError
 from ds_grammar.grammar.corpus import (
     CORPUS_FILE,
@@ -20,15 +21,16 @@ from ds_grammar.grammar.corpus import (
 
 
 def test_the_format() -> None:
-    c = corpus_of_text("\n".join([
-        "# a comment", "// another", "",
-        "this is red",
-        "T: what colour is this?",
-        "usr:  it is %colorvalue. <rt> -- Info(color=%colorvalue)",
-        "  --> 0:[sa:info(usr, color : red), Ty(t)]",
-        "sys:  <none> <rt> -- listen()",
-        "%colorvalue: Red, blue",
-    ]))
+    c = corpus_of_text("""# a comment
+// another
+
+this is red
+T: what colour is this?
+usr:  it is %colorvalue. <rt> -- Info(color=%colorvalue)
+  --> 0:[sa:info(usr, color : red), Ty(t)]
+sys:  <none> <rt> -- listen()
+%colorvalue: Red, blue
+""")
     assert c.utterances == (("this", "is", "red"), ("what", "color", "is", "this", "?"),
                             ("it", "is", "%colorvalue", "."))
     assert c.values("%colorvalue") == ("red", "blue") and c.values("%shape") == ()
@@ -88,3 +90,15 @@ def test_the_utterances_are_read_back(lines: list[list[str]], speaker: str, tail
     """Whatever the speaker label and annotation, the utterances are their words."""
     text = "\n".join(speaker + " ".join(ws) + tail for ws in lines)
     assert corpus_of_text(text).utterances == tuple(tuple(ws) for ws in lines)
+
+
+def test_our_example_utterances_are_sentences_of_our_grammar() -> None:
+    """Every example utterance of lexicon/english parses (each slot filled with each of
+    its values): the wording is learnt from what the grammar says."""
+    parser = parser_for(DEFAULT_GRAMMAR, ("usr", "sys"))
+    corpus = folder_corpus(DEFAULT_GRAMMAR)
+    for u in corpus.utterances:
+        for i in range(max((len(corpus.values(t)) for t in u), default=1)):
+            words = [corpus.values(t)[i % len(corpus.values(t))] if corpus.values(t) else t
+                     for t in u]
+            assert parser.parse(words, unknown="fail").ok, words
