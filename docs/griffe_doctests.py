@@ -15,10 +15,12 @@ import griffe
 def fence_doctests(text: str) -> str:
     """Fence each doctest example of ``text`` (a docstring) as a ``pycon`` code block."""
     out: list[str] = []
-    inside = False
+    inside = fenced = False
     for line in text.splitlines():
         stripped = line.lstrip()
-        if stripped.startswith(">>>") and not inside:
+        if stripped.startswith("```") and not inside:
+            fenced = not fenced  # an example already in a code block stays as it is
+        elif stripped.startswith(">>>") and not inside and not fenced:
             out.append("```pycon")
             inside = True
         elif inside and not stripped:

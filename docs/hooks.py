@@ -2,25 +2,24 @@
 
 A reference page holds lines ``[[api PACKAGE]]`` or ``[[api PACKAGE PART]]``. Each becomes
 one mkdocstrings entry (``::: module.name``) per name of ``PACKAGE.__all__``, in the
-module that defines it, restricted to the module ``PART`` and the modules under it when given (``PART`` equal
-to ``PACKAGE``: the package's own module only); the names of
-``__all__`` that no page lists make the build fail, as does a marker that lists nothing.
-The packages are imported to read ``__all__`` (their lazy exports included); mkdocstrings
-then reads the docstrings from the source.
+module that defines it; with ``PART``, only the names defined in the module ``PART`` or a
+module under it (``PART`` equal to ``PACKAGE``: the package's own module only). A name of
+``__all__`` that no page lists fails the build, as does a marker that lists nothing. The
+packages are imported to read ``__all__`` (lazy exports included); mkdocstrings then reads
+the docstrings from the source.
 """
 
 from __future__ import annotations
 
 import importlib
 import inspect
-import logging
 import re
 import sys
-from pathlib import Path
 from typing import Any
 
-log = logging.getLogger("mkdocs.hooks.api")
-_MARKER = re.compile(r"^\[\[api (?P<package>[\w.]+)(?: (?P<part>[\w.]+))?\]\]$", re.M)
+from mkdocs.exceptions import PluginError
+
+_MARKER = re.compile(r"^\[\[api (?P<package>[\w.]+)(?: (?P<part>[\w.]+))?\]\]$", re.MULTILINE)
 _listed: dict[str, set[str]] = {}
 
 
@@ -29,7 +28,7 @@ def _home(package: str, name: str) -> tuple[str, str]:
     obj = getattr(importlib.import_module(package), name)
     if inspect.isclass(obj) or inspect.isfunction(obj):
         return obj.__module__, f"{obj.__module__}.{obj.__qualname__}"
-    assignment = re.compile(rf"^{re.escape(name)}\s*[:=]", re.M)
+    assignment = re.compile(rf"^{re.escape(name)}\s*[:=]", re.MULTILINE)
     for module_name, module in sorted(sys.modules.items()):
         if module is None or not (module_name == package or module_name.startswith(package + ".")):
             continue
@@ -41,7 +40,7 @@ def _home(package: str, name: str) -> tuple[str, str]:
             continue
         if assignment.search(source):
             return module_name, f"{module_name}.{name}"
-    raise LookupError(f"{package}.{name}: no module of {package} assigns it")
+    raise PluginError(f"{package}.{name}: no module of {package} assigns it")
 
 
 def _entries(package: str, part: str | None) -> str:
@@ -51,30 +50,9 @@ def _entries(package: str, part: str | None) -> str:
         homes = [(n, m, h) for n, m, h in homes
                  if m == part or (part != package and m.startswith(part + "."))]
     if not homes:
-        raise LookupError(f"[[api {package} {part or ''}]] lists no name")
+        raise PluginError(f"[[api {package} {part or ''}]] lists no name")
     _listed.setdefault(package, set()).update(n for n, _, _ in homes)
     return "\n\n".join(f"::: {h}" for _, _, h in sorted(homes, key=lambda nmh: nmh[2]))
-
-
-# Pages another part of the project writes: left out of the nav until they exist.
-_PENDING = {"tutorials/grammar-view.md"}
-
-
-def _drop_pending(nav: Any, docs_dir: Path) -> Any:
-    if isinstance(nav, list):
-        return [item for item in (_drop_pending(i, docs_dir) for i in nav) if item is not None]
-    if isinstance(nav, dict):
-        kept = {k: _drop_pending(v, docs_dir) for k, v in nav.items()}
-        return {k: v for k, v in kept.items() if v is not None} or None
-    if isinstance(nav, str) and nav in _PENDING and not (docs_dir / nav).exists():
-        log.info("nav: %s does not exist yet, left out", nav)
-        return None
-    return nav
-
-
-def on_config(config: Any) -> Any:
-    config["nav"] = _drop_pending(config["nav"], Path(config["docs_dir"]))
-    return config
 
 
 def on_pre_build(config: Any) -> None:
@@ -89,4 +67,4 @@ def on_post_build(config: Any) -> None:
     for package, names in _listed.items():
         missing = sorted(set(importlib.import_module(package).__all__) - names)
         if missing:
-            raise LookupError(f"{package}.__all__ names no reference page lists: {missing}")
+            raise PluginError(f"{package}.__all__ names no reference page lists: {missing}")

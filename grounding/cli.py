@@ -37,6 +37,9 @@ def register(subparsers: Any) -> None:
     ev.add_argument("--json", action="store_true", help="print one JSON object")
     ev.add_argument("--cache", default=None, help="cache folder (default: see grounding.dataset)")
     ev.add_argument("--jobs", type=int, default=-1, help="worker processes (default: all cores)")
+    ev.add_argument("--preset", default="default", metavar="NAME",
+                    help="classifier settings: a preset of grounding.classifiers.PRESETS "
+                    "(default, calibrated)")
     ev.set_defaults(func=_eval)
 
 
@@ -63,12 +66,18 @@ def _render(args: argparse.Namespace) -> int:
 
 
 def _eval(args: argparse.Namespace) -> int:
+    from grounding.classifiers import PRESETS
     from grounding.errors import DatasetError, GroundingError
     from grounding.evaluate import evaluate
 
+    if args.preset not in PRESETS:
+        print(f"error: --preset {args.preset!r} is not one of {', '.join(PRESETS)}",
+              file=sys.stderr)
+        return 1
     try:
         result = evaluate(
-            args.images, n_train=args.train, seed=args.seed, cache_dir=args.cache, n_jobs=args.jobs
+            args.images, n_train=args.train, seed=args.seed, cache_dir=args.cache,
+            n_jobs=args.jobs, settings=PRESETS[args.preset],
         )
     except DatasetError as exc:
         if exc.where == "split":  # the training size is the --train flag

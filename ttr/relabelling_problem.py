@@ -249,7 +249,7 @@ class RelabellingProblem:
         self.tick()
         sigma: dict[str, str] = {}
         used: set[str] = set()
-        settled: set[str] = set()  # fields whose check the bindings made are
+        settled: set[str] = set()  # fields whose check is what their bindings enforced
         order = sorted(self.right.fields, key=lambda f: not isinstance(f.type, (PType, Singleton)))
         for f in order:
             if f.label in sigma:
@@ -265,14 +265,16 @@ class RelabellingProblem:
                 continue
             if not self._greedy_field(f.label, sigma, used):
                 return None
-        rindex, lindex, lsig = self.rindex, self.lindex, self.lsig
+            if exactly_checked(f.type, self.lindex[sigma[f.label]]):
+                settled.add(f.label)  # placed by its own bindings, which decide its check
+        rindex, lsig = self.rindex, self.lsig
         for label in self.rlabels:
             if label in settled:
                 continue
             t2, l1 = rindex[label], sigma[label]
             if type(t2) is BasicType and lsig[l1] == ("b", t2.name):
-                continue  # (the common case of _captured, inlined)
-            if not exactly_checked(t2, lindex[l1]) and not self.verify(sigma, label):
+                continue  # a basic type, or a singleton over it: below
+            if not self.verify(sigma, label):
                 return None
         return sigma
 

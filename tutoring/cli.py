@@ -12,6 +12,8 @@ import importlib
 import sys
 from collections.abc import Sequence
 
+from ds_grammar.cli.common import os_failure
+
 # Layer CLI modules, imported in this order; a layer whose module is absent is skipped.
 _LAYERS = ("ttr.cli", "ds_grammar.cli.parse_cli", "ds_grammar.cli.lint_cli",
            "ds_grammar.cli.dialogue_cli", "ds_grammar.cli.grammar_test_cli",
@@ -49,6 +51,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+    except OSError as exc:  # a file or folder the command could not use: one line, exit 1
+        print(f"dsttr {args.command}: {os_failure(exc)}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

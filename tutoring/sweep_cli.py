@@ -57,7 +57,8 @@ def register(subparsers: Any) -> None:
 
 def _split(args: argparse.Namespace) -> tuple[list[str], list[str]]:
     """The ``--set`` items: swept ones (several values) and fixed ones (one value)."""
-    swept, fixed = [], []
+    swept: list[str] = []
+    fixed: list[str] = []
     for item in args.settings:
         values = item.partition("=")[2]
         (swept if "," in values else fixed).append(item)

@@ -46,6 +46,7 @@ import attrs
 
 from ds_grammar.engine import labels as L
 from ds_grammar.engine.actions import Env, IfThenElse
+from ds_grammar.engine.chain import Chain
 from ds_grammar.engine.compiled import EngineGrammar, LexAction, Order, in_order
 from ds_grammar.engine.interpreter import execute, wants_new_clause
 from ds_grammar.engine.computational import (
@@ -80,6 +81,22 @@ PASS_THROUGH_WORDS = REPAIR_MARKERS | DISFLUENCIES | ACKNOWLEDGEMENTS
 
 AXIOM_REQUIREMENT = L.Req(L.Ty("t"))
 MAX_PARENTS = 5000  # earlier parses tried for one word before it is declared failed
+MAX_BACKTRACK = 256  # words a search may go back over (older words keep the parses found)
+CONTEXT_WINDOW = 64  # earlier clauses a parse keeps (</\C> reads the most recent ones)
+
+Clauses = Chain[Tree]
+"""The earlier clauses of a parse, oldest first (a :class:`~ds_grammar.engine.chain.Chain`
+keeping the last :data:`CONTEXT_WINDOW` or more)."""
+
+NO_CLAUSES: Clauses = Chain(window=CONTEXT_WINDOW)
+
+
+def _as_clauses(trees: Iterable[Tree]) -> Clauses:
+    return trees if isinstance(trees, Chain) else NO_CLAUSES + tuple(trees)
+
+
+def _as_words(words: Iterable[str]) -> Chain[str]:
+    return words if isinstance(words, Chain) else Chain(words)
 
 
 class UnknownWord(GrammarError):
@@ -104,7 +121,7 @@ class Hypothesis:
     :meth:`Parser._child`. It rides along (not part of equality)."""
 
     tree: Tree
-    context: tuple[Tree, ...] = ()
+    context: Clauses = attrs.field(default=NO_CLAUSES, converter=_as_clauses)
     ctx: Tree | None = attrs.field(default=None, eq=False)
 
 
@@ -130,13 +147,31 @@ class _Lazy:
     backtracks (into earlier words too) only when that path dies.
     """
 
-    __slots__ = ("_items", "_seen", "_source", "_dedup")
+    __slots__ = ("_dedup", "_items", "_seen", "_source", "depth", "parent")
 
-    def __init__(self, source: Iterable[Hypothesis] | None, items: Sequence[Hypothesis] = (), dedup: bool = True) -> None:
+    def __init__(self, source: Iterable[Hypothesis] | None, items: Sequence[Hypothesis] = (),
+                 dedup: bool = True, parent: _Lazy | None = None) -> None:
         self._items: list[Hypothesis] = list(items)
         self._source = iter(source) if source is not None else None
         self._seen: set[Hypothesis] = set(self._items)
         self._dedup = dedup
+        self.parent = parent
+        self.depth = 0 if parent is None else parent.depth + 1
+
+    def freeze(self) -> None:
+        """Compute no more hypotheses here (a search cannot go back this far any more):
+        the level keeps those it has and lets go of the levels before it."""
+        self._source = None
+        self.parent = None
+
+    def back(self, n: int) -> _Lazy | None:
+        """The level ``n`` words back (None: not kept)."""
+        level: _Lazy | None = self
+        for _ in range(n):
+            if level is None:
+                return None
+            level = level.parent
+        return level
 
     def get(self, i: int) -> Hypothesis | None:
         while len(self._items) <= i and self._source is not None:
@@ -144,6 +179,7 @@ class _Lazy:
                 h = next(self._source)
             except StopIteration:
                 self._source = None
+                self.parent = None
                 break
             if not self._dedup or h not in self._seen:
                 self._seen.add(h)
@@ -185,7 +221,7 @@ class ParseState:
 
     parser: Parser
     level: _Lazy
-    words: tuple[str, ...] = ()
+    words: Chain[str] = attrs.field(default=Chain(), converter=_as_words)
     prev_speaker: str | None = None
     last_ok: bool = True
     edge_ids: _EdgeIds = attrs.field(factory=_EdgeIds, repr=False)
@@ -343,10 +379,13 @@ class Parser:
                     return
                 yield from self._children(hyp, actions, env, ids)
 
-        level = _Lazy(children_of_all(), dedup=self.order != "dylan")
+        level = _Lazy(children_of_all(), dedup=self.order != "dylan", parent=parents)
         if level.get(0) is None:
             return attrs.evolve(state, words=words, last_ok=False, edge_ids=ids,
                                 edges_made=ids.count)
+        far = level.back(MAX_BACKTRACK)
+        if far is not None:
+            far.freeze()
         return ParseState(self, level, words, speaker, True, ids, ids.count)
 
     def _addressee(self, speaker: str) -> str | None:
@@ -365,16 +404,17 @@ class Parser:
         if hit is not None:
             return hit
         g = self.grammar
-        envs: dict[int, Env] = {}  # by the identity of the context (kept alive by its Env)
+        envs: dict[int, tuple[Clauses, Env]] = {}  # by the identity of the context
         dylan = self.order == "dylan"
 
-        def env_of(context: tuple[Tree, ...]) -> Env:
+        def env_of(context: Clauses) -> Env:
             if dylan or not context:  # DyLan: every run reads the tuple's context tree
                 return env
-            e = envs.get(id(context))
-            if e is None or e.context is not context:
-                e = envs[id(context)] = attrs.evolve(env, context=_recent_complete(context))
-            return e
+            hit = envs.get(id(context))
+            if hit is None or hit[0] is not context:
+                hit = envs[id(context)] = (context, attrs.evolve(
+                    env, context=_recent_complete(context)))
+            return hit[1]
 
         trp: dict[int, tuple[Tree, bool]] = {}  # by id of the item (kept alive by the memo)
 
@@ -512,7 +552,7 @@ def _is_req(label: object) -> bool:
     return isinstance(label, L.Req)
 
 
-def _recent_complete(context: tuple[Tree, ...]) -> tuple[Tree, ...]:
+def _recent_complete(context: Clauses) -> tuple[Tree, ...]:
     """The tree ``</\\C>`` reads in the ``oldest-first`` order: the most recent earlier
     clause whose tree is complete (none: ``()``)."""
     for t in reversed(context):

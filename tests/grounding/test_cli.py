@@ -72,3 +72,28 @@ def test_usage_errors_exit_2() -> None:
     with pytest.raises(SystemExit) as info:
         run(["dataset", "render"])  # --out is required
     assert info.value.code == 2
+
+
+def test_an_unknown_preset_is_an_input_error(tmp_path: Path, small_set: Path,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    assert run(["grounding", "eval", "--images", str(small_set), "--preset", "nope",
+                "--cache", str(tmp_path)]) == 1
+    err = capsys.readouterr().err
+    assert "'nope' is not one of default, calibrated" in err and "Traceback" not in err
+
+
+def test_an_oversized_image_is_an_input_error_naming_it(tmp_path: Path, small_set: Path,
+                                                        capsys: pytest.CaptureFixture[str]) -> None:
+    import cv2
+    import numpy as np
+
+    d = tmp_path / "big"
+    d.mkdir()
+    data = bytearray(cv2.imencode(".png", np.zeros((8, 8, 3), np.uint8))[1].tobytes())
+    data[16:24] = (10000).to_bytes(4, "big") * 2  # a 10000 x 10000 header
+    (d / "huge.png").write_bytes(bytes(data))
+    (d / "labels.csv").write_text("file,colour\nhuge.png,red\n")
+    assert run(["grounding", "eval", "--images", str(d), "--cache", str(tmp_path / "c")]) == 1
+    err = capsys.readouterr().err
+    assert "huge.png" in err and "10000 x 10000 pixels, over the limit" in err
+    assert "Traceback" not in err

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import attrs
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from grounding.classifiers import ClassifierSet, ClassifierSettings
+from grounding.classifiers import PRESETS, ClassifierSet
 from grounding.dataset import load_dataset
 from grounding.evaluate import train_supervised
 from grounding.features import FeatureExtractor
@@ -31,7 +32,7 @@ def _what(category: str, deixis: str = "this") -> object:
 
 @pytest.fixture(scope="module")
 def learned() -> tuple[ClassifierSet, dict[str, np.ndarray]]:
-    cs = ClassifierSet(ClassifierSettings(negatives="category"))
+    cs = ClassifierSet(attrs.evolve(PRESETS["calibrated"], negatives="category"))
     for c, g in (("red", "color"), ("blue", "color"), ("square", "shape"), ("circle", "shape")):
         cs.set_category(c, g)
     objs = {"o1": np.array([1.0, 0, 1, 0]), "o2": np.array([0, 1.0, 0, 1]),

@@ -16,6 +16,7 @@ from tests.ttr.helpers import nested_labels
 from ttr.parse import parse
 from ttr.relabelling import RelabellingBudgetExceeded, find_relabelling
 from ttr.strategies import (
+    CONSTS,
     independent_pairs,
     record_types,
     relabelled,
@@ -24,7 +25,7 @@ from ttr.strategies import (
     supertypes_of,
 )
 from ttr.subtype import is_subtype
-from ttr.types import E, Field, Path, PType, RecordType
+from ttr.types import E, Field, Path, PType, RecordType, Singleton
 from ttr.unify import rename_top_labels
 
 R = RecordType.of
@@ -53,7 +54,24 @@ def _brute_force(left: RecordType, right: RecordType) -> bool:
 small = record_types(max_fields=4, max_depth=1)
 
 
-@given(st.one_of(st.tuples(small, small), related_pairs(max_depth=0)))
+@st.composite
+def near_misses(draw: st.DrawFn) -> tuple[RecordType, RecordType]:
+    """A relabelled supertype with one manifest value changed: usually no relabelling."""
+    a = draw(record_types(max_fields=5, max_depth=0))
+    b = draw(relabelled(draw(supertypes_of(a))))
+    manifest = [i for i, f in enumerate(b.fields) if isinstance(f.type, Singleton)]
+    if manifest:
+        i = draw(st.sampled_from(manifest))
+        f = b.fields[i]
+        assert isinstance(f.type, Singleton)
+        other = draw(st.sampled_from([c for c in CONSTS if c != f.type.value]))
+        fields = list(b.fields)
+        fields[i] = Field(f.label, Singleton(f.type.base, other))
+        b = RecordType(tuple(fields))
+    return a, b
+
+
+@given(st.one_of(st.tuples(small, small), related_pairs(max_depth=0), near_misses()))
 def test_find_relabelling_matches_brute_force(pair: tuple[RecordType, RecordType]) -> None:
     left, right = pair
     if len(right) > 5 or len(left) > 6:
@@ -171,3 +189,10 @@ def test_dylan_t_fields_up_to_relabelling() -> None:
     left = parse("[x==john : e|p==man(x) : t|q==tall(x) : t]")
     assert find_relabelling(left, parse("[y : e|c : t|d==tall(y) : t]")) is not None
     assert find_relabelling(left, parse("[y : e|c : t|d : t|e2 : t]")) is None
+
+
+def test_a_label_bound_on_the_way_is_still_checked() -> None:
+    # mapping c to p binds y to x; y's own manifest value (o2) must still be checked
+    left = parse("[x==o1 : e|p==red(x) : t]")
+    assert find_relabelling(left, parse("[c==red(y) : t|y==o2 : e]")) is None
+    assert find_relabelling(left, parse("[c==red(y) : t|y==o1 : e]")) is not None

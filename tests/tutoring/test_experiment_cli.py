@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from grounding.classifiers import DEFAULT_SETTINGS
 from tutoring.cli import main
 from tutoring.experiment import StudyResult
 
@@ -104,7 +105,7 @@ def test_policy_of_another_eta0_warns_but_does_not_fail(
     code, _, err = run(capsys, *argv)
     lines = err.strip().splitlines()
     assert code == 1 and len(lines) == 2
-    assert lines[0].startswith("warning: ") and "eta0 1.0 (here 0.5)" in lines[0]
+    assert lines[0].startswith("warning: ") and f"eta0 1.0 (here {DEFAULT_SETTINGS.eta0})" in lines[0]
     assert lines[1].startswith("error: folds")
     code, _, err = run(capsys, *argv, "--eta0", "1.0")
     assert code == 1 and "warning" not in err  # the same rate: no warning
@@ -153,7 +154,7 @@ def test_conditions_all_with_the_adaptive_arm(capsys: pytest.CaptureFixture[str]
                           "--policy", str(policy), "--out", str(tmp_path / "s"), *TINY,
                           "--folds", "1", "--json")
     assert code == 0, err
-    assert err.startswith("warning: ") and "eta0 1.0 (here 0.5)" in err  # trained at 1.0
+    assert err.startswith("warning: ") and f"eta0 1.0 (here {DEFAULT_SETTINGS.eta0})" in err  # trained at 1.0
     arms = [row["arm"] for row in json.loads(text)["summary"]]
     assert len(arms) == 9 and arms[-1] == "L+UC(adaptive)+CD"
 

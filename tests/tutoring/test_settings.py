@@ -23,7 +23,9 @@ def test_every_classifier_setting_but_the_seed_is_a_setting() -> None:
 
 
 @pytest.mark.parametrize("name, text, value", [
-    ("eta0", "2", 2.0), ("alpha", "1e-3", 1e-3), ("class_weighting", "no", False),
+    ("eta0", "0.25", 0.25), ("alpha", "1e-3", 1e-3),
+    ("class_weighting", str(not DEFAULT_SETTINGS.class_weighting),
+     not DEFAULT_SETTINGS.class_weighting),
     ("negatives", "category", "category"), ("seed", "7", 7), ("train", "40", 40),
     ("base", "0.4", 0.4), ("positive", "0.95", 0.95), ("learner", "a.b:C", "a.b:C"),
 ])

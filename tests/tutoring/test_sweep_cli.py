@@ -50,10 +50,12 @@ def test_a_sweep_writes_sweep_csv_and_resumes(capsys: pytest.CaptureFixture[str]
     assert json.loads(text2)["rows"][0][0] == "0.8"
 
 
+@pytest.mark.slow
 def test_a_sweep_on_a_local_dask_cluster(capsys: pytest.CaptureFixture[str],
                                          tmp_path: Path) -> None:
     pytest.importorskip("distributed")
-    argv = ["sweep", "--set", "seed=0,1", "--conditions", "T+UC+CD", *TINY]
+    argv = ["sweep", "--set", "seed=0,1", "--conditions", "T+UC+CD", "--folds", "1",
+            "--train", "6", "--step", "3", "--jobs", "1"]
     code, _, err = run(capsys, *argv, "--out", str(tmp_path / "local"))
     assert code == 0, err
     code, _, err = run(capsys, *argv, "--dask-local", "2", "--out", str(tmp_path / "dask"))
