@@ -221,9 +221,7 @@ def fmt(seconds: float | None, cap: float) -> str:
     return f"{seconds:.2f}s"
 
 
-def row(
-    label: str, name: str, left: RecordType, right: RecordType, cap: float, peer: bool
-) -> str:
+def row(label: str, name: str, left: RecordType, right: RecordType, cap: float, peer: bool) -> str:
     relabel = name.startswith(("relabel", "symmetric", "cycles"))
     ours, answer = best_time(partial(is_subtype, left, right, relabel=relabel))
     expected = name.endswith("true")

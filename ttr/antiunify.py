@@ -163,13 +163,21 @@ class _Pairing:
                 continue
             sig = signature(fa.type)
             cands = [
-                f.label for f in self.b.fields if f.label not in self.used and signature(f.type) == sig
+                f.label
+                for f in self.b.fields
+                if f.label not in self.used and signature(f.type) == sig
             ]
             value = self.canon_a(fa.type.value) if isinstance(fa.type, Singleton) else None
 
-            def rank(lb: str, la: str = fa.label, value: CTerm | None = value) -> tuple[int, int, int]:
+            def rank(
+                lb: str, la: str = fa.label, value: CTerm | None = value
+            ) -> tuple[int, int, int]:
                 tb = self.b.index[lb]
-                same = value is not None and isinstance(tb, Singleton) and self.canon_b(tb.value) == value
+                same = (
+                    value is not None
+                    and isinstance(tb, Singleton)
+                    and self.canon_b(tb.value) == value
+                )
                 return (not same, lb != la, self.border[lb])
 
             for lb in sorted(cands, key=rank):

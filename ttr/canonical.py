@@ -405,7 +405,9 @@ class _Normaliser:
             case RecordType():
                 return self.record(t, pos)
             case PType(pred, args):
-                return PType(pred, tuple(self.term(side.canon_term(pos, a), pos[:-1]) for a in args))
+                return PType(
+                    pred, tuple(self.term(side.canon_term(pos, a), pos[:-1]) for a in args)
+                )
             case Singleton(base, value):
                 return Singleton(
                     self.type(base, pos), self.term(side.canon_term(pos, value), pos[:-1])

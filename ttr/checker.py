@@ -276,9 +276,7 @@ class SubtypeChecker:
     def _lambdas(self, t1: Lambda, p1: Key, t2: Lambda, p2: Key) -> bool:
         """Bodies compared up to the renaming of the variable; domains contravariantly."""
         dom2 = t2.domain
-        if dom2 is not None and not (
-            t1.domain is None or SubtypeChecker().check(dom2, t1.domain)
-        ):
+        if dom2 is not None and not (t1.domain is None or SubtypeChecker().check(dom2, t1.domain)):
             return False
         if dom2 is None and t1.domain is not None and not isinstance(t1.domain, Top):
             return False

@@ -66,12 +66,17 @@ def register(subparsers: Any) -> None:
     p = sub.add_parser("check", help="is A well-formed? prints the problems")
     p.add_argument("left", metavar="A")
     p.set_defaults(func=_checked(_check))
-    p = _command(sub, "show", "print A as DyLan notation, Cooper's, pretty, LaTeX or JSON", _show, 1)
+    p = _command(
+        sub, "show", "print A as DyLan notation, Cooper's, pretty, LaTeX or JSON", _show, 1
+    )
     forms = p.add_mutually_exclusive_group()
     for form in _FORMS:
         forms.add_argument(f"--{form}", dest="form", action="store_const", const=form)
-    p.add_argument("--no-macros", action="store_true",
-                   help="with --latex: plain arrays instead of the paper's \\ttrnode")
+    p.add_argument(
+        "--no-macros",
+        action="store_true",
+        help="with --latex: plain arrays instead of the paper's \\ttrnode",
+    )
     p.set_defaults(form="dylan")
 
 
@@ -83,8 +88,11 @@ def _command(
         p.add_argument("left", metavar="A")
     if types >= 2:
         p.add_argument("right", metavar="B")
-    p.add_argument("--open", action="store_true",
-                   help="accept paths bound by no record type (references to a context)")
+    p.add_argument(
+        "--open",
+        action="store_true",
+        help="accept paths bound by no record type (references to a context)",
+    )
     p.set_defaults(func=_checked(run))
     return p
 
@@ -125,8 +133,10 @@ def _text(arg: str) -> tuple[str, str]:
     """The text an argument stands for, and its source name."""
     if arg == "-":
         stream = getattr(sys.stdin, "buffer", None)
-        data = stream.read(MAX_INPUT_BYTES + 1) if stream is not None else (
-            sys.stdin.read(MAX_INPUT_BYTES + 1).encode("utf-8")
+        data = (
+            stream.read(MAX_INPUT_BYTES + 1)
+            if stream is not None
+            else (sys.stdin.read(MAX_INPUT_BYTES + 1).encode("utf-8"))
         )
         return _decoded(data, "<stdin>"), "<stdin>"
     if arg.startswith("@"):

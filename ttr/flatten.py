@@ -152,7 +152,9 @@ class _Flattener(Rewrite["tuple[_Scope | _Lam, ...]"]):
     ) -> tuple[_Scope | _Lam, ...]:
         return scopes + (_Scope(t, None),)
 
-    def inside_lambda(self, var: str, scopes: tuple[_Scope | _Lam, ...]) -> tuple[_Scope | _Lam, ...]:
+    def inside_lambda(
+        self, var: str, scopes: tuple[_Scope | _Lam, ...]
+    ) -> tuple[_Scope | _Lam, ...]:
         return scopes + (_Lam(var),)
 
     def fields(

@@ -203,11 +203,13 @@ class _Reader:
     def type(self, data: Any) -> Type:
         o = self.obj(data)
         kind = o.get("kind")
-        pair: dict[str, tuple[Any, str, str]] = {"function": (FunctionType, "domain", "codomain"),
-                "merge": (MergeType, "left", "right"),
-                "meet": (MeetType, "left", "right"),
-                "join": (JoinType, "left", "right"),
-                "application": (Application, "functor", "argument")}
+        pair: dict[str, tuple[Any, str, str]] = {
+            "function": (FunctionType, "domain", "codomain"),
+            "merge": (MergeType, "left", "right"),
+            "meet": (MeetType, "left", "right"),
+            "join": (JoinType, "left", "right"),
+            "application": (Application, "functor", "argument"),
+        }
         if kind in pair:
             make, a, b = pair[kind]
             built: Type = make(self.sub(o, a, self.type), self.sub(o, b, self.type))

@@ -120,8 +120,11 @@ def _type(t: Type, macros: bool) -> str:
             body = "\\\\ ".join(_field(f, macros) for f in t.fields)
             if macros:
                 return f"\\ttrnode{{}}{{{body}}}"
-            return (r"\left[\begin{array}{@{}l@{\ :\ }l@{}}"
-                    + (f" {body}" if body else r"\ ") + r"\end{array}\right]")
+            return (
+                r"\left[\begin{array}{@{}l@{\ :\ }l@{}}"
+                + (f" {body}" if body else r"\ ")
+                + r"\end{array}\right]"
+            )
         case FunctionType(domain, codomain):
             return _binary(r"\rightarrow", domain, codomain, macros)
         case Lambda(var, domain, body):

@@ -47,9 +47,6 @@ _CLOSERS = {"]", ")", "}"}
 _TYPE_STARTERS = {":", "^", "(", "->", "||", "&&", "++", "→", "∨", "∧", "∧.", "."}
 
 
-
-
-
 class StraySeparator(Exception):
     def __init__(self, token: Token, message: str) -> None:
         super().__init__(message)
@@ -88,8 +85,7 @@ class Scanner:
             (t for t in parser.terminals if t.name != "SEP"),
             key=lambda t: (-t.priority, -t.pattern.max_width, -len(t.pattern.value), t.name),
         )
-        self.regex = re.compile("|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})"
-                                         for t in ordered))
+        self.regex = re.compile("|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in ordered))
         self.ignore = frozenset(parser.lexer_conf.ignore)
 
     def tokens(self, text: str) -> list[Token]:

@@ -138,7 +138,10 @@ def _value_of(scope: Key, head: str, side: Canonicaliser) -> CTerm:
 
 
 def _records(s: RecordType, t: RecordType) -> Type:
-    s, t = keep_references(s, t, _value_of, drop=False), keep_references(t, s, _value_of, drop=False)
+    s, t = (
+        keep_references(s, t, _value_of, drop=False),
+        keep_references(t, s, _value_of, drop=False),
+    )
     fields: list[Field] = []
     tindex = t.index
     for f in s.fields:

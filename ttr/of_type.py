@@ -44,7 +44,6 @@ Frame: TypeAlias = tuple[RecordType, Record]
 """A record type and the record judged against it, where a path may be read."""
 
 
-
 def evaluate_term(term: Term, frames: tuple[Frame, ...] = ()) -> Value:
     """The object a term denotes: a constant's name, the value a path reaches in the
     records being judged (``frames``, innermost last), ``(functor, (arg values...))`` for an
@@ -130,9 +129,7 @@ def _judge(value: Value, t: Type, model: Model, frames: tuple[Frame, ...]) -> bo
             assert_never(t)
 
 
-def of_type(
-    value: Value, t: Type, model: Model, *, context: tuple[Frame, ...] = ()
-) -> bool:
+def of_type(value: Value, t: Type, model: Model, *, context: tuple[Frame, ...] = ()) -> bool:
     """Is ``value`` of type ``t`` relative to ``model``?
 
     ``context`` holds the enclosing record types and the records judged against them

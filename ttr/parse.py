@@ -140,6 +140,7 @@ PARSE_CACHE_SIZE = 8192
 # DyLan's Formula.VARIABLE_PATTERN: names it reads as variables (labels), not constants.
 _DYLAN_VARIABLE = re.compile(r"(?:[a-hj-np-z][0-9]*|R[0-9]*|reftime|head|pred[0-9]*)")
 
+
 def is_dylan_variable(name: str) -> bool:
     """Does DyLan read ``name`` as a variable (so: a path) rather than a constant?
 
@@ -460,7 +461,9 @@ def _locate(text: str, name: str | None) -> tuple[int, int]:
             nxt = tokens[k + 1].value if k + 1 < len(tokens) else ""
             prev = tokens[k - 1] if k else None
             label = (prev is None or prev.value == "[" or prev.type == "SEP") and nxt in (
-                ":", "==", "="
+                ":",
+                "==",
+                "=",
             )
             binder = nxt == "^" or (prev is not None and prev.type in ("DOT", "LAMBDA"))
             if not (label or binder):
@@ -501,7 +504,9 @@ def _parse(text: str, source: str, start: str) -> Any:
 _HINT_DEPTH = f"types and terms nest at most {MAX_DEPTH} deep (ttr.parse.MAX_DEPTH)"
 
 
-def _at(text: str, source: str, token: Token | None, message: str, hint: str | None) -> TTRSyntaxError:
+def _at(
+    text: str, source: str, token: Token | None, message: str, hint: str | None
+) -> TTRSyntaxError:
     line = (token.line or 1) if token is not None else 1
     column = (token.column or 1) if token is not None else 1
     return syntax_error(text, source, line, column, message, hint)

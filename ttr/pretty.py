@@ -154,9 +154,7 @@ class _Style:
 
 
 class _Box(_Style):
-    arrows: ClassVar[Mapping[str, str]] = {
-        "->": "→", "||": "∨", "&&": "∧", "++": "++", "@": "@"
-    }
+    arrows: ClassVar[Mapping[str, str]] = {"->": "→", "||": "∨", "&&": "∧", "++": "++", "@": "@"}
     top, bottom = "⊤", "⊥"
 
     def record(self, rows: list[_Lines]) -> _Lines:

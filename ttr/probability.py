@@ -191,7 +191,9 @@ class _Compiler:
             case MergeType() | Application():
                 reduced = normalise(t)
                 if isinstance(reduced, (MergeType, Application)):
-                    raise TTRError(f"cannot judge against {t}: it does not reduce to a type of objects")
+                    raise TTRError(
+                        f"cannot judge against {t}: it does not reduce to a type of objects"
+                    )
                 return self.formula(value, reduced, frames)
             case FunctionType() | Lambda() | Var():
                 return of_type(value, t, self.model, context=frames)  # (raises TTRError)

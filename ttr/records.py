@@ -166,7 +166,9 @@ Record.EMPTY = Record(())
 MAX_RECORD_DEPTH = 100
 """How deep :func:`parse_record` lets records nest."""
 
-_TOKEN = re.compile(r'\s*(?:(?P<punct>[\[\]|,=()])|(?P<str>"(?:[^"\\]|\\.)*")|(?P<name>[^\s\[\]|,=()"]+))')
+_TOKEN = re.compile(
+    r'\s*(?:(?P<punct>[\[\]|,=()])|(?P<str>"(?:[^"\\]|\\.)*")|(?P<name>[^\s\[\]|,=()"]+))'
+)
 
 
 def parse_record(text: str) -> Record:

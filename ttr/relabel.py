@@ -200,7 +200,9 @@ class _Relabeller:
             case RecordType():
                 return self.record(t, scopes, pos)
             case FunctionType(domain, codomain):
-                return FunctionType(self.type(domain, scopes, pos), self.type(codomain, scopes, pos))
+                return FunctionType(
+                    self.type(domain, scopes, pos), self.type(codomain, scopes, pos)
+                )
             case Lambda(var, domain, body):
                 new_domain = None if domain is None else self.type(domain, scopes, pos)
                 inner = scopes + (_LamScope(var, domain, pos),)
@@ -208,7 +210,9 @@ class _Relabeller:
             case MergeType(left, right):
                 return MergeType(self.type(left, scopes, pos), self.type(right, scopes, pos))
             case Application(functor, argument):
-                return Application(self.type(functor, scopes, pos), self.type(argument, scopes, pos))
+                return Application(
+                    self.type(functor, scopes, pos), self.type(argument, scopes, pos)
+                )
             case ListType(element):
                 return ListType(self.type(element, scopes, pos))
             case MeetType(left, right):

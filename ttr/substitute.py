@@ -159,9 +159,7 @@ class _Substitution(Rewrite[bool]):
         if var == self.var:
             return Lambda(var, new_domain, body)
         if var in self.value_names:
-            fresh, _ = FreshLabels.avoiding(self.value_names | names(body)).fresh(
-                prefix_of(var)
-            )
+            fresh, _ = FreshLabels.avoiding(self.value_names | names(body)).fresh(prefix_of(var))
             body = substitute(body, var, Var(fresh))
             var = fresh
         return Lambda(var, new_domain, self.type(body, shadowed))

@@ -184,7 +184,6 @@ class RecordType:
     def __attrs_post_init__(self) -> None:
         object.__setattr__(self, "_by_label", _index(self.fields))
 
-
     @classmethod
     def of(cls, *pairs: tuple[str, Type]) -> RecordType:
         """Build from ``(label, type)`` pairs in order."""
@@ -294,11 +293,9 @@ class Top:
     """The type everything witnesses; every type is a subtype of it."""
 
 
-
 @attrs.frozen
 class Bottom:
     """The inconsistent type: nothing witnesses it; it is a subtype of every type."""
-
 
 
 Type: TypeAlias = (

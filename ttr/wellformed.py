@@ -200,7 +200,7 @@ def _manifest_cycles(t: RecordType) -> list[list[str]]:
             seen.append(x)
             x = step.get(x)
         if x is not None and x in seen:
-            cycles.append(seen[seen.index(x):])
+            cycles.append(seen[seen.index(x) :])
         done.update(seen)
     return cycles
 

@@ -331,8 +331,8 @@ class Parser:
                             "(ds_grammar.Parser reads a grammar folder)")
         self.participants = tuple(participants)
         self.order: Order = order
-        self._closures: dict[tuple[Hypothesis, tuple[tuple[str, int], ...], Env], _Memo] = {}
-        self._runs: dict[tuple[int, Tree, tuple[tuple[str, int], ...], Env], Tree | None] = {}
+        self._closures = _Recent(2_000)  # (hypothesis, its counters, env) -> its closure
+        self._runs = _Recent(20_000)  # (action, tree, its counters, env) -> the result
         self.grammar = in_order(grammar, order)
 
     def knows(self, word: str) -> bool:
@@ -401,8 +401,8 @@ class Parser:
         and a word edge, see :func:`dylan_edge_key`)."""
         key = (hyp, hyp.tree.counters, env)  # the counters decide the fresh variables
         hit = self._closures.get(key)
-        if hit is not None:
-            return hit
+        if hit is not _MISSING:
+            return hit  # type: ignore[no-any-return]
         g = self.grammar
         envs: dict[int, tuple[Clauses, Env]] = {}  # by the identity of the context
         dylan = self.order == "dylan"
@@ -444,9 +444,7 @@ class Parser:
             return nh
 
         out = _Memo(closure_iter(hyp, g.optional, run, adj), trp)
-        if len(self._closures) > 20000:
-            self._closures.clear()
-        self._closures[key] = out
+        self._closures.put(key, out)
         return out
 
     def _execute(self, action: IfThenElse, tree: Tree, env: Env) -> Tree | None:
@@ -455,13 +453,11 @@ class Parser:
         if not may_succeed(action, tree):
             return None
         key = (id(action), tree, tree.counters, env)  # the counters decide the fresh variables
-        runs = self._runs
-        if key in runs:
-            return runs[key]
+        hit = self._runs.get(key)
+        if hit is not _MISSING:
+            return hit  # type: ignore[no-any-return]
         r = execute(action, tree, env)
-        if len(runs) > 50_000:
-            runs.clear()
-        runs[key] = r
+        self._runs.put(key, r)
         return r
 
     def _children(self, hyp: Hypothesis, actions: Sequence[LexAction], env: Env,
@@ -618,6 +614,43 @@ def dylan_edge_key(tree: Tree, completion: Tree | None, made: int) -> tuple[bool
     if completion is not None:
         return True, incompleteness(completion), made
     return False, incompleteness(tree), made
+
+
+_MISSING = object()
+
+
+class _Recent:
+    """A memo of the entries used most recently, in two generations of ``size``: when the
+    new one is full it becomes the old one (the old one is forgotten); a hit in the old
+    one moves to the new. Memory stays bounded and a long parse keeps what it reuses."""
+
+    __slots__ = ("new", "old", "size")
+
+    def __init__(self, size: int) -> None:
+        self.size = size
+        self.new: dict[Any, Any] = {}
+        self.old: dict[Any, Any] = {}
+
+    def get(self, key: Any) -> Any:
+        """The value memoised under ``key``, or ``_MISSING``."""
+        hit = self.new.get(key, _MISSING)
+        if hit is _MISSING:
+            hit = self.old.get(key, _MISSING)
+            if hit is not _MISSING:
+                self.put(key, hit)
+        return hit
+
+    def put(self, key: Any, value: Any) -> None:
+        if len(self.new) >= self.size:
+            self.old, self.new = self.new, {}
+        self.new[key] = value
+
+    def clear(self) -> None:
+        self.new.clear()
+        self.old.clear()
+
+    def __len__(self) -> int:
+        return len(self.new) + len(self.old)
 
 
 class _Memo:

@@ -135,8 +135,8 @@ def grammar_tests(g: EngineGrammar) -> frozenset[Test]:
 @attrs.frozen(eq=False)
 class Vocabulary:
     """Per word its entries; the words in lexicon order, one per group of words with the
-    same actions (up to labels no condition reads: "of" for "for", "with"), the one the
-    wording prefers standing for its group; the same with particles grouped up to their
+    same actions up to labels no condition reads ("is" for "'s"), the one the wording
+    prefers standing for its group; the same with particles grouped up to their
     own names ("yes" for "yep", "ok"); and the labels the grammar's conditions read."""
 
     entries: Mapping[str, tuple[Entry, ...]]

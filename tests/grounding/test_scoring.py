@@ -44,7 +44,9 @@ def test_score_is_the_product_of_the_distinct_judgements(judge: ClassifierJudge)
 
 @settings(max_examples=30, deadline=None)
 @given(st.lists(st.sampled_from(["red", "blue", "square", "circle"]), min_size=1, max_size=4))
-def test_a_description_that_says_more_scores_no_higher(judge: ClassifierJudge, preds: list[str]) -> None:
+def test_a_description_that_says_more_scores_no_higher(
+    judge: ClassifierJudge, preds: list[str]
+) -> None:
     fields = [Field("x", parse("e_{o1}"))]
     scores = []
     for i, pred in enumerate(preds):

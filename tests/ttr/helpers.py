@@ -43,7 +43,6 @@ def nested_labels(t: RecordType) -> set[str]:
     return {g.label for f in t for g in _nested_fields(f.type)}
 
 
-
 @st.composite
 def nested_record_types(draw: st.DrawFn) -> RecordType:
     """Record types whose later fields read into nested ones by long paths (``r.y``)."""

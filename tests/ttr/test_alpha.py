@@ -195,7 +195,6 @@ def test_alpha_equivalent_lambdas_and_fixed_labels() -> None:
     )
 
 
-
 def test_alpha_equivalent_search_is_bounded(monkeypatch: pytest.MonkeyPatch) -> None:
     module = sys.modules["ttr.alpha"]
     prism = _graph([(0, 1), (1, 2), (2, 0), (3, 4), (4, 5), (5, 3), (0, 3), (1, 4), (2, 5)])

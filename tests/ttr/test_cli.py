@@ -119,7 +119,9 @@ def test_judge_prints_the_probability(capsys: pytest.CaptureFixture[str], tmp_pa
     model.write_text(json.dumps({"facts": ["red(o1)"], "degrees": {"square(o1)": 0.25}}))
     t = "[x : e|p==red(x) : t|q==square(x) : t]"
     assert run(["ttr", "judge", "[x=o1|p=e1|q=e2]", t, "--model", f"@{model}"], capsys) == (
-        0, "0.25\n", ""
+        0,
+        "0.25\n",
+        "",
     )
     out = run(["ttr", "judge", "--json", "[x=o1|p=e1|q=e2]", t, "--model", f"@{model}"], capsys)[1]
     assert json.loads(out) == {"probability": 0.25, "of_type": False}
@@ -151,7 +153,9 @@ def test_dylan_t_fields_on_the_command_line(capsys: pytest.CaptureFixture[str]) 
     assert run(["ttr", "subtype", a, b], capsys)[1] == "true\n"
 
 
-@pytest.mark.parametrize("arg", ["@/dev/zero", "@/nonexistent/file", "@", "@{dir}", "@{binary}", "@{latin}"])
+@pytest.mark.parametrize(
+    "arg", ["@/dev/zero", "@/nonexistent/file", "@", "@{dir}", "@{binary}", "@{latin}"]
+)
 def test_unreadable_file_arguments_give_one_line(
     arg: str, capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:

@@ -36,7 +36,9 @@ def test_str_of_types_terms_and_fields() -> None:
 def test_records_display_like_types() -> None:
     r = Record.of(x="o1", p=Proof("red", ("o1",)), r=Record.of(y="o2"))
     assert str(r) == "[x=o1|p=red(o1)|r=[y=o2]]"
-    assert _ipython(r) == to_pretty(r) == "⎡ x = o1         ⎤\n⎢ p = red(o1)    ⎥\n⎣ r = [ y = o2 ] ⎦"
+    assert (
+        _ipython(r) == to_pretty(r) == "⎡ x = o1         ⎤\n⎢ p = red(o1)    ⎥\n⎣ r = [ y = o2 ] ⎦"
+    )
     assert r._repr_latex_() == "$" + to_latex(r) + "$"  # type: ignore[attr-defined]
 
 

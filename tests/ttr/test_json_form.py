@@ -20,8 +20,14 @@ def test_shape_of_a_record_type() -> None:
         "kind": "record",
         "fields": [
             {"label": "x", "type": {"kind": "basic", "name": "e"}},
-            {"label": "p", "type": {"kind": "ptype", "pred": "red",
-                                    "args": [{"kind": "path", "labels": ["x"]}]}},
+            {
+                "label": "p",
+                "type": {
+                    "kind": "ptype",
+                    "pred": "red",
+                    "args": [{"kind": "path", "labels": ["x"]}],
+                },
+            },
         ],
     }
 
@@ -33,7 +39,10 @@ def test_field_order_is_kept() -> None:
 
 def test_lambda_without_domain_is_null() -> None:
     assert to_json(parse("R^R")) == {
-        "kind": "lambda", "var": "R", "domain": None, "body": {"kind": "var", "name": "R"}
+        "kind": "lambda",
+        "var": "R",
+        "domain": None,
+        "body": {"kind": "var", "name": "R"},
     }
 
 
@@ -57,11 +66,20 @@ def test_bad_json_text_is_a_syntax_error_with_place() -> None:
         ({"kind": "basic", "name": 3}, "'name' must be a string"),
         ({"kind": "ptype", "pred": "red", "args": [{"kind": "?"}]}, ".args[0]: unknown term"),
         ({"kind": "path", "labels": []}, "unknown type kind 'path'"),
-        ({"kind": "singleton", "base": {"kind": "top"},
-          "value": {"kind": "path", "labels": []}}, "non-empty list"),
-        ({"kind": "record", "fields": [
-            {"label": "x", "type": {"kind": "top"}}, {"label": "x", "type": {"kind": "top"}}
-        ]}, "duplicate label"),
+        (
+            {"kind": "singleton", "base": {"kind": "top"}, "value": {"kind": "path", "labels": []}},
+            "non-empty list",
+        ),
+        (
+            {
+                "kind": "record",
+                "fields": [
+                    {"label": "x", "type": {"kind": "top"}},
+                    {"label": "x", "type": {"kind": "top"}},
+                ],
+            },
+            "duplicate label",
+        ),
     ],
 )
 def test_malformed_json_names_the_place(data: object, message: str) -> None:

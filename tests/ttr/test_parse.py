@@ -280,14 +280,13 @@ def test_dylan_round_trip_every_type_class(t: object) -> None:
     assert parse(to_dylan(t)) == t  # type: ignore[arg-type]
 
 
-
 @given(terms())
 def test_term_round_trip(term: object) -> None:
     assert parse_term(to_dylan(term)) == term  # type: ignore[arg-type]
 
 
 _NOTATION = st.sampled_from(
-    list("[]()|:=^.,@_{}\"#\n xyRpeλ∧∨→⊤⊥")
+    list('[]()|:=^.,@_{}"#\n xyRpeλ∧∨→⊤⊥')
     + ["==", "++", "||", "&&", "->", "list(", "Top", "head", "∧."]
 )
 

@@ -63,7 +63,6 @@ def test_readable_round_trip_every_type_class(t: Type) -> None:
     assert parse(to_readable(t)) == t
 
 
-
 @given(types())
 def test_pretty_prints_every_type(t: Type) -> None:
     assert to_pretty(t)

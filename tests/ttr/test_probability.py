@@ -39,7 +39,9 @@ def uncertain(draw: st.DrawFn, t: Type, *others: Type) -> tuple[Value, Model]:
 
 
 @given(st.data(), record_types(max_depth=1))
-def test_probability_with_certain_degrees_is_the_judgement(data: st.DataObject, t: RecordType) -> None:
+def test_probability_with_certain_degrees_is_the_judgement(
+    data: st.DataObject, t: RecordType
+) -> None:
     r, m = data.draw(witnesses_of(t))
     other = data.draw(record_types(max_depth=1))
     for u in (t, other, MeetType(t, other), JoinType(other, t)):

@@ -45,7 +45,9 @@ def _brute_force(left: RecordType, right: RecordType) -> bool:
         if set(sigma.values()) & inner:
             continue  # (renaming onto a nested label would capture: not a relabelling)
         tmp = {k: f"#{i}" for i, k in enumerate(rl)}
-        renamed = rename_top_labels(rename_top_labels(right, tmp), {tmp[k]: v for k, v in sigma.items()})
+        renamed = rename_top_labels(
+            rename_top_labels(right, tmp), {tmp[k]: v for k, v in sigma.items()}
+        )
         if is_subtype(left, renamed):
             return True
     return False
@@ -153,8 +155,13 @@ def test_symmetric_cycles_answer_within_the_budget(n: int) -> None:
 def test_pigeonhole_is_refuted_at_the_root() -> None:
     # n entities on the right, all red; on the left only n - 1 red entities
     n = 8
-    left = R(*[(f"x{i}", E) for i in range(n)], *[(f"p{i}", ptype("red", f"x{min(i, n - 2)}")) for i in range(n)])
-    right = R(*[(f"y{i}", E) for i in range(n)], *[(f"q{i}", ptype("red", f"y{i}")) for i in range(n)])
+    left = R(
+        *[(f"x{i}", E) for i in range(n)],
+        *[(f"p{i}", ptype("red", f"x{min(i, n - 2)}")) for i in range(n)],
+    )
+    right = R(
+        *[(f"y{i}", E) for i in range(n)], *[(f"q{i}", ptype("red", f"y{i}")) for i in range(n)]
+    )
     assert find_relabelling(left, right, budget=3) is None
 
 

@@ -150,7 +150,12 @@ def test_path_value_to_label_stays_a_path() -> None:
     v = RecordType.of(
         ("x", Singleton(E, Const("o1"))),
         ("head", Singleton(E, Path.of("x"))),
-        ("r", RecordType.of(("z", Singleton(E, Const("o9"))),)),
+        (
+            "r",
+            RecordType.of(
+                ("z", Singleton(E, Const("o9"))),
+            ),
+        ),
     )
     assert path_value(("head",), v, to_label=True) == Path.of("x")
     assert path_value(("x",), v, to_label=True) == Path.of("x")
@@ -267,7 +272,9 @@ def test_beta_reduce_stuck_and_typed() -> None:
 
 
 @given(record_types(max_fields=4, max_depth=1), st.data())
-def test_apply_to_record_is_beta_with_manifest_argument(domain: RecordType, data: st.DataObject) -> None:
+def test_apply_to_record_is_beta_with_manifest_argument(
+    domain: RecordType, data: st.DataObject
+) -> None:
     # a dependent type over the domain: a ptype reading each object field of the record
     objects = [f.label for f in domain.fields if isinstance(f.type, BasicType)]
     body = RecordType(

@@ -58,7 +58,9 @@ def test_reflexivity(a: RecordType) -> None:
 
 
 @given(independent_pairs(), record_types(max_depth=2))
-def test_transitivity_on_independent_types(pair: tuple[RecordType, RecordType], c: RecordType) -> None:
+def test_transitivity_on_independent_types(
+    pair: tuple[RecordType, RecordType], c: RecordType
+) -> None:
     a, b = pair
     for x, y, z in ((a, b, c), (a, c, b), (b, a, c)):
         if is_subtype(x, y) and is_subtype(y, z):
