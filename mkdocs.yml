@@ -79,3 +79,4 @@ nav:
       - ds_grammar.generation: reference/ds_grammar.generation.md
       - grounding: reference/grounding.md
       - tutoring: reference/tutoring.md
+      - tutoring.app: reference/tutoring.app.md

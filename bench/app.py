@@ -29,11 +29,12 @@ from typing import Any
 
 def reply(acts: list[str], truth: dict[str, str]) -> str:
     """What a truthful person says to a learner turn with ``acts``."""
-    from tutoring.moves import parse_act
+    from ds_grammar.dialogue.speech_acts import SpeechAct
+    from tutoring.moves import read_act
 
     c, s = truth["color"], truth["shape"]
     for act in acts:
-        name, slots = parse_act(act)
+        name, slots = read_act(SpeechAct.from_text(act))
         if name == "ask":
             if set(slots) == {"color"}:
                 return c
@@ -105,8 +106,9 @@ def run_study(n: int, condition: str) -> list[float]:
         assert truth is not None
         t0 = time.perf_counter()
         rec = tutoring_dialogue(learner, Tutor(), X[i], truth)
-        tutor_turns = max(1, sum(1 for t in rec.turns if t.speaker == "T"))
-        per_turn += [(time.perf_counter() - t0) / tutor_turns] * tutor_turns
+        tutor_turns = sum(1 for t in rec.turns if t.speaker == "T")
+        if tutor_turns:  # a dialogue the learner ends at once ("next") has no tutor turn
+            per_turn += [(time.perf_counter() - t0) / tutor_turns] * tutor_turns
     return per_turn
 
 
@@ -180,7 +182,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  turn latency p50 {statistics.median(ms):.1f} ms, p95 {pct(ms, 0.95):.1f} ms, "
           f"max {max(ms):.0f} ms (target p95 <= 200 ms)")
     print(f"  first quarter p95 {pct(first, 0.95):.1f} ms, the rest p95 {pct(rest, 0.95):.1f} ms")
-    print(f"study loop (simulated tutor, same images), per tutor turn: "
+    print(f"study loop (simulated tutor, same images), {len(sm)} tutor turns, per tutor turn: "
           f"p50 {statistics.median(sm):.1f} ms, p95 {pct(sm, 0.95):.1f} ms")
     print(f"  ratio app / study: p50 {statistics.median(ms) / max(1e-9, statistics.median(sm)):.2f}, "
           f"p95 {pct(ms, 0.95) / max(1e-9, pct(sm, 0.95)):.2f}")

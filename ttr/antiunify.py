@@ -147,7 +147,7 @@ class _Pairing:
                 and f.label not in self.used
             ]
             la = fa.label
-            for lb in sorted(cands, key=lambda x: (x != la, self.border[x])):  # noqa: B023
+            for lb in sorted(cands, key=lambda x: (x != la, self.border[x])):
                 pb = self.b.index[lb]
                 assert isinstance(pb, PType)
                 saved = dict(self.pairs)

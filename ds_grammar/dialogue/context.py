@@ -32,6 +32,15 @@ ends with a clause the release-turn word cannot close, that clause is dropped
 "what is this?" / "this is a <unknown word> ." the next turn is read as it would be
 without that failed turn.
 
+A dialogue of any length costs the same per turn: the parse keeps only its most recent
+clauses (:data:`CONTEXT_WINDOW`, more than a search can go back over), what has been
+established is kept clause by clause as the clauses are read (a
+:class:`~ds_grammar.dialogue.ledger.Ledger`, labels renamed once, so a field keeps its
+label from turn to turn), each turn records what it established and withdrew
+(``Turn.added``, ``Turn.retracted``), and a turn older than the last keeps its words,
+acts and semantics but not its parse states. Law ``context_stays_bounded``: after any
+number of turns the context holds at most :data:`CONTEXT_WINDOW` clauses' worth of parse.
+
 Laws (Hypothesis tests of the same names): ``answer_establishes_the_value``: after "what
 is this?" / "a C S." the agreed record type is a subtype of "this is a C S" and of no
 other colour's value; ``correction_replaces_the_value``: after "is this C?" / "no, D."
@@ -45,7 +54,7 @@ split utterance) is not accepted: its ``ok`` is False and the context is left as
 >>> [str(a) for a in ctx.turns[-1].acts]
 ['info(colour=red)']
 >>> print(ctx.agreed())  # doctest: +NORMALIZE_WHITESPACE
-[x3==red : e|p5==color(x3) : t|pred1==color(x3) : cn|p1==attr(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x3) : t]
+[x1==red : e|p1==color(x1) : t|pred1==color(x1) : cn|p2==attr(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|p3==pres(e1) : t|p4==subj(e1, x2) : t|p5==obj(e1, x1) : t]
 """
 
 from __future__ import annotations
@@ -57,9 +66,11 @@ from typing import Any
 import attrs
 
 from ds_grammar import DEFAULT_GRAMMAR
+from ds_grammar.dialogue.ledger import Established, Ledger
 from ds_grammar.dialogue.speech_acts import SpeechAct, SpeechActs, site_semantics
 from ds_grammar.engine import labels as EL
 from ds_grammar.engine.actions import Env
+from ds_grammar.engine.chain import Chain
 from ds_grammar.engine.compiled import Order
 from ds_grammar.engine.parser import Parser, ParseState
 from ds_grammar.engine.semantics import reported_semantics
@@ -67,11 +78,17 @@ from ds_grammar.engine.tokenize import tokenize
 from ds_grammar.engine.tree import Tree
 from ds_grammar.grammar.folder import Parser as FolderParser
 from ds_grammar.grammar.folder import folder_stamp
-from ttr.memo import Memo
+from ttr.memo import IdentityMemo, Memo
+from ttr.parse import parse as parse_type
 from ttr.relabel import relabel_apart
 from ttr.types import BasicType, Field, Path, RecordType, Singleton, Type
 
-__all__ = ["DEFAULT_GRAMMAR", "Clause", "DialogueContext", "Turn", "join_trail", "parser_for"]
+__all__ = ["CONTEXT_WINDOW", "DEFAULT_GRAMMAR", "Clause", "DialogueContext", "Turn", "join_trail",
+           "parser_for"]
+
+CONTEXT_WINDOW = 256
+"""Earlier clauses a dialogue's parse keeps (at least; a search goes back over at most
+:data:`~ds_grammar.engine.parser.MAX_BACKTRACK` words, so no older clause can change)."""
 
 _EOC = EL.Feature("+eoc")
 RELEASE = "<rt>"
@@ -140,6 +157,14 @@ class Turn:
     acts: tuple[SpeechAct, ...]
     accepted: bool = True  # False only under -CD for a turn that is not full sentences
     dropped: bool = False  # a failed word left a clause open, and the context dropped it
+    added: tuple[RecordType, ...] = ()
+    """The contents the turn established, as :meth:`DialogueContext.agreed` shows them
+    (``head`` left out)."""
+    retracted: tuple[RecordType, ...] = ()
+    """The contents the turn withdrew (a rejection, or a clause read anew)."""
+    final: str | None = None
+    """The semantics, kept as text once the turn is no longer the last (then ``states``
+    is empty)."""
 
     @property
     def ok(self) -> bool:
@@ -151,15 +176,41 @@ class Turn:
         """The maximal semantics of the parse state after the turn, as DyLan reports it
         (:func:`reported_semantics`: a disjunction when an unfixed node may or may not be
         merged)."""
+        if not self.states and self.final is not None:
+            return parse_type(self.final)
         return reported_semantics(self.states[-1].tree)
 
     def word_semantics(self) -> list[Type]:
+        """The semantics after each word (the last turn only: older turns keep no states)."""
         return [s.semantics() for s in self.states]
+
+    def compact(self) -> Turn:
+        """The turn without its parse states (its semantics kept as text)."""
+        if not self.states:
+            return self
+        return attrs.evolve(self, states=(), final=str(self.semantics))
 
 
 # a clause by its tree (with the counters, which decide the fresh labels of its semantics)
 # and the rules that read its acts
 _CLAUSES: Memo[tuple[Tree, tuple[tuple[str, int], ...], SpeechActs], Clause] = Memo(50_000)
+
+
+@attrs.frozen(eq=False)
+class _Read:
+    """A clause of the context read into the ledger: its position in the dialogue's clauses,
+    its tree, and the ledger after it."""
+
+    pos: int
+    tree: Tree
+    ledger: Ledger
+
+
+_READS: Chain[_Read] = Chain(window=2 * CONTEXT_WINDOW)
+
+
+def _as_turns(turns: Any) -> Chain[Turn]:
+    return turns if isinstance(turns, Chain) else Chain(turns)
 
 
 @attrs.frozen(eq=False)
@@ -169,9 +220,13 @@ class DialogueContext:
     parser: Parser
     state: ParseState
     acts_rules: SpeechActs
-    turns: tuple[Turn, ...] = ()
+    turns: Chain[Turn] = attrs.field(default=Chain(), converter=_as_turns)
     cd: bool = True
     release_turns: bool = True
+    reads: Chain[_Read] = _READS
+    """The clauses of the context read so far, most recent last (:meth:`_ledger_of`)."""
+    shown: Ledger = Ledger()
+    """What has been established after the last turn (the current clause included)."""
 
     @classmethod
     def new(cls, grammar: str | os.PathLike[str] = DEFAULT_GRAMMAR,
@@ -186,7 +241,8 @@ class DialogueContext:
         order (:class:`~ds_grammar.engine.parser.Parser`; the parity bench uses DyLan's,
         ``"dylan"``)."""
         p = parser_for(grammar, participants, order)
-        return cls(p, p.start(), SpeechActs.for_folder(grammar), (), cd, release_turns)
+        return cls(p, p.start(CONTEXT_WINDOW), SpeechActs.for_folder(grammar), Chain(), cd,
+                   release_turns)
 
     @property
     def participants(self) -> tuple[str, ...]:
@@ -240,8 +296,22 @@ class DialogueContext:
         turn = Turn(speaker, self.addressee(speaker), tokens, tuple(oks), tuple(states), acts,
                     accepted, dropped)
         if not accepted:
-            return attrs.evolve(self, turns=self.turns + (turn,))
-        return attrs.evolve(self, state=state, turns=self.turns + (turn,))
+            return attrs.evolve(self, turns=self._logged(turn))
+        reads, ledger = self._ledger_of(state)
+        shown = self._with_current(ledger, state)
+        added, gone = shown.since(self.shown)
+        turn = attrs.evolve(turn, added=tuple(_shown(p) for p in added),
+                            retracted=tuple(_shown(p) for p in gone))
+        return attrs.evolve(self, state=state, turns=self._logged(turn), reads=reads,
+                            shown=shown)
+
+    def _logged(self, turn: Turn) -> Chain[Turn]:
+        """The turns with ``turn`` added (the last one before it compacted)."""
+        turns = self.turns
+        if turns:
+            rest = turns.rest if turns.rest is not None else Chain()
+            turns = rest + (turns[-1].compact(),)
+        return turns + (turn,)
 
     def turns_from(self, lines: Sequence[tuple[str, str]]) -> DialogueContext:
         """Several turns ``(speaker, text)`` in order."""
@@ -258,22 +328,50 @@ class DialogueContext:
     def established(self) -> list[Clause]:
         """The clauses whose content is jointly established so far, oldest first (see the
         module docstring): what :meth:`agreed` combines."""
-        established: list[Clause] = []
-        for c in self.clauses():
-            if c.question:
-                continue
-            if not c.closed and not _complete(c.tree):
-                continue
-            if c.particle_only:
-                if any(a.name == "reject" for a in c.acts) and established:
-                    established.pop()
-                continue
-            established.append(c)
-        return established
+        return [p.source for p in self.shown.established()]
 
     def agreed(self) -> RecordType:
-        """The record type jointly established so far (see the module docstring)."""
-        return combine([c.semantics for c in self.established()])
+        """The record type jointly established so far (see the module docstring), each
+        field with the label it was first shown with."""
+        return self.shown.record_type()
+
+    def _ledger_of(self, state: ParseState) -> tuple[Chain[_Read], Ledger]:
+        """The ledger of ``state``'s earlier clauses, and the clauses read: those read
+        before are not read again (a clause is identified by its position and tree), so
+        a turn reads only the clauses it closed (or, when its parse went back over earlier
+        words, those it read anew)."""
+        context = state.first.context
+        reads: Chain[_Read] | None = self.reads
+        pending: list[tuple[int, Tree]] = []
+        node: Chain[Tree] | None = context
+        base: Chain[_Read] | None = None
+        while node is not None and len(node):
+            pos = node.dropped + len(node) - 1
+            while reads is not None and len(reads) and reads.last.pos > pos:
+                reads = reads.rest
+            if reads is not None and len(reads) and reads.last.pos == pos \
+                    and reads.last.tree is node.last:
+                base = reads
+                break
+            pending.append((pos, node.last))
+            node = node.rest
+        else:  # the clauses before the window are as read before
+            while reads is not None and len(reads) and reads.last.pos >= context.dropped:
+                reads = reads.rest
+            base = reads if reads is not None and len(reads) else None
+        ledger = base.last.ledger if base is not None else Ledger()
+        kept: Chain[_Read] = base if base is not None else _READS
+        for pos, tree in reversed(pending):
+            ledger = _step(ledger, self._clause(tree))
+            kept = kept + (_Read(pos, tree, ledger),)
+        return kept, ledger
+
+    def _with_current(self, ledger: Ledger, state: ParseState) -> Ledger:
+        """``ledger`` with the clause still being built (unless it is a fresh axiom)."""
+        tree = state.first.tree
+        if state.first.context and len(tree) == 1 and not tree.root.labels - {_AXIOM}:
+            return ledger
+        return _step(ledger, self._clause(tree))
 
     @staticmethod
     def trees(state: ParseState) -> list[Tree]:
@@ -286,7 +384,7 @@ class DialogueContext:
         return trees
 
     def _fresh_clause(self) -> ParseState:
-        return self.parser.start()
+        return self.parser.start(CONTEXT_WINDOW)
 
     def full_sentences(self, state: ParseState) -> bool:
         """-CD: every clause of the turn is a whole clause read at its root, none a fragment,
@@ -331,6 +429,33 @@ def join_trail(tokens: Sequence[str]) -> tuple[str, ...]:
             out.append(tokens[i])
             i += 1
     return tuple(out)
+
+
+_STEPS: IdentityMemo[Ledger] = IdentityMemo(20_000)
+
+
+def _step(ledger: Ledger, clause: Clause) -> Ledger:
+    """The ledger after one more clause (see :mod:`~ds_grammar.dialogue.ledger`); the same
+    ledger for the same clause read after the same ledger."""
+    hit = _STEPS.get((ledger, clause))
+    if hit is not None:
+        return hit
+    nxt = ledger
+    if clause.question or (not clause.closed and not _complete(clause.tree)):
+        pass
+    elif clause.particle_only:
+        if any(a.name == "reject" for a in clause.acts):
+            nxt = ledger.pop()
+    else:
+        nxt = ledger.push(Established(clause.semantics, source=clause))
+    return _STEPS.put((ledger, clause), nxt)
+
+
+def _shown(part: Established) -> RecordType:
+    """A part as a turn reports it: its fields as shown, ``head`` left out."""
+    content = part.content if part.content is not None else part.semantics
+    fields = content.fields if isinstance(content, RecordType) else (Field("content", content),)
+    return RecordType(tuple(f for f in fields if f.label != "head"))
 
 
 def _ends_clause(state: ParseState) -> bool:

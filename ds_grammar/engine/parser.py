@@ -82,13 +82,12 @@ PASS_THROUGH_WORDS = REPAIR_MARKERS | DISFLUENCIES | ACKNOWLEDGEMENTS
 AXIOM_REQUIREMENT = L.Req(L.Ty("t"))
 MAX_PARENTS = 5000  # earlier parses tried for one word before it is declared failed
 MAX_BACKTRACK = 256  # words a search may go back over (older words keep the parses found)
-CONTEXT_WINDOW = 64  # earlier clauses a parse keeps (</\C> reads the most recent ones)
 
 Clauses = Chain[Tree]
-"""The earlier clauses of a parse, oldest first (a :class:`~ds_grammar.engine.chain.Chain`
-keeping the last :data:`CONTEXT_WINDOW` or more)."""
+"""The earlier clauses of a parse, oldest first (a :class:`~ds_grammar.engine.chain.Chain`;
+one started with a window keeps only the most recent, see :meth:`Parser.start`)."""
 
-NO_CLAUSES: Clauses = Chain(window=CONTEXT_WINDOW)
+NO_CLAUSES: Clauses = Chain()
 
 
 def _as_clauses(trees: Iterable[Tree]) -> Clauses:
@@ -339,8 +338,12 @@ class Parser:
         """Is ``word`` in the lexicon (or one the parser handles itself, like ``uh``)?"""
         return word in self.grammar.lexicon or word in PASS_THROUGH_WORDS
 
-    def start(self) -> ParseState:
-        return ParseState(self, _Lazy(None, (Hypothesis(Tree.axiom(AXIOM_REQUIREMENT)),)))
+    def start(self, context_window: int | None = None) -> ParseState:
+        """The state before the first word. With ``context_window`` the parse keeps only
+        the most recent earlier clauses (at least that many; ``</\\C>`` reads the most
+        recent ones): a dialogue of any length then holds a bounded context."""
+        clauses: Clauses = NO_CLAUSES if context_window is None else Chain(window=context_window)
+        return ParseState(self, _Lazy(None, (Hypothesis(Tree.axiom(AXIOM_REQUIREMENT), clauses),)))
 
     def parse(self, tokens: Sequence[str] | str, speaker: str = "usr",
               unknown: Literal["error", "fail"] = "error") -> ParseResult:

@@ -35,13 +35,21 @@ from ds_grammar.errors import GrammarError
 from ds_grammar.grammar import lint_checks as checks
 from ds_grammar.grammar.declarations import UnknownTemplate
 from ds_grammar.grammar.loader import read_grammar
+from ds_grammar.grammar.syntax import Grammar
 from ds_grammar.grammar.tree_check import check_trees
 
-__all__ = ["has_errors", "lint"]
+__all__ = ["has_errors", "lint", "lint_grammar"]
 
 
 def lint(folder: str | Path) -> list[GrammarError]:
     """Every problem in the grammar folder (errors and warnings), in file/line order."""
+    return lint_grammar(folder)[1]
+
+
+def lint_grammar(folder: str | Path) -> tuple[Grammar, list[GrammarError]]:
+    """The grammar as read (entries with problems left out) and every problem in the
+    folder, as :func:`lint` lists them: the grammar of a folder with no error is what
+    :func:`~ds_grammar.grammar.loader.load_grammar` returns."""
     root = Path(folder)
     grammar, errors = read_grammar(root)
     problems = list(errors)
@@ -56,7 +64,7 @@ def lint(folder: str | Path) -> list[GrammarError]:
         for template in grammar.templates:
             problems += checks.spaced_placeholders(template)
         problems += check_trees(grammar)
-    return _in_order(problems)
+    return grammar, _in_order(problems)
 
 
 def _in_order(problems: list[GrammarError]) -> list[GrammarError]:

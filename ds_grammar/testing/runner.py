@@ -24,7 +24,7 @@ word that failed, or a record type's difference field by field
 ... fail: this are red .
 ... ''', "t.txt"), DEFAULT_GRAMMAR)
 >>> report.passed, len(report.failures)
-(1, 1)
+(2, 1)
 >>> print(report.failures[0])
 t.txt:3:3: semantics: not the expected record type for 'this is red .'
     different  y==blue : e  (got x2==red : e)

@@ -8,10 +8,10 @@ from hypothesis import strategies as st
 
 from ttr.errors import TTRError
 from ttr.merge import merge
-from ttr.relabel import names
-from ttr.strategies import record_types
 from ttr.parse import parse
 from ttr.records import Record
+from ttr.relabel import names
+from ttr.strategies import record_types
 from ttr.substitute import (
     apply_to_record,
     beta_reduce,

@@ -370,7 +370,9 @@ class Tutoring:
             run = self.dialogue(dialogue)
             if not run.ctx.turns:
                 raise AppError(404, "nothing said yet")
-            return str(draw(run.ctx.turns[-1].states[-1].tree))
+            last = run.ctx.turns[-1]
+            caption = f"{'Agent' if last.speaker == 'L' else 'You'}: {' '.join(last.tokens)}"
+            return str(draw(last.states[-1].tree, caption))
 
     # ------------------------------------------------------------ export / import
     def export(self, ident: str) -> str:

@@ -92,9 +92,24 @@ def test_backtracking_tries_the_next_binding_when_effects_abort() -> None:
 
 
 def test_negation_and_modal_conditions() -> None:
-    t = axiom().make("0")
+    t = axiom().make("0").go_to("00").put(L.Ty("e")).go_to("0")
     assert run("IF ¬<\\/0>Ex.x\nTHEN do_nothing\nELSE abort", t) is None
     assert run("IF ¬<\\/1>Ex.x\nTHEN do_nothing\nELSE abort", t) is not None
+
+
+def test_exists_x_needs_a_label_on_the_node() -> None:
+    # DyLan's ExistentialLabel matches a label of the node: a daughter just made, with no
+    # label yet, is not "some node" for <\/0>Ex.x
+    t = axiom().make("0")
+    assert run("IF ¬<\\/0>Ex.x\nTHEN do_nothing\nELSE abort", t) is not None
+    assert run("IF <\\/0>Ex.x\nTHEN do_nothing\nELSE abort", t) is None
+
+
+def test_exists_tn_holds_at_a_locally_fixed_address() -> None:
+    # DyLan: Ex.tn(x) checks Node.isLocallyFixed, so a node below an unfixed one has it
+    t = axiom().make("*").go_to("0*").put(L.Ty("e")).make("0").go_to("0*0").put(L.Ty("e"))
+    assert run("IF Ex.tn(x)\nTHEN do_nothing\nELSE abort", t) is not None
+    assert run("IF Ex.tn(x)\nTHEN do_nothing\nELSE abort", t.go_to("0*")) is None
 
 
 def test_nested_if_then_else() -> None:

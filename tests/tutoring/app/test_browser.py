@@ -1,7 +1,8 @@
 """End to end: the server on a free localhost port, driven by Debian's headless Chromium.
 
 Opens the page, sees an image, teaches two objects in free text, sees the learner's replies
-and its confidences change, reloads and finds the dialogue still there. The screenshot is
+and its confidences change, reloads and finds the dialogue still there, and draws the DS
+tree of the last utterance (``ds_grammar.tree_svg``). The screenshot is
 saved under the test's temporary folder, and as ``docs/img/app.png`` when
 ``DSTTR_SCREENSHOT`` names a path.
 """
@@ -133,6 +134,9 @@ def test_teach_two_objects_in_the_browser(server, browser, source, tmp_path) -> 
     assert _turns(browser) == before
     assert "objects" not in browser.find_element(By.ID, "objects-seen").text
     assert browser.find_element(By.ID, "objects-seen").text == "2"
+    browser.find_element(By.ID, "show-tree").click()  # the DS tree of the last utterance
+    _wait(browser, lambda d: d.execute_script(
+        "return document.querySelectorAll('#tree svg g[data-address]').length") > 0)
     shot = tmp_path / "app.png"
     browser.save_screenshot(str(shot))
     assert shot.stat().st_size > 10_000

@@ -11,8 +11,10 @@ from tests.tutoring.app.conftest import truthful
 from tutoring.app.errors import AppError
 
 
-def _teach(app, agent: str, truth: dict[str, str], turns: int = 8) -> dict:  # type: ignore[no-untyped-def]
-    d = app.new_dialogue(agent)
+def _teach(app, agent: str, truth: dict[str, str], turns: int = 8,  # type: ignore[no-untyped-def]
+           opened: dict | None = None) -> dict:
+    """Teach ``truth`` truthfully in a new dialogue (or in ``opened``, one just started)."""
+    d = opened if opened is not None else app.new_dialogue(agent)
     last = d["turns"][-1]["acts"] if d["turns"] else []
     r: dict = {}
     for _ in range(turns):
@@ -43,16 +45,22 @@ def test_a_dialogue_parses_the_tutor_and_the_learner_learns(make_app, source) ->
 
 
 def test_confidence_in_a_taught_concept_grows(make_app, source) -> None:  # type: ignore[no-untyped-def]
+    """Teaching an object raises the agent's confidence in its shape on that object: the
+    degree when the dialogue starts (the concept taught on earlier objects) is below the
+    degree once the dialogue has been learned from."""
     app = make_app()
     agent = app.create_agent("L+UC+CD")
-    seen: list[float] = []
+    raised: list[tuple[float, float]] = []
     for i in range(6):
         truth = source.train[i][1]
-        r = _teach(app, agent, truth)
+        opened = app.new_dialogue(agent)
+        before = opened["confidences"].get(truth["shape"])
+        r = _teach(app, agent, truth, opened=opened)
         assert r["done"]
-        seen.append(r["confidences"][truth["shape"]])
+        if before is not None:
+            raised.append((before, r["confidences"][truth["shape"]]))
     assert app.agent_info(agent)["objects_seen"] == 6
-    assert max(seen[3:]) > min(seen[:2])
+    assert len(raised) >= 3 and all(after > before for before, after in raised)
 
 
 def test_a_turn_that_does_not_parse_names_the_word_and_changes_nothing(make_app) -> None:  # type: ignore[no-untyped-def]

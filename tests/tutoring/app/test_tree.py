@@ -23,4 +23,6 @@ def test_the_tree_endpoint_draws_the_last_utterance(make_app) -> None:  # type: 
     assert root.tag == "{http://www.w3.org/2000/svg}svg"
     addresses = {g.get("data-address") for g in root.iter("{http://www.w3.org/2000/svg}g")}
     assert "0" in addresses
+    texts = "".join(t.text or "" for t in root.iter("{http://www.w3.org/2000/svg}text"))
+    assert "Agent: what is this ?" in texts  # the caption: the utterance drawn
     assert client.get("/api/dialogues/nope/tree").status_code == 404

@@ -112,7 +112,7 @@ function showState(r) {
   $("agreed").textContent = r.agreed_pretty || "(nothing agreed yet)";
   showConfidences(r.confidences || {});
   $("text").disabled = r.done; $("send").disabled = r.done;
-  $("tree").replaceChildren();
+  $("tree").replaceChildren(); $("tree-link").hidden = true;
   if (r.done) status("This object is done: press \"next object\".");
   else if (r.pending_word) status(`The agent is learning the word "${r.pending_word}".`);
   else status("");
@@ -176,6 +176,7 @@ $("show-tree").addEventListener("click", async () => {
     const r = await fetch(`/api/dialogues/${state.dialogue}/tree`);
     if (!r.ok) throw new Error((await r.json()).error);
     $("tree").innerHTML = await r.text();
+    $("tree-link").href = `/api/dialogues/${state.dialogue}/tree`; $("tree-link").hidden = false;
   } catch (e) { $("tree").textContent = e.message; }
 });
 start();

@@ -1,0 +1,68 @@
+"""``dsttr grammar test FILE [--grammar DIR]``: output, exit codes 0 / 1 / 2."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from ds_grammar import DEFAULT_GRAMMAR
+from tutoring.cli import main
+
+
+def test_passing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "t.txt"
+    path.write_text("parse: this is red .\n  acts: info(colour=red)\nfail: this are red .\n",
+                    encoding="utf-8")
+    assert main(["grammar", "test", str(path)]) == 0
+    out, err = capsys.readouterr()
+    assert out == f"{path}: 3/3 checks passed\n" and err == ""
+
+
+def test_failures_are_listed_with_their_place(tmp_path: Path,
+                                              capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "t.txt"
+    path.write_text("parse: this is red .\n  acts: ask\nfail: this is red .\n", encoding="utf-8")
+    assert main(["grammar", "test", str(path), "--grammar", DEFAULT_GRAMMAR]) == 1
+    out, _ = capsys.readouterr()
+    lines = out.splitlines()
+    assert lines[0] == f"{path}:2:3: acts: not the expected acts for 'this is red .'"
+    assert f"{path}:3:1: fail: 'this is red .' parses, every word" in lines
+    assert lines[-1] == f"{path}: 1/3 checks passed, 2 failed"
+
+
+def test_problems_in_the_test_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "t.txt"
+    path.write_text("parse: a\n  complete: maybe\n  agreed: [x : e]\n", encoding="utf-8")
+    assert main(["grammar", "test", str(path)]) == 1
+    out, err = capsys.readouterr()
+    assert out == ""
+    assert f"{path}:2:13: 'complete:' is yes or no" in err
+    assert f"{path}:3:3: 'agreed:' is not a check of a parse: item" in err
+    assert "Traceback" not in err
+    assert main(["grammar", "test", str(tmp_path / "missing.txt")]) == 1
+    assert "cannot read the test file" in capsys.readouterr().err
+
+
+def test_a_grammar_that_does_not_load(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    grammar = tmp_path / "g"
+    shutil.copytree(DEFAULT_GRAMMAR, grammar)
+    (grammar / "lexical-macros.txt").unlink()
+    path = tmp_path / "t.txt"
+    path.write_text("parse: this is red .\n", encoding="utf-8")
+    assert main(["grammar", "test", str(path), "--grammar", str(grammar)]) == 1
+    err = capsys.readouterr().err
+    assert "missing file lexical-macros.txt" in err and f"dsttr lint {grammar}" in err
+
+
+def test_usage_errors(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["grammar"]) == 2
+    with pytest.raises(SystemExit) as info:
+        main(["grammar", "test"])
+    assert info.value.code == 2
+
+
+def test_the_english_test_file_from_the_command_line(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["grammar", "test", str(Path(DEFAULT_GRAMMAR) / "grammar-tests.txt")]) == 0
+    assert "checks passed" in capsys.readouterr().out
