@@ -5,7 +5,10 @@ DyLan grammar folder, word by word; ours computes the maximal semantics after ev
 the peer only parses. One warm-up pass each, then a timed pass (ours starts it cold: a new
 parser and its memos cleared, so nothing learnt in the warm-up is reused). Prints median,
 p90, p99, worst and total ms/word for each (wall clock; ours also in CPU time, steadier on a
-loaded machine) and the ratios (peer / ours) over the words both timed. An input on which
+loaded machine) and the ratios (peer / ours) over the words both timed; and, over every
+golden utterance and extra, our total time against Java DyLan's recorded per-word times on
+the same words (``ratio_java_total``: wall clock, ``ratio_java_cpu_total``: CPU; Java's
+were recorded on an idle 2-core machine, ours share theirs with other work). An input on which
 the peer raises (``RecursionError`` on one 2017 input) counts its words up to the error
 and is reported in ``peer_errors``.
 
@@ -33,11 +36,31 @@ GOLDEN = {
 
 
 def inputs(key: str, n: int) -> list[list[str]]:
-    with open(os.path.join(SHARED, "golden", GOLDEN[key][0]), encoding="utf-8") as fh:
-        recs = [json.loads(line) for line in fh if line.strip()]
-    toks = [[w["word"] for w in r["words"]] for r in recs if r["kind"] in ("utterance", "extra")]
+    toks = [[w for w, _ in r] for r in golden_words(key)]
     step = max(1, len(toks) // n)
     return toks[::step][:n]
+
+
+def golden_words(key: str) -> list[list[tuple[str, float]]]:
+    """Every golden utterance and extra of ``key``: its words with Java DyLan's recorded ms."""
+    with open(os.path.join(SHARED, "golden", GOLDEN[key][0]), encoding="utf-8") as fh:
+        recs = [json.loads(line) for line in fh if line.strip()]
+    return [[(w["word"], float(w.get("ms") or 0.0)) for w in r["words"]]
+            for r in recs if r["kind"] in ("utterance", "extra")]
+
+
+def against_java(folder: str, key: str) -> dict[str, Any]:
+    """Our total time over every golden utterance and extra (a timed pass after a warm-up,
+    cold memos) against Java DyLan's recorded per-word times on the same words."""
+    recs = golden_words(key)
+    sents = [[w for w, _ in r] for r in recs]
+    java = sum(ms for r in recs for _, ms in r)
+    wall, cpu = ours(folder, sents)
+    return {"java_words": sum(len(r) for r in recs), "java_recorded_total_ms": round(java, 1),
+            "ours_all_total_ms": round(sum(wall.values()), 1),
+            "ours_all_cpu_total_ms": round(sum(cpu.values()), 1),
+            "ratio_java_total": round(java / max(1e-9, sum(wall.values())), 1),
+            "ratio_java_cpu_total": round(java / max(1e-9, sum(cpu.values())), 1)}
 
 
 def pct(xs: list[float], q: float) -> float:
@@ -139,6 +162,7 @@ def main(argv: list[str] | None = None) -> int:
             "grammar": key, "order": ORDER, "words": len(wall),
             **stats("ours", list(wall.values())), **stats("ours_cpu", list(cpu.values())),
             "ours_worst_word": f"{' '.join(sents[worst[0]])!r} word {worst[1]}",
+            **against_java(folder, key),
         }
         try:
             if args.peer_n <= 0:

@@ -24,6 +24,8 @@ and prints its wall time against the 10-minute budget.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import sys
 import tempfile
 import time
@@ -113,11 +115,11 @@ def _parallel(args: argparse.Namespace, data: Any, conditions: Any) -> None:
         runners.append((f"Dask, {args.jobs} workers", DaskExecutor(local=args.jobs)))
     except ImportError:
         print("(no Dask: install the 'cluster' extra to compare it)")
-    print(f"\nparallel: {len(small)} conditions x 4 folds x {n} images (warm memo)")
+    print(f"\nparallel: {len(small)} conditions x 4 folds x {n} images, each executor's "
+          "second run (its workers started and warm)")
     first = None
     for name, runner in runners:
-        if isinstance(runner, DaskExecutor):
-            runner.client()  # cluster start-up is not the folds' time
+        run_study(small, data, runner=runner, **kw)  # start and warm its workers
         t0 = time.perf_counter()
         r = run_study(small, data, runner=runner, **kw)
         dt = time.perf_counter() - t0
@@ -133,7 +135,7 @@ def _full_study(args: argparse.Namespace) -> None:
     """The full protocol, as ``make study`` runs it, timed."""
     from tutoring.cli import main as dsttr
 
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stdout(io.StringIO()):
         out = Path(tmp)
         t0 = time.perf_counter()
         code = dsttr(["train-policy", "--episodes", str(args.episodes),

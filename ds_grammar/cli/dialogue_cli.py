@@ -10,8 +10,10 @@ no sentence (the reason on stderr).
 ``dsttr dialogue [--grammar DIR] [--order dylan|oldest-first] [--pretokenized]
 [--minus-cd] [--json | --pretty] [--words] [- | FILE]`` reads turns ``SPEAKER: utterance``
 (a blank line starts a new dialogue) from standard input or a file. With ``--json`` it
-writes one object per turn: ``{"dialogue", "speaker", "text", "ok", "semantics",
-"context", "acts"}``; without, turns are shown for people, turn by turn, and at a
+writes one object per turn as soon as its line is read: ``{"dialogue", "speaker", "text",
+"ok", "semantics", "acts", "added", "retracted"}`` (what the turn established and withdrew,
+in labels that stay the same from turn to turn), with ``--context`` also ``"context"``,
+the whole agreed record type; without, turns are shown for people, turn by turn, and at a
 terminal it is an interactive loop with ``:undo``, ``:reset``, ``:tree``, ``:agreed`` and
 ``:help`` (:mod:`~ds_grammar.cli.dialogue_loop`). The participants of a dialogue are its
 first two speakers (``T``/``L`` until they are known). Exit 1 when some turn did not parse
@@ -70,7 +72,10 @@ def register(subparsers: Any) -> None:
                    help="search order among the parses of a word: DyLan's, or the oldest "
                    "edge first (default)")
     shown = d.add_mutually_exclusive_group()
-    shown.add_argument("--json", action="store_true", help="one JSON object per turn")
+    shown.add_argument("--json", action="store_true",
+                       help="one JSON object per turn, written as soon as the turn is read")
+    d.add_argument("--context", action="store_true",
+                   help="with --json: each record also carries the whole agreed record type")
     shown.add_argument("--pretty", action="store_true",
                        help="record types as boxes (for people)")
     d.add_argument("--words", action="store_true", help="show each word's semantics")
@@ -155,20 +160,50 @@ def _dialogues(lines: Iterable[str]) -> Iterator[list[tuple[int, str, str]]]:
 
 
 def dialogue_records(lines: Iterable[str], grammar: str, pretokenized: bool = False,
-                     cd: bool = True, release: bool = True,
-                     order: Order = "oldest-first") -> Iterator[dict[str, Any]]:
-    """The ``--json`` records of ``dsttr dialogue`` for the input lines."""
+                     cd: bool = True, release: bool = True, order: Order = "oldest-first",
+                     context: bool = False) -> Iterator[dict[str, Any]]:
+    """The ``--json`` records of ``dsttr dialogue`` for the input lines, each yielded as soon
+    as its line is read (a client may wait for the answer to each turn). A record carries
+    what the turn changed in the agreed record type (``added``, ``retracted``: record types
+    in the labels :meth:`~ds_grammar.dialogue.context.DialogueContext.agreed` uses, which
+    stay the same from turn to turn); with ``context`` also the whole agreed record type
+    (``"context"``, which grows with the dialogue). Until a dialogue's second speaker has
+    spoken the other participant is ``T`` or ``L``; when the second speaker first speaks
+    the turns so far are read again with the real participants."""
     from ds_grammar.dialogue.context import DialogueContext
 
-    for n, block in enumerate(_dialogues(lines)):
-        ctx = DialogueContext.new(grammar, participants([who for _, who, _ in block]), cd=cd,
-                                  release_turns=release, order=order)
-        for _, who, text in block:
-            ctx = ctx.turn(who, text.split() if pretokenized else text)
-            t = ctx.turns[-1]
-            yield {"dialogue": n, "speaker": who, "text": text, "ok": t.ok,
-                   "semantics": str(t.semantics), "context": str(ctx.agreed()),
-                   "acts": [str(a) for a in t.acts]}
+    def fresh(turns: list[tuple[str, str]]) -> DialogueContext:
+        c = DialogueContext.new(grammar, participants([who for who, _ in turns]), cd=cd,
+                                release_turns=release, order=order)
+        for who, text in turns[:-1]:
+            c = c.turn(who, text.split() if pretokenized else text)
+        return c
+
+    n, turns, ctx = 0, [], None
+    for i, line in enumerate(lines, 1):
+        if not line.strip():
+            if turns:
+                n, turns, ctx = n + 1, [], None
+            continue
+        t = split_turn(line.rstrip("\n"))
+        if t is None:
+            got = line.strip()
+            got = got if len(got) <= 60 else got[:57] + "..."
+            raise ValueError(f"line {i}: expected 'SPEAKER: utterance', got {got!r}")
+        who, text = t
+        turns.append((who, text))
+        if ctx is None or participants([w for w, _ in turns]) != ctx.participants:
+            ctx = fresh(turns)
+        ctx = ctx.turn(who, text.split() if pretokenized else text)
+        last = ctx.turns[-1]
+        rec: dict[str, Any] = {"dialogue": n, "speaker": who, "text": text, "ok": last.ok,
+                               "semantics": str(last.semantics),
+                               "acts": [str(a) for a in last.acts],
+                               "added": [str(r) for r in last.added],
+                               "retracted": [str(r) for r in last.retracted]}
+        if context:
+            rec["context"] = str(ctx.agreed())
+        yield rec
 
 
 @command("dialogue")
@@ -186,7 +221,8 @@ def run_dialogue(args: argparse.Namespace) -> int:
     status = 0
     try:
         for rec in dialogue_records(input_lines(args.input), folder, args.pretokenized,
-                                    not args.minus_cd, not args.no_release, args.order):
+                                    not args.minus_cd, not args.no_release, args.order,
+                                    args.context):
             print(json.dumps(rec), flush=True)
             status = max(status, 0 if rec["ok"] else 1)
     except ValueError as e:  # a line that is not a turn: bad input, not a usage error

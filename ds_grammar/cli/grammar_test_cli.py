@@ -51,10 +51,9 @@ def _usage(parser: argparse.ArgumentParser) -> int:
 @command("grammar test")
 def _test(args: argparse.Namespace) -> int:
     # the library is imported here, not at the top, so that ``dsttr --help`` stays fast
+    from ds_grammar.errors import GrammarErrors
     from ds_grammar.testing.runner import grammar_of, run_tests
     from ds_grammar.testing.testfile import read_test_file
-
-    from ds_grammar.errors import GrammarErrors
 
     try:
         tests = read_test_file(args.file)

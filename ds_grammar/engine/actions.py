@@ -139,11 +139,14 @@ Effect: TypeAlias = (
 class Env:
     """What actions may read beyond the tree: the dialogue context.
 
-    ``context`` holds the tree ``</\\C>`` reads, last (the parser chooses it: DyLan looks
-    at one tree); speakers are names or None.
+    ``context`` holds earlier trees, oldest first: ``</\\C>`` reads the most recent
+    complete one, or with ``context_as_is`` the last one whatever it is (DyLan's order:
+    the parser puts there the one tree DyLan's context walk reaches); speakers are names
+    or None.
     """
 
     speaker: str | None = "usr"
     prev_speaker: str | None = None
     addressee: str | None = None
     context: tuple[Tree, ...] = ()
+    context_as_is: bool = False

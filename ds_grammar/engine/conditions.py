@@ -314,14 +314,18 @@ def _address_subsumes(unfixed: str, fixed: str) -> bool:
 
 def _check_context(mod: Modality, inner: L.Label, tree: Tree, addr: str, b: Bindings,
                    env: Env) -> Iterator[Bindings]:
-    """``</\\C>L``: L holds at some node of the context tree, the last of ``env.context``
-    (DyLan's ``ModalLabel.check`` looks at one tree, search depth 1; which tree is the
-    parser's choice, see :class:`~ds_grammar.engine.parser.Parser`). Nodes are tried in
-    address order.
+    """``</\\C>L``: L holds at some node of the context tree. DyLan's ``ModalLabel.check``
+    looks at one tree (search depth 1): with ``env.context_as_is`` the last of
+    ``env.context`` (the parser chose it, see :class:`~ds_grammar.engine.parser.Parser`),
+    else the most recent complete one. Nodes are tried in address order.
     """
-    if not env.context:
+    ctx_tree = None
+    for t in reversed(env.context):
+        if env.context_as_is or t.is_complete(is_requirement):
+            ctx_tree = t
+            break
+    if ctx_tree is None:
         return
-    ctx_tree = env.context[-1]
     for a in ctx_tree.addresses:
         yield from check_at(inner, ctx_tree, a, b, env)
 

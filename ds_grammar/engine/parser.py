@@ -382,7 +382,7 @@ class Parser:
                     return
                 yield from self._children(hyp, actions, env, ids)
 
-        level = _Lazy(children_of_all(), dedup=self.order != "dylan", parent=parents)
+        level = _Lazy(children_of_all(), parent=parents)
         if level.get(0) is None:
             return attrs.evolve(state, words=words, last_ok=False, edge_ids=ids,
                                 edges_made=ids.count)
@@ -489,7 +489,7 @@ class Parser:
         else:
             edges = (nh for _, nh in self._edges(hyp, actions, env))
         for nh in edges:
-            if self.order == "dylan" or nh not in seen:
+            if nh not in seen:
                 seen.add(nh)
                 yield nh
 
@@ -500,7 +500,8 @@ class Parser:
         the hypothesis the edge leads to)."""
         dylan = self.order == "dylan"
         if dylan:
-            env = attrs.evolve(env, context=(hyp.ctx,)) if hyp.ctx is not None else env
+            env = attrs.evolve(env, context=(hyp.ctx,), context_as_is=True) \
+                if hyp.ctx is not None else env
             for la in actions:
                 if not la.left_adjust:
                     nh = self._child(hyp, hyp, la, env, None)

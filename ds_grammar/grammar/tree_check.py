@@ -38,10 +38,10 @@ from typing import Any
 
 import attrs
 
-from ds_grammar.errors import GrammarError
-from ds_grammar.grammar.files import keyword
-from ds_grammar.grammar import syntax as S
 from ds_grammar.engine.modality import Modality, Op
+from ds_grammar.errors import GrammarError
+from ds_grammar.grammar import syntax as S
+from ds_grammar.grammar.files import keyword
 from ttr.types import Lambda
 
 __all__ = ["check_trees"]

@@ -73,3 +73,43 @@ def rt(*pairs: tuple[str, object]) -> object:
     from ttr.types import RecordType
 
     return RecordType.of(*pairs)  # type: ignore[arg-type]
+
+
+def dylan_what(category: str, deixis: str = "this") -> object:
+    """DyLan's parse of "what <category> is this?" (2016 attribute-learning grammar)."""
+    from ttr.types import CN, Const, E, Path, Singleton
+
+    return rt(("x5", Singleton(E, Const(deixis))), ("pred1", CN),
+              ("head", Singleton(E, Path.of("x5"))), ("p6", ptype(category, "pred1")),
+              ("p5", ptype("class", "pred1")), ("p15", ptype("question", "pred1")),
+              ("p9", ptype("subj", "pred1", "x5")))
+
+
+# lexicon/english's literal parses (ds_grammar is not imported by grounding's tests)
+EN = {
+    "what color is this ?": "[p5==question(x1) : t|x1 : e|pred1==color(x1) : cn|p1==attr(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]",
+    "what shape is this ?": "[p5==question(x1) : t|x1 : e|pred1==shape(x1) : cn|p1==attr(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]",
+    "what colour is this object ?": "[p7==question(x1) : t|x1 : e|pred1==color(x1) : cn|p1==attr(pred1) : t|x2 : e|p5==def(x2) : t|p6==here(x2) : t|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]",
+    "is this red ?": "[p5==question(e1) : t|x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
+    "is this blue ?": "[p5==question(e1) : t|x2==blue : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
+    "is this a square ?": "[p5==question(e1) : t|x2 : e|pred1==square(x2) : cn|p4==shape(pred1) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
+    "is this a red square ?": "[p7==question(e1) : t|x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
+    "is this not red ?": "[p6==question(e1) : t|x2==red : e|p5==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t|p4==neg(e1) : t]",
+    "this is a red square .": "[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
+    "this is red .": "[x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
+    "this is not red .": "[x2==red : e|p5==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t|p4==neg(e1) : t]",
+    "this square is red .": "[x2==red : e|p7==color(x2) : t|x1 : e|pred1==square(x1) : cn|p3==shape(pred1) : t|p1==def(x1) : t|p2==here(x1) : t|e1==eq : es|head==e1 : es|p4==pres(e1) : t|p5==subj(e1, x1) : t|p6==obj(e1, x2) : t]",
+}
+
+
+def en(utterance: str) -> object:
+    from ttr import parse
+
+    return parse(EN[utterance])
+
+
+def en(utterance: str) -> object:
+    """The record type ``lexicon/english`` gives ``utterance`` (one of :data:`EN`)."""
+    from ttr import parse
+
+    return parse(EN[utterance])

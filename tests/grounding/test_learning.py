@@ -117,7 +117,7 @@ def test_supervised_training_equals_one_update_per_image() -> None:
 
 
 def _en(utterance: str) -> object:
-    from tests.grounding.test_scene import en
+    from tests.grounding.conftest import en
 
     return en(utterance)
 

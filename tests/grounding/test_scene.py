@@ -7,8 +7,6 @@ from pathlib import Path
 import attrs
 import numpy as np
 import pytest
-from hypothesis import given
-from hypothesis import strategies as st
 
 from grounding.classifiers import PRESETS, ClassifierSet
 from grounding.dataset import load_dataset
@@ -16,18 +14,11 @@ from grounding.evaluate import train_supervised
 from grounding.features import FeatureExtractor
 from grounding.judge import ClassifierJudge
 from grounding.learning import atomic_judgements, update
-from grounding.scene import Reading, answer, describe, predicative
-from tests.grounding.conftest import concept, manifest, ptype, rt
+from grounding.scene import answer, describe, predicative
+from tests.grounding.conftest import concept, dylan_what, en, manifest, ptype, rt
 from ttr.subtype import is_subtype
-from ttr.types import CN, Const, E, Singleton
+from ttr.types import CN, Singleton
 from ttr.types import Path as TPath
-
-
-def _what(category: str, deixis: str = "this") -> object:
-    """DyLan's parse of "what <category> is this?" (2016 attribute-learning grammar)."""
-    return rt(("x5", Singleton(E, Const(deixis))), ("pred1", CN), ("head", Singleton(E, TPath.of("x5"))),
-              ("p6", ptype(category, "pred1")), ("p5", ptype("class", "pred1")),
-              ("p15", ptype("question", "pred1")), ("p9", ptype("subj", "pred1", "x5")))
 
 
 @pytest.fixture(scope="module")
@@ -85,12 +76,12 @@ def test_what_colour_and_what_shape_are_answered_by_unification(learned) -> None
     judge = ClassifierJudge(cs, objs)
     scene = describe({"x": "o1", "y": "o2"}, judge, cs.concepts, categories=cs.category,
                      threshold=0.9, style="dylan")
-    assert answer(_what("color"), scene, focus="o1").values == {"pred1": "red"}
-    assert answer(_what("shape"), scene, focus="o1").values == {"pred1": "square"}
-    assert answer(_what("color"), scene, focus="o2").values == {"pred1": "blue"}
-    assert answer(_what("shape"), scene, focus="o2").values == {"pred1": "circle"}
+    assert answer(dylan_what("color"), scene, focus="o1").values == {"pred1": "red"}
+    assert answer(dylan_what("shape"), scene, focus="o1").values == {"pred1": "square"}
+    assert answer(dylan_what("color"), scene, focus="o2").values == {"pred1": "blue"}
+    assert answer(dylan_what("shape"), scene, focus="o2").values == {"pred1": "circle"}
     # A category nothing in the scene has: no answer.
-    assert not answer(_what("size"), scene, focus="o1").holds
+    assert not answer(dylan_what("size"), scene, focus="o1").holds
 
 
 def test_polar_questions(learned) -> None:
@@ -116,33 +107,11 @@ def test_qa_on_real_features(extractor: FeatureExtractor, small_set: Path) -> No
         best = colours[int(np.argmax(cs.degrees(X[i], colours)))]
         scene = describe({"x": f"o{i}"}, judge, [best], categories=cs.category, threshold=0.0,
                          style="dylan")
-        assert answer(_what("colour"), scene, focus=f"o{i}").values == {"pred1": best}
+        assert answer(dylan_what("colour"), scene, focus=f"o{i}").values == {"pred1": best}
 
 
 # ---- lexicon/english's conventions (the parses are the grammar's literal output; the
 # grounding tests do not import ds_grammar, tests/tutoring/test_exchange.py parses them) ----
-
-EN = {
-    "what color is this ?": "[p5==question(x1) : t|x1 : e|pred1==color(x1) : cn|p1==attr(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]",
-    "what shape is this ?": "[p5==question(x1) : t|x1 : e|pred1==shape(x1) : cn|p1==attr(pred1) : t|x2==this : e|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]",
-    "what colour is this object ?": "[p7==question(x1) : t|x1 : e|pred1==color(x1) : cn|p1==attr(pred1) : t|x2 : e|p5==def(x2) : t|p6==here(x2) : t|e1==eq : es|head==e1 : es|p2==pres(e1) : t|p3==subj(e1, x2) : t|p4==obj(e1, x1) : t]",
-    "is this red ?": "[p5==question(e1) : t|x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
-    "is this blue ?": "[p5==question(e1) : t|x2==blue : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
-    "is this a square ?": "[p5==question(e1) : t|x2 : e|pred1==square(x2) : cn|p4==shape(pred1) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
-    "is this a red square ?": "[p7==question(e1) : t|x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
-    "is this not red ?": "[p6==question(e1) : t|x2==red : e|p5==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t|p4==neg(e1) : t]",
-    "this is a red square .": "[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p4==red(x2) : t|p5==color(p4) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
-    "this is red .": "[x2==red : e|p4==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]",
-    "this is not red .": "[x2==red : e|p5==color(x2) : t|x1==this : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t|p4==neg(e1) : t]",
-    "this square is red .": "[x2==red : e|p7==color(x2) : t|x1 : e|pred1==square(x1) : cn|p3==shape(pred1) : t|p1==def(x1) : t|p2==here(x1) : t|e1==eq : es|head==e1 : es|p4==pres(e1) : t|p5==subj(e1, x1) : t|p6==obj(e1, x2) : t]",
-}
-
-
-def en(utterance: str) -> object:
-    from ttr import parse
-
-    return parse(EN[utterance])
-
 
 @pytest.fixture(scope="module")
 def english_scene(learned):
@@ -196,36 +165,6 @@ def test_english_scene_writes_a_colour_column_as_the_grammars_color(learned) -> 
     scene = describe({"x": "o1"}, ClassifierJudge(cs, objs), cs.concepts, categories=cats,
                      threshold=0.9)
     assert answer(en("what color is this ?"), scene, focus="o1").values == {"x1": "red"}
-
-
-def test_copula_identifies_subject_and_object() -> None:
-    r = predicative(en("this is a red square ."), focus="o1")
-    assert r == Reading(rt(("pred1", ptype("square", "x1")), ("p6", ptype("shape", "pred1")),
-                           ("p4", ptype("red", "x1")), ("p5", ptype("color", "p4")),
-                           ("x1", manifest("o1"))), (), False, False)
-    # a named value becomes the subject's property, in the adjective's form
-    assert predicative(en("this is red ."), focus="o1").record_type == rt(
-        ("x2", ptype("red", "x1")), ("p4", ptype("color", "x2")), ("x1", manifest("o1")))
-    assert predicative(en("this is not red ."), focus="o1").negated
-    # without a focus 'this' stays as it is; a wh-question's value keeps its clause
-    assert predicative(en("this is red .")).record_type.get("x1") == manifest("this")
-    wh = predicative(en("what color is this ?"), focus="o1")
-    assert wh.asked == ("x1",) and not wh.polar and "e1" not in wh.record_type
-    assert wh.record_type.get("p3") == ptype("eq", "x2", "x1")
-
-
-def test_dylan_questions_read_as_before() -> None:
-    q = _what("color")
-    r = predicative(q, focus="o1")
-    assert r.asked == ("pred1",) and not r.polar and not r.negated
-    assert [f.label for f in r.record_type.fields] == ["x5", "pred1", "head", "p6", "p15", "p9"]
-
-
-@given(st.sampled_from(sorted(EN)), st.sampled_from([None, "o1"]))
-def test_predicative_form_is_idempotent(utterance: str, focus: str | None) -> None:
-    once = predicative(en(utterance), focus=focus)
-    twice = predicative(once.record_type, focus=focus)
-    assert twice.record_type == once.record_type
 
 
 class _Fixed:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Hashable
 
-from hypothesis import assume
+from hypothesis import assume, settings
 from hypothesis import strategies as st
 
 from ttr.judgement import Model
@@ -27,6 +27,9 @@ from ttr.types import (
     Top,
     Type,
 )
+
+CAPPED = settings(max_examples=min(100, settings.default.max_examples))
+"""For the costlier laws: the profile's examples, at most 100 (``ci`` asks for 200)."""
 
 
 def _nested_fields(t: Type) -> list[Field]:

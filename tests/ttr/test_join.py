@@ -6,6 +6,7 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from tests.ttr.helpers import CAPPED
 from ttr.join import join
 from ttr.meet import meet
 from ttr.strategies import independent_pairs, record_types, related_pairs, subtypes_of
@@ -42,6 +43,7 @@ def test_join_is_the_least_upper_bound(data: st.DataObject) -> None:
     assert is_subtype(join(a, b), c)
 
 
+@CAPPED
 @given(independent_pairs(), record_types(max_depth=2))
 def test_join_is_the_least_upper_bound_on_independent_types(
     pair: tuple[RecordType, RecordType], c: RecordType

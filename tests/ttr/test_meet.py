@@ -6,6 +6,7 @@ from __future__ import annotations
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
+from tests.ttr.helpers import CAPPED
 from ttr.canonical import normalise
 from ttr.meet import meet, symmetric_merge
 from ttr.parse import parse
@@ -80,6 +81,7 @@ def test_meet_is_the_greatest_lower_bound(data: st.DataObject) -> None:
     assert is_subtype(c, meet(a, b))
 
 
+@CAPPED
 @given(independent_pairs(), st.data())
 def test_meet_is_the_greatest_lower_bound_on_independent_pairs(
     pair: tuple[RecordType, RecordType], data: st.DataObject
@@ -123,6 +125,7 @@ def test_symmetric_merge_is_normalised_meet(pair: tuple[RecordType, RecordType])
     assert is_subtype(sm, s) and is_subtype(sm, t)
 
 
+@CAPPED
 @given(pairs)
 def test_symmetric_merge_commutative(pair: tuple[RecordType, RecordType]) -> None:
     s, t = pair

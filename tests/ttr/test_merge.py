@@ -5,6 +5,7 @@ from __future__ import annotations
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
+from tests.ttr.helpers import CAPPED
 from ttr.merge import merge
 from ttr.parse import parse
 from ttr.strategies import independent_pairs, pairs, record_types, subtypes_of, supertypes_of
@@ -52,6 +53,7 @@ def test_asymmetric_merge_right_side_wins_on_independent_pairs(
     assert not free_paths(m)  # nothing captured, nothing left dangling
 
 
+@CAPPED
 @given(st.data())
 def test_merge_with_a_subtype_is_the_subtype(data: st.DataObject) -> None:
     a = data.draw(record_types(max_depth=2))

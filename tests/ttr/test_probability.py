@@ -10,7 +10,7 @@ import pytest
 from hypothesis import event, given
 from hypothesis import strategies as st
 
-from tests.ttr.helpers import witnesses_of
+from tests.ttr.helpers import CAPPED, witnesses_of
 from ttr.errors import TTRError
 from ttr.judgement import DegreeTable, Model
 from ttr.of_type import of_type
@@ -38,6 +38,7 @@ def uncertain(draw: st.DrawFn, t: Type, *others: Type) -> tuple[Value, Model]:
     return r, Model.of(basic=m.basic, judges=[DegreeTable.of(degrees)])
 
 
+@CAPPED
 @given(st.data(), record_types(max_depth=1))
 def test_probability_with_certain_degrees_is_the_judgement(
     data: st.DataObject, t: RecordType
@@ -48,6 +49,7 @@ def test_probability_with_certain_degrees_is_the_judgement(
         assert probability(r, u, m) == (1.0 if of_type(r, u, m) else 0.0)
 
 
+@CAPPED
 @given(st.data(), independent_pairs(max_depth=1))
 def test_meet_rule(data: st.DataObject, pair: tuple[RecordType, RecordType]) -> None:
     a, b = pair
@@ -58,6 +60,7 @@ def test_meet_rule(data: st.DataObject, pair: tuple[RecordType, RecordType]) -> 
     assert pab <= min(pa, probability(r, b, m)) + 1e-12
 
 
+@CAPPED
 @given(st.data(), independent_pairs(max_depth=1))
 def test_join_rule(data: st.DataObject, pair: tuple[RecordType, RecordType]) -> None:
     a, b = pair
@@ -66,12 +69,14 @@ def test_join_rule(data: st.DataObject, pair: tuple[RecordType, RecordType]) -> 
     assert close(p, probability(r, a, m) + probability(r, b, m) - probability(r, MeetType(a, b), m))
 
 
+@CAPPED
 @given(st.data(), record_types(max_depth=1))
 def test_meet_is_idempotent(data: st.DataObject, t: RecordType) -> None:
     r, m = data.draw(uncertain(t))
     assert close(probability(r, MeetType(t, t), m), probability(r, t, m))
 
 
+@CAPPED
 @given(st.data())
 def test_independent_meets_multiply(data: st.DataObject) -> None:
     # b's fields are about other objects and other predicates than a's: independent events
@@ -82,6 +87,7 @@ def test_independent_meets_multiply(data: st.DataObject) -> None:
     assert close(probability(r, ab, m), probability(r, a, m) * probability(r, b, m))
 
 
+@CAPPED
 @given(st.data(), record_types(max_depth=1))
 def test_subtypes_are_no_more_probable(data: st.DataObject, t: RecordType) -> None:
     a, b = data.draw(subtypes_of(t)), data.draw(supertypes_of(t))
@@ -92,6 +98,7 @@ def test_subtypes_are_no_more_probable(data: st.DataObject, t: RecordType) -> No
     assert pa <= pt + 1e-12 and pt <= pb + 1e-12
 
 
+@CAPPED
 @given(st.data(), record_types(max_depth=1))
 def test_records_follow_the_chain_rule(data: st.DataObject, t: RecordType) -> None:
     # p(r : [l1 : T1, ..., ln : Tn]) = prod_i p(r : [l1..li] | r : [l1..l(i-1)]), each prefix
@@ -107,6 +114,7 @@ def test_records_follow_the_chain_rule(data: st.DataObject, t: RecordType) -> No
     assert close(product, probability(r, t, m))
 
 
+@CAPPED
 @given(st.data(), record_types(max_depth=1))
 def test_top_and_bottom(data: st.DataObject, t: RecordType) -> None:
     r, m = data.draw(uncertain(t))

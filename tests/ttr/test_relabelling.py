@@ -12,7 +12,7 @@ import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
-from tests.ttr.helpers import nested_labels
+from tests.ttr.helpers import CAPPED, nested_labels
 from ttr.parse import parse
 from ttr.relabelling import RelabellingBudgetExceeded, find_relabelling
 from ttr.strategies import (
@@ -73,6 +73,7 @@ def near_misses(draw: st.DrawFn) -> tuple[RecordType, RecordType]:
     return a, b
 
 
+@CAPPED
 @given(st.one_of(st.tuples(small, small), related_pairs(max_depth=0), near_misses()))
 def test_find_relabelling_matches_brute_force(pair: tuple[RecordType, RecordType]) -> None:
     left, right = pair

@@ -5,6 +5,7 @@ from __future__ import annotations
 from hypothesis import assume, event, given, settings
 from hypothesis import strategies as st
 
+from tests.ttr.helpers import CAPPED
 from ttr.canonical import normalise
 from ttr.parse import parse
 from ttr.strategies import (
@@ -57,6 +58,7 @@ def test_reflexivity(a: RecordType) -> None:
     assert is_subtype(a, a, relabel=True)
 
 
+@CAPPED
 @given(independent_pairs(), record_types(max_depth=2))
 def test_transitivity_on_independent_types(
     pair: tuple[RecordType, RecordType], c: RecordType
@@ -113,6 +115,7 @@ def test_antisymmetry(data: st.DataObject) -> None:
         assert normalise(a) != normalise(b)
 
 
+@CAPPED
 @given(independent_pairs())
 def test_antisymmetry_on_independent_types(pair: tuple[RecordType, RecordType]) -> None:
     a, b = pair

@@ -9,6 +9,7 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
+from tests.ttr.helpers import CAPPED
 from ttr.errors import TTRError
 from ttr.judgement import Model
 from ttr.of_type import of_type
@@ -66,12 +67,14 @@ def _all_records(t: RecordType) -> list[Record]:
     return out
 
 
+@CAPPED
 @given(small, models())
 def test_witnesses_are_sound(t: RecordType, m: Model) -> None:
     for r in itertools.islice(witnesses(t, m, objects=UNIVERSE), 50):
         assert of_type(r, t, m)
 
 
+@CAPPED
 @given(record_types(max_fields=3, max_depth=0), models())
 def test_witnesses_are_complete(t: RecordType, m: Model) -> None:
     found = set(witnesses(t, m, objects=UNIVERSE))
@@ -97,6 +100,7 @@ def _with_proofs(r: Record, t: RecordType) -> Record:
     return out
 
 
+@CAPPED
 @given(st.data(), models())
 def test_witness_of_a_subtype_is_a_witness_of_the_supertype(data: st.DataObject, m: Model) -> None:
     t = data.draw(small)

@@ -17,13 +17,14 @@ loop is taken one step at a time, always through the study's own parts:
   established (:func:`tutoring.goals.established`, :func:`tutoring.grounded.lesson`),
   trained by :meth:`Learner.learn`; costs per turn by :func:`tutoring.costs.turn_cost`.
 
->>> tutor_move(("reject", "info(colour=blue)"), Check((("color", "red"),)))
+>>> def acts(*texts): return tuple(SpeechAct.from_text(t) for t in texts)
+>>> tutor_move(acts("reject", "info(colour=blue)"), Check((("color", "red"),)))
 Correct(values=(('color', 'blue'),))
->>> tutor_move(("info(colour=red)",), Check((("color", "red"),)))
+>>> tutor_move(acts("info(colour=red)"), Check((("color", "red"),)))
 Accept()
->>> tutor_move(("info(colour=red, shape=square)",), Check((("color", "red"),)))
+>>> tutor_move(acts("info(colour=red, shape=square)"), Check((("color", "red"),)))
 Tell(values=(('color', 'red'), ('shape', 'square')))
->>> tutor_move(("ask(shape)",), None)
+>>> tutor_move(acts("ask(shape)"), None)
 Ask(attributes=('shape',))
 """
 

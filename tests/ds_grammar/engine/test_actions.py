@@ -168,7 +168,7 @@ def test_merge_unfixed_node() -> None:
 
 
 def test_unreduce_turns_types_above_into_requirements() -> None:
-    t = axiom().put(L.Ty("t")).make("0").go_to("00")
+    t = axiom().put(L.Ty("t")).make("0").go_to("00").put(L.Ty("e"))
     t2 = run("IF Ex.x\nTHEN unreduce\nELSE abort", t)
     assert t2 is not None and read_label("?ty(t)") in t2.root and L.Ty("t") not in t2.root
 

@@ -92,7 +92,9 @@ def test_the_derivation_of_a_question_names_entries_and_actions() -> None:
     _, d = _derivation("is this red ?")
     assert [(s.word, s.entry.name if s.entry else None) for s in d.steps] == [
         ("is", "copula"), ("this", "pronoun"), ("red", "concept"), ("?", "question")]
-    assert [f.name for f in d.steps[2].fired] == ["completion0", "anticipation1", "anticipation0"]
+    # thinning: the subject "this" meets the copula's agreement requirement ?person(s3)
+    assert [f.name for f in d.steps[2].fired] == ["thinning", "completion0", "anticipation1",
+                                                   "anticipation0"]
     lines = derivation_lines(d)
     assert lines[0] == "  1 is" and "entry    copula" in lines[2]
 

@@ -285,11 +285,16 @@ def _trees(draw: st.DrawFn) -> Tree:
 
 
 @settings(max_examples=60)
-@given(_trees(), _trees(), st.booleans(), st.booleans(), st.integers(0, 99), st.integers(0, 99))
-def test_less_incomplete_edges_first(a: Tree, b: Tree, new_a: bool, new_b: bool,
-                                     made_a: int, made_b: int) -> None:
-    """Law of :func:`ds_grammar.engine.parser.dylan_edge_key`: an edge to a less incomplete tree
-    comes first, whatever its creation order and clause."""
+@given(_trees(), _trees(), st.booleans(), st.integers(0, 99), st.integers(0, 99), _trees())
+def test_less_incomplete_edges_first(a: Tree, b: Tree, completion: bool,
+                                     made_a: int, made_b: int, before: Tree) -> None:
+    """Law of :func:`ds_grammar.engine.parser.dylan_edge_key`: of two edges of the same kind
+    the one to a less incomplete tree comes first, whatever their creation order; a
+    completion edge (``trp`` after other actions: ordered by the tree before ``trp``)
+    comes after every other edge."""
     if incompleteness(a) < incompleteness(b):
-        assert dylan_edge_key(a, new_a, made_a) < dylan_edge_key(b, new_b, made_b)
+        assert dylan_edge_key(a, None, made_a) < dylan_edge_key(b, None, made_b)
+        if completion:
+            assert dylan_edge_key(before, a, made_a) < dylan_edge_key(before, b, made_b)
+    assert dylan_edge_key(a, None, made_a) < dylan_edge_key(b, before, made_b)
     assert 0.0 <= incompleteness(a) <= 1.0

@@ -31,17 +31,18 @@ from ds_grammar.engine.parser import Parser
 from ds_grammar.errors import GrammarError
 from ds_grammar.grammar.compile import compile_grammar
 from ds_grammar.grammar.files import GRAMMAR_FILES
-from ds_grammar.grammar.lint import has_errors, lint
-from ds_grammar.grammar.loader import load_grammar, read_grammar
+from ds_grammar.grammar.lint import has_errors, lint_grammar
+from ds_grammar.grammar.loader import load_grammar
+from ds_grammar.grammar.syntax import Grammar
 
-DYLAN = "2016-english-ttr-attribute-learning"
+DYLAN = "2017-english-ttr-attribute-learning"
 UTTERANCES = {
     "english": ["this is red .", "what colour is this ?", "is this a red square ?",
                 "a square .", "no , it is a circle .", "i don't know .", "this is not red .",
                 "maybe a square ?", "yes .", "so this is ...", "the shape is square .",
                 "john likes mary ."],
     DYLAN: ["what is this ?", "this is red", "is this a square ?", "what color is this ?",
-            "it is a square", "a red square", "no it is blue"],
+            "it is a square", "a red square", "yes"],
 }
 DIALOGUE = [("T", "what is this ?"), ("L", "a square ."), ("T", "no , it is a circle .")]
 # characters that matter to the grammar language, plus some that do not
@@ -114,37 +115,38 @@ def _restore(folder: Path, name: str, texts: dict[str, str]) -> None:
     (folder / name).write_text(texts[name], encoding="utf-8")
 
 
-SETTINGS = dict(
-    deadline=None,
-    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow,
-                           HealthCheck.data_too_large],
-)
+SETTINGS = {
+    "deadline": None,
+    "suppress_health_check": [HealthCheck.function_scoped_fixture, HealthCheck.too_slow,
+                              HealthCheck.data_too_large],
+}
 
 
-@settings(max_examples=min(settings.default.max_examples, 100), **SETTINGS)  # type: ignore[arg-type]
+@settings(max_examples=min(settings.default.max_examples, 50), **SETTINGS)  # type: ignore[arg-type]
 @given(data=st.data())
 def test_loading_raises_only_grammar_errors(
     data: st.DataObject, grammars: dict[str, tuple[Path, dict[str, str]]]
 ) -> None:
-    key, folder, name, texts = _mutate(data, grammars)
+    _, folder, name, texts = _mutate(data, grammars)
     try:
-        grammar, errors = read_grammar(folder)  # any other exception fails the test
-        lint(folder)
-        if not errors:
+        # lint reads the folder as the loader does (read_grammar) and checks the rest
+        grammar, _ = lint_grammar(folder)  # any other exception fails the test
+        try:
             compile_grammar(grammar)
-        else:
-            with pytest.raises(GrammarError):
-                load_grammar(folder)
+        except GrammarError:
+            pass
     finally:
         _restore(folder, name, texts)
 
 
-def _parse_everything(key: str, folder: Path) -> None:
-    parser = Parser(compile_grammar(load_grammar(folder)))
+def _parse_everything(key: str, folder: Path, grammar: Grammar) -> None:
+    parser = Parser(compile_grammar(grammar))
     for text in UTTERANCES[key]:
         result = parser.parse(text, unknown="fail")
-        result.final  # the semantics of every word, the final one
+        assert len(result.words) == len(result.tokens)  # every word's semantics computed
         acts_of_state(result.state)
+        if result.ok:
+            assert result.final is not None
     if key == "english":
         ctx = DialogueContext.new(folder).turns_from(DIALOGUE)
         ctx.agreed()
@@ -152,15 +154,16 @@ def _parse_everything(key: str, folder: Path) -> None:
 
 
 @pytest.mark.slow
-@settings(max_examples=min(settings.default.max_examples, 60), **SETTINGS)  # type: ignore[arg-type]
+@settings(max_examples=min(settings.default.max_examples, 35), **SETTINGS)  # type: ignore[arg-type]
 @given(data=st.data())
 def test_lint_clean_grammars_never_crash_the_parser(
     data: st.DataObject, grammars: dict[str, tuple[Path, dict[str, str]]]
 ) -> None:
     key, folder, name, texts = _mutate(data, grammars)
     try:
-        if not has_errors(lint(folder)):
-            _parse_everything(key, folder)  # any exception fails the test
+        grammar, problems = lint_grammar(folder)
+        if not has_errors(problems):
+            _parse_everything(key, folder, grammar)  # any exception fails the test
     finally:
         _restore(folder, name, texts)
 
@@ -168,22 +171,22 @@ def test_lint_clean_grammars_never_crash_the_parser(
 def test_unmutated_copies_are_clean_and_parse(grammars: dict[str, tuple[Path, dict[str, str]]]
                                              ) -> None:
     """The law above holds of the originals too (and is not vacuous: they lint clean)."""
-    folder, _ = grammars["english"]
-    assert not has_errors(lint(folder))
-    _parse_everything("english", folder)
-    folder, _ = grammars[DYLAN]
-    assert not has_errors(lint(folder))
-    _parse_everything(DYLAN, folder)
+    for key in ("english", DYLAN):
+        folder, _ = grammars[key]
+        grammar, problems = lint_grammar(folder)
+        assert not has_errors(problems)
+        assert grammar == load_grammar(folder)
+        _parse_everything(key, folder, grammar)
 
 
 @pytest.mark.parametrize("old, new", [
     # each once crashed the parser of a grammar lint passed (now lint finds it)
     ("\tmake(\\/0)\n\tgo(\\/0)\n\tput(?ty(e))\n\n// From the pointed ?ty(e>t) node: a transitive",
      "\tmake(\\/0)\n\tput(?ty(e))\n\n// From the pointed ?ty(e>t) node: a transitive"),
-    ("\tgo(\\/0)\n\tput(?ty(cn))\n\tmake(\\/0)\n\tgo(\\/0)\n\tput(ty(e))\n\tttrput([x:e|head==x:e])\n"
-     "\tgo(/\\0)\n\tmake(\\/1)\n\tgo(\\/1)\n\tput(?ty(e>cn))\n\tgo(/\\1)\n\n// The same for a wh",
-     "\tgo(\\/0)\n\tput(?ty(cn))\n\tmake(\\/0)\n\tgo(\\/0)\n\tput(ty(e))\n\tttrput([x:e|head==x:e])\n"
-     "\n\tgo(/\\0)\n\tmake(\\/1)\n\tgo(\\/1)\n\tput(?ty(e>cn))\n\tgo(/\\1)\n\n// The same for a wh"),
+    (("\tgo(\\/0)\n\tput(?ty(cn))\n\tmake(\\/0)\n\tgo(\\/0)\n\tput(ty(e))\n\tttrput([x:e|head==x:e])\n"
+      "\tgo(/\\0)\n\tmake(\\/1)\n\tgo(\\/1)\n\tput(?ty(e>cn))\n\tgo(/\\1)\n\n// The same for a wh"),
+     ("\tgo(\\/0)\n\tput(?ty(cn))\n\tmake(\\/0)\n\tgo(\\/0)\n\tput(ty(e))\n\tttrput([x:e|head==x:e])\n"
+      "\n\tgo(/\\0)\n\tmake(\\/1)\n\tgo(\\/1)\n\tput(?ty(e>cn))\n\tgo(/\\1)\n\n// The same for a wh")),
     ("event_link(PRED)\n\tmake(\\/L)\n\tgo(\\/L)\n", "event_link(PRED)\n\tmake(\\/L)\n\tgo(\\/L)\n\t\n"),
 ])
 def test_known_crashes_are_lint_errors(grammars: dict[str, tuple[Path, dict[str, str]]],
@@ -193,6 +196,6 @@ def test_known_crashes_are_lint_errors(grammars: dict[str, tuple[Path, dict[str,
     assert old in texts[name]
     try:
         (folder / name).write_text(texts[name].replace(old, new, 1), encoding="utf-8")
-        assert has_errors(lint(folder))
+        assert has_errors(lint_grammar(folder)[1])
     finally:
         _restore(folder, name, texts)

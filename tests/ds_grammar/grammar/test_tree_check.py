@@ -73,16 +73,16 @@ def test_a_functor_that_does_not_fit() -> None:
 def test_a_node_made_without_a_type() -> None:
     found = problems("t(X)\nIF ?ty(t)\n\u00ac<\\/L>Ex.x\nTHEN make(\\/L)\ngo(\\/L)\nput(+x)\n"
                      "ELSE abort")
-    assert found == ["4: the node made here never gets a type or a type requirement "
-                     "(ty(..) or ?ty(..))"]
+    assert found == [("4: the node made here never gets a type or a type requirement "
+                      "(ty(..) or ?ty(..))")]
 
 
 def test_one_fixed_daughter_at_the_end_of_a_word() -> None:
     found = problems("t(X)\nIF ?ty(t)\n\u00ac<\\/0>Ex.x\n\u00ac<\\/1>Ex.x\nTHEN make(\\/1)\n"
                      "go(\\/1)\nput(?ty(e>t))\nELSE abort")
-    assert found == ["5: this makes a \\/1 daughter and nothing makes its \\/0 sister: a DS "
-                     "node has both fixed daughters or none, and the meaning of such a tree "
-                     "cannot be computed"]
+    assert found == [("5: this makes a \\/1 daughter and nothing makes its \\/0 sister: a DS "
+                      "node has both fixed daughters or none, and the meaning of such a tree "
+                      "cannot be computed")]
     # without knowing that the sister is absent nothing is said
     assert problems("t(X)\nIF ?ty(t)\nTHEN make(\\/1)\ngo(\\/1)\nput(?ty(e>t))\nELSE abort") == []
 

@@ -57,8 +57,8 @@ def test_fail_item_that_parses() -> None:
 def test_acts_and_complete_failures() -> None:
     _, failures = run("parse: this is red .\n  acts: ask\n  complete: no")
     assert failures == [
-        "t.txt:2:3: acts: not the expected acts for 'this is red .'\n"
-        "    expected ask\n    got      info(colour=red)",
+        ("t.txt:2:3: acts: not the expected acts for 'this is red .'\n"
+         "    expected ask\n    got      info(colour=red)"),
         "t.txt:3:3: complete: no, but 'this is red .' is complete"]
 
 
