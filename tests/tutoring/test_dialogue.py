@@ -16,9 +16,9 @@ from grounding.learning import update
 from tutoring.conditions import CONDITIONS, Condition, Thresholds
 from tutoring.costs import DEFAULT_COSTS, CostTable
 from tutoring.dialogue import DialogueRecord, tutoring_dialogue
+from tutoring.learner import DEFAULT_THRESHOLDS, Learner
 from tutoring.moves import PUNCTUATION, read_act
 from tutoring.realiser import default_language
-from tutoring.learner import DEFAULT_THRESHOLDS, Learner
 from tutoring.tutor import Tutor
 
 RS, BC = np.array([1.0, 0, 1, 0]), np.array([0, 1.0, 0, 1])
