@@ -43,13 +43,13 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     from ds_grammar.dialogue.context import DialogueContext
 
-    points = [p for p in (5, 500, 5000) if p + args.window <= args.turns + 1]
+    points = [p for p in (5, 500, 5000) if p <= args.turns]
     ctx = DialogueContext.new()
     per: dict[int, list[float]] = {p: [] for p in points}
     sizes: dict[int, int] = {}
     mem: dict[int, float] = {}
     t_start = time.process_time()
-    for n in range(1, args.turns + 1):
+    for n in range(1, max(points, default=0) + args.window):
         who, text = EXCHANGES[(n - 1) % len(EXCHANGES)]
         c0 = time.process_time()
         ctx = ctx.turn(who, text)

@@ -264,7 +264,7 @@ class DialogueContext:
         if TRAIL in self.parser.grammar.lexicon:
             tokens = join_trail(tokens)
         start = self.state if self.cd else self._fresh_clause()
-        before = set(self.trees(start))
+        before = start.first.tree
         state = start
         oks: list[bool] = []
         states: list[ParseState] = []
@@ -284,7 +284,7 @@ class DialogueContext:
         if not states:
             states.append(state)
         env = Env(speaker=speaker, addressee=self.addressee(speaker))
-        new_trees = [t for t in self.trees(state) if t not in before]
+        new_trees = [t for t in _since(start, state) if t != before]
         # a clause the release-turn word could not close is unfinished (a split utterance
         # waiting for its completion): it has no act yet
         acts = tuple(self.acts_rules.of_trees(
@@ -429,6 +429,23 @@ def join_trail(tokens: Sequence[str]) -> tuple[str, ...]:
             out.append(tokens[i])
             i += 1
     return tuple(out)
+
+
+def _since(start: ParseState, state: ParseState) -> list[Tree]:
+    """The clause trees ``state`` has beyond those ``start`` had (its clause then
+    included), oldest first: a walk over the new clauses only."""
+    had = start.first.context
+    stop = had.dropped + len(had)
+    out: list[Tree] = []
+    node: Chain[Tree] | None = state.first.context
+    while node is not None and len(node) and node.dropped + len(node) > stop:
+        out.append(node.last)
+        node = node.rest
+    out.reverse()
+    tree = state.first.tree
+    if not (out or state.first.context) or len(tree) != 1 or tree.root.labels - {_AXIOM}:
+        out.append(tree)
+    return out
 
 
 _STEPS: IdentityMemo[Ledger] = IdentityMemo(20_000)

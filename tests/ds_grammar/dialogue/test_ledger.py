@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from ds_grammar.dialogue import context as C
@@ -41,9 +41,7 @@ def test_labels_stay_the_same_from_turn_to_turn() -> None:
     assert two.established()[0].content is first
 
 
-@settings(max_examples=1, deadline=None)
-@given(st.just(None))
-def test_context_stays_bounded(_: None, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_context_stays_bounded(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(C, "CONTEXT_WINDOW", 3)
     ctx = C.DialogueContext.new()
     for n in range(12):
