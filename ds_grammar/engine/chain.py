@@ -48,11 +48,9 @@ class Chain(Generic[T]):
     def __init__(self, items: Iterable[T] = (), window: int | None = None) -> None:
         if window is not None and window < 1:
             raise ValueError(f"a window holds at least one item, not {window}")
-        self.last, self.rest, self._len, self._hash = None, None, 0, hash(())
-        self.dropped, self.window = 0, window
-        node = self + tuple(items)
+        node = _empty(window) + tuple(items)
         self.last, self.rest, self._len, self._hash = node.last, node.rest, node._len, node._hash
-        self.dropped = node.dropped
+        self.dropped, self.window = node.dropped, window
 
     def _cons(self, item: T) -> Chain[T]:
         new: Chain[T] = Chain.__new__(Chain)
@@ -61,7 +59,7 @@ class Chain(Generic[T]):
         new._hash = hash((self._hash, item))
         if new.window is not None and new._len > 2 * new.window:
             kept = list(new._newest(new.window))[::-1]
-            base: Chain[T] = Chain(window=new.window)
+            base: Chain[T] = _empty(new.window)
             base.dropped = new.dropped + new._len - new.window
             base._hash = hash(base.dropped)
             new = base
@@ -140,3 +138,10 @@ class Chain(Generic[T]):
 
     def __repr__(self) -> str:
         return f"Chain({list(self)!r})"
+
+
+def _empty(window: int | None) -> Chain[Any]:
+    """A new empty chain (not built through ``__init__``)."""
+    c: Chain[Any] = Chain.__new__(Chain)
+    c.last, c.rest, c._len, c._hash, c.dropped, c.window = None, None, 0, hash(()), 0, window
+    return c
