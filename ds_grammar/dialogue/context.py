@@ -227,6 +227,9 @@ class DialogueContext:
     """The clauses of the context read so far, most recent last (:meth:`_ledger_of`)."""
     shown: Ledger = Ledger()
     """What has been established after the last turn (the current clause included)."""
+    shown_at: ParseState | None = None
+    """The parse state ``shown`` belongs to; a context whose ``state`` was replaced (a
+    generator trying words from it) derives what it shows from its own state instead."""
 
     @classmethod
     def new(cls, grammar: str | os.PathLike[str] = DEFAULT_GRAMMAR,
@@ -241,8 +244,9 @@ class DialogueContext:
         order (:class:`~ds_grammar.engine.parser.Parser`; the parity bench uses DyLan's,
         ``"dylan"``)."""
         p = parser_for(grammar, participants, order)
-        return cls(p, p.start(CONTEXT_WINDOW), SpeechActs.for_folder(grammar), Chain(), cd,
-                   release_turns)
+        start = p.start(CONTEXT_WINDOW)
+        return cls(p, start, SpeechActs.for_folder(grammar), Chain(), cd, release_turns,
+                   shown_at=start)
 
     @property
     def participants(self) -> tuple[str, ...]:
@@ -303,7 +307,7 @@ class DialogueContext:
         turn = attrs.evolve(turn, added=tuple(_shown(p) for p in added),
                             retracted=tuple(_shown(p) for p in gone))
         return attrs.evolve(self, state=state, turns=self._logged(turn), reads=reads,
-                            shown=shown)
+                            shown=shown, shown_at=state)
 
     def _logged(self, turn: Turn) -> Chain[Turn]:
         """The turns with ``turn`` added (the last one before it compacted)."""
@@ -328,12 +332,18 @@ class DialogueContext:
     def established(self) -> list[Clause]:
         """The clauses whose content is jointly established so far, oldest first (see the
         module docstring): what :meth:`agreed` combines."""
-        return [p.source for p in self.shown.established()]
+        return [p.source for p in self._current().established()]
 
     def agreed(self) -> RecordType:
         """The record type jointly established so far (see the module docstring), each
         field with the label it was first shown with."""
-        return self.shown.record_type()
+        return self._current().record_type()
+
+    def _current(self) -> Ledger:
+        """What is established at ``state``: ``shown`` when it was computed for it."""
+        if self.shown_at is self.state:
+            return self.shown
+        return self._with_current(self._ledger_of(self.state)[1], self.state)
 
     def _ledger_of(self, state: ParseState) -> tuple[Chain[_Read], Ledger]:
         """The ledger of ``state``'s earlier clauses, and the clauses read: those read

@@ -14,7 +14,7 @@ from ttr.parse import parse as rt
 from ttr.subtype import is_subtype
 from tutoring.cli import main
 
-KEYS = {"dialogue", "speaker", "text", "ok", "semantics", "context", "acts"}
+KEYS = {"dialogue", "speaker", "text", "ok", "semantics", "added", "retracted", "acts"}
 
 
 def _run(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], argv: list[str],
@@ -26,11 +26,11 @@ def _run(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], ar
 
 
 def test_dialogue_json(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, _ = _run(monkeypatch, capsys, ["dialogue", "--json", "-"],
+    code, out, _ = _run(monkeypatch, capsys, ["dialogue", "--json", "--context", "-"],
                         "T: what colour is this?\nL: red.\n\nusr: is this red?\nsys: no.\n")
     recs = [json.loads(line) for line in out.splitlines()]
     assert code == 0
-    assert [set(r) for r in recs] == [KEYS] * 4
+    assert [set(r) for r in recs] == [KEYS | {"context"}] * 4
     assert [(r["dialogue"], r["speaker"], r["acts"]) for r in recs] == [
         (0, "T", ["ask(colour)"]), (0, "L", ["info(colour=red)"]),
         (1, "usr", ["polar(colour=red)"]), (1, "sys", ["reject"])]
@@ -113,7 +113,7 @@ def test_dialogue_reads_a_file(monkeypatch: pytest.MonkeyPatch, capsys: pytest.C
 
 def test_dialogue_minus_cd(monkeypatch: pytest.MonkeyPatch,
                            capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, _ = _run(monkeypatch, capsys, ["dialogue", "--minus-cd", "--json", "-"],
+    code, out, _ = _run(monkeypatch, capsys, ["dialogue", "--minus-cd", "--json", "--context", "-"],
                         "T: what shape is this?\nL: a square.\n")
     recs = [json.loads(line) for line in out.splitlines()]
     assert code == 1 and recs[1]["ok"] is False and recs[1]["context"] == "[]"
@@ -150,5 +150,8 @@ def test_split_turn() -> None:
 
 
 def test_dialogue_records_participants() -> None:
-    recs = list(dialogue_records(["usr: show me another one", "sys: ok."], DEFAULT_GRAMMAR))
-    assert "x1==sys" in recs[0]["semantics"] or "==sys" in recs[0]["semantics"]
+    # the first record is answered before the second speaker is known; the second turn's
+    # record reads the dialogue again with the real participants
+    recs = list(dialogue_records(["usr: show me another one", "sys: ok."], DEFAULT_GRAMMAR,
+                                 context=True))
+    assert "==sys" in recs[1]["context"] and "==usr" in recs[1]["context"]
