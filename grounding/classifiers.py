@@ -72,6 +72,7 @@ True
 from __future__ import annotations
 
 import copy as _copy
+import json
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
@@ -186,6 +187,7 @@ PRESETS: Mapping[str, ClassifierSettings] = {
 criterion of the module docstring) and ``"calibrated"`` (constant learning rate 0.5 with
 class weighting, tuned so that confidence above 0.9 is rare and then right)."""
 
+_ARRAYS = ("settings", "concepts", "categories", "W", "b", "t", "pos", "neg")
 _CLASSES = np.array([0, 1])
 _F64 = np.dtype(np.float64)
 _CONSTANT = ("constant", "adaptive")  # "adaptive" only adapts between epochs
@@ -299,6 +301,68 @@ class ClassifierSet:
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__dict__.update(state)
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        """The set as plain arrays, for a store that must not pickle (``np.savez``, read
+        back with ``allow_pickle=False``): ``settings`` (0-d JSON text), ``concepts`` and
+        ``categories`` (``(concept, category)`` rows, declared-only concepts included) as
+        text, ``W``, ``b``, ``t`` (float64), ``pos``, ``neg`` (int64). A set run by
+        scikit-learn's own models has state outside them: :class:`GroundingError`.
+
+        Law (``test_arrays_round_trip``): :meth:`from_arrays` of them has the same
+        concepts, categories, counts and degrees, and learns on as this set does.
+
+        >>> a = ClassifierSet()
+        >>> a.learn("red", [[1.0, 0.0]], [True]); a.set_category("red", "color")
+        >>> b = ClassifierSet.from_arrays(a.to_arrays())
+        >>> b.concepts, b.category("red"), b.degree("red", [1.0, 0.0]) == a.degree("red", [1.0, 0.0])
+        (('red',), 'color', True)
+        """
+        if self._models:
+            raise GroundingError("a set run by scikit-learn's own models is not plain arrays")
+        n = len(self._index)
+        cats = list(self._categories.items())
+        return {"settings": np.array(json.dumps(attrs.asdict(self.settings))),
+                "concepts": np.array(list(self._index), dtype=str).reshape(n),
+                "categories": np.array(cats, dtype=str).reshape(len(cats), 2),
+                "W": self._W[:n].astype(np.float64), "b": self._b[:n].astype(np.float64),
+                "t": np.array(self._t, dtype=np.float64).reshape(n),
+                "pos": np.array(self._pos, dtype=np.int64).reshape(n),
+                "neg": np.array(self._neg, dtype=np.int64).reshape(n)}
+
+    @classmethod
+    def from_arrays(cls, arrays: Mapping[str, np.ndarray]) -> ClassifierSet:
+        """The set :meth:`to_arrays` gave (every key, kind and shape checked:
+        :class:`GroundingError` for anything else)."""
+        missing = [k for k in _ARRAYS if k not in arrays]
+        if missing:
+            raise GroundingError(f"classifier arrays lack {', '.join(missing)}")
+        a = {k: np.asarray(arrays[k]) for k in _ARRAYS}
+        try:
+            settings = ClassifierSettings(**json.loads(str(a["settings"])))
+        except (TypeError, ValueError) as exc:
+            raise GroundingError(f"classifier arrays: bad settings ({exc})") from None
+        concepts = [str(c) for c in a["concepts"].reshape(-1)]
+        n = len(concepts)
+        W = a["W"]
+        ok = (a["concepts"].ndim == 1 and len(set(concepts)) == n and W.ndim == 2
+              and W.shape[0] == n and a["categories"].ndim == 2
+              and a["categories"].shape[1] == 2
+              and all(a[k].shape == (n,) for k in ("b", "t", "pos", "neg"))
+              and all(a[k].dtype.kind in "fiu" for k in ("W", "b", "t", "pos", "neg")))
+        if not ok:
+            raise GroundingError("classifier arrays: kinds or shapes do not match the concepts")
+        if not all(np.isfinite(a[k]).all() for k in ("W", "b", "t")):
+            raise GroundingError("classifier arrays: non-finite weights")
+        if settings.uses_sklearn and n:
+            raise GroundingError("classifier arrays of a set run by scikit-learn's own models")
+        cs = cls(settings)
+        cs._index = {c: i for i, c in enumerate(concepts)}
+        cs._W, cs._b = W.astype(np.float64), a["b"].astype(np.float64)
+        cs._t = [float(v) for v in a["t"]]
+        cs._pos, cs._neg = [int(v) for v in a["pos"]], [int(v) for v in a["neg"]]
+        cs._categories = {str(c): str(g) for c, g in a["categories"]}
+        return cs
 
     # ---- learning ----------------------------------------------------------------------
 

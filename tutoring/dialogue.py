@@ -32,7 +32,8 @@ Deterministic: the only variation is the tutor's question order under an explici
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping, Sequence
+from typing import Any
 
 import attrs
 import numpy as np
@@ -52,13 +53,15 @@ from tutoring.moves import (
     History,
     LanguageError,
     Move,
+    Next,
     Reject,
     Tell,
 )
 from tutoring.realiser import Language, Node, default_language
 from tutoring.tutor import Tutor
 
-__all__ = ["DialogueRecord", "TurnRecord", "dialogue_evidence", "next_best", "tutoring_dialogue"]
+__all__ = ["DialogueRecord", "Steps", "TurnRecord", "dialogue_evidence", "learner_turn",
+           "next_best", "settle", "tutoring_dialogue"]
 
 MAX_MOVES = 24
 """A bound on the moves of one dialogue (never reached by the policies here)."""
@@ -176,23 +179,105 @@ def next_best(move: Move) -> Move | None:
             return None
 
 
-def _settle(agreed: dict[str, str], excluded: dict[str, set[str]], asked: Move,
-            reply: Move | None) -> None:
-    """What a learner move and the tutor's reply establish about the object."""
+def settle(agreed: dict[str, str], excluded: dict[str, set[str]], asked: Move | None,
+           reply: Move | None) -> None:
+    """What a learner move ``asked`` (``None``: none yet) and the tutor's ``reply``
+    establish about the object, kept in ``agreed`` (attribute -> value) and ``excluded``
+    (attribute -> values rejected): a value told is agreed (answering or unasked), a
+    proposal accepted is agreed, a proposal rejected or corrected is excluded and the
+    correction agreed.
+
+    >>> agreed, excluded = {}, {}
+    >>> settle(agreed, excluded, Check((("color", "red"),)), Correct((("color", "blue"),)))
+    >>> agreed, excluded
+    ({'color': 'blue'}, {'color': {'red'}})
+    """
     match asked, reply:
-        case (Ask() | DontKnow(), Tell(values=values)):
+        case (_, Tell(values=values)):
             agreed.update(values)
         case (Check(values=values) | Tell(values=values), Accept()):
             agreed.update(values)
-        case (Check(values=values), Reject()):
+        case (Check(values=values) | Tell(values=values), Reject()):
             for a, v in values:
-                excluded[a].add(v)
+                excluded.setdefault(a, set()).add(v)
         case (Check(values=values) | Tell(values=values), Correct(values=true)):
             for a, v in values:
-                excluded[a].add(v)
+                excluded.setdefault(a, set()).add(v)
+            agreed.update(true)
+        case (_, Correct(values=true)):
             agreed.update(true)
         case _:
             pass
+
+
+def learner_turn(learner: Learner, x: np.ndarray, asked: Move | None, agreed: Mapping[str, str],
+                 excluded: Mapping[str, Collection[str]], talked: bool,
+                 attributes: Sequence[str] = ATTRIBUTES) -> Move | None:
+    """The learner's next move about the object ``x``, by its condition's policy: asked a
+    question (``asked`` an :class:`Ask`, or a polar question as a :class:`Check`), its
+    answer about each attribute asked (:meth:`Learner.respond`; the answers joined when
+    all are statements); else, under learner initiative, :meth:`Learner.initiate` about
+    the ``attributes`` not agreed yet; ``None`` when it has nothing to say (tutor
+    initiative unasked, the next object asked for, or everything agreed)."""
+    if isinstance(asked, (Ask, Check)):
+        named = asked.attributes if isinstance(asked, Ask) else tuple(a for a, _ in asked.values)
+        if len(named) == 1:
+            return learner.respond(x, named, excluded)
+        open_ = [a for a in named if a in attributes] or list(attributes)
+        answers = [learner.respond(x, (a,), excluded) for a in open_]
+        if len(answers) > 1 and all(isinstance(m, Tell) for m in answers):
+            return Tell(tuple(p for m in answers for p in m.values))
+        return answers[0]
+    if learner.condition.initiative != "learner" or isinstance(asked, Next):
+        return None
+    if all(a in agreed for a in attributes):
+        return None
+    if tuple(attributes) == ATTRIBUTES:  # the study's protocol (tutoring.components)
+        return learner.initiate(x, agreed, excluded, talked=talked)
+    return learner.initiate(x, agreed, excluded, talked=talked, attributes=attributes)
+
+
+class Steps:
+    """One dialogue about one object taken a step at a time (mutable), as the study's
+    loop and the tutoring app both take it: :meth:`learner_turn` (the learner's next
+    move), :meth:`learner_said` (the move its words made), :meth:`tutor_said` (the
+    tutor's move, settled against the learner's last), :meth:`finish` (learning)."""
+
+    def __init__(self, learner: Learner, x: np.ndarray, attributes: Sequence[str] = ATTRIBUTES,
+                 agreed: Mapping[str, str] | None = None,
+                 excluded: Mapping[str, Collection[str]] | None = None,
+                 last: Move | None = None) -> None:
+        self.learner = learner
+        self.x = x
+        self.attributes = tuple(attributes)
+        self.agreed: dict[str, str] = dict(agreed or {})
+        self.excluded: dict[str, set[str]] = {a: set() for a in self.attributes}
+        for a, vs in (excluded or {}).items():
+            self.excluded.setdefault(a, set()).update(vs)
+        self.last = last
+        """The learner's last move."""
+
+    @property
+    def settled(self) -> bool:
+        """Every attribute agreed."""
+        return all(a in self.agreed for a in self.attributes)
+
+    def learner_turn(self, asked: Move | None = None, talked: bool = True) -> Move | None:
+        """The learner's next move (:func:`learner_turn`), after the tutor's ``asked``."""
+        return learner_turn(self.learner, self.x, asked, self.agreed, self.excluded, talked,
+                            self.attributes)
+
+    def learner_said(self, move: Move) -> None:
+        self.last = move
+
+    def tutor_said(self, move: Move | None) -> None:
+        """The tutor's move after the learner's last (:func:`settle`)."""
+        settle(self.agreed, self.excluded, self.last, move)
+
+    def finish(self, lessons: Sequence[Any]) -> int:
+        """The learner learns ``lessons`` (what the dialogue established); the number of
+        classifier updates."""
+        return self.learner.learn(self.x, lessons)
 
 
 def tutoring_dialogue(learner: Learner, tutor: Tutor, x: np.ndarray, truth: Mapping[str, str],
@@ -204,37 +289,38 @@ def tutoring_dialogue(learner: Learner, tutor: Tutor, x: np.ndarray, truth: Mapp
     ``language``: the realiser and its caches (default: the process's shared one)."""
     labels = _truth(truth)
     d = _Dialogue(language or default_language(), learner.condition.context_dependent, costs)
-    agreed: dict[str, str] = {}
-    excluded: dict[str, set[str]] = {a: set() for a in ATTRIBUTES}
+    steps = Steps(learner, x)
     if learner.condition.initiative == "learner":
         while len(d.turns) < MAX_MOVES:
-            move = learner.initiate(x, agreed, excluded, talked=bool(d.turns))
+            move = steps.learner_turn(talked=bool(d.turns))
             if move is None:
                 break
-            move = d.say("L", move)
-            reply = tutor.respond(labels, move, initiative="learner")
+            steps.learner_said(d.say("L", move))
+            reply = tutor.respond(labels, steps.last, initiative="learner")
             if reply is None:
                 break
             d.say("T", reply)
-            _settle(agreed, excluded, move, reply)
-            if all(a in agreed for a in ATTRIBUTES):
+            steps.tutor_said(reply)
+            if steps.settled:
                 break
     else:
         order = tutor.order(rng)
         while len(d.turns) < MAX_MOVES:
-            question = tutor.initiate(agreed, order)
+            question = tutor.initiate(steps.agreed, order)
             if question is None:
                 break
             assert isinstance(question, Ask)
             d.say("T", question)
-            move = d.say("L", learner.respond(x, question.attributes, excluded))
-            reply = tutor.respond(labels, move, initiative="tutor")
+            answer = steps.learner_turn(question)
+            assert answer is not None
+            steps.learner_said(d.say("L", answer))
+            reply = tutor.respond(labels, steps.last, initiative="tutor")
             if reply is None:
                 break
             d.say("T", reply)
-            _settle(agreed, excluded, move, reply)
+            steps.tutor_said(reply)
     node = d.node
-    updates = learner.learn(x, (dialogue_evidence(d.language, node),)) if node is not None else 0
+    updates = steps.finish((dialogue_evidence(d.language, node),)) if node is not None else 0
     agreed_rt = node.agreed if node is not None else "[]"
     return DialogueRecord(tuple(d.turns), sum(t.cost for t in d.turns), agreed_rt, updates,
                           tuple(d.fallbacks))

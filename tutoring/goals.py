@@ -15,15 +15,17 @@ particles).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
 import attrs
 
+from ds_grammar import DEFAULT_GRAMMAR
 from ds_grammar.dialogue.context import DialogueContext, combine
 from ttr.merge import merge
 from ttr.relabel import relabel
 from ttr.restrict import remove
+from tutoring.categories import Kind, folder_wording
 from ttr.types import (
     CN,
     Apply,
@@ -55,6 +57,7 @@ from tutoring.moves import (
 __all__ = [
     "Goal",
     "answer",
+    "copula",
     "dont_know",
     "established",
     "goal_parts",
@@ -68,6 +71,8 @@ __all__ = [
 ]
 
 ES = BasicType("es")
+Wording = Mapping[str, Kind]
+"""How each category's values are worded (:func:`tutoring.categories.wording`)."""
 
 
 def _f(label: str, t: Type) -> Field:
@@ -78,46 +83,69 @@ def _p(pred: str, *args: str) -> PType:
     return PType(pred, tuple(Path.of(a) for a in args))
 
 
-def _copula(obj: str, fields: Sequence[Field]) -> RecordType:
-    """"this is O": the object's fields, then ``this`` and the equality event."""
+def copula(fields: Sequence[Field], subj: str, obj: str) -> RecordType:
+    """A copula clause "S is O" in the grammar's conventions: ``fields`` (the subject's
+    and the object's), then the equality event ``e==eq`` with its tense, subject ``subj``
+    and object ``obj``.
+
+    >>> print(copula([_f("xs", Singleton(E, Const("this"))), _f("o", E)], "xs", "o"))
+    [xs==this : e|o : e|e==eq : es|head==e : es|pt==pres(e) : t|ps==subj(e, xs) : t|po==obj(e, o) : t]
+    """
     return RecordType(tuple(fields) + (
-        _f("xs", Singleton(E, Const("this"))),
         _f("e", Singleton(ES, Const("eq"))),
         _f("head", Singleton(ES, Path.of("e"))),
         _f("pt", _p("pres", "e")),
-        _f("ps", _p("subj", "e", "xs")),
+        _f("ps", _p("subj", "e", subj)),
         _f("po", _p("obj", "e", obj)),
     ))
 
 
-def value_type(values: Values, obj: str = "o") -> RecordType:
-    """What the values say of the individual ``obj``: a colour alone is the manifest
-    value of its class (``o==red : e|color(o)``, "red"), a shape the noun's predication
-    (``square(o) : cn|shape(pred)``, "a square"), both "a red square".
+def _this_is(obj: str, fields: Sequence[Field]) -> RecordType:
+    """"this is O": the object's fields, then ``this`` and the equality event."""
+    return copula((*fields, _f("xs", Singleton(E, Const("this")))), "xs", obj)
+
+
+def value_type(values: Values, obj: str = "o", wording: Wording | None = None) -> RecordType:
+    """What the values say of the individual ``obj``, each category worded by
+    ``wording`` (default: the default grammar folder's,
+    :func:`tutoring.categories.folder_wording`): one adjective-like value alone is the
+    manifest value of its class (``o==red : e|color(o)``, "red"), a noun-like value the
+    noun's predication (``square(o) : cn|shape(pred)``, "a square"), adjective-like
+    values with a noun attributive ("a red square"). At most one noun-like value.
 
     >>> print(value_type((("color", "red"),)))
     [o==red : e|pc==color(o) : t]
+    >>> print(value_type((("material", "wooden"), ("shape", "ball")), wording={"material": "adjective", "shape": "noun"}))
+    [o : e|pn==ball(o) : cn|psh==shape(pn) : t|pr==wooden(o) : t|pc==material(pr) : t]
     """
-    v = dict(values)
-    if set(v) == {"color"}:
-        return RecordType((_f(obj, Singleton(E, Const(v["color"]))), _f("pc", _p("color", obj))))
+    kinds = wording if wording is not None else folder_wording(DEFAULT_GRAMMAR)
+    unknown = [a for a, _ in values if a not in kinds]
+    if unknown:
+        raise LanguageError(f"no wording for the categories {unknown} (not in the lexicon)")
+    nouns = [(a, v) for a, v in values if kinds[a] == "noun"]
+    adjectives = [(a, v) for a, v in values if kinds[a] == "adjective"]
+    if len(nouns) > 1:
+        raise LanguageError(f"more than one noun-like value cannot be worded: {nouns}")
+    if not nouns and len(adjectives) == 1:
+        ((a, v),) = adjectives
+        return RecordType((_f(obj, Singleton(E, Const(v))), _f("pc", _p(a, obj))))
     fields: list[Field] = [_f(obj, E)]
-    if "shape" in v:
-        fields += [_f("pn", Singleton(CN, Apply(v["shape"], (Path.of(obj),)))),
-                   _f("psh", _p("shape", "pn"))]
-    if "color" in v:
-        fields += [_f("pr", _p(v["color"], obj)), _f("pc", _p("color", "pr"))]
+    for a, v in nouns:
+        fields += [_f("pn", Singleton(CN, Apply(v, (Path.of(obj),)))), _f("psh", _p(a, "pn"))]
+    for i, (a, v) in enumerate(adjectives):
+        n = str(i) if i else ""
+        fields += [_f(f"pr{n}", _p(v, obj)), _f(f"pc{n}", _p(a, f"pr{n}"))]
     return RecordType(tuple(fields))
 
 
-def statement(values: Values) -> RecordType:
+def statement(values: Values, wording: Wording | None = None) -> RecordType:
     """"this is a red square" / "this is red"."""
-    return _copula("o", value_type(values).fields)
+    return _this_is("o", value_type(values, wording=wording).fields)
 
 
-def polar(values: Values) -> RecordType:
+def polar(values: Values, wording: Wording | None = None) -> RecordType:
     """"is this red ?": the statement with ``question(e)``."""
-    return RecordType(statement(values).fields + (_f("pq", _p("question", "e")),))
+    return RecordType(statement(values, wording).fields + (_f("pq", _p("question", "e")),))
 
 
 def negated(rt: RecordType) -> RecordType:
@@ -131,7 +159,7 @@ def wh_question(attributes: Sequence[str]) -> RecordType:
     if len(attributes) == 1:
         fields += [_f("pa", Singleton(CN, Apply(attributes[0], (Path.of("o"),)))),
                    _f("pat", _p("attr", "pa"))]
-    return _copula("o", fields)
+    return _this_is("o", fields)
 
 
 def dont_know(speaker: str) -> RecordType:
@@ -185,7 +213,7 @@ def _without_question(rt: RecordType) -> RecordType:
     return rt if q is None else remove(rt, {q.label})
 
 
-def answer(question: RecordType, values: Values) -> RecordType:
+def answer(question: RecordType, values: Values, wording: Wording | None = None) -> RecordType:
     """QA by unification: the open ``question`` with its wh-variable merged with the
     value's record type (made manifest to a colour, restricted by a shape's noun) and its
     question field removed.
@@ -203,7 +231,7 @@ def answer(question: RecordType, values: Values) -> RecordType:
     (var,) = q.type.args
     assert isinstance(var, Path)
     wh = var.labels[0]
-    value = value_type(values, obj=wh)
+    value = value_type(values, obj=wh, wording=wording)
     value = _apart(value, question, keep=wh)
     out = merge(remove(question, {q.label}), value)
     assert isinstance(out, RecordType)
@@ -291,10 +319,12 @@ class Goal:
 
 
 def goal_parts(move: Move, ctx: DialogueContext, speaker: str,
-               previous: Move | None) -> list[list[Goal]]:
+               previous: Move | None, wording: Wording | None = None) -> list[list[Goal]]:
     """The realisations of ``move`` in ``ctx``, best first; each a list of goals said in
     one turn one after the other. ``previous``: the other speaker's last move (what an
-    :class:`Accept`, :class:`Reject` or :class:`Correct` responds to)."""
+    :class:`Accept`, :class:`Reject` or :class:`Correct` responds to); ``wording``: how
+    each category is worded (:func:`value_type`)."""
+    stated_as, asked_as, answered_as = _worded(wording)
     base = ctx if ctx.cd else attrs.evolve(ctx, state=ctx.parser.start())
     parts = list(established(base))
 
@@ -307,25 +337,25 @@ def goal_parts(move: Move, ctx: DialogueContext, speaker: str,
             return [[Goal(wh_question(attributes), "turn", ("ask",), question=True,
                           attributes=frozenset(attributes) if len(attributes) == 1 else None)]]
         case Check(values=values):
-            check = Goal(polar(values), "turn", ("polar",), question=True,
-                         attributes=_attrs(values), fresh=polar(values))
+            check = Goal(asked_as(values), "turn", ("polar",), question=True,
+                         attributes=_attrs(values), fresh=asked_as(values))
             wh = _open_wh(base) if ctx.cd else None
             if wh is None:
                 return [[check]]
             # a hedged answer ("a square ?"): the answer, asked
-            hedge = answer(wh, values)
+            hedge = answered_as(wh, values)
             hedge = RecordType(hedge.fields + (_f(_fresh_label("pq", set(hedge.labels)),
                                                   _p("question", _event(hedge))),))
             return [[Goal(hedge, "turn", ("polar",), question=True, attributes=_attrs(values))],
                     [check]]
         case Tell(values=values):
-            said = agreed([statement(values)])
+            said = agreed([stated_as(values)])
             stated = Goal(said, "agreed", ("info",), attributes=_attrs(values),
-                          fresh=statement(values))
+                          fresh=stated_as(values))
             wh = _open_wh(base) if ctx.cd else None
             if wh is None:
                 return [[stated]]
-            return [[Goal(agreed([answer(wh, values)]), "agreed", ("info",),
+            return [[Goal(agreed([answered_as(wh, values)]), "agreed", ("info",),
                           attributes=_attrs(values))], [stated]]
         case DontKnow():
             plain = Goal(agreed([dont_know(speaker)]), "agreed", ("dontknow",),
@@ -339,23 +369,23 @@ def goal_parts(move: Move, ctx: DialogueContext, speaker: str,
         case Accept():
             proposed = _proposed(previous)
             if ctx.cd and isinstance(previous, Check):
-                q = _last_question(base) or polar(proposed)
+                q = _last_question(base) or asked_as(proposed)
                 done = agreed([_without_question(q)])
                 return [[Goal(done, "agreed", ("accept",))],
                         [Goal(done, "agreed", ("info",), attributes=_attrs(proposed),
-                              fresh=statement(proposed))]]
+                              fresh=stated_as(proposed))]]
             if ctx.cd:
                 return [[Goal(particle("yes"), "turn", ("accept",), fresh=particle("yes"))]]
-            said = agreed([statement(proposed)])
+            said = agreed([stated_as(proposed)])
             return [[Goal(said, "agreed", ("info",), attributes=_attrs(proposed),
-                          fresh=statement(proposed))]]
+                          fresh=stated_as(proposed))]]
         case Reject():
             proposed = _proposed(previous)
-            q = (_last_question(base) if ctx.cd else None) or polar(proposed)
+            q = (_last_question(base) if ctx.cd else None) or asked_as(proposed)
             refused = agreed([negated(q)])
-            return [[Goal(refused, "agreed", ("reject",), fresh=negated(polar(proposed)))]]
+            return [[Goal(refused, "agreed", ("reject",), fresh=negated(asked_as(proposed)))]]
         case Correct(values=values):
-            true = statement(values)
+            true = stated_as(values)
             a = _attrs(values)
             no = Goal(particle("no"), "turn", ("reject",), fresh=particle("no"))
             if not ctx.cd:  # a fresh clause per turn; the particle marks the rejection
@@ -365,12 +395,18 @@ def goal_parts(move: Move, ctx: DialogueContext, speaker: str,
                 dones = [agreed([negated(parts[-1]), true], drop_last=True),
                          agreed([true], drop_last=True)]
             else:
-                q = _last_question(base) or polar(_proposed(previous))
+                q = _last_question(base) or asked_as(_proposed(previous))
                 dones = [agreed([negated(q), true])]
             return [[Goal(d, "agreed", ("reject", "info"), attributes=a)] for d in dones] + \
                 [[no, Goal(d, "agreed", ("info",), attributes=a, fresh=true)] for d in dones]
         case _:
             raise LanguageError(f"not a move: {move!r}")
+
+
+def _worded(wording: Wording | None) -> tuple[Any, Any, Any]:
+    """:func:`statement`, :func:`polar` and :func:`answer` with ``wording``."""
+    return (lambda v: statement(v, wording), lambda v: polar(v, wording),
+            lambda q, v: answer(q, v, wording))
 
 
 def _attrs(values: Values) -> frozenset[str]:

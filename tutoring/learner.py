@@ -103,11 +103,13 @@ class Learner:
 
     # ------------------------------------------------------------ moves
     def initiate(self, x: np.ndarray, agreed: Mapping[str, str],
-                 excluded: Mapping[str, Collection[str]], talked: bool) -> Move | None:
-        """Learner initiative: the learner's next move about the attributes not agreed
-        yet; :class:`Next` (the next object, please) when it needs nothing from the tutor,
-        whether or not the dialogue has started (``talked``)."""
-        open_ = [a for a in ATTRIBUTES if a not in agreed]
+                 excluded: Mapping[str, Collection[str]], talked: bool,
+                 attributes: Sequence[str] = ATTRIBUTES) -> Move | None:
+        """Learner initiative: the learner's next move about the ``attributes`` (default
+        the study's, :data:`tutoring.moves.ATTRIBUTES`; any categories its classifiers
+        know) not agreed yet; :class:`Next` (the next object, please) when it needs
+        nothing from the tutor, whether or not the dialogue has started (``talked``)."""
+        open_ = [a for a in attributes if a not in agreed]
         beliefs = [self.belief(x, a, excluded.get(a, ())) for a in open_]
         unknown = [b.attribute for b in beliefs if b.status == "unknown"]
         unsure = [b for b in beliefs if b.status == "unsure"]
@@ -115,7 +117,7 @@ class Learner:
         if not self.condition.uncertainty and confident:
             # -UC: it states what it takes itself to know
             return Tell(tuple((b.attribute, b.value) for b in confident if b.value))
-        if len(unknown) == len(ATTRIBUTES):
+        if len(unknown) == len(attributes):
             return Ask(tuple(unknown))
         if unknown:
             return Ask((unknown[0],))

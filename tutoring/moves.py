@@ -43,8 +43,11 @@ __all__ = [
 ]
 
 ATTRIBUTES: tuple[str, ...] = ("color", "shape")
-"""The attributes discussed, in the grammar's class names (the acts say ``colour``)."""
+"""The attributes the study discusses, in the grammar's class names (the acts say
+``colour``). Moves, goals and the learner take any category of the lexicon; these are
+the defaults."""
 SLOT = {"color": "colour", "shape": "shape"}
+"""The act slots spelt otherwise than their category (any other slot is its category)."""
 ATTRIBUTE_OF_SLOT = {v: k for k, v in SLOT.items()}
 PUNCTUATION = frozenset({".", "?", ",", "!"})
 
@@ -116,8 +119,16 @@ History = tuple[tuple[str, Move], ...]
 
 
 def values_of(mapping: Mapping[str, str], attributes: Sequence[str] = ATTRIBUTES) -> Values:
-    """``{"color": "red", ...}`` restricted to ``attributes``, in :data:`ATTRIBUTES` order."""
-    return tuple((a, mapping[a]) for a in ATTRIBUTES if a in attributes and a in mapping)
+    """``{"color": "red", ...}`` restricted to ``attributes`` (any categories), those of
+    :data:`ATTRIBUTES` first in its order, then the others in the order of
+    ``attributes``.
+
+    >>> values_of({"material": "wooden", "shape": "ball", "color": "red"}, ["material", "shape"])
+    (('shape', 'ball'), ('material', 'wooden'))
+    """
+    order = [*(a for a in ATTRIBUTES if a in attributes),
+             *(a for a in attributes if a not in ATTRIBUTES)]
+    return tuple((a, mapping[a]) for a in dict.fromkeys(order) if a in mapping)
 
 
 # ------------------------------------------------------------------ acts

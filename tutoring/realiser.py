@@ -53,13 +53,14 @@ from ds_grammar.generation.generator import context_judge, equivalent, generate
 from grounding.dataset import default_cache_dir
 from ttr.alpha import alpha_equivalent
 from ttr.types import Const, E, Field, RecordType, Singleton, Type
+from tutoring.categories import Kind, folder_wording
 from tutoring.goals import Goal, established, goal_parts
 from tutoring.grounded import Lesson, lesson
 from tutoring.moves import History, LanguageError, Move, act_names, exchange, read_act
 from tutoring.provenance import files_digest, folder_digest, source_closure
 from tutoring.realisation_store import RealisationStore, StoredRealisation
 
-__all__ = ["Language", "Node", "default_language", "key_sources"]
+__all__ = ["Language", "Node", "Realised", "books", "default_language", "key_sources"]
 
 IN_CONTEXT_STATES = 3000
 """Parser steps the generator may spend on a goal in context (the realisations it finds
@@ -173,6 +174,12 @@ class Language:
         lang.store = RealisationStore(d / f"{name}.sqlite", lang.fingerprint())
         return lang
 
+    @property
+    def wording(self) -> dict[str, Kind]:
+        """How each category of the grammar folder's lexicon is worded
+        (:func:`tutoring.categories.folder_wording`)."""
+        return dict(folder_wording(self.grammar))
+
     def stored(self) -> int:
         """How many realisations of this code and grammar the store holds (0 without a
         store)."""
@@ -219,17 +226,9 @@ class Language:
     def _bookkeeping(self, cd: bool, acts: tuple[SpeechAct, ...], ctx: DialogueContext,
                      parent: Node | None) -> tuple[tuple[RecordType, ...], tuple[RecordType, ...]]:
         """(the clauses this turn established, every clause established so far)."""
-        if cd:
-            est = established(ctx)
-            if not alpha_equivalent(combine(est), ctx.agreed()):
-                raise LanguageError("the clauses established do not make up what the context "
-                                    f"agrees: {combine(est)} vs {ctx.agreed()}")
-            return (), est
-        turn_est = established(ctx)
-        before = parent.established if parent is not None else ()
-        if "reject" in act_names(acts) and parent is not None and parent.turn_established:
-            before = before[:len(before) - len(parent.turn_established)]
-        return turn_est, before + turn_est
+        if parent is None:
+            return books(cd, acts, ctx)
+        return books(cd, acts, ctx, parent.turn_established, parent.established)
 
     def node(self, history: History, cd: bool) -> Node | None:
         return self._nodes.get((cd, history)) if history else None
@@ -265,7 +264,7 @@ class Language:
         option it stands for, parsed in this context (else None: it is made afresh)."""
         ctx0 = self.context(parent, cd)
         previous = next((m for s, m in reversed(history[:-1]) if s != speaker), None)
-        options = goal_parts(move, ctx0, speaker, previous)
+        options = goal_parts(move, ctx0, speaker, previous, self.wording)
         rank = stored.plan[0]
         if not 0 <= rank < len(options) or len(options[rank]) != len(stored.segments):
             return None
@@ -290,7 +289,7 @@ class Language:
                  parent: Node | None) -> Node:
         ctx0 = self.context(parent, cd)
         previous = next((m for s, m in reversed(history[:-1]) if s != speaker), None)
-        options = goal_parts(move, ctx0, speaker, previous)
+        options = goal_parts(move, ctx0, speaker, previous, self.wording)
         reduced = exchange(history)
         start: int = 0
         hows: tuple[str, ...] = ()
@@ -328,6 +327,27 @@ class Language:
         raise LanguageError(
             f"{speaker} cannot realise {move!r} ({'+' if cd else '-'}CD) after "
             f"{[(s, m) for s, m in history[:-1]]}: " + " | ".join(failures))
+
+    def in_context(self, ctx: DialogueContext, speaker: str, move: Move,
+                   previous: Move | None = None) -> Realised:
+        """``move`` realised by ``speaker`` in the dialogue context ``ctx`` itself (any
+        context, such as one of a person's free turns; not memoised): the first of its
+        options (:func:`tutoring.goals.goal_parts`, ``previous`` the other speaker's
+        last move) the grammar realises there, checked by parsing
+        (:class:`~tutoring.moves.LanguageError` if none)."""
+        options = goal_parts(move, ctx, speaker, previous, self.wording)
+        failures: list[str] = []
+        for rank, option in enumerate(options):
+            try:
+                segments, acts, after, notes, _ = self._realise_option(
+                    option, ctx, speaker, last=rank == len(options) - 1)
+            except LanguageError as exc:
+                failures.append(str(exc))
+                continue
+            words = tuple(w for seg in segments for w in seg)
+            return Realised(words, acts, after, "; ".join(notes))
+        raise LanguageError(f"{speaker} cannot realise {move!r} in this context: "
+                            + " | ".join(failures))
 
     def _replay(self, option: Sequence[Goal], segments: Sequence[tuple[str, ...]],
                 ctx: DialogueContext, speaker: str
@@ -389,6 +409,38 @@ class Language:
             else:
                 raise LanguageError(" / ".join(problems))
         return tuple(segments), tuple(acts), ctx, notes, tuple(made)
+
+
+@attrs.frozen(eq=False)
+class Realised:
+    """A move realised in a given context: its words, their acts, the context after
+    them, and the fallbacks taken ("" when none)."""
+
+    words: tuple[str, ...]
+    acts: tuple[SpeechAct, ...]
+    context: DialogueContext
+    note: str = ""
+
+
+def books(cd: bool, acts: Sequence[SpeechAct], ctx: DialogueContext,
+          previous_turn: Sequence[RecordType] = (), before: Sequence[RecordType] = ()
+          ) -> tuple[tuple[RecordType, ...], tuple[RecordType, ...]]:
+    """The books of a turn with ``acts`` that led to ``ctx``: (the clauses the turn
+    established, every clause established so far). +CD: the context's own clauses (the
+    whole dialogue); -CD: each turn is parsed afresh, so the turn's clauses follow
+    ``before`` (every clause established before it), a rejection withdrawing
+    ``previous_turn`` (the clauses the turn before established)."""
+    if cd:
+        est = established(ctx)
+        if not alpha_equivalent(combine(est), ctx.agreed()):
+            raise LanguageError("the clauses established do not make up what the context "
+                                f"agrees: {combine(est)} vs {ctx.agreed()}")
+        return (), est
+    turn_est = established(ctx)
+    kept = tuple(before)
+    if "reject" in act_names(acts) and previous_turn:
+        kept = kept[:len(kept) - len(previous_turn)]
+    return turn_est, kept + turn_est
 
 
 def _check(goal: Goal, words: Sequence[str], after: DialogueContext) -> str | None:

@@ -7,7 +7,9 @@ operating-system failure (a file where a folder should be, a folder where a file
 be, no permission, a full disk, standard output closed) is one line naming the file and
 the reason; input that is not UTF-8 text is one line saying where. Standard output is
 flushed inside the wrapper, so a full disk is reported there too. :func:`input_lines`
-reads standard input or a file as text lines.
+reads standard input or a file as text lines; :func:`write_file` writes a file whole or
+not at all, and its failure names the file; :func:`summary` lists words for people in a
+line that stays short however many there are.
 
 >>> import argparse
 >>> @command("demo")
@@ -26,16 +28,19 @@ dsttr demo: /nonexistent/folder/file.txt: No such file or directory
 from __future__ import annotations
 
 import argparse
+import contextlib
 import errno
 import functools
 import os
 import sys
-from collections.abc import Callable, Iterator
+import tempfile
+from collections import Counter
+from collections.abc import Callable, Iterable, Iterator
 
 from ds_grammar.errors import GrammarError
 from ttr.errors import clip
 
-__all__ = ["command", "fail", "input_lines", "os_failure"]
+__all__ = ["command", "fail", "input_lines", "os_failure", "summary", "write_file"]
 
 Command = Callable[[argparse.Namespace], int]
 
@@ -108,3 +113,49 @@ def input_lines(source: str) -> Iterator[str]:
     with open(source, encoding="utf-8") as fh:
         for line in fh:
             yield line.rstrip("\r\n")
+
+
+def summary(items: Iterable[str], limit: int = 10) -> str:
+    """``items`` in one line for people: each distinct item once, in the order of its first
+    occurrence, with ``(xN)`` when it occurs N > 1 times; at most ``limit`` of them, then
+    how many more; each item cut as :func:`~ttr.errors.clip` cuts.
+
+    >>> summary(["blorf", ".", "blorf"])
+    'blorf (x2), .'
+    >>> summary(["w%d" % (i % 30) for i in range(3000)], limit=3)
+    'w0 (x100), w1 (x100), w2 (x100) and 27 more'
+    """
+    counts = Counter(items)
+    shown = [clip(item) + (f" (x{n})" if n > 1 else "")
+             for item, n in list(counts.items())[:limit]]
+    more = len(counts) - len(shown)
+    return ", ".join(shown) + (f" and {more} more" if more else "")
+
+
+def write_file(path: str, text: str) -> None:
+    """Write ``text`` (UTF-8) to ``path`` whole or not at all: into a temporary file beside
+    it, then renamed over it, so a full disk leaves no cut-off file. An operating-system
+    failure is an :class:`OSError` whose ``filename`` is ``path``.
+
+    >>> import os, tempfile
+    >>> path = os.path.join(tempfile.mkdtemp(), "a.svg")
+    >>> write_file(path, "<svg/>"); open(path).read()
+    '<svg/>'
+    >>> try:
+    ...     write_file(os.path.join(path, "b.svg"), "x")
+    ... except OSError as e:
+    ...     print(e.filename == os.path.join(path, "b.svg"), e.strerror)
+    True Not a directory
+    """
+    folder = os.path.dirname(path) or "."
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=".", suffix=".tmp")
+        with open(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except OSError as exc:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+        raise OSError(exc.errno, exc.strerror, path) from exc

@@ -11,8 +11,10 @@ no sentence (the reason on stderr).
 [--minus-cd] [--json | --pretty] [--words] [- | FILE]`` reads turns ``SPEAKER: utterance``
 (a blank line starts a new dialogue) from standard input or a file. With ``--json`` it
 writes one object per turn as soon as its line is read: ``{"dialogue", "speaker", "text",
-"ok", "semantics", "acts", "added", "retracted"}`` (what the turn established and withdrew,
-in labels that stay the same from turn to turn), with ``--context`` also ``"context"``,
+"ok", "failed", "semantics", "acts", "added", "retracted"}`` (``failed``: the words that
+did not parse, each ``{"word", "position", "unknown"}``; ``added``, ``retracted``: what the
+turn established and withdrew, in labels that stay the same from turn to turn), with
+``--context`` also ``"context"``,
 the whole agreed record type; without, turns are shown for people, turn by turn, and at a
 terminal it is an interactive loop with ``:undo``, ``:reset``, ``:tree``, ``:agreed`` and
 ``:help`` (:mod:`~ds_grammar.cli.dialogue_loop`). The participants of a dialogue are its
@@ -197,6 +199,7 @@ def dialogue_records(lines: Iterable[str], grammar: str, pretokenized: bool = Fa
         ctx = ctx.turn(who, text.split() if pretokenized else text)
         last = ctx.turns[-1]
         rec: dict[str, Any] = {"dialogue": n, "speaker": who, "text": text, "ok": last.ok,
+                               "failed": _failed(ctx.parser, last),
                                "semantics": str(last.semantics),
                                "acts": [str(a) for a in last.acts],
                                "added": [str(r) for r in last.added],
@@ -204,6 +207,12 @@ def dialogue_records(lines: Iterable[str], grammar: str, pretokenized: bool = Fa
         if context:
             rec["context"] = str(ctx.agreed())
         yield rec
+
+
+def _failed(parser: Any, turn: Any) -> list[dict[str, Any]]:
+    """The words of ``turn`` that failed: ``{"word", "position" (1-based), "unknown"}``."""
+    return [{"word": w, "position": i, "unknown": not parser.knows(w)}
+            for i, (w, ok) in enumerate(zip(turn.tokens, turn.word_ok), 1) if not ok]
 
 
 @command("dialogue")

@@ -23,6 +23,8 @@ import argparse
 from collections.abc import Iterable, Iterator, Sequence
 from typing import Any, TextIO
 
+from ds_grammar.cli.common import summary
+
 __all__ = ["HELP", "Session", "participants", "run_loop", "split_turn", "terminal_lines"]
 
 HELP = """\
@@ -148,7 +150,7 @@ def _print_turn(out: TextIO, session: Session, line: str, diff: Any, header: boo
     failed = [w if ctx.parser.knows(w) or w in PASS_THROUGH_WORDS else f"{w} (not in the lexicon)"
               for w, ok in zip(turn.tokens, turn.word_ok) if not ok]
     if failed:
-        print(f"   failed  {', '.join(failed)}", file=out)
+        print(f"   failed  {summary(failed)}", file=out)
     if turn.dropped:
         print("   dropped the clause the failed word left open", file=out)
     if not turn.accepted:

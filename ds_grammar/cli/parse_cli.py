@@ -33,7 +33,7 @@ import time
 from typing import Any
 
 from ds_grammar import DEFAULT_GRAMMAR
-from ds_grammar.cli.common import command, fail, input_lines
+from ds_grammar.cli.common import command, fail, input_lines, summary, write_file
 
 __all__ = ["DEFAULT_GRAMMAR", "register", "run_parse", "svg_name"]
 
@@ -98,8 +98,7 @@ class _Run:
     def picture(self, tree: Any, name: str, caption: str) -> None:
         from ds_grammar.engine.display.svg import tree_svg
 
-        with open(os.path.join(self.args.svg, name), "w", encoding="utf-8") as fh:
-            fh.write(tree_svg(tree, caption))
+        write_file(os.path.join(self.args.svg, name), tree_svg(tree, caption))
 
     def derivation(self, tokens: list[str]) -> list[str]:
         from ds_grammar.engine.derivation import derivation_lines, derive
@@ -154,12 +153,10 @@ def _json_utterance(run: _Run, text: str, tokens: list[str], line: int | None) -
                       "complete": new.complete})
         if args.svg is not None:
             run.picture(new.tree, svg_name(i, w, len(str(len(tokens))), line), _caption(i, w, new))
-        if not new.last_ok:
-            if not parser.knows(w):
-                fail("parse", f"unknown word {w!r}")
-            if args.explain:
-                explained.append(_explanation_json(run, run.explanation(state, w)))
+        if not new.last_ok and args.explain:
+            explained.append(_explanation_json(run, run.explanation(state, w)))
         state = new
+    _report_unknown(parser, tokens, [w["ok"] for w in words])
     ok = all(w["ok"] for w in words)
     out: dict[str, Any] = {"text": text, "tokens": list(tokens), "words": words, "ok": ok,
                            "final": str(state.semantics()) if ok else None,
@@ -189,6 +186,15 @@ def _explanation_json(run: _Run, why: Any) -> dict[str, Any]:
                         for a in why.entries]}
 
 
+def _report_unknown(parser: Any, tokens: list[str], word_ok: list[bool]) -> None:
+    """One line on standard error for the utterance's words the lexicon lacks (each named
+    once, however often it occurs)."""
+    unknown = [repr(w) for w, ok in zip(tokens, word_ok) if not ok and not parser.knows(w)]
+    if unknown:
+        many = "s" if len(set(unknown)) > 1 else ""
+        fail("parse", f"unknown word{many} {summary(unknown)}")
+
+
 def _caption(i: int, word: str, state: Any) -> str:
     failed = "" if state.last_ok else " (failed: the tree is unchanged)"
     return f"{i}. after {word!r}{failed}"
@@ -202,6 +208,7 @@ def _text_utterance(run: _Run, text: str, tokens: list[str], line: int | None) -
     status = 0
     t0 = time.perf_counter()
     state = parser.start()
+    word_ok = []
     for i, w in enumerate(tokens, 1):
         new = state.advance(w, speaker=args.speaker, unknown="fail")
         print(f"{'ok  ' if new.last_ok else 'FAIL'} {w:12} {new.semantics()}")
@@ -210,15 +217,15 @@ def _text_utterance(run: _Run, text: str, tokens: list[str], line: int | None) -
             print("\n".join("     " + row for row in shown.split("\n")))
         if args.svg is not None:
             run.picture(new.tree, svg_name(i, w, len(str(len(tokens))), line), _caption(i, w, new))
+        word_ok.append(new.last_ok)
         if not new.last_ok:
             status = 1
-            if not parser.knows(w):
-                fail("parse", f"unknown word {w!r}")
             if args.explain:
                 why = run.explanation(state, w)
                 print("\n".join("     " + row for row in explanation_lines(why, run.sources)))
         state = new
     ms = (time.perf_counter() - t0) * 1000
+    _report_unknown(parser, tokens, word_ok)
     if args.tree and not args.trace:
         clauses = list(state.first.context) + [state.tree]
         for k, tree in enumerate(clauses, 1):

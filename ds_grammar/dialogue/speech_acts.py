@@ -320,7 +320,7 @@ class SpeechActs:
                         return None
                     out.extend(r)
                 case S.Put(label=S.SpeechActLabel(act=name, arguments=args)):
-                    out.append(SpeechAct(name, tuple((k, _value(v, b)) for k, v in args)))
+                    out.append(SpeechAct(name, tuple((_slot(k, b), _value(v, b)) for k, v in args)))
                 case S.Abort():
                     return None
                 case _:
@@ -394,6 +394,14 @@ class SpeechActs:
         if lab is None:
             lab = self._engine_labels[label] = engine_label(label)
         return lab
+
+
+def _slot(k: str | None, b: Binds) -> str | None:
+    """A slot name; a lone capital is a metavariable too (``sa:info(Z:X)``: the slot
+    is the category ``Z`` bound)."""
+    if k is not None and _is_meta(k) and b.get(k) is not None:
+        return str(b[k])
+    return k
 
 
 def _value(v: Any, b: Binds) -> str:

@@ -30,6 +30,9 @@ class LexAction:
     name: str
     action: IfThenElse
     left_adjust: bool = True
+    java_hash: int | None = attrs.field(default=None, eq=False)
+    """Java DyLan's ``hashCode`` of the entry, which decides where DyLan tries it among the
+    word's entries (:mod:`ds_grammar.engine.java_order`); None when unknown."""
 
 
 @attrs.frozen(eq=False)

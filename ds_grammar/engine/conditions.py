@@ -4,8 +4,8 @@ modalities, existentials, negation, disjunction and the dialogue context."""
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
-from typing import Any
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any, TypeAlias
 
 from ds_grammar.engine import labels as L
 from ds_grammar.engine.actions import Bindings, Env
@@ -14,8 +14,8 @@ from ds_grammar.engine.modality import go as modal_go
 from ds_grammar.engine.tree import Node, Tree
 from ttr.memo import Memo, memoised
 
-__all__ = ["ATOMIC_LABELS", "bind", "check", "check_all", "check_at", "has_meta", "has_metavariables", "instantiate",
-           "is_requirement", "match_type"]
+__all__ = ["ATOMIC_LABELS", "Test", "bind", "check", "check_all", "check_at", "has_meta", "has_metavariables",
+           "instantiate", "is_requirement", "match_type", "test_of"]
 
 
 def type_key(name: str) -> str:
@@ -128,7 +128,15 @@ _PARTICIPANTS = ("Speaker", "PrevSpeaker", "Addressee")
 
 
 def check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> Iterator[Bindings]:
-    """Every extension of the bindings ``b`` under which ``label`` holds at ``addr``."""
+    """Every extension of the bindings ``b`` under which ``label`` holds at ``addr``.
+
+    A label that binds nothing (:func:`test_of`) yields ``b`` once when it holds, however
+    many nodes it holds at: the same bindings again would only repeat the same work."""
+    test = test_of(label)
+    if test is not None:
+        if test(tree, addr, b, env):
+            yield b
+        return
     match label:
         case L.Not() | L.Modal() | L.MetaModal() | L.Or() | L.And():
             yield from _check_compound(label, tree, addr, b, env)
@@ -144,6 +152,108 @@ def check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> It
             node = tree.get(addr)
             if node is not None:
                 yield from _check_on_node(label, node, addr, b)
+
+
+Test: TypeAlias = Callable[[Tree, str, Bindings, Env], bool]
+"""``test(tree, addr, bindings, env)``: does a label hold at ``addr`` (see :func:`test_of`)?"""
+
+_TESTS: Memo[L.Label, tuple[Test | None]] = Memo(50_000)
+
+
+def test_of(label: L.Label) -> Test | None:
+    """A predicate deciding ``label`` at a node, for a label whose check can only give
+    back the bindings it was given (it binds no metavariable: ``¬L``, ``Ex.x``, ``?ty(t)``,
+    ``<\\/1>Ex.?x``, ``X=Y``...); None for a label that may bind one (``ty(X)``, ``<Y>L``).
+    Memoised by the label (the predicate is a function of it alone).
+
+    Law ``test_of_agrees_with_check_at``: ``test_of(label)(tree, addr, b, env)`` exactly
+    when :func:`check_at` yields something for the same arguments, and then everything it
+    yields is ``b``.
+
+    >>> from ds_grammar.grammar.readers import read_label
+    >>> t = Tree.axiom(read_label("?ty(t)"))
+    >>> test_of(read_label("?ty(t)"))(t, "0", {}, Env()), test_of(read_label("ty(X)")) is None
+    (True, True)
+    """
+    hit = _TESTS.get(label)
+    if hit is None:
+        hit = _TESTS.put(label, (_compile_test(label),))
+    return hit[0]
+
+
+def _compile_test(label: L.Label) -> Test | None:
+    """:func:`test_of`, uncached: the cases of :func:`check_at`, in its order."""
+    cls = type(label)
+    if cls is L.Not:
+        inner = test_of(label.label)  # type: ignore[union-attr]
+        if inner is not None:
+            return lambda tree, addr, b, env: not inner(tree, addr, b, env)
+        lab = label.label  # type: ignore[union-attr]
+        return lambda tree, addr, b, env: next(check_at(lab, tree, addr, b, env), None) is None
+    if cls is L.Modal:
+        return _modal_test(label)  # type: ignore[arg-type]
+    if cls is L.MetaModal:
+        return None
+    if cls is L.Or or cls is L.And:
+        parts = label.options if cls is L.Or else label.parts  # type: ignore[union-attr]
+        tests = tuple(test_of(p) for p in parts)
+        if any(t is None for t in tests):
+            return None
+        if cls is L.Or:
+            return lambda tree, addr, b, env: any(t(tree, addr, b, env) for t in tests)  # type: ignore[misc]
+        return lambda tree, addr, b, env: all(t(tree, addr, b, env) for t in tests)  # type: ignore[misc]
+    if cls is L.Complete:
+        return lambda tree, addr, b, env: tree.is_complete(is_requirement)
+    if cls is L.Equals:
+        left, right = label.left.name, label.right.name  # type: ignore[union-attr]
+        return lambda tree, addr, b, env: (lv := b.get(left)) is not None and lv == b.get(right)
+    if cls is L.Subsumes:
+        return lambda tree, addr, b, env: next(_check_relation(label, tree, addr, b), None) is not None
+    if cls is L.Pred and label.functor in _PARTICIPANTS or cls is L.Meta \
+            or cls is L.Pred and label.functor == "tn":  # type: ignore[union-attr]
+        return None  # they may bind (or read a bound label)
+    return _node_test(label)
+
+
+def _modal_test(label: L.Modal) -> Test | None:
+    mod, inner = label.modality, test_of(label.label)
+    if inner is None:
+        return None
+    if mod.is_context:
+        def in_context(tree: Tree, addr: str, b: Bindings, env: Env) -> bool:
+            ctx = _context_tree(env)
+            return ctx is not None and any(inner(ctx, a, b, env) for a in ctx.addresses)
+        return in_context
+    ops = mod.ops
+    if len(ops) == 1 and ops[0].path in ("0", "1", "L"):
+        op = ops[0]
+        step = op.path
+        if not op.up:
+            return lambda tree, addr, b, env: (addr + step) in tree and inner(tree, addr + step, b, env)
+    return lambda tree, addr, b, env: any(inner(tree, a, b, env) for a in reach(tree, addr, mod))
+
+
+def _node_test(label: L.Label) -> Test | None:
+    """A decoration of the node itself (:func:`_check_on_node`) that binds nothing."""
+    if type(label) in ATOMIC_LABELS and not has_metavariables(label):
+        return lambda tree, addr, b, env: (n := tree.get(addr)) is not None and label in n.labels
+    match label:
+        case L.Exists("x"):
+            return lambda tree, addr, b, env: (n := tree.get(addr)) is not None and bool(n.labels)
+        case L.Exists("fo"):
+            return lambda tree, addr, b, env: (n := tree.get(addr)) is not None \
+                and any(isinstance(x, L.Fo) for x in n.labels)
+        case L.Exists("tn"):
+            return lambda tree, addr, b, env: addr in tree and not addr.endswith(("*", "U"))
+        case L.Exists("?"):
+            return lambda tree, addr, b, env: (n := tree.get(addr)) is not None \
+                and any(isinstance(x, L.Req) for x in n.labels)
+        case L.Ty(t) if not isinstance(t, L.Meta) and not isinstance(t, L.Fn):
+            return lambda tree, addr, b, env: (n := tree.get(addr)) is not None and label in n.labels
+        case L.Feature(_):
+            return lambda tree, addr, b, env: (n := tree.get(addr)) is not None and label in n.labels
+        case _:
+            return None
 
 
 def _check_compound(label: L.Label, tree: Tree, addr: str, b: Bindings,
@@ -319,15 +429,19 @@ def _check_context(mod: Modality, inner: L.Label, tree: Tree, addr: str, b: Bind
     ``env.context`` (the parser chose it, see :class:`~ds_grammar.engine.parser.Parser`),
     else the most recent complete one. Nodes are tried in address order.
     """
-    ctx_tree = None
-    for t in reversed(env.context):
-        if env.context_as_is or t.is_complete(is_requirement):
-            ctx_tree = t
-            break
+    ctx_tree = _context_tree(env)
     if ctx_tree is None:
         return
     for a in ctx_tree.addresses:
         yield from check_at(inner, ctx_tree, a, b, env)
+
+
+def _context_tree(env: Env) -> Tree | None:
+    """The one context tree ``</\\C>`` reads (see :func:`_check_context`), or None."""
+    for t in reversed(env.context):
+        if env.context_as_is or t.is_complete(is_requirement):
+            return t
+    return None
 
 
 def check_all(labels: Sequence[L.Label], tree: Tree, addr: str, b: Bindings,

@@ -34,15 +34,18 @@ from ds_grammar.engine.actions import (
 )
 from ds_grammar.engine.conditions import (
     ATOMIC_LABELS,
+    Test,
     check_at,
     has_meta,
     has_metavariables,
     instantiate,
+    test_of,
 )
 from ds_grammar.engine.formulas import apply, conjoin, freshen
 from ds_grammar.engine.modality import Modality
 from ds_grammar.engine.modality import go as modal_go
 from ds_grammar.engine.tree import Node, Tree
+from ttr.memo import IdentityMemo
 from ttr.types import (
     Apply,
     Const,
@@ -253,16 +256,41 @@ def run_effects(effects: Sequence[Effect], tree: Tree, bindings: Bindings, env: 
     return _seq(effects, tree, bindings, env)
 
 
-def _leaves(conds: Sequence[L.Label], tree: Tree, b: Bindings, env: Env) -> Iterator[tuple[bool, Bindings]]:
-    """DyLan's search order: every binding path; a failing condition yields (False, b)."""
-    if not conds:
+_Plan: TypeAlias = tuple[tuple[L.Label, Test | None], ...]
+_PLANS: IdentityMemo[tuple[_Plan, bool]] = IdentityMemo(50_000)
+
+
+def _plan(ite: IfThenElse) -> tuple[_Plan, bool]:
+    """The conditions of ``ite`` with their :func:`~ds_grammar.engine.conditions.test_of`,
+    and whether every one has a test (then no binding search is needed). By identity:
+    actions are grammar values that live as long as the grammar."""
+    hit = _PLANS.get((ite,))
+    if hit is None:
+        plan = tuple((c, test_of(c)) for c in ite.conditions)
+        hit = _PLANS.put((ite,), (plan, all(t is not None for _, t in plan)))
+    return hit
+
+
+def _leaves(conds: _Plan, i: int, tree: Tree, b: Bindings, env: Env) -> Iterator[tuple[bool, Bindings]]:
+    """DyLan's search order: every binding path from condition ``i`` on; a failing
+    condition yields (False, b). A condition that binds nothing is decided by its test."""
+    addr = tree.pointer
+    n = len(conds)
+    while i < n:
+        label, test = conds[i]
+        if test is None:
+            break
+        if not test(tree, addr, b, env):
+            yield False, b
+            return
+        i += 1
+    else:
         yield True, b
         return
-    first, rest = conds[0], conds[1:]
     any_ok = False
-    for nb in check_at(first, tree, tree.pointer, b, env):
+    for nb in check_at(label, tree, addr, b, env):
         any_ok = True
-        yield from _leaves(rest, tree, nb, env)
+        yield from _leaves(conds, i + 1, tree, nb, env)
     if not any_ok:
         yield False, b
 
@@ -270,8 +298,14 @@ def _leaves(conds: Sequence[L.Label], tree: Tree, b: Bindings, env: Env) -> Iter
 def _ite(ite: IfThenElse, tree: Tree, b: Bindings, env: Env) -> _Result:
     # DyLan's IfThenElse.exec: the result starts as null and is the last effect's, so a
     # branch with no effects (an IF without ELSE whose condition fails) fails.
+    plan, decided = _plan(ite)
+    if decided:  # no bindings to search: one path, THEN or ELSE
+        addr = tree.pointer
+        if all(test(tree, addr, b, env) for _, test in plan):  # type: ignore[misc]
+            return _seq(ite.then, tree, b, env) if ite.then else None
+        return _seq(ite.else_, tree, b, env) if ite.else_ else None
     tried_else = False
-    for ok, nb in _leaves(ite.conditions, tree, b, env):
+    for ok, nb in _leaves(plan, 0, tree, b, env):
         if ok:
             r = _seq(ite.then, tree, nb, env) if ite.then else None
         else:

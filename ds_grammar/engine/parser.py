@@ -49,6 +49,7 @@ from ds_grammar.engine.actions import Env, IfThenElse
 from ds_grammar.engine.chain import Chain
 from ds_grammar.engine.compiled import EngineGrammar, LexAction, Order, in_order
 from ds_grammar.engine.interpreter import execute, wants_new_clause
+from ds_grammar.engine.java_order import java_lexical_order
 from ds_grammar.engine.computational import (
     CompAction,
     adjust,
@@ -312,8 +313,9 @@ class Parser:
     ``order`` is the search order among the parses of a word (it decides which parse is
     reported first, never whether a word parses):
 
-    - ``"dylan"``: DyLan's. Computational actions in DyLan's Java ``HashMap`` order; the
-      word edges out of one tuple sorted as DyLan's DAG traverses them
+    - ``"dylan"``: DyLan's. Computational actions in DyLan's Java ``HashMap`` order, a
+      word's lexical entries in the order of DyLan's ``HashSet`` of them
+      (:func:`~ds_grammar.engine.java_order.java_lexical_order`); the word edges out of one tuple sorted as DyLan's DAG traverses them
       (:func:`dylan_edge_key`): the edge to the least incomplete tree first, ties in
       creation order, an edge whose closure started a new clause (``trp``) after its
       equals. ``bench/parity.py`` measures its agreement with DyLan's golden files.
@@ -333,6 +335,8 @@ class Parser:
         self._closures = _Recent(2_000)  # (hypothesis, its counters, env) -> its closure
         self._runs = _Recent(20_000)  # (action, tree, its counters, env) -> the result
         self.grammar = in_order(grammar, order)
+        if order == "dylan":
+            self.grammar = java_lexical_order(self.grammar)
 
     def knows(self, word: str) -> bool:
         """Is ``word`` in the lexicon (or one the parser handles itself, like ``uh``)?"""

@@ -33,6 +33,7 @@ from ds_grammar.engine.computational import CompAction, dylan_order
 from ds_grammar.engine.modality import Modality
 from ds_grammar.errors import GrammarError
 from ds_grammar.grammar import syntax as S
+from ds_grammar.grammar.java_text import java_hash, templated_macros
 from ttr.errors import TTRError
 from ttr.parse import parse as parse_formula
 from ttr.types import Type
@@ -43,10 +44,13 @@ __all__ = ["compile_action", "compile_grammar", "engine_effect", "engine_label"]
 def compile_grammar(grammar: S.Grammar) -> EngineGrammar:
     """The engine form of a loaded grammar (lexicon by word, computational actions)."""
     lexicon: dict[str, list[LexAction]] = {}
+    templated = templated_macros(grammar)
     for la in grammar.lexical_actions:
         action = _located(la.location, lambda la=la: compile_action(la.body))
         lexicon.setdefault(la.word, []).append(
-            LexAction(la.word, la.name, action, left_adjust=la.left_adjustment)
+            LexAction(la.word, la.name, action, left_adjust=la.left_adjustment,
+                      java_hash=_located(la.location, lambda la=la: java_hash(
+                          la, engine_label, engine_effect, templated)))
         )
     comp = {
         ca.name: CompAction(

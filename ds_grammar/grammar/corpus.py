@@ -48,6 +48,7 @@ import attrs
 
 from ds_grammar.engine.tokenize import tokenize
 from ds_grammar.errors import GrammarError, GrammarSyntaxError
+from ds_grammar.grammar.files import text_lines
 from ttr.memo import Memo
 
 __all__ = ["CORPUS_FILE", "Corpus", "corpus_of_text", "folder_corpus", "read_corpus"]
@@ -112,7 +113,7 @@ def corpus_of_text(text: str, file: str = "<string>") -> Corpus:
     errors (:class:`~ds_grammar.errors.GrammarSyntaxError` with file:line:col)."""
     utterances: list[tuple[str, ...]] = []
     slots: dict[str, tuple[str, ...]] = {}
-    for number, line in enumerate(text.splitlines(), 1):
+    for number, line in enumerate(text_lines(text), 1):
         body = line.strip()
         if not body or body.startswith(("#", "//")):
             continue

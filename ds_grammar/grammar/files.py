@@ -4,6 +4,12 @@ substitution in template and macro lines.
 
 >>> [ln.text for ln in read_lines("a // note\\n\\n//* x\\ny *// b\\n", "f.txt", []) if ln]
 ['a', 'b']
+
+Lines end at ``\\n``, ``\\r\\n`` or a lone ``\\r`` only, as Java's ``readLine`` (DyLan),
+Python's text files and the grammar test files' parser count them (:func:`text_lines`): a
+form feed, a vertical tab or a ``\\u2028`` stays inside its line, so every line number an
+error gives is the one an editor shows (and the caret stands under the column:
+:func:`ttr.errors.excerpt`).
 """
 
 from __future__ import annotations
@@ -34,6 +40,7 @@ __all__ = [
     "keyword",
     "read_lines",
     "starts_if",
+    "text_lines",
 ]
 
 LEXICON_FILE = "lexicon.txt"
@@ -61,11 +68,29 @@ class Line:
 
 
 _BEGIN, _END, _LINE = "//*", "*//", "//"
+_LINE_END = re.compile(r"\r\n|\r|\n")
 _INLINE_BLOCK = re.compile(re.escape(_BEGIN) + ".*?" + re.escape(_END))
 
 
 def _blank(s: str) -> str:
     return " " * len(s)
+
+
+def text_lines(text: str) -> list[str]:
+    """The lines of a file's ``text``: split at ``\\n``, ``\\r\\n`` and a lone ``\\r``, with
+    no empty line after a final line end. Unlike :meth:`str.splitlines`, no other
+    character (``\\f``, ``\\v``, ``\\x1c``-``\\x1e``, ``\\x85``, ``\\u2028``, ``\\u2029``)
+    ends a line.
+
+    >>> text_lines("a\\r\\nb\\fc\\u2028d\\n\\ne\\rf\\n")
+    ['a', 'b\\x0cc\\u2028d', '', 'e', 'f']
+    >>> text_lines(""), text_lines("x")
+    ([], ['x'])
+    """
+    lines = _LINE_END.split(text)
+    if lines[-1] == "":
+        lines.pop()
+    return lines
 
 
 def read_lines(
@@ -84,8 +109,7 @@ def read_lines(
     content = content.removeprefix("\ufeff")
     commented = False
     opened_at: tuple[int, int, str] | None = None
-    for number, raw in enumerate(content.splitlines(), start=1):
-        raw = raw.rstrip("\r")
+    for number, raw in enumerate(text_lines(content), start=1):
         if not raw.strip():
             if not commented:
                 if raw and whitespace is not None:

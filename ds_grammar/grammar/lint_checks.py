@@ -29,6 +29,7 @@ from ds_grammar.grammar.files import (
     LEXICON_FILE,
     keyword,
     read_lines,
+    text_lines,
 )
 from ds_grammar.grammar.lines import parse_text
 from ds_grammar.grammar.syntax import (
@@ -122,7 +123,7 @@ def whitespace_lines(folder: Path) -> list[GrammarError]:
             continue
         found: list[tuple[int, int]] = []
         lines = read_lines(text, str(path), [], whitespace=found)
-        raw = text.splitlines()
+        raw = text_lines(text)
         for number, at in found:
             before = lines[at - 1] if at > 0 else None
             after = lines[at + 1] if at + 1 < len(lines) else None

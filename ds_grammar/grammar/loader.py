@@ -69,6 +69,7 @@ from ds_grammar.grammar.files import (
     LEXICON_FILE,
     SPEECH_ACT_FILE,
     Line,
+    text_lines,
 )
 from ds_grammar.grammar.lines import parse_action, parse_label
 from ds_grammar.grammar.macros import read_macros
@@ -123,7 +124,7 @@ def parse_actions(text: str, file: str = "<string>") -> tuple[Action, ...]:
     reader = Reader(Path("."), file_prefix="")
     lines = [
         Line(i, len(raw) - len(raw.lstrip()) + 1, raw.strip(), raw)
-        for i, raw in enumerate(text.splitlines(), start=1)
+        for i, raw in enumerate(text_lines(text), start=1)
         if raw.strip()
     ]
     actions = lexical_body(reader, lines, file, None)

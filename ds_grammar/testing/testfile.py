@@ -43,6 +43,7 @@ from lark import Lark
 
 from ds_grammar.dialogue.speech_acts import SpeechAct
 from ds_grammar.errors import GrammarError, GrammarErrors, GrammarSyntaxError
+from ds_grammar.grammar.files import text_lines
 from ds_grammar.grammar.suggest import did_you_mean
 from ds_grammar.grammar.syntax import Location
 from ttr.errors import TTRError
@@ -153,9 +154,9 @@ def read_test_file(path: str | Path) -> TestFile:
 
 def read_test_text(text: str, file: str = "<string>") -> TestFile:
     """The test file whose text is ``text`` (problems located in ``file``)."""
-    lines = text.splitlines()
+    lines = text_lines(text)
     try:
-        tree = _lark().parse("\n" + text + "\n")
+        tree = _lark().parse("\n" + "\n".join(lines) + "\n")
     except lark.exceptions.UnexpectedInput as exc:
         raise _syntax_error(exc, lines, file) from None
     reader = _Reader(file, lines)

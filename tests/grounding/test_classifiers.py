@@ -366,3 +366,64 @@ def test_degrees_of_all_concepts_equal_each_degree() -> None:
         assert np.allclose(sub[i], [P[i, 2], P[i, 0]])
     assert cs.judgements(X[0]) == pytest.approx(dict(zip(cs.concepts, P[0], strict=True)))
     assert ClassifierSet().degrees(X).shape == (12, 0)
+
+
+def _round_trip(cs: ClassifierSet) -> ClassifierSet:
+    import io
+
+    buf = io.BytesIO()
+    np.savez(buf, **cs.to_arrays())
+    with np.load(io.BytesIO(buf.getvalue()), allow_pickle=False) as z:
+        return ClassifierSet.from_arrays({k: z[k] for k in z.files})
+
+
+@settings(max_examples=20)
+@given(st.integers(0, 2**32 - 1), st.integers(0, 12),
+       st.sampled_from([DEFAULT_SETTINGS, ClassifierSettings(class_weighting=True, eta0=0.5),
+                        ClassifierSettings(learning_rate="optimal")]))
+def test_arrays_round_trip(seed: int, n: int, s: ClassifierSettings) -> None:
+    rng = np.random.default_rng(seed)
+    X = rng.normal(size=(n + 10, 4))
+    cs = ClassifierSet(s)
+    for i in range(n):
+        cs.learn_many(X[i], {"red": bool(i % 2), f"c{i % 3}": True})
+    cs.set_category("red", "color")
+    cs.set_category("pink", "color")  # declared, never trained
+    back = _round_trip(cs)
+    assert back.settings == cs.settings and back.concepts == cs.concepts
+    assert back.in_category("color") == ("red", "pink")
+    assert all(back.counts(c) == cs.counts(c) for c in cs.concepts)
+    assert np.array_equal(back.degrees(X), cs.degrees(X))
+    twin = cs.copy()  # a related set: the original learns on as its round trip does
+    for i in range(n, n + 10):
+        for c in (twin, back):
+            c.learn_many(X[i], {"red": i % 3 == 0, f"new{i % 4}": True})
+    assert back.concepts == twin.concepts
+    assert np.array_equal(back.degrees(X), twin.degrees(X))
+
+
+@pytest.mark.parametrize("damage", ["missing", "shape", "kind", "nan", "settings"])
+def test_damaged_arrays_are_refused(damage: str) -> None:
+    cs = ClassifierSet()
+    cs.learn("red", np.eye(2), [True, False])
+    a = dict(cs.to_arrays())
+    match damage:
+        case "missing":
+            del a["W"]
+        case "shape":
+            a["b"] = np.zeros(3)
+        case "kind":
+            a["pos"] = np.array(["x"])
+        case "nan":
+            a["W"] = np.full((1, 2), np.nan)
+        case "settings":
+            a["settings"] = np.array('{"eta0": -1}')
+    with pytest.raises(GroundingError):
+        ClassifierSet.from_arrays(a)
+
+
+def test_a_set_of_scikit_learns_models_is_not_plain_arrays() -> None:
+    cs = ClassifierSet(ClassifierSettings(engine="sklearn"))
+    cs.learn("red", np.eye(2), [True, False])
+    with pytest.raises(GroundingError):
+        cs.to_arrays()

@@ -166,7 +166,7 @@ def run_import(args: Any) -> int:
         tutoring, _ = _store_only(args)
         print(tutoring.import_jsonl(text))
     except (TutoringError, OSError, UnicodeDecodeError) as exc:
-        return _fail(f"{exc} (check the file and --db)")
+        return _fail(f"{args.file}: {exc}")
     return 0
 
 

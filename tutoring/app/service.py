@@ -13,8 +13,6 @@ measures) and its threshold policy chooses the next positive threshold.
 
 from __future__ import annotations
 
-import base64
-import json
 import secrets
 import threading
 from collections.abc import Mapping, Sequence
@@ -26,6 +24,7 @@ import numpy as np
 from ds_grammar import DEFAULT_GRAMMAR
 from tutoring.app.errors import AppError
 from tutoring.app.images import ImageSource, save_upload
+from tutoring.app.importing import export_agent, import_agent
 from tutoring.app.overlay import overlay_folder
 from tutoring.app.session import DialogueRun, Turn
 from tutoring.app.state import dump_classifiers, load_classifiers
@@ -38,8 +37,6 @@ __all__ = ["STEP", "AgentRun", "Tutoring"]
 
 STEP = 10
 """Dialogues per learning step (the study's)."""
-EXPORT_FORMAT = "dsttr-agent"
-EXPORT_VERSION = 1
 _LANGUAGES: dict[str, Language] = {}
 
 
@@ -376,35 +373,16 @@ class Tutoring:
 
     # ------------------------------------------------------------ export / import
     def export(self, ident: str) -> str:
-        """The agent and its dialogues as JSON lines (the agent first)."""
+        """The agent as a bundle of JSON lines with its images and dialogues
+        (:func:`tutoring.app.importing.export_agent`)."""
         with self.lock:
-            row = self.store.agent(ident)
-            if row is None:
-                raise AppError(404, f"no agent {ident!r}")
-            head = {"type": "agent", "format": EXPORT_FORMAT, "version": EXPORT_VERSION,
-                    "id": ident, "condition": row["condition"], "policy": row["policy"],
-                    "objects_seen": row["objects_seen"], "cost": row["cost"],
-                    "positive": row["positive"], "step_cost": row["step_cost"],
-                    "next_image": row["next_image"],
-                    "classifiers": base64.b64encode(row["classifiers"] or b"").decode(),
-                    "lexicon": self.store.lexicon_rows(ident),
-                    "accuracy": [list(p) for p in self.store.accuracy(ident)]}
-            lines = [json.dumps(head)]
-            for d in self.store.dialogues(ident):
-                image = self.store.image(d["image"])
-                lines.append(json.dumps({
-                    "type": "dialogue", "id": d["id"], "seq": d["seq"], "done": d["done"],
-                    "cost": d["cost"], "updates": d["updates"], "state": d["state"],
-                    "image": {k: image[k] for k in ("kind", "path", "labels")} if image else None,
-                    "turns": self.store.turns(d["id"])}))
-            return "\n".join(lines) + "\n"
+            return export_agent(self.store, ident)
 
     def import_jsonl(self, text: str) -> str:
-        """A new agent from :meth:`export`'s lines; returns its id."""
-        from tutoring.app.importing import import_agent
-
+        """A new agent from :meth:`export`'s bundle (its images stored under the app's
+        work folder); returns its id."""
         with self.lock:
-            return import_agent(self.store, text)
+            return import_agent(self.store, text, self.work / "imported", grammar=self.grammar)
 
 
 def evaluate(tutoring: Tutoring, agent: str, folder: str | Path) -> dict[str, Any]:

@@ -1,9 +1,13 @@
 """An agent's classifiers as bytes: a versioned ``.npz`` archive, never pickle.
 
-The archive holds the weight matrix, intercepts, step counts and example counts as plain
-arrays and one JSON document (format name, version, concepts in order, categories,
-settings). Reading it uses ``numpy.load(allow_pickle=False)`` and checks every shape, so
-a damaged or foreign blob is refused with :class:`StateError`, never executed.
+The archive holds :meth:`grounding.classifiers.ClassifierSet.to_arrays` (weights,
+intercepts, step counts, example counts, concepts and categories as plain arrays, the
+settings as JSON text) and one JSON document naming the format and its version. Reading
+it uses ``numpy.load(allow_pickle=False)`` and
+:meth:`~grounding.classifiers.ClassifierSet.from_arrays`, which checks every kind and
+shape, so a damaged or foreign blob is refused with :class:`StateError`, never executed.
+Archives of version 1 (the concepts, categories and settings in the JSON document) are
+still read.
 
 Law (``test_state_round_trip``): loading what :func:`dump_classifiers` wrote gives a set
 whose degrees, counts and categories equal the original's, and which learns on as the
@@ -22,60 +26,48 @@ from __future__ import annotations
 
 import io
 import json
-import math
 import zipfile
 from typing import Any
 
-import attrs
 import numpy as np
 
-from grounding.classifiers import ClassifierSet, ClassifierSettings
+from grounding.classifiers import ClassifierSet
+from grounding.errors import GroundingError
 from tutoring.errors import TutoringError
 
 __all__ = ["FORMAT", "VERSION", "StateError", "dump_classifiers", "load_classifiers"]
 
 FORMAT = "dsttr-classifiers"
-VERSION = 1
+VERSION = 2
+_V1 = ("meta", "W", "b", "t", "pos", "neg")
 
 
 class StateError(TutoringError, ValueError):
     """Classifier state that cannot be read (damaged, foreign or of another version)."""
 
 
-def _settings_json(s: ClassifierSettings) -> dict[str, Any]:
-    return attrs.asdict(s)
-
-
-def _settings_from(d: Any) -> ClassifierSettings:
-    if not isinstance(d, dict):
-        raise StateError("classifier state: settings are not a JSON object")
-    known = attrs.fields_dict(ClassifierSettings)
-    try:
-        return ClassifierSettings(**{k: v for k, v in d.items() if k in known})
-    except (TypeError, ValueError) as exc:
-        raise StateError(f"classifier state: bad settings ({exc})") from None
-
-
 def dump_classifiers(cs: ClassifierSet) -> bytes:
-    """``cs`` as a versioned ``.npz`` archive (the numpy engine's state; a set served by
-    scikit-learn's own models cannot be stored without pickle and is refused)."""
-    state = cs.__getstate__()  # the set's documented copy protocol
-    if state.get("_models"):
-        raise StateError("classifiers run by scikit-learn's own models cannot be stored")
-    concepts = list(state["_index"])
-    n = len(concepts)
-    meta = {"format": FORMAT, "version": VERSION, "concepts": concepts,
-            "categories": dict(state["_categories"]),
-            "settings": _settings_json(state["settings"]),
-            "optimal_init": float(state["_optimal_init"])}
+    """``cs`` as a versioned ``.npz`` archive (a set served by scikit-learn's own models
+    cannot be stored without pickle and is refused)."""
+    try:
+        arrays = cs.to_arrays()
+    except GroundingError as exc:
+        raise StateError(f"the classifiers cannot be stored: {exc}") from None
     buf = io.BytesIO()
-    W = np.asarray(state["_W"], dtype=np.float64)[:n]
-    np.savez(buf, meta=np.array(json.dumps(meta)), W=W,
-             b=np.asarray(state["_b"], dtype=np.float64)[:n],
-             t=np.asarray(state["_t"][:n], dtype=np.float64),
-             pos=np.asarray(state["_pos"][:n], dtype=np.int64),
-             neg=np.asarray(state["_neg"][:n], dtype=np.int64))
+    np.savez(buf, meta=np.array(json.dumps({"format": FORMAT, "version": VERSION})), **arrays)
     return buf.getvalue()
+
+
+def _from_v1(meta: dict[str, Any], z: Any) -> dict[str, Any]:
+    """A version-1 archive's arrays in :meth:`ClassifierSet.to_arrays`'s layout."""
+    concepts, cats = meta.get("concepts"), meta.get("categories")
+    if not isinstance(concepts, list) or not isinstance(cats, dict):
+        raise StateError("classifier state: bad concept list")
+    rows = [[str(k), str(v)] for k, v in cats.items()]
+    return {"settings": np.array(json.dumps(meta.get("settings"))),
+            "concepts": np.array([str(c) for c in concepts], dtype=str).reshape(len(concepts)),
+            "categories": np.array(rows, dtype=str).reshape(len(rows), 2),
+            **{k: z[k] for k in _V1[1:]}}
 
 
 def load_classifiers(blob: bytes) -> ClassifierSet:
@@ -83,44 +75,22 @@ def load_classifiers(blob: bytes) -> ClassifierSet:
     not such an archive)."""
     try:
         with np.load(io.BytesIO(blob), allow_pickle=False) as z:
-            arrays = {k: z[k] for k in ("meta", "W", "b", "t", "pos", "neg")}
+            meta = json.loads(str(z["meta"]))
+            if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+                raise StateError(f"classifier state is not a {FORMAT} archive")
+            version = meta.get("version")
+            if version == 1:
+                arrays = _from_v1(meta, z)
+            elif version == VERSION:
+                arrays = {k: z[k] for k in z.files if k != "meta"}
+            else:
+                raise StateError(f"classifier state version {version!r}; "
+                                 f"this program reads versions 1 and {VERSION}")
     except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+        if isinstance(exc, StateError):
+            raise
         raise StateError(f"classifier state is not a {FORMAT} archive ({exc})") from None
     try:
-        meta = json.loads(str(arrays["meta"]))
-    except json.JSONDecodeError as exc:
-        raise StateError(f"classifier state: bad metadata ({exc})") from None
-    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
-        raise StateError(f"classifier state is not a {FORMAT} archive")
-    if meta.get("version") != VERSION:
-        raise StateError(f"classifier state version {meta.get('version')!r}; "
-                         f"this program reads version {VERSION}")
-    concepts = meta.get("concepts")
-    cats = meta.get("categories")
-    if not isinstance(concepts, list) or not all(isinstance(c, str) for c in concepts) \
-            or not isinstance(cats, dict) or len(set(concepts)) != len(concepts):
-        raise StateError("classifier state: bad concept list")
-    n = len(concepts)
-    W, b, t, pos, neg = (arrays[k] for k in ("W", "b", "t", "pos", "neg"))
-    if W.ndim != 2 or W.shape[0] != n or any(a.shape != (n,) for a in (b, t, pos, neg)):
-        raise StateError("classifier state: array shapes do not match the concepts")
-    if not (np.isfinite(W).all() and np.isfinite(b).all() and np.isfinite(t).all()):
-        raise StateError("classifier state: non-finite weights")
-    settings = _settings_from(meta.get("settings"))
-    cs = ClassifierSet(settings)
-    state = cs.__getstate__()
-    optimal = meta.get("optimal_init", state["_optimal_init"])
-    if not isinstance(optimal, (int, float)) or not math.isfinite(optimal):
-        raise StateError("classifier state: bad schedule start")
-    state.update({
-        "_index": {c: i for i, c in enumerate(concepts)},
-        "_W": W.astype(np.float64),
-        "_b": b.astype(np.float64),
-        "_t": [float(v) for v in t],
-        "_pos": [int(v) for v in pos],
-        "_neg": [int(v) for v in neg],
-        "_categories": {str(k): str(v) for k, v in cats.items()},
-        "_optimal_init": float(optimal),
-    })
-    cs.__setstate__(state)
-    return cs
+        return ClassifierSet.from_arrays(arrays)
+    except GroundingError as exc:
+        raise StateError(f"classifier state: {exc}") from None

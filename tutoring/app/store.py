@@ -107,6 +107,7 @@ class Store:
             raise StoreError(f"{self.path}: database schema {row['value']}, "
                              f"this program reads {SCHEMA_VERSION}")
         self._lock = threading.RLock()
+        self._depth = 0
 
     def close(self) -> None:
         with self._lock:
@@ -114,14 +115,27 @@ class Store:
 
     @contextmanager
     def transaction(self) -> Iterator[sqlite3.Connection]:
+        """One transaction; the writes of a transaction opened inside it (by any method
+        of the store, in the same thread) are part of the outer one."""
         with self._lock:
+            if self._depth:
+                self._depth += 1
+                try:
+                    yield self._db
+                finally:
+                    self._depth -= 1
+                return
             self._db.execute("BEGIN IMMEDIATE")
+            self._depth = 1
             try:
                 yield self._db
             except BaseException:
                 self._db.execute("ROLLBACK")
                 raise
-            self._db.execute("COMMIT")
+            else:
+                self._db.execute("COMMIT")
+            finally:
+                self._depth = 0
 
     def _one(self, sql: str, args: Sequence[Any]) -> dict[str, Any] | None:
         with self._lock:

@@ -9,12 +9,16 @@ loop is taken one step at a time, always through the study's own parts:
   makes (:class:`~tutoring.moves.Tell`, :class:`~tutoring.moves.Correct`, ...) is
   read off the speech acts the grammar's rules inferred (:func:`tutor_move`), relative to
   the learner's last move, as the simulated tutor's move would be;
-- the learner's next move is the condition's policy (:meth:`Learner.initiate` under
-  learner initiative, :meth:`Learner.respond` when asked);
+- the learner's next move is the condition's policy, stepped as the study steps it
+  (:func:`tutoring.dialogue.learner_turn`: :meth:`Learner.initiate` under learner
+  initiative about every category the agent knows, :meth:`Learner.respond` when asked,
+  a polar question "is this red ?" included); what the tutor's move settles is the
+  study's :func:`tutoring.dialogue.settle`;
 - its words are the study's: :meth:`Language.say` over the dialogue's history of moves
-  (memoised by exchange, as in the study), parsed into the shared context;
+  (memoised by exchange, as in the study), parsed into the shared context, else
+  :meth:`Language.in_context` in the shared context itself;
 - what the learner learns at the end is the lessons of the clauses the shared context
-  established (:func:`tutoring.goals.established`, :func:`tutoring.grounded.lesson`),
+  established (:func:`tutoring.realiser.books`, :func:`tutoring.grounded.lesson`),
   trained by :meth:`Learner.learn`; costs per turn by :func:`tutoring.costs.turn_cost`.
 
 >>> def acts(*texts): return tuple(SpeechAct.from_text(t) for t in texts)
@@ -26,6 +30,8 @@ Accept()
 Tell(values=(('color', 'red'), ('shape', 'square')))
 >>> tutor_move(acts("ask(shape)"), None)
 Ask(attributes=('shape',))
+>>> tutor_move(acts("info(material=wooden)"), Ask(("material",)), categories=("color", "shape", "material"))
+Tell(values=(('material', 'wooden'),))
 """
 
 from __future__ import annotations
@@ -37,7 +43,7 @@ import numpy as np
 
 from ds_grammar.dialogue.speech_acts import SpeechAct
 from tutoring.costs import DEFAULT_COSTS, CostTable, turn_cost
-from tutoring.dialogue import next_best
+from tutoring.dialogue import Steps, learner_turn, next_best, settle
 from tutoring.goals import established
 from tutoring.grounded import Lesson, lesson
 from tutoring.moves import (
@@ -53,10 +59,10 @@ from tutoring.moves import (
     Next,
     Reject,
     Tell,
-    act_names,
     read_act,
+    values_of,
 )
-from tutoring.realiser import Language, default_language
+from tutoring.realiser import Language, books, default_language
 from tutoring.learner import Learner
 
 __all__ = [
@@ -70,7 +76,8 @@ __all__ = [
     "Move",
     "Next",
     "Realisation",
-    "learner_move",
+    "Steps",
+    "learner_turn",
     "default_language",
     "lesson",
     "lessons_of",
@@ -114,7 +121,8 @@ def move_from_json(data: Sequence[Any]) -> Move:
 
 
 # ------------------------------------------------------------------ the tutor's move
-def _read(acts: Sequence[SpeechAct]) -> tuple[set[str], dict[str, str], list[str], dict[str, str]]:
+def _read(acts: Sequence[SpeechAct], categories: Sequence[str]
+          ) -> tuple[set[str], dict[str, str], list[str], dict[str, str]]:
     names: set[str] = set()
     info: dict[str, str] = {}
     asked: list[str] = []
@@ -123,107 +131,46 @@ def _read(acts: Sequence[SpeechAct]) -> tuple[set[str], dict[str, str], list[str
         name, slots = read_act(act)
         names.add(name)
         if name == "info":
-            info.update({k: v for k, v in slots.items() if v is not None})
+            info.update({k: v for k, v in slots.items() if v is not None and k in categories})
         elif name == "ask":
-            asked += [k for k in slots if k in ATTRIBUTES]
+            asked += [k for k in slots if k in categories]
         elif name == "polar":
-            polar.update({k: v for k, v in slots.items() if v is not None})
+            polar.update({k: v for k, v in slots.items() if v is not None and k in categories})
     return names, info, asked, polar
 
 
-def _values(d: Mapping[str, str]) -> tuple[tuple[str, str], ...]:
-    return tuple((a, d[a]) for a in ATTRIBUTES if a in d)
-
-
 def tutor_move(acts: Sequence[SpeechAct], last: Move | None,
-               about: Collection[str] | None = None) -> Move | None:
+               about: Collection[str] | None = None,
+               categories: Sequence[str] = ATTRIBUTES) -> Move | None:
     """The move a tutor turn with ``acts`` makes after the learner's move ``last``
     (``None``: a turn that is no move of the study, such as "good job" with nothing to
     confirm). A tutor's polar question ("is this red ?") is a :class:`Check`. ``about``:
     the concepts the turn predicates of the object in focus; a value the acts name but the
-    turn does not say of the object ("red is a colour") is no information about it."""
-    names, info, asked, polar = _read(acts)
+    turn does not say of the object ("red is a colour") is no information about it.
+    ``categories``: the attribute categories the agent knows (slots of others are
+    ignored)."""
+    names, info, asked, polar = _read(acts, categories)
     if about is not None:
         info = {a: v for a, v in info.items() if v in about}
     proposed = dict(last.values) if isinstance(last, (Check, Tell)) else {}
     if "next" in names:
         return Next()
     if "ask" in names:
-        return Ask(tuple(asked) if asked else ATTRIBUTES)
+        return Ask(tuple(asked) if asked else tuple(categories))
     if polar and not info:
-        return Check(_values(polar))
+        return Check(values_of(polar, categories))
     if info:
         wrong = any(a in info and info[a] != v for a, v in proposed.items())
         if proposed and ("reject" in names or wrong):
-            return Correct(_values(info))
+            return Correct(values_of(info, categories))
         if proposed and set(info) == set(proposed):
             return Accept()
-        return Tell(_values(info))
+        return Tell(values_of(info, categories))
     if proposed and "reject" in names:
         return Reject()
     if proposed and names & {"accept", "ack"}:
         return Accept()
     return None
-
-
-def settle(agreed: dict[str, str], excluded: dict[str, set[str]], asked: Move | None,
-           reply: Move | None) -> None:
-    """What a learner move and the tutor's reply establish about the object (the study's
-    own bookkeeping), plus what a tutor states unasked."""
-    match asked, reply:
-        case (_, Tell(values=values)):
-            agreed.update(values)
-        case (Check(values=values) | Tell(values=values), Accept()):
-            agreed.update(values)
-        case (Check(values=values) | Tell(values=values), Reject()):
-            for a, v in values:
-                excluded.setdefault(a, set()).add(v)
-        case (Check(values=values) | Tell(values=values), Correct(values=true)):
-            for a, v in values:
-                excluded.setdefault(a, set()).add(v)
-            agreed.update(true)
-        case (_, Correct(values=true)):
-            agreed.update(true)
-        case _:
-            pass
-
-
-# ------------------------------------------------------------------ the learner's move
-def _answer_polar(learner: Learner, x: np.ndarray, values: Sequence[tuple[str, str]],
-                  excluded: Mapping[str, Collection[str]]) -> Move:
-    """A tutor's polar question answered from the classifiers: "yes" when the learner's
-    belief is the value asked about and it is not unsure, "no" when it believes another,
-    a hedge or "i don't know" as its policy answers a wh-question otherwise."""
-    attributes = [a for a, _ in values]
-    beliefs = [learner.belief(x, a, excluded.get(a, ())) for a in attributes]
-    if all(b.status == "confident" and b.value == v
-           for b, (_, v) in zip(beliefs, values, strict=True)):
-        return Accept()
-    if any(b.status == "confident" and b.value not in (None, v)
-           for b, (_, v) in zip(beliefs, values, strict=True)):
-        return Reject()
-    return learner.respond(x, attributes[:1], excluded)
-
-
-def learner_move(learner: Learner, x: np.ndarray, reply: Move | None,
-                 agreed: Mapping[str, str], excluded: Mapping[str, Collection[str]],
-                 talked: bool) -> Move | None:
-    """The learner's next move after the tutor's ``reply`` (``None`` at the start): its
-    answer when asked, else under learner initiative its policy's next move; ``None``
-    when it has nothing to say."""
-    if isinstance(reply, Ask):
-        open_ = [a for a in reply.attributes if a in ATTRIBUTES]
-        answers = [learner.respond(x, (a,), excluded) for a in open_]
-        if len(answers) > 1 and all(isinstance(m, Tell) for m in answers):
-            return Tell(tuple(p for m in answers for p in m.values))  # type: ignore[union-attr]
-        return answers[0] if answers else DontKnow(ATTRIBUTES)
-    if isinstance(reply, Check):
-        return _answer_polar(learner, x, reply.values, excluded)
-    if learner.condition.initiative != "learner" or isinstance(reply, Next):
-        return None
-    if all(a in agreed for a in ATTRIBUTES):
-        return None
-    return learner.initiate(x, agreed, excluded, talked=talked)
 
 
 # ------------------------------------------------------------------ words
@@ -240,12 +187,14 @@ class Realisation:
 
 
 def realise(language: Language, history: History, move: Move, cd: bool,
-            fits: Any) -> Realisation:
+            fits: Any, ctx: Any = None, previous: Move | None = None) -> Realisation:
     """The learner's words for ``move`` after the moves ``history``, as the study
     realises them; ``fits(words) -> bool`` says whether words parse as intended in the
     shared context. Tried in order: the study's realisation after ``history``, the next-best
     move's (:func:`tutoring.dialogue.next_best`), the move's realisation in its own
-    exchange, and its full-sentence (-CD) realisation."""
+    exchange, its full-sentence (-CD) realisation, and (given the shared context ``ctx``
+    and the tutor's last move ``previous``) the move realised in that context itself
+    (:meth:`Language.in_context`)."""
     tries: list[tuple[History, Move, bool, str]] = [(history, move, cd, "")]
     alternative = next_best(move)
     if alternative is not None:
@@ -265,6 +214,15 @@ def realise(language: Language, history: History, move: Move, cd: bool,
             return Realisation(tuple(node.words), m, node.history if c == cd else h + (("L", m),),
                                note)
         problems.append(f"{node.text!r} does not fit the dialogue here")
+    if ctx is not None:
+        try:
+            made = language.in_context(ctx, "L", move, previous)
+        except LanguageError as exc:
+            problems.append(str(exc)[:200])
+        else:
+            if fits(made.words):
+                return Realisation(made.words, move, history + (("L", move),),
+                                   "realised in the dialogue's own context")
     raise LanguageError(f"the learner cannot say {move!r} here: " + " | ".join(problems))
 
 
@@ -276,15 +234,10 @@ def lessons_of(contexts: Sequence[Any], cd: bool) -> tuple[Lesson, ...]:
     if not contexts:
         return ()
     if cd:
-        parts = list(established(contexts[-1]))
+        parts = established(contexts[-1])
     else:
-        parts = []
-        previous: tuple[Any, ...] = ()
+        turn: tuple[Any, ...] = ()
+        parts = ()
         for ctx in contexts:
-            own = tuple(established(ctx))
-            acts = ctx.turns[-1].acts if ctx.turns else ()
-            if "reject" in act_names(acts) and previous:
-                del parts[len(parts) - len(previous):]
-            parts += own
-            previous = own
+            turn, parts = books(False, ctx.turns[-1].acts if ctx.turns else (), ctx, turn, parts)
     return tuple(dict.fromkeys(lesson(rt) for rt in parts))

@@ -51,3 +51,45 @@ def test_input_lines_from_stdin_and_files(tmp_path, monkeypatch: pytest.MonkeyPa
     f.write_text("x\ny\n", encoding="utf-8")
     assert list(input_lines(str(f))) == ["x", "y"]
     assert os_failure(OSError(errno.EIO, "Input/output error")) == "cannot write the output: Input/output error"
+
+
+def test_write_file_on_a_full_disk_leaves_nothing_and_names_the_file(
+        tmp_path, monkeypatch: pytest.MonkeyPatch) -> None:  # type: ignore[no-untyped-def]
+    from ds_grammar.cli import common
+
+    real_open = open
+
+    class Full(io.StringIO):
+        def write(self, text: str) -> int:
+            raise OSError(errno.ENOSPC, "No space left on device")
+
+    def full_open(file, mode="r", **kwargs):  # type: ignore[no-untyped-def]
+        if isinstance(file, int):  # the temporary file's descriptor
+            real_open(file, mode, **kwargs).close()
+            return Full()
+        return real_open(file, mode, **kwargs)
+
+    monkeypatch.setattr(common, "open", full_open, raising=False)
+    target = tmp_path / "01-this.svg"
+    with pytest.raises(OSError) as caught:
+        common.write_file(str(target), "<svg/>")
+    assert caught.value.filename == str(target) and caught.value.errno == errno.ENOSPC
+    assert list(tmp_path.iterdir()) == []  # neither the file nor its temporary copy
+
+
+def test_write_file_replaces_whole(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from ds_grammar.cli.common import write_file
+
+    target = tmp_path / "a.txt"
+    target.write_text("old and longer", encoding="utf-8")
+    write_file(str(target), "new")
+    assert target.read_text(encoding="utf-8") == "new" and len(list(tmp_path.iterdir())) == 1
+
+
+def test_summary_stays_short_for_a_megabyte_of_words() -> None:
+    from ds_grammar.cli.common import summary
+
+    assert summary(["blorf"] * 200_000 + ["."]) == "blorf (x200000), ."
+    assert len(summary([f"w{i}" for i in range(100_000)])) < 200
+    assert len(summary(["x" * 1_000_000])) < 100
+    assert summary([]) == ""

@@ -14,7 +14,7 @@ from ttr.parse import parse as rt
 from ttr.subtype import is_subtype
 from tutoring.cli import main
 
-KEYS = {"dialogue", "speaker", "text", "ok", "semantics", "added", "retracted", "acts"}
+KEYS = {"dialogue", "speaker", "text", "ok", "failed", "semantics", "added", "retracted", "acts"}
 
 
 def _run(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], argv: list[str],
@@ -46,6 +46,7 @@ def test_dialogue_pretokenized_and_failure_exit(monkeypatch: pytest.MonkeyPatch,
     recs = [json.loads(line) for line in out.splitlines()]
     assert code == 1 and [r["ok"] for r in recs] == [True, False]
     assert recs[1]["acts"] == ["info(colour=red)"]  # the unknown word is skipped
+    assert [r["failed"] for r in recs] == [[], [{"word": "blorp", "position": 1, "unknown": True}]]
 
 
 def test_dialogue_bad_line_is_bad_input(monkeypatch: pytest.MonkeyPatch,

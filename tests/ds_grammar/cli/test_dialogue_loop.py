@@ -47,3 +47,11 @@ def test_turn_syntax_and_participants() -> None:
     assert split_turn("what is this?") is None and split_turn("a b: c") is None
     assert participants(["usr", "sys", "usr"]) == ("usr", "sys")
     assert participants(["a", "b", "c"]) == ("a", "b", "c")
+
+
+def test_a_megabyte_of_failed_words_is_one_short_line() -> None:
+    out, err = io.StringIO(), io.StringIO()
+    status = run_loop(["L: " + "blorf " * 100_000 + "."], out, err, DEFAULT_GRAMMAR, _args(),
+                      interactive=True)
+    failed = [line for line in out.getvalue().splitlines() if line.startswith("   failed")]
+    assert status == 1 and failed == ["   failed  blorf (not in the lexicon) (x100000), ."]

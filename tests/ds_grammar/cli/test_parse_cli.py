@@ -144,3 +144,25 @@ def test_a_full_disk_on_standard_output(folder: Path) -> None:
 def test_a_megabyte_of_input_gives_a_short_error(folder: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert run(["parse", "john " + "x" * 1_000_000, "--grammar", str(folder)]) == 1
     assert len(capsys.readouterr().err) < 300
+
+
+def test_a_real_write_failure_of_a_picture_names_its_file(folder: Path, tmp_path: Path,
+                                                          capsys: pytest.CaptureFixture[str],
+                                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    from ds_grammar.cli import common
+
+    def full(src: str, dst: str) -> None:
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(common.os, "replace", full)
+    out = tmp_path / "p"
+    assert run(["parse", "john", "--grammar", str(folder), "--svg", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert err == f"dsttr parse: {out / '01-john.svg'}: No space left on device\n"
+    assert list(out.iterdir()) == []
+
+
+def test_unknown_words_are_named_once_per_utterance(folder: Path,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    assert run(["parse", "jhon " * 50_000 + "blorp", "--grammar", str(folder)]) == 1
+    assert capsys.readouterr().err == "dsttr parse: unknown words 'jhon' (x50000), 'blorp'\n"

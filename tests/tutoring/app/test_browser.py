@@ -1,10 +1,17 @@
 """End to end: the server on a free localhost port, driven by Debian's headless Chromium.
 
-Opens the page, sees an image, teaches two objects in free text, sees the learner's replies
-and its confidences change, reloads and finds the dialogue still there, and draws the DS
-tree of the last utterance (``ds_grammar.tree_svg``). The screenshot is
-saved under the test's temporary folder, and as ``docs/img/app.png`` when
-``DSTTR_SCREENSHOT`` names a path.
+A person opens the page, sees the object's image (checked to be the image whose labels the
+test answers from), teaches two objects in free text, asks the agent a question and sees its
+reply, sees the confidences about the object change as it learns, sees a turn that does not
+parse marked with the word that failed, uploads a photo and teaches a colour word the
+lexicon lacks, reloads the page and finds the dialogue and the agent's mind still there, and
+draws the DS tree of the last utterance (``ds_grammar.tree_svg``). The screenshot is saved
+under the test's temporary folder, and as ``docs/img/app.png`` when ``DSTTR_SCREENSHOT``
+names that path.
+
+Every wait is explicit (Selenium's ``WebDriverWait`` on a condition of the page), with
+timeouts generous enough for a loaded two-core machine; a wait that runs out says what the
+page showed.
 """
 
 from __future__ import annotations
@@ -15,16 +22,28 @@ import socket
 import tempfile
 import threading
 import time
+import urllib.request
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import pytest
 
 from tests.tutoring.app.conftest import truthful
 
 CHROMIUM, DRIVER = shutil.which("chromium"), shutil.which("chromedriver")
+if (CHROMIUM is None or DRIVER is None) and os.environ.get("CI"):
+    raise RuntimeError("CI must run the browser test: .ci/run installs Debian's chromium and "
+                       "chromium-driver, but they are not on PATH")
 pytestmark = pytest.mark.skipif(
     CHROMIUM is None or DRIVER is None,
     reason="Debian's chromium and chromium-driver are not installed (.ci/run installs them)")
+
+WAIT = 120.0
+"""Seconds any one wait may take (a cold realiser on a loaded machine is slow)."""
+NEW_COLOUR = "pink"
+"""A colour word our lexicon lacks, taught through the page."""
 
 
 def _free_port() -> int:
@@ -44,9 +63,9 @@ def server(make_app):  # type: ignore[no-untyped-def]
                                         log_level="warning"))
     thread = threading.Thread(target=srv.run, daemon=True)
     thread.start()
-    for _ in range(200):
-        if srv.started:
-            break
+    deadline = time.monotonic() + WAIT
+    while not srv.started:  # uvicorn offers no event to wait on; poll with a deadline
+        assert thread.is_alive() and time.monotonic() < deadline, "the server did not start"
         time.sleep(0.05)
     yield f"http://127.0.0.1:{port}/"
     srv.should_exit = True
@@ -64,82 +83,203 @@ def browser():  # type: ignore[no-untyped-def]
     for flag in ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                  "--no-first-run", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage",
-                 f"--user-data-dir={profile}", "--window-size=1500,1000"):
+                 f"--user-data-dir={profile}", "--window-size=1500,1150"):
         opts.add_argument(flag)
     driver = webdriver.Chrome(service=Service(str(DRIVER)), options=opts)
-    driver.set_page_load_timeout(60)
+    driver.set_page_load_timeout(WAIT)
+    driver.set_script_timeout(WAIT)
     yield driver
     driver.quit()
     shutil.rmtree(profile, ignore_errors=True)
 
 
-def _wait(driver, check, timeout: float = 60.0):  # type: ignore[no-untyped-def]
-    from selenium.webdriver.support.ui import WebDriverWait
-
-    return WebDriverWait(driver, timeout).until(lambda d: check(d))
-
-
 _TURNS_JS = """return [...document.querySelectorAll('#turns li')].map(li => [
   li.classList.contains('T') ? 'T' : 'L', li.querySelector('.text').textContent,
-  [...li.querySelectorAll('.act')].map(a => a.textContent)]);"""
+  [...li.querySelectorAll('.act')].map(a => a.textContent),
+  li.classList.contains('failed'), (li.querySelector('.note') || {}).textContent || '']);"""
 _CONFIDENCES_JS = """return Object.fromEntries([...document.querySelectorAll('#confidences .row')]
   .map(r => [r.dataset.concept, r.querySelector('.p').textContent]));"""
+_IMAGE_JS = """const i = document.getElementById('object-image');
+return i.complete && i.naturalWidth > 0 && i.getBoundingClientRect().width >= 200 ? i.src : null;"""
+
+Turn = tuple[str, str, list[str], bool, str]
+"""A turn on the page: speaker, text, speech acts, marked as failed, note."""
 
 
-def _turns(driver) -> list[tuple[str, str, list[str]]]:  # type: ignore[no-untyped-def]
+def _turns(driver: Any) -> list[Turn]:
     """The turns on the page, read in one go (the page may redraw between reads)."""
-    return [(w, t, list(a)) for w, t, a in driver.execute_script(_TURNS_JS)]
+    return [(w, t, list(a), bool(f), n) for w, t, a, f, n in driver.execute_script(_TURNS_JS)]
 
 
-def _confidences(driver) -> dict[str, str]:  # type: ignore[no-untyped-def]
-    return dict(driver.execute_script(_CONFIDENCES_JS))
+def _confidences(driver: Any) -> dict[str, float]:
+    return {w: float(p) for w, p in driver.execute_script(_CONFIDENCES_JS).items()}
 
 
-def _teach(driver, truth: dict[str, str]) -> None:  # type: ignore[no-untyped-def]
+def _text(driver: Any, ident: str) -> str:
+    return str(driver.execute_script(f"return document.getElementById('{ident}').textContent"))
+
+
+def _wait(driver: Any, check: Callable[[Any], Any], what: str) -> Any:
+    """``check(driver)`` once it is true, else a failure naming ``what`` and the page's state."""
+    from selenium.common.exceptions import TimeoutException
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    try:
+        return WebDriverWait(driver, WAIT).until(check)
+    except TimeoutException:
+        raise AssertionError(f"waited {WAIT:.0f} s for {what}; status "
+                             f"{_text(driver, 'status')!r}, turns {_turns(driver)}") from None
+
+
+def _image_src(driver: Any) -> str | None:
+    """The address of the image the page shows, once it is loaded and drawn large."""
+    return driver.execute_script(_IMAGE_JS)  # type: ignore[no-any-return]
+
+
+def _shown_image(driver: Any, other_than: str | None = None) -> tuple[str, bytes]:
+    """The address and bytes of the image the page shows (one other than ``other_than``)."""
+    src = _wait(driver, lambda d: (s := _image_src(d)) and s != other_than and s,
+                "the object's image" + (" to change" if other_than else ""))
+    with urllib.request.urlopen(src, timeout=WAIT) as r:
+        return src, bytes(r.read())
+
+
+def _say(driver: Any, text: str) -> list[Turn]:
+    """Type ``text`` as the tutor and wait for the page to show it: the new turns."""
+    from selenium.webdriver.common.by import By
+
+    before = _turns(driver)
+    box = driver.find_element(By.ID, "text")
+    box.clear()
+    box.send_keys(text)
+    driver.find_element(By.ID, "send").click()
+    after = _wait(driver, lambda d: t if len(t := _turns(d)) > len(before) else None,
+                  f"the page to show the turn {text!r}")
+    new = after[len(before):]
+    assert new[0][:2] == ("T", text), new
+    return new
+
+
+def _open(driver: Any) -> None:
+    from selenium.webdriver.common.by import By
+
+    _wait(driver, lambda d: _turns(d) and d.find_element(By.ID, "text").is_enabled(),
+          "the learner's opening turn")
+
+
+def _teach(driver: Any, truth: dict[str, str]) -> None:
+    """Answer the learner truthfully until the object is done."""
     from selenium.webdriver.common.by import By
 
     for _ in range(8):
         if not driver.find_element(By.ID, "text").is_enabled():
             return
-        turns = _turns(driver)
-        learner = [t for t in turns if t[0] == "L"]
-        text = truthful(learner[-1][2] if learner else [], truth)
-        box = driver.find_element(By.ID, "text")
-        box.send_keys(text)
-        driver.find_element(By.ID, "send").click()
-        _wait(driver, lambda d: len(_turns(d)) > len(turns))
-    raise AssertionError("the dialogue did not end")
+        learner = [t for t in _turns(driver) if t[0] == "L"]
+        _say(driver, truthful(learner[-1][2] if learner else [], truth))
+    raise AssertionError(f"the dialogue did not end: {_turns(driver)}")
 
 
-def test_teach_two_objects_in_the_browser(server, browser, source, tmp_path) -> None:  # type: ignore[no-untyped-def]
+def _photo(path: Path) -> Path:
+    """A photo of a pink square on a light table, as a person might upload."""
+    import cv2
+
+    rng = np.random.default_rng(0)
+    img = np.full((320, 320, 3), (222, 228, 230), np.uint8)
+    img[80:240, 80:240] = (180, 105, 255)  # BGR: hot pink
+    noisy = np.clip(img.astype(np.int16) + rng.integers(-12, 13, img.shape), 0, 255)
+    cv2.imwrite(str(path), cv2.GaussianBlur(noisy.astype(np.uint8), (5, 5), 0))
+    return path
+
+
+def _first_object(driver: Any, truth: dict[str, str]) -> None:
+    """A fresh agent: it opens by asking, knows no concept, and learns what it is told."""
+    assert _confidences(driver) == {}
+    first = _turns(driver)
+    assert first[0][0] == "L" and first[0][2] == ["ask"], first  # "what is this ?"
+    _teach(driver, truth)
+    taught = _confidences(driver)
+    assert taught[truth["color"]] > 0.5 and taught[truth["shape"]] > 0.5, taught
+    assert _text(driver, "objects-seen") == "1"
+    known = _text(driver, "concepts-known")
+    assert f"{truth['color']} (1)" in known and f"{truth['shape']} (1)" in known, known
+
+
+def _second_object(driver: Any, truth: dict[str, str], known: str) -> None:
+    """Tutor initiative, a turn that does not parse, then teaching; its confidences move."""
+    opening = _confidences(driver)
+    reply = _say(driver, "what colour is this?")
+    assert len(reply) == 2 and reply[1][0] == "L", reply  # the learner answers at once
+    assert any(a.startswith(("info(colour=", "polar(colour=")) or a.startswith("dontknow")
+               for a in reply[1][2]), reply
+    if not any(a.startswith("dontknow") for a in reply[1][2]):
+        assert known in reply[1][1], (known, reply)  # from its classifier of the colour it knows
+    bad = _say(driver, "the the")
+    assert len(bad) == 1 and bad[0][3] and "'the'" in bad[0][4], bad
+    assert "'the'" in _text(driver, "status")
+    _teach(driver, truth)
+    taught = _confidences(driver)
+    assert taught[truth["color"]] != opening.get(truth["color"]), (opening, taught)
+    assert _text(driver, "objects-seen") == "2"
+
+
+def _new_colour_word(driver: Any, photo: Path) -> None:
+    """An uploaded photo, and a colour word the agent's lexicon lacks taught in dialogue."""
     from selenium.webdriver.common.by import By
 
+    shown, _ = _shown_image(driver)
+    driver.find_element(By.ID, "upload").send_keys(str(photo))
+    _, data = _shown_image(driver, other_than=shown)
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"  # stored re-encoded, under a generated name
+    _open(driver)
+    assert NEW_COLOUR not in _confidences(driver)
+    asked = _say(driver, f"this is a {NEW_COLOUR} square")
+    assert asked[0][3] and NEW_COLOUR in asked[0][4], asked  # not parsed: a new word
+    assert len(asked) == 2 and asked[1][0] == "L" and NEW_COLOUR in asked[1][1], asked
+    assert NEW_COLOUR in _text(driver, "status")  # "the agent is learning the word ..."
+    polar = any(a.startswith("polar") for a in asked[1][2])
+    answer = _say(driver, "yes" if polar else f"{NEW_COLOUR} is a colour")
+    assert any(t[0] == "T" and t[1] == f"this is a {NEW_COLOUR} square" and not t[3]
+               for t in answer), answer  # the first turn read again with the new word
+    _teach(driver, {"color": NEW_COLOUR, "shape": "square"})
+    assert _confidences(driver)[NEW_COLOUR] > 0.5
+    assert f"{NEW_COLOUR} (1)" in _text(driver, "concepts-known")
+
+
+def test_teach_in_the_browser(server, browser, source, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from selenium.webdriver.common.by import By
+
+    (first, truth1), (second, truth2) = source.train[0], source.train[1]
     browser.get(server)
-    _wait(browser, lambda d: d.execute_script(
-        "const i = document.getElementById('object-image'); return i.complete && i.naturalWidth > 0"))
-    _wait(browser, lambda d: len(_turns(d)) >= 1)
-    assert _turns(browser)[0][0] == "L"  # the learner opens (learner initiative)
-    _teach(browser, source.train[0][1])
-    first = _confidences(browser)
-    assert source.train[0][1]["color"] in first
+    shown, data = _shown_image(browser)
+    assert data == Path(first).read_bytes()  # the labels answered from
+    _open(browser)
+    _first_object(browser, truth1)
+
     browser.find_element(By.ID, "next-object").click()
-    _wait(browser, lambda d: len(_turns(d)) >= 1 and d.find_element(By.ID, "text").is_enabled())
-    _teach(browser, source.train[1][1])
-    second = _confidences(browser)
-    assert any(second.get(k) != v for k, v in first.items()), (first, second)
-    before = _turns(browser)
-    assert any(t[0] == "T" for t in before) and any(t[0] == "L" for t in before)
+    _, data = _shown_image(browser, other_than=shown)
+    assert data == Path(second).read_bytes()
+    _open(browser)
+    _second_object(browser, truth2, truth1["color"])
+
+    _new_colour_word(browser, _photo(tmp_path / "pink-square.png"))
+    assert _text(browser, "objects-seen") == "3"
+
+    before, mind = _turns(browser), _confidences(browser)
+    image = _shown_image(browser)
     browser.refresh()
-    _wait(browser, lambda d: len(_turns(d)) == len(before))
+    _wait(browser, lambda d: len(_turns(d)) == len(before), "the dialogue after a reload")
     assert _turns(browser) == before
-    assert "objects" not in browser.find_element(By.ID, "objects-seen").text
-    assert browser.find_element(By.ID, "objects-seen").text == "2"
+    assert _confidences(browser) == mind
+    assert _shown_image(browser) == image
+    assert _text(browser, "objects-seen") == "3"
+
     browser.find_element(By.ID, "show-tree").click()  # the DS tree of the last utterance
     _wait(browser, lambda d: d.execute_script(
-        "return document.querySelectorAll('#tree svg g[data-address]').length") > 0)
+        "return document.querySelectorAll('#tree svg g[data-address]').length") > 0,
+        "the DS tree")
     shot = tmp_path / "app.png"
     browser.save_screenshot(str(shot))
-    assert shot.stat().st_size > 10_000
+    assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 10_000
     target = os.environ.get("DSTTR_SCREENSHOT")
     if target:
         Path(target).parent.mkdir(parents=True, exist_ok=True)

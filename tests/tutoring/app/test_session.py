@@ -158,7 +158,8 @@ def test_export_and_import_give_the_same_agent(make_app, source) -> None:  # typ
     app.turn(app.new_dialogue(agent)["dialogue"], "magenta is a colour")
     text = app.export(agent)
     lines = [json.loads(x) for x in text.splitlines()]
-    assert lines[0]["type"] == "agent" and [x["type"] for x in lines[1:]] == ["dialogue", "dialogue"]
+    assert lines[0]["type"] == "agent" and lines[-1]["type"] == "end"
+    assert [x["type"] for x in lines[1:-1] if x["type"] == "dialogue"] == ["dialogue", "dialogue"]
     copy = app.import_jsonl(text)
     a, b = app.agent_info(agent), app.agent_info(copy)
     assert a["concepts"] == b["concepts"] and a["lexicon"] == b["lexicon"] and copy != agent
