@@ -77,6 +77,7 @@ nav:
       - ds_grammar.grammar: reference/ds_grammar.grammar.md
       - ds_grammar.dialogue: reference/ds_grammar.dialogue.md
       - ds_grammar.generation: reference/ds_grammar.generation.md
+      - ds_grammar.testing: reference/ds_grammar.testing.md
       - grounding: reference/grounding.md
       - tutoring: reference/tutoring.md
       - tutoring.app: reference/tutoring.app.md

@@ -30,7 +30,8 @@ import attrs
 import numpy as np
 
 from tutoring.conditions import ConstantThreshold, StepObservation, ThresholdPolicy
-from tutoring.policy import SarsaSettings, SarsaThreshold, train_policy
+from tutoring.policy import SarsaSettings, SarsaThreshold
+from tutoring.policy_training import train_policy
 
 BUDGETS = (25, 50, 100, 200)
 VARIANTS = {

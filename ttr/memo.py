@@ -106,6 +106,11 @@ class IdentityMemo(Generic[V]):
 
     def get(self, objects: tuple[object, ...], extra: Hashable = ()) -> V | None:
         """The value memoised for these very objects (and ``extra``), or None."""
+        if len(objects) == 1:  # the common case, without the general loop
+            hit = self._data.get((id(objects[0]), extra))
+            if hit is None or hit[0][0] is not objects[0]:
+                return None
+            return hit[1]
         hit = self._data.get((*map(id, objects), extra))
         if hit is None:
             return None

@@ -57,13 +57,13 @@ _EXPORTS = {
     "default_language": "tutoring.realiser",
     "key_sources": "tutoring.realiser",
     "AdaptiveThreshold": "tutoring.policy",
-    "CurveLike": "tutoring.policy",
-    "EpisodeResult": "tutoring.policy",
+    "CurveLike": "tutoring.policy_training",
+    "EpisodeResult": "tutoring.policy_training",
     "PolicyError": "tutoring.policy",
     "SarsaSettings": "tutoring.policy",
     "SarsaThreshold": "tutoring.policy",
-    "TrainingResult": "tutoring.policy",
-    "train_policy": "tutoring.policy",
+    "TrainingResult": "tutoring.policy_training",
+    "train_policy": "tutoring.policy_training",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -49,7 +49,6 @@ from tutoring.moves import (
     Ask,
     Check,
     Correct,
-    DontKnow,
     History,
     LanguageError,
     Move,

@@ -25,7 +25,6 @@ from ds_grammar.dialogue.context import DialogueContext, combine
 from ttr.merge import merge
 from ttr.relabel import relabel
 from ttr.restrict import remove
-from tutoring.categories import Kind, folder_wording
 from ttr.types import (
     CN,
     Apply,
@@ -39,6 +38,7 @@ from ttr.types import (
     Singleton,
     Type,
 )
+from tutoring.categories import Kind, folder_wording
 from tutoring.moves import (
     Accept,
     Ask,

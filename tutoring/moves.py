@@ -35,9 +35,9 @@ __all__ = [
     "Speaker",
     "Tell",
     "Values",
+    "act_names",
     "content_words",
     "exchange",
-    "act_names",
     "read_act",
     "values_of",
 ]

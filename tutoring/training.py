@@ -1,6 +1,6 @@
 """Training the adaptive threshold on the study's folds, and the policy file.
 
-:func:`train_adaptive` runs SARSA (:func:`tutoring.policy.train_policy`) with one
+:func:`train_adaptive` runs SARSA (:func:`tutoring.policy_training.train_policy`) with one
 L+UC+CD fold per episode, each on its own split (:func:`episode_seed`, a stream apart
 from the study's folds, so the policy is not tested on the splits it learned from).
 :func:`save_policy` writes the policy file atomically with the classifier settings it was
@@ -26,7 +26,8 @@ from tutoring.atomic import write_text_atomic
 from tutoring.conditions import Condition, ThresholdPolicy, Thresholds
 from tutoring.costs import DEFAULT_COSTS
 from tutoring.fold import Agents, fold_outcome, real_agents
-from tutoring.policy import SarsaSettings, TrainingResult, train_policy
+from tutoring.policy import SarsaSettings
+from tutoring.policy_training import TrainingResult, train_policy
 from tutoring.results import Curve, ExperimentError
 from tutoring.studydata import StudyData
 

@@ -37,12 +37,35 @@ import tempfile
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 
+from ds_grammar import DEFAULT_GRAMMAR
 from ds_grammar.errors import GrammarError
 from ttr.errors import clip
 
-__all__ = ["command", "fail", "input_lines", "os_failure", "summary", "write_file"]
+__all__ = ["add_grammar_arguments", "command", "fail", "grammar_folder", "input_lines",
+           "os_failure", "summary", "write_file"]
 
 Command = Callable[[argparse.Namespace], int]
+
+
+def add_grammar_arguments(parser: argparse.ArgumentParser, order: bool = False) -> None:
+    """``--grammar DIR`` and, with ``order``, ``--order dylan|oldest-first``: the options of
+    every command that parses with a grammar folder."""
+    parser.add_argument("--grammar", metavar="DIR",
+                        help="grammar folder (default: lexicon/english)")
+    if order:
+        parser.add_argument("--order", choices=("dylan", "oldest-first"), default="oldest-first",
+                            help="search order among the parses of a word: DyLan's, or the "
+                            "oldest edge first (default)")
+
+
+def grammar_folder(args: argparse.Namespace, name: str) -> str | None:
+    """The grammar folder ``--grammar`` names (default: ``lexicon/english``), or None after
+    saying on standard error that there is no such folder (a usage error)."""
+    folder: str = args.grammar or DEFAULT_GRAMMAR
+    if not os.path.isdir(folder):
+        print(f"dsttr {name}: no grammar folder {folder!r} (use --grammar DIR)", file=sys.stderr)
+        return None
+    return folder
 
 
 def fail(name: str, message: str) -> int:

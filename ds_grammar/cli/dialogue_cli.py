@@ -28,13 +28,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from collections.abc import Iterable, Iterator
 from typing import TYPE_CHECKING, Any
 
-from ds_grammar import DEFAULT_GRAMMAR
-from ds_grammar.cli.common import command, fail, input_lines
+from ds_grammar.cli.common import add_grammar_arguments, command, fail, grammar_folder, input_lines
 from ds_grammar.cli.dialogue_loop import participants, split_turn
 
 if TYPE_CHECKING:
@@ -52,7 +50,7 @@ def register(subparsers: Any) -> None:
         "semantics is equivalent to the goal (subtype both ways, up to relabelling).",
     )
     g.add_argument("goal", help="the goal record type in DyLan notation, or - for stdin lines")
-    g.add_argument("--grammar", metavar="DIR", help="grammar folder (default: lexicon/english)")
+    add_grammar_arguments(g)
     g.add_argument("--json", action="store_true", help="one JSON object per goal")
     g.add_argument("--corpus", metavar="FILE", action="append",
                    help="example utterances, one a line, to prefer the wording by (default: "
@@ -69,10 +67,7 @@ def register(subparsers: Any) -> None:
     )
     d.add_argument("input", nargs="?", default="-",
                    help="a file of turns, or - for standard input (the default)")
-    d.add_argument("--grammar", metavar="DIR", help="grammar folder (default: lexicon/english)")
-    d.add_argument("--order", choices=("dylan", "oldest-first"), default="oldest-first",
-                   help="search order among the parses of a word: DyLan's, or the oldest "
-                   "edge first (default)")
+    add_grammar_arguments(d, order=True)
     shown = d.add_mutually_exclusive_group()
     shown.add_argument("--json", action="store_true",
                        help="one JSON object per turn, written as soon as the turn is read")
@@ -90,14 +85,6 @@ def register(subparsers: Any) -> None:
     d.set_defaults(func=run_dialogue)
 
 
-def _folder(args: argparse.Namespace, cmd: str) -> str | None:
-    folder = args.grammar or DEFAULT_GRAMMAR
-    if not os.path.isdir(folder):
-        print(f"dsttr {cmd}: no grammar folder {folder!r} (use --grammar DIR)", file=sys.stderr)
-        return None
-    return folder
-
-
 # ------------------------------------------------------------------ generate
 
 
@@ -110,7 +97,7 @@ def run_generate(args: argparse.Namespace) -> int:
     from ds_grammar.grammar.corpus import read_corpus
     from ttr.errors import TTRError
 
-    folder = _folder(args, "generate")
+    folder = grammar_folder(args, "generate")
     if folder is None:
         return 2
     try:
@@ -141,24 +128,6 @@ def run_generate(args: argparse.Namespace) -> int:
 
 
 # ------------------------------------------------------------------ dialogue
-
-
-def _dialogues(lines: Iterable[str]) -> Iterator[list[tuple[int, str, str]]]:
-    block: list[tuple[int, str, str]] = []
-    for i, line in enumerate(lines, 1):
-        if not line.strip():
-            if block:
-                yield block
-            block = []
-            continue
-        t = split_turn(line.rstrip("\n"))
-        if t is None:
-            got = line.strip()
-            got = got if len(got) <= 60 else got[:57] + "..."
-            raise ValueError(f"line {i}: expected 'SPEAKER: utterance', got {got!r}")
-        block.append((i, t[0], t[1]))
-    if block:
-        yield block
 
 
 def dialogue_records(lines: Iterable[str], grammar: str, pretokenized: bool = False,
@@ -220,7 +189,7 @@ def run_dialogue(args: argparse.Namespace) -> int:
     # the library is imported here, not at the top, so that ``dsttr --help`` stays fast
     from ds_grammar.cli.dialogue_loop import run_loop, terminal_lines
 
-    folder = _folder(args, "dialogue")
+    folder = grammar_folder(args, "dialogue")
     if folder is None:
         return 2
     if not args.json:

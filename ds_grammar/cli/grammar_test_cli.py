@@ -1,5 +1,5 @@
-"""``dsttr grammar test FILE [--grammar DIR]``: run a grammar test file (the format:
-docs/grammar-tests.md); no logic here: arguments, call, print.
+"""``dsttr grammar test FILE [--grammar DIR] [--order dylan|oldest-first]``: run a grammar
+test file (the format: docs/grammar-tests.md); no logic here: arguments, call, print.
 
 Each failed check is printed on standard output with its ``file:line:col`` and what went
 wrong (the words that failed, or the record type's difference: missing, extra and
@@ -39,6 +39,9 @@ def register(subparsers: Any) -> None:
     t.add_argument("--grammar", metavar="DIR",
                    help="grammar folder (default: the test file's folder when it is one, "
                    "else lexicon/english)")
+    t.add_argument("--order", choices=("dylan", "oldest-first"), default="oldest-first",
+                   help="search order among the parses of a word: DyLan's, or the oldest "
+                   "edge first (default)")
     t.set_defaults(func=_test)
     p.set_defaults(func=lambda args: _usage(p))
 
@@ -63,7 +66,7 @@ def _test(args: argparse.Namespace) -> int:
         return 1
     grammar = args.grammar or grammar_of(args.file)
     try:
-        report = run_tests(tests, grammar)
+        report = run_tests(tests, grammar, args.order)
     except GrammarErrors as problems:
         print(problems, file=sys.stderr)
         print(f"dsttr grammar test: the grammar {grammar} does not load; `dsttr lint "

@@ -33,7 +33,15 @@ import time
 from typing import Any
 
 from ds_grammar import DEFAULT_GRAMMAR
-from ds_grammar.cli.common import command, fail, input_lines, summary, write_file
+from ds_grammar.cli.common import (
+    add_grammar_arguments,
+    command,
+    fail,
+    grammar_folder,
+    input_lines,
+    summary,
+    write_file,
+)
 
 __all__ = ["DEFAULT_GRAMMAR", "register", "run_parse", "svg_name"]
 
@@ -47,10 +55,7 @@ def register(subparsers: Any) -> None:
         "each word, the final tree and timing (or the JSON contract with --json).",
     )
     p.add_argument("sentence", help="the utterance, or - to read one per line from stdin")
-    p.add_argument("--grammar", metavar="DIR", help="grammar folder (default: lexicon/english)")
-    p.add_argument("--order", choices=("dylan", "oldest-first"), default="oldest-first",
-                   help="search order among the parses of a word: DyLan's, or the oldest "
-                   "edge first (default)")
+    add_grammar_arguments(p, order=True)
     p.add_argument("--json", action="store_true", help="print the JSON contract")
     p.add_argument("--trace", action="store_true", help="print the tree after every word")
     p.add_argument("--tree", action="store_true",
@@ -116,9 +121,8 @@ def run_parse(args: argparse.Namespace) -> int:
     # the library is imported here, not at the top, so that ``dsttr --help`` stays fast
     from ds_grammar.engine.tokenize import tokenize
 
-    folder = args.grammar or DEFAULT_GRAMMAR
-    if not os.path.isdir(folder):
-        print(f"dsttr parse: no grammar folder {folder!r} (use --grammar DIR)", file=sys.stderr)
+    folder = grammar_folder(args, "parse")
+    if folder is None:
         return 2
     if args.svg is not None:
         if os.path.exists(args.svg) and not os.path.isdir(args.svg):
@@ -179,6 +183,7 @@ def _explanation_json(run: _Run, why: Any) -> dict[str, Any]:
     from ds_grammar.engine.derivation import fired_text
 
     return {"word": why.word, "unknown": why.unknown, "close": list(why.close),
+            "left_out": list(run.sources.left_out(why.word)) if run.sources else [],
             "entries": [{"entry": a.entry.name,
                          "source": run.sources.entry(why.word, a.index) if run.sources else None,
                          "actions": fired_text(a.fired),
@@ -222,7 +227,9 @@ def _text_utterance(run: _Run, text: str, tokens: list[str], line: int | None) -
             status = 1
             if args.explain:
                 why = run.explanation(state, w)
-                print("\n".join("     " + row for row in explanation_lines(why, run.sources)))
+                left_out = run.sources.left_out(w) if run.sources is not None else ()
+                print("\n".join("     " + row
+                                 for row in explanation_lines(why, run.sources, left_out)))
         state = new
     ms = (time.perf_counter() - t0) * 1000
     _report_unknown(parser, tokens, word_ok)

@@ -205,12 +205,18 @@ def _better(new: Failure | None, old: Failure | None) -> bool:
     return new is None or new.progress > old.progress
 
 
-def explanation_lines(why: WordExplanation, where: Where | None = None) -> list[str]:
+def explanation_lines(why: WordExplanation, where: Where | None = None,
+                      left_out: Sequence[str] = ()) -> list[str]:
     """An explanation as text: the word, then each entry (with its place in the grammar
-    files, given ``where``) and where its furthest attempt stopped."""
+    files, given ``where``) and where its furthest attempt stopped. ``left_out`` are the
+    word's lexicon lines that loading left out, each with its reason
+    (:meth:`ds_grammar.grammar.sources.Sources.left_out`): for an unknown word they say
+    why it is unknown."""
     if why.unknown:
-        close = f" (did you mean {', '.join(why.close)}?)" if why.close else ""
-        return [f"{why.word}: not in the lexicon{close}"]
+        close = f" (did you mean {', '.join(why.close)}?)" if why.close and not left_out \
+            else ""
+        return [f"{why.word}: not in the lexicon{close}"] + [
+            f"  {clip(line)}" for line in left_out]
     trees = sum(a.tried for a in why.entries)
     entries = f"{len(why.entries)} entr{'y' if len(why.entries) == 1 else 'ies'}"
     hypotheses = f"{why.hypotheses} hypothes{'is' if why.hypotheses == 1 else 'es'}"

@@ -6,28 +6,30 @@ it tries them in that set's iteration order, which follows the entries' hash cod
 - ``LexicalAction.hashCode`` is ``31 * (31 + word.hashCode()) + Arrays.hashCode(effects)``,
   and an entry has one effect, its ``IF ... THEN ... ELSE`` whose ``Effect.hashCode`` is
   ``31 + toString().hashCode()``: the hash of the action as DyLan prints it
-  (:func:`java_text`, ``IfThenElse.toString`` with its six-column layout and DyLan's label
-  and formula printing), by Java's ``String.hashCode`` (:func:`java_string_hash`, over
-  UTF-16 code units, 32-bit wrap-around);
+  (:func:`if_text`, ``IfThenElse.toString`` with its six-column layout, :func:`label_text`
+  and :func:`effect_text`, DyLan's label and formula printing;
+  :mod:`ds_grammar.grammar.java_text` prints a grammar file's entry), by Java's
+  ``String.hashCode`` (:func:`java_string_hash`, over UTF-16 code units, 32-bit
+  wrap-around);
 - a ``HashSet`` is a ``HashMap`` with 16 buckets doubling past a 0.75 load; an entry goes
   to bucket ``(h ^ (h >>> 16)) & (buckets - 1)`` and a bucket keeps its entries in the
   order they were added (the lexicon file's order); iteration goes bucket by bucket
   (:func:`java_hash_order`); equal entries (same word, same printed action) are one.
 
-:func:`java_lexical_order` puts each word's entries of a compiled grammar in that order;
-``Parser(order="dylan")`` parses with it.
+:func:`java_lexical_order` puts each word's entries of a compiled grammar in that order
+(from the hash each entry carries); ``Parser(order="dylan")`` parses with it.
 
 >>> java_string_hash("'m")
 1318
->>> java_hash_order([("a", 17), ("b", 1), ("c", 16)])
-['c', 'b', 'a']
+>>> java_hash_order([("a", 17), ("b", 1), ("c", 16)])  # buckets 1, 1, 0
+['c', 'a', 'b']
 """
 
 from __future__ import annotations
 
 import re
 from collections.abc import Hashable, Mapping, Sequence
-from typing import Any, TypeVar
+from typing import Any, TypeVar, assert_never
 
 import attrs
 
@@ -175,7 +177,7 @@ def label_text(label: L.Label) -> str:
     return _label(label)
 
 
-def _effect(e: Any, level: int) -> str:
+def _effect(e: Effect, level: int) -> str:
     match e:
         case IfThenElse(conditions=cs, then=th, else_=el):
             return if_text([_label(c) for c in cs], [_effect(x, level + 1) for x in th],
@@ -192,14 +194,14 @@ def _effect(e: Any, level: int) -> str:
                 | Unreduce() | NoOp():
             return str(e)
         case _:
-            return str(e)
+            assert_never(e)
 
 
 _FUNCTORS: Mapping[str, str] = {"ty": "Ty", "fo": "Fo", "tn": "Tn", "person": "Person",
                                 "class": "Class"}
 
 
-def _label(lab: Any) -> str:
+def _label(lab: L.Label) -> str:
     match lab:
         case L.Ty(type=t):
             return f"Ty({t})"
@@ -222,8 +224,10 @@ def _label(lab: Any) -> str:
             return "(" + " || ".join(_label(p) for p in ps) + ")"
         case L.Pred(functor=f, args=args):
             return f"{_FUNCTORS.get(f, f)}({', '.join(str(a) for a in args)})"
-        case _:
+        case L.Feature() | L.Complete() | L.Subsumes() | L.Equals() | L.Meta():
             return str(lab)
+        case _:
+            assert_never(lab)
 
 
 def _formula(f: Any) -> str:

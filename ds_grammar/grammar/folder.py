@@ -134,8 +134,9 @@ def extended_grammar(folder: str | os.PathLike[str], base: str | os.PathLike[str
     """``engine_grammar(folder)`` for a ``folder`` that is a copy of the grammar folder
     ``base`` with lines appended to its ``lexicon.txt`` (an agent's own lexicon
     extension): only the added lines are read and compiled, onto ``base``'s grammar.
-    Whenever that is not the case (another file differs, the base lexicon was changed, an
-    added line has a problem or repeats one) ``folder`` is read whole. Memoised as
+    Whenever that is not the case (another file differs, the base lexicon was changed,
+    the base has warnings, an added line has a problem or repeats one) ``folder`` is read
+    whole. Memoised as
     :func:`engine_grammar` memoises, so ``engine_grammar(folder)`` then returns this.
 
     Law (``test_an_extended_grammar_is_the_folder_read_whole``): the result equals the
@@ -150,6 +151,8 @@ def extended_grammar(folder: str | os.PathLike[str], base: str | os.PathLike[str
     if not added:
         return engine_grammar(folder)
     base_syntax = _syntax(base_key)
+    if base_syntax.warnings:  # they name the base folder's files, not these
+        return engine_grammar(folder)
     new = _read_added(root, base_syntax, added)
     if new is None:
         return engine_grammar(folder)

@@ -8,7 +8,8 @@ hashes the word and the printed text of each top-level effect of the entry
 
 >>> from ds_grammar.grammar.loader import load_grammar_texts
 >>> g = load_grammar_texts({"lexicon.txt": "john proper john",
-...     "lexical-actions.txt": "proper(NAME)\\nIF ?ty(e)\\nTHEN put(ty(e))\\nELSE abort"})
+...     "lexical-actions.txt": "proper(NAME)\\nIF ?ty(e)\\nTHEN put(ty(e))\\nELSE abort",
+...     "computational-actions.txt": ""})
 >>> from ds_grammar.grammar.compile import engine_effect, engine_label
 >>> print(java_texts(g.lexical_actions[0], engine_label, engine_effect)[0])
 IF    ?Ty(e)

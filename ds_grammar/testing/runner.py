@@ -41,6 +41,7 @@ import attrs
 from ds_grammar import DEFAULT_GRAMMAR
 from ds_grammar.dialogue.context import DialogueContext
 from ds_grammar.dialogue.speech_acts import SpeechAct, acts_of_state
+from ds_grammar.engine.compiled import Order
 from ds_grammar.engine.parser import Parser as EngineParser
 from ds_grammar.grammar.files import LEXICON_FILE
 from ds_grammar.grammar.folder import Parser
@@ -110,9 +111,11 @@ def grammar_of(test_file: str | os.PathLike[str]) -> str:
     return DEFAULT_GRAMMAR
 
 
-def run_tests(tests: TestFile, grammar: str | os.PathLike[str]) -> Report:
-    """Run every item of ``tests`` against the grammar folder ``grammar``."""
-    parser = Parser(grammar)
+def run_tests(tests: TestFile, grammar: str | os.PathLike[str],
+              order: Order = "oldest-first") -> Report:
+    """Run every item of ``tests`` against the grammar folder ``grammar``, the parser
+    searching in ``order`` (``"dylan"``: DyLan's order among the parses of a word)."""
+    parser = Parser(grammar, order=order)
     passed = 0
     failures: list[Failure] = []
     for item in tests.items:
@@ -122,7 +125,7 @@ def run_tests(tests: TestFile, grammar: str | os.PathLike[str]) -> Report:
             case FailTest():
                 found = _fail_test(item, parser)
             case DialogueTest():
-                found = _dialogue_test(item, grammar)
+                found = _dialogue_test(item, grammar, order)
         failures += [f for f in found if f is not None]
         passed += sum(f is None for f in found)
     return Report(passed, tuple(failures))
@@ -163,11 +166,12 @@ def _fail_test(item: FailTest, parser: EngineParser) -> list[Failure | None]:
     return [None]
 
 
-def _dialogue_test(item: DialogueTest, grammar: str | os.PathLike[str]) -> list[Failure | None]:
+def _dialogue_test(item: DialogueTest, grammar: str | os.PathLike[str], order: Order
+                   ) -> list[Failure | None]:
     speakers = list(dict.fromkeys(t.speaker for t in item.turns))
     while len(speakers) < 2:
         speakers.append("L" if "L" not in speakers else "T")
-    ctx = DialogueContext.new(grammar, participants=tuple(speakers))
+    ctx = DialogueContext.new(grammar, participants=tuple(speakers), order=order)
     out: list[Failure | None] = []
     for turn in item.turns:
         ctx = ctx.turn(turn.speaker, turn.text)

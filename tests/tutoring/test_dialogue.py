@@ -211,3 +211,79 @@ def test_what_is_learned_does_not_depend_on_context_dependency(state, lang) -> N
         after = {c: learner.classifiers.counts(c) for c in ("red", "blue", "square", "circle")}
         learned.append((before, after, r.updates))
     assert learned[0] == learned[1]
+
+
+# ------------------------------------------------------------------ the step-wise API
+def _trained(condition: str, concepts: dict[str, str], x: np.ndarray, n: int) -> Learner:
+    learner = Learner(Condition.parse(condition))
+    for c, g in concepts.items():
+        learner.classifiers.set_category(c, g)
+    for _ in range(n):
+        update(learner.classifiers, x, list(concepts))
+    return learner
+
+
+def test_settle_keeps_the_studys_books() -> None:
+    from tutoring.dialogue import settle
+    from tutoring.moves import Ask, Check, Correct, Reject, Tell
+
+    red = (("color", "red"),)
+    agreed: dict[str, str] = {}
+    excluded: dict[str, set[str]] = {}
+    settle(agreed, excluded, Check(red), Reject())
+    assert excluded == {"color": {"red"}} and agreed == {}
+    settle(agreed, excluded, Check((("color", "blue"),)), Correct((("color", "green"),)))
+    assert agreed == {"color": "green"} and excluded["color"] == {"red", "blue"}
+    settle(agreed, excluded, Ask(("shape",)), Tell((("shape", "square"),)))
+    assert agreed == {"color": "green", "shape": "square"}
+    settle(agreed, excluded, None, Tell((("material", "wooden"),)))  # told unasked
+    assert agreed["material"] == "wooden"
+
+
+def test_a_new_learner_asks_and_answers_i_dont_know() -> None:
+    from tutoring.dialogue import learner_turn
+    from tutoring.moves import Ask, DontKnow
+
+    learner = Learner(Condition.parse("L+UC+CD"))
+    x = np.ones(4)
+    assert learner_turn(learner, x, None, {}, {}, talked=False) == Ask(("color", "shape"))
+    assert learner_turn(learner, x, Ask(("color",)), {}, {}, talked=True) == DontKnow(("color",))
+    tutor_led = Learner(Condition.parse("T+UC+CD"))
+    assert learner_turn(tutor_led, x, None, {}, {}, talked=False) is None
+
+
+def test_a_polar_question_is_answered_by_the_learners_policy() -> None:
+    from tutoring.dialogue import learner_turn
+    from tutoring.moves import Check
+
+    x = np.array([1.0, 0.0, 1.0, 0.0])
+    for condition in ("L+UC+CD", "T-UC-CD"):
+        for n in (0, 1, 40):
+            learner = _trained(condition, {"red": "color", "square": "shape"}, x, n)
+            asked = Check((("color", "blue"),))
+            assert learner_turn(learner, x, asked, {}, {}, talked=True) == \
+                learner.respond(x, ("color",), {})
+
+
+def test_the_learner_asks_about_every_category_it_is_given() -> None:
+    from tutoring.dialogue import Steps
+    from tutoring.moves import Ask, Next, Tell
+
+    x = np.array([1.0, 0.0, 1.0, 0.0])
+    learner = _trained("L+UC+CD", {"red": "color", "square": "shape"}, x, 40)
+    learner.classifiers.set_category("wooden", "material")  # taught, never trained
+    study = Steps(learner, x)
+    assert study.learner_turn(talked=False) == Next()  # the study's two: nothing to ask
+    steps = Steps(learner, x, ("color", "shape", "material"))
+    assert steps.learner_turn(talked=False) == Ask(("material",))
+    steps.learner_said(Ask(("material",)))
+    steps.tutor_said(Tell((("material", "wooden"),)))
+    assert steps.agreed == {"material": "wooden"} and not steps.settled
+    assert steps.finish([_lesson("wooden")]) == 1
+    assert learner.classifiers.degree("wooden", x) is not None
+
+
+def _lesson(concept: str):  # type: ignore[no-untyped-def]
+    from tutoring.grounded import Lesson
+
+    return Lesson((concept,), (), ())

@@ -13,8 +13,8 @@ move, all read off the record type:
 - anything else: it asks "what is W ?".
 
 The questions are goal record types (:func:`is_a_goal`, :func:`what_is_goal`) for the
-grammar's generator, in the conventions of the grammar's record types (a copula clause,
-its event ``eq`` with tense, subject and object, ``question`` on the questioned part).
+grammar's generator: copula clauses as the study's goals build them
+(:func:`tutoring.goals.copula`), ``question`` on the questioned part.
 
 >>> print(is_a_goal("pink", "color", "attr"))  # doctest: +ELLIPSIS
 [xs==pink : e|pc==color(xs) : t|o : e|pn==color(o) : cn|pa==attr(pn) : t|e==eq : es|...|pq==question(e) : t]
@@ -24,24 +24,16 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from ttr import CN, ES, Apply, Const, E, Field, Path, PType, RecordType, Singleton, Type
+from ttr import CN, Apply, Const, E, Field, Path, PType, RecordType, Singleton, Type
+from tutoring.goals import copula
 
 __all__ = ["category_claims", "is_a_goal", "uses", "what_is_goal"]
 
-# The record-type conventions of the grammar's copula clauses (lexicon/english/README.md),
-# as the study's goals use them.
-_EQ, _PRES, _SUBJ, _OBJ, _QUESTION = "eq", "pres", "subj", "obj", "question"
+_QUESTION, _SUBJ, _OBJ = "question", "subj", "obj"
 
 
 def _p(pred: str, *labels: str) -> PType:
     return PType(pred, tuple(Path.of(x) for x in labels))
-
-
-def _copula(fields: Sequence[Field], subj: str, obj: str) -> list[Field]:
-    return [*fields,
-            Field("e", Singleton(ES, Const(_EQ))), Field("head", Singleton(ES, Path.of("e"))),
-            Field("pt", _p(_PRES, "e")), Field("ps", _p(_SUBJ, "e", subj)),
-            Field("po", _p(_OBJ, "e", obj))]
 
 
 def is_a_goal(word: str, category: str, attribute_class: str) -> RecordType:
@@ -49,14 +41,14 @@ def is_a_goal(word: str, category: str, attribute_class: str) -> RecordType:
     fields = [Field("xs", Singleton(E, Const(word))), Field("pc", _p(category, "xs")),
               Field("o", E), Field("pn", Singleton(CN, Apply(category, (Path.of("o"),)))),
               Field("pa", _p(attribute_class, "pn"))]
-    return RecordType((*_copula(fields, "xs", "o"), Field("pq", _p(_QUESTION, "e"))))
+    return RecordType((*copula(fields, "xs", "o").fields, Field("pq", _p(_QUESTION, "e"))))
 
 
 def what_is_goal(word: str, category: str) -> RecordType:
     """"what is W ?" (W read, for the words, as a value of ``category``)."""
     fields = [Field("pq", _p(_QUESTION, "o")), Field("o", E),
               Field("xs", Singleton(E, Const(word))), Field("pc", _p(category, "xs"))]
-    return RecordType(tuple(_copula(fields, "xs", "o")))
+    return copula(fields, "xs", "o")
 
 
 # ------------------------------------------------------------------ reading parses
@@ -111,9 +103,7 @@ def uses(rt: Type, word: str, categories: Sequence[str]) -> list[str]:
         t = f.type
         if isinstance(t, Singleton) and (
                 (isinstance(t.value, Const) and t.value.name == word)
-                or (isinstance(t.value, Apply) and t.value.functor == word)):
-            mine.add(f.label)
-        elif isinstance(t, PType) and t.pred == word:
+                or (isinstance(t.value, Apply) and t.value.functor == word)) or isinstance(t, PType) and t.pred == word:
             mine.add(f.label)
     found = [c for c in categories for f in fs
              if isinstance(f.type, PType) and f.type.pred == c and _arg(f.type) in mine]

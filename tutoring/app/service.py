@@ -13,6 +13,8 @@ measures) and its threshold policy chooses the next positive threshold.
 
 from __future__ import annotations
 
+import atexit
+import os
 import secrets
 import threading
 from collections.abc import Mapping, Sequence
@@ -38,20 +40,31 @@ __all__ = ["STEP", "AgentRun", "Tutoring"]
 STEP = 10
 """Dialogues per learning step (the study's)."""
 _LANGUAGES: dict[str, Language] = {}
+_SAVING: list[object] = []  # the exit handler, once registered
 
 
 def language_for(folder: str) -> Language:
     """One realiser per grammar folder (its memo serves every agent with that grammar):
-    the study's own shared one for the default grammar, a fresh one for an agent's
-    extended grammar."""
+    the study's own shared one for the default grammar, one per extended grammar, kept on
+    disk as the study's is (its key, :meth:`Language.fingerprint`, covers the folder's
+    files, added lines included) unless ``$DSTTR_LANGUAGE_DISK`` is ``0``."""
     if Path(folder) == Path(DEFAULT_GRAMMAR):
         return default_language()
     lang = _LANGUAGES.get(folder)
     if lang is None:
         if len(_LANGUAGES) >= 8:
-            _LANGUAGES.pop(next(iter(_LANGUAGES)))
-        lang = _LANGUAGES[folder] = Language(folder)
+            _LANGUAGES.pop(next(iter(_LANGUAGES))).save()
+        disk = os.environ.get("DSTTR_LANGUAGE_DISK", "1") != "0"
+        lang = _LANGUAGES[folder] = Language.on_disk(folder) if disk else Language(folder)
+        if disk and not _SAVING:
+            _SAVING.append(atexit.register(save_languages))
     return lang
+
+
+def save_languages() -> None:
+    """Write the realisations the agents' own languages found to their stores."""
+    for lang in list(_LANGUAGES.values()):
+        lang.save()
 
 
 def _policy(text: str | None, positive: float | None) -> Any:

@@ -23,28 +23,25 @@ import numpy as np
 
 from ds_grammar import DialogueContext, GrammarError, generate
 from ds_grammar.dialogue.speech_acts import SpeechAct
-from tutoring.moves import act_names
+from ttr import RecordType
 from tutoring.app.errors import AppError
 from tutoring.app.newwords import category_claims, is_a_goal, uses, what_is_goal
 from tutoring.app.study import (
-    ATTRIBUTES,
-    Language,
     LanguageError,
     Lesson,
     Move,
     Next,
-    learner_move,
+    Steps,
     lesson,
     lessons_of,
     move_from_json,
     move_json,
     realise,
-    settle,
     turn_cost,
     tutor_move,
 )
 from tutoring.app.vocabulary import Vocabulary, VocabularyError, check_word
-from ttr import RecordType
+from tutoring.moves import act_names
 
 __all__ = ["DialogueRun", "Turn"]
 
@@ -76,9 +73,9 @@ class DialogueRun:
         self.x = x
         self.turns: list[Turn] = list(turns)
         self.history = tuple((s, move_from_json(m)) for s, m in state.get("history", ()))
-        self.agreed: dict[str, str] = dict(state.get("agreed", {}))
-        self.excluded: dict[str, set[str]] = {a: set(v) for a, v in state.get("excluded", {}).items()}
-        self.last: Move | None = move_from_json(state["last"]) if state.get("last") else None
+        self.steps = Steps(agent.learner, x, self.categories, state.get("agreed", {}),
+                           state.get("excluded", {}),
+                           move_from_json(state["last"]) if state.get("last") else None)
         self.learner_acts: tuple[SpeechAct, ...] = tuple(
             SpeechAct.from_text(a) for a in state.get("learner_acts", ()))
         self.pending: dict[str, Any] | None = state.get("pending")
@@ -88,6 +85,24 @@ class DialogueRun:
         self._replay()
 
     # ------------------------------------------------------------ state
+    @property
+    def categories(self) -> tuple[str, ...]:
+        """The attribute categories the agent knows (its lexicon's, new ones included)."""
+        return tuple(self.agent.vocabulary.categories)
+
+    @property
+    def agreed(self) -> dict[str, str]:
+        return self.steps.agreed
+
+    @property
+    def excluded(self) -> dict[str, set[str]]:
+        return self.steps.excluded
+
+    @property
+    def last(self) -> Move | None:
+        """The learner's last move."""
+        return self.steps.last
+
     @property
     def cd(self) -> bool:
         return bool(self.agent.condition.context_dependent)
@@ -138,10 +153,11 @@ class DialogueRun:
             attempts[tuple(words)] = after
             return after.turns[-1].ok
 
-        made = realise(self.agent.language, self.history, move, self.cd, fits)
+        previous = next((m for s, m in reversed(self.history) if s == "T"), None)
+        made = realise(self.agent.language, self.history, move, self.cd, fits, self.ctx, previous)
         after = attempts[made.words]
         self.history = made.history
-        self.last = made.move
+        self.steps.learner_said(made.move)
         return [self._commit("L", " ".join(made.words), after, made.note)]
 
     def _commit(self, speaker: str, text: str, after: DialogueContext, note: str = "",
@@ -160,8 +176,8 @@ class DialogueRun:
 
     def opening(self) -> list[Turn]:
         """The learner's opening turns (learner initiative), if it has anything to ask."""
-        move = learner_move(self.agent.learner, self.x, None, self.agreed, self.excluded,
-                            talked=False)
+        self.steps.attributes = self.categories
+        move = self.steps.learner_turn(None, talked=False)
         return self._say(move) if move is not None else []
 
     # ------------------------------------------------------------ the tutor speaks
@@ -207,21 +223,21 @@ class DialogueRun:
     def _tutor_turn(self, text: str, after: DialogueContext) -> list[Turn]:
         before = self.ctx
         tu = after.turns[-1]
-        move = tutor_move(tu.acts, self.last, self._about_focus(before, after))
+        self.steps.attributes = self.categories
+        move = tutor_move(tu.acts, self.last, self._about_focus(before, after), self.categories)
         out = [self._commit("T", text, after)]
         if move is not None:
             self.history = self.history + (("T", move),)
-        settle(self.agreed, self.excluded, self.last, move)
+        self.steps.tutor_said(move)
         if isinstance(move, Next):
             self.done = True
             return out
-        reply = learner_move(self.agent.learner, self.x, move, self.agreed, self.excluded,
-                             talked=True)
+        reply = self.steps.learner_turn(move, talked=True)
         if reply is not None:
             out += self._say(reply)
             if isinstance(self.last, Next):
                 self.done = True
-        if all(a in self.agreed for a in ATTRIBUTES):
+        if self.steps.settled:
             self.done = True
         return out
 
@@ -284,17 +300,23 @@ class DialogueRun:
         vocab: Vocabulary = self.agent.vocabulary
         left = [c for c in p["hypotheses"] if c not in p["tried"]]
         word = p["word"]
-        if left and vocab.attribute_class is not None:
-            p["asking"] = left[0]
-            goal = is_a_goal(word, left[0], vocab.attribute_class)
-        else:
-            p["asking"] = None
-            goal = what_is_goal(word, vocab.categories[0])
+        questions: list[tuple[str | None, RecordType]] = []
+        if vocab.attribute_class is not None:
+            questions += [(c, is_a_goal(word, c, vocab.attribute_class)) for c in left]
+        questions.append((None, what_is_goal(word, vocab.categories[0])))
         self._replay()
-        try:
-            gen = generate(goal, None, grammar=self._grammar(), speaker="L", full_sentences=True)
-        except GrammarError as exc:
-            raise LanguageError(f"the agent cannot ask about {word!r}: {exc}") from None
+        problems: list[str] = []
+        for asking, goal in questions:  # the first question the grammar can put into words
+            try:
+                gen = generate(goal, None, grammar=self._grammar(), speaker="L",
+                               full_sentences=True)
+            except GrammarError as exc:
+                problems.append(str(exc)[:200])
+                continue
+            p["asking"] = asking
+            break
+        else:
+            raise LanguageError(f"the agent cannot ask about {word!r}: " + " | ".join(problems))
         words = [w for w in gen.words if w != "<rt>"]
         after = self.ctx.turn("L", " ".join(words))
         if not after.turns[-1].ok:

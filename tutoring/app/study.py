@@ -36,16 +36,15 @@ Tell(values=(('material', 'wooden'),))
 
 from __future__ import annotations
 
-from collections.abc import Collection, Mapping, Sequence
+from collections.abc import Collection, Sequence
 from typing import Any
-
-import numpy as np
 
 from ds_grammar.dialogue.speech_acts import SpeechAct
 from tutoring.costs import DEFAULT_COSTS, CostTable, turn_cost
 from tutoring.dialogue import Steps, learner_turn, next_best, settle
 from tutoring.goals import established
 from tutoring.grounded import Lesson, lesson
+from tutoring.learner import Learner
 from tutoring.moves import (
     ATTRIBUTES,
     Accept,
@@ -63,7 +62,6 @@ from tutoring.moves import (
     values_of,
 )
 from tutoring.realiser import Language, books, default_language
-from tutoring.learner import Learner
 
 __all__ = [
     "ATTRIBUTES",
@@ -77,8 +75,8 @@ __all__ = [
     "Next",
     "Realisation",
     "Steps",
-    "learner_turn",
     "default_language",
+    "learner_turn",
     "lesson",
     "lessons_of",
     "move_from_json",

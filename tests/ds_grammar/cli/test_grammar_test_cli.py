@@ -66,3 +66,25 @@ def test_usage_errors(capsys: pytest.CaptureFixture[str]) -> None:
 def test_the_english_test_file_from_the_command_line(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["grammar", "test", str(Path(DEFAULT_GRAMMAR) / "grammar-tests.txt")]) == 0
     assert "checks passed" in capsys.readouterr().out
+
+
+def test_order_dylan(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Two entries of one word, the first leaving the tree open: DyLan's order reports the
+    complete parse, the oldest edge first the open one."""
+    from tests.ds_grammar.engine.test_parser import COMPUTATIONAL
+
+    (tmp_path / "lexicon.txt").write_text("w open w\nw done w\n", encoding="utf-8")
+    (tmp_path / "lexical-actions.txt").write_text(
+        "open(PRED)\nIF ?ty(t)\nTHEN make(\\/0)\ngo(\\/0)\nput(?ty(e))\ngo(/\\0)\nELSE abort\n\n"
+        "done(PRED)\nIF ?ty(t)\nTHEN put(ty(t))\ndelete(?ty(t))\n"
+        "ttrput([e==PRED:es|head==e:es])\nELSE abort\n", encoding="utf-8")
+    (tmp_path / "computational-actions.txt").write_text(COMPUTATIONAL, encoding="utf-8")
+    (tmp_path / "lexical-macros.txt").write_text("", encoding="utf-8")
+    path = tmp_path / "t.txt"
+    path.write_text("parse: w\n  complete: yes\ndialogue: one turn\n  T: w\n"
+                    "    semantics: [e==w : es|head==e : es]\n", encoding="utf-8")
+    assert main(["grammar", "test", str(path), "--order", "dylan"]) == 0
+    assert capsys.readouterr().out == f"{path}: 4/4 checks passed\n"
+    assert main(["grammar", "test", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert f"{path}:2:3: complete:" in out and f"{path}:5:5: semantics:" in out

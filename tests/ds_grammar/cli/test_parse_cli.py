@@ -166,3 +166,18 @@ def test_unknown_words_are_named_once_per_utterance(folder: Path,
                                                      capsys: pytest.CaptureFixture[str]) -> None:
     assert run(["parse", "jhon " * 50_000 + "blorp", "--grammar", str(folder)]) == 1
     assert capsys.readouterr().err == "dsttr parse: unknown words 'jhon' (x50000), 'blorp'\n"
+
+
+def test_explain_names_the_lexicon_line_that_was_left_out(folder: Path,
+                                                          capsys: pytest.CaptureFixture[str]) -> None:
+    with (folder / "lexicon.txt").open("a") as f:
+        f.write("jon propr jon\n")
+    n = len((folder / "lexicon.txt").read_text().splitlines())
+    assert run(["parse", "jon snores", "--grammar", str(folder), "--explain"]) == 1
+    out = capsys.readouterr().out
+    assert "jon: not in the lexicon\n" in out
+    assert (f"lexicon.txt:{n} (jon propr jon) was left out: no lexical action 'propr' in "
+            "lexical-actions.txt (did you mean 'proper'?)") in out
+    assert run(["parse", "jon", "--grammar", str(folder), "--explain", "--json"]) == 1
+    [why] = json.loads(capsys.readouterr().out)["explain"]
+    assert why["unknown"] and len(why["left_out"]) == 1 and "'propr'" in why["left_out"][0]

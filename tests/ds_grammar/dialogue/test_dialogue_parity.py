@@ -17,7 +17,7 @@ from ttr.types import JoinType
 
 
 # the figures bench/dialogue_parity.py prints; no slack
-FLOOR_AGREE = 172
+FLOOR_AGREE = 173
 FLOOR_OK = 173
 
 

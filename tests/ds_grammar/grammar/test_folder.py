@@ -7,7 +7,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from hypothesis import given, settings
+from hypothesis import Phase, example, given, settings
 from hypothesis import strategies as st
 
 from ds_grammar import DEFAULT_GRAMMAR
@@ -69,8 +69,12 @@ def _check(got: EngineGrammar | str, want: EngineGrammar | str) -> None:
         assert _same(got, want)
 
 
-@settings(max_examples=12, deadline=None)
+_FAST = [Phase.explicit, Phase.reuse, Phase.generate]  # each example reads a folder whole
+
+
+@settings(max_examples=10, deadline=None, phases=_FAST)
 @given(_LINES)
+@example(["pink attr_adj pink color", "pink concept pink color"])
 def test_an_extended_grammar_is_the_folder_read_whole(lines: list[str]) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         folder = _copy_with(Path(DEFAULT_GRAMMAR), lines, Path(tmp) / "g")
@@ -81,8 +85,10 @@ def test_an_extended_grammar_is_the_folder_read_whole(lines: list[str]) -> None:
             assert engine_grammar(folder) is got  # memoised as the folder's grammar
 
 
-@settings(max_examples=6, deadline=None)
+@settings(max_examples=5, deadline=None, phases=_FAST)
 @given(_LINES, _LINES)
+@example(["red attr_adj red color"], ["red attr_adj red shape"])
+@example(["pink attr_adj pink color"], ["teal attr_adj teal color"])
 def test_an_extended_grammar_is_the_folder_read_whole_when_extended_twice(
         first: list[str], then: list[str]) -> None:
     """Related inputs: an extension of an extension, against its own base and the

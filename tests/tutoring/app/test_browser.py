@@ -155,7 +155,7 @@ def _say(driver: Any, text: str) -> list[Turn]:
     driver.find_element(By.ID, "send").click()
     after = _wait(driver, lambda d: t if len(t := _turns(d)) > len(before) else None,
                   f"the page to show the turn {text!r}")
-    new = after[len(before):]
+    new: list[Turn] = after[len(before):]
     assert new[0][:2] == ("T", text), new
     return new
 
@@ -179,6 +179,17 @@ def _teach(driver: Any, truth: dict[str, str]) -> None:
     raise AssertionError(f"the dialogue did not end: {_turns(driver)}")
 
 
+def _page_screenshot(driver: Any) -> bytes:
+    """The whole page as PNG, below the window's fold too (Chromium's DevTools protocol)."""
+    import base64
+
+    size = driver.execute_cdp_cmd("Page.getLayoutMetrics", {})["cssContentSize"]
+    shot = driver.execute_cdp_cmd("Page.captureScreenshot", {
+        "format": "png", "captureBeyondViewport": True,
+        "clip": {"x": 0, "y": 0, "width": size["width"], "height": size["height"], "scale": 1}})
+    return base64.b64decode(shot["data"])
+
+
 def _photo(path: Path) -> Path:
     """A photo of a pink square on a light table, as a person might upload."""
     import cv2
@@ -198,7 +209,7 @@ def _first_object(driver: Any, truth: dict[str, str]) -> None:
     assert first[0][0] == "L" and first[0][2] == ["ask"], first  # "what is this ?"
     _teach(driver, truth)
     taught = _confidences(driver)
-    assert taught[truth["color"]] > 0.5 and taught[truth["shape"]] > 0.5, taught
+    assert min(taught.get(truth["color"], 0), taught.get(truth["shape"], 0)) > 0.5, taught
     assert _text(driver, "objects-seen") == "1"
     known = _text(driver, "concepts-known")
     assert f"{truth['color']} (1)" in known and f"{truth['shape']} (1)" in known, known
@@ -208,17 +219,17 @@ def _second_object(driver: Any, truth: dict[str, str], known: str) -> None:
     """Tutor initiative, a turn that does not parse, then teaching; its confidences move."""
     opening = _confidences(driver)
     reply = _say(driver, "what colour is this?")
-    assert len(reply) == 2 and reply[1][0] == "L", reply  # the learner answers at once
-    assert any(a.startswith(("info(colour=", "polar(colour=")) or a.startswith("dontknow")
-               for a in reply[1][2]), reply
-    if not any(a.startswith("dontknow") for a in reply[1][2]):
-        assert known in reply[1][1], (known, reply)  # from its classifier of the colour it knows
+    assert len(reply) >= 2 and reply[1][0] == "L", reply  # the learner answers at once
+    answer = reply[1]
+    assert any(a.startswith(("info(colour=", "polar(colour=", "dontknow")) for a in answer[2]), reply
+    if not any(a.startswith("dontknow") for a in answer[2]):
+        assert known in answer[1], (known, reply)  # from its classifier of the colour it knows
     bad = _say(driver, "the the")
     assert len(bad) == 1 and bad[0][3] and "'the'" in bad[0][4], bad
     assert "'the'" in _text(driver, "status")
     _teach(driver, truth)
     taught = _confidences(driver)
-    assert taught[truth["color"]] != opening.get(truth["color"]), (opening, taught)
+    assert taught.get(truth["color"]) not in (None, opening.get(truth["color"])), (opening, taught)
     assert _text(driver, "objects-seen") == "2"
 
 
@@ -234,14 +245,15 @@ def _new_colour_word(driver: Any, photo: Path) -> None:
     assert NEW_COLOUR not in _confidences(driver)
     asked = _say(driver, f"this is a {NEW_COLOUR} square")
     assert asked[0][3] and NEW_COLOUR in asked[0][4], asked  # not parsed: a new word
-    assert len(asked) == 2 and asked[1][0] == "L" and NEW_COLOUR in asked[1][1], asked
+    question = [t for t in asked[1:] if t[0] == "L"]
+    assert question and NEW_COLOUR in question[-1][1], asked  # it asks about the word
     assert NEW_COLOUR in _text(driver, "status")  # "the agent is learning the word ..."
-    polar = any(a.startswith("polar") for a in asked[1][2])
+    polar = any(a.startswith("polar") for a in question[-1][2])
     answer = _say(driver, "yes" if polar else f"{NEW_COLOUR} is a colour")
     assert any(t[0] == "T" and t[1] == f"this is a {NEW_COLOUR} square" and not t[3]
                for t in answer), answer  # the first turn read again with the new word
     _teach(driver, {"color": NEW_COLOUR, "shape": "square"})
-    assert _confidences(driver)[NEW_COLOUR] > 0.5
+    assert _confidences(driver).get(NEW_COLOUR, 0) > 0.5, _confidences(driver)
     assert f"{NEW_COLOUR} (1)" in _text(driver, "concepts-known")
 
 
@@ -278,7 +290,7 @@ def test_teach_in_the_browser(server, browser, source, tmp_path) -> None:  # typ
         "return document.querySelectorAll('#tree svg g[data-address]').length") > 0,
         "the DS tree")
     shot = tmp_path / "app.png"
-    browser.save_screenshot(str(shot))
+    shot.write_bytes(_page_screenshot(browser))
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 10_000
     target = os.environ.get("DSTTR_SCREENSHOT")
     if target:

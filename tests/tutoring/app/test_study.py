@@ -1,12 +1,8 @@
 from __future__ import annotations
 
-import numpy as np
-
 from ds_grammar.dialogue.speech_acts import SpeechAct
 from tutoring.app import study
-from tutoring.app.study import learner_move, move_from_json, move_json, settle
-from tutoring.conditions import Condition
-from tutoring.learner import Learner
+from tutoring.app.study import move_from_json, move_json
 from tutoring.moves import Accept, Ask, Check, Correct, DontKnow, Next, Reject, Tell
 
 RED = (("color", "red"),)
@@ -35,27 +31,20 @@ def test_a_value_not_said_of_the_object_is_no_information() -> None:
     assert tutor_move(("info(colour=red)",), Ask(("color",)), about={"red"}) == Tell(RED)
 
 
-def test_settle_keeps_the_studys_books() -> None:
-    agreed: dict[str, str] = {}
-    excluded: dict[str, set[str]] = {}
-    settle(agreed, excluded, Check(RED), Reject())
-    assert excluded == {"color": {"red"}} and agreed == {}
-    settle(agreed, excluded, Check((("color", "blue"),)), Correct((("color", "green"),)))
-    assert agreed == {"color": "green"} and excluded["color"] == {"red", "blue"}
-    settle(agreed, excluded, Ask(("shape",)), Tell((("shape", "square"),)))
-    assert agreed == {"color": "green", "shape": "square"}
-
-
 def test_moves_survive_json() -> None:
     for m in (Ask(("color",)), Check(RED), Tell(RED), DontKnow(("shape",)), Accept(), Reject(),
               Correct(RED), Next()):
         assert move_from_json(move_json(m)) == m
 
 
-def test_a_new_learner_asks_and_answers_i_dont_know() -> None:
-    learner = Learner(Condition.parse("L+UC+CD"))
-    x = np.ones(4)
-    assert learner_move(learner, x, None, {}, {}, talked=False) == Ask(("color", "shape"))
-    assert learner_move(learner, x, Ask(("color",)), {}, {}, talked=True) == DontKnow(("color",))
-    tutor_led = Learner(Condition.parse("T+UC+CD"))
-    assert learner_move(tutor_led, x, None, {}, {}, talked=False) is None
+def test_a_category_the_agent_knows_is_read_like_the_studys() -> None:
+    cats = ("color", "shape", "material")
+    wooden = (("material", "wooden"),)
+    assert tutor_move(("info(material=wooden)",), Ask(("material",)), categories=cats) == Tell(wooden)
+    assert tutor_move(("polar(material=wooden)",), None, categories=cats) == Check(wooden)
+    assert tutor_move(("ask(material)",), None, categories=cats) == Ask(("material",))
+    assert tutor_move(("info(material=metal)",), Check(wooden), categories=cats) == \
+        Correct((("material", "metal"),))
+    assert tutor_move(("ask",), None, categories=cats) == Ask(cats)
+    # a category the agent does not know is no information
+    assert tutor_move(("info(material=wooden)",), Ask(("color",))) is None

@@ -10,7 +10,7 @@ async function api(method, path, body) {
   if (body instanceof FormData) init.body = body;
   else if (body !== undefined) { init.headers["Content-Type"] = "application/json"; init.body = JSON.stringify(body); }
   const r = await fetch(path, init);
-  const data = r.headers.get("content-type", "").includes("json") ? await r.json() : await r.text();
+  const data = (r.headers.get("content-type") || "").includes("json") ? await r.json() : await r.text();
   if (!r.ok) throw new Error(data && data.error ? data.error : `HTTP ${r.status}`);
   return data;
 }
