@@ -1,56 +1,45 @@
-"""How fast the tutoring app answers a tutor's turn (parse, learn, generate, store), against
-the study's own dialogue loop measured in the same run.
+"""How fast the tutoring app answers a tutor's turn (parse, learn, generate, store): warm,
+cold, cold after the start-up warm-up, and on the turns around a new word; against the
+study's own dialogue loop measured in the same run.
 
-A scripted person tutors a fresh agent (condition L+UC+CD by default) on the built-in
-images through :class:`tutoring.app.service.Tutoring`, answering each learner turn
-truthfully in free English ("what is it ?" -> "this is a red square", "is it red ?" ->
-"yes" / "no, it's blue", ...), with a SQLite database on disk. Every call of
-``Tutoring.turn`` is timed, and so is each dialogue of the study's loop
-(:func:`tutoring.dialogue.tutoring_dialogue`, simulated tutor, same images, a learner of the
-same condition), per turn. Each part runs in a process of its own. ``--cold`` starts
-the realiser's memo empty (``DSTTR_LANGUAGE_DISK=0``: as on a machine where neither the
-study nor the app ever ran); by default the study's shared realiser is used with whatever
-memo it has on disk. A few turns also go through the HTTP API (the
-ASGI test client) to show the server's own overhead.
+A scripted person (:func:`tutoring.app.warm.truthful_reply`) tutors a fresh agent
+(condition L+UC+CD by default) on the built-in images through
+:class:`tutoring.app.service.Tutoring`, with a SQLite database on disk; every call of
+``Tutoring.turn`` is timed. Each measurement runs in a process of its own, with a cache
+folder of its own (``$DSTTR_CACHE``: the rendered images and features of the real cache
+linked in, the realiser's memo files not):
 
-    python bench/app.py [--dialogues 40] [--condition L+UC+CD] [--cold]
+- ``cold``: the realiser's memo starts empty, as on a machine where neither the study nor
+  the app ever ran;
+- ``warmed``: the same, after the app's start-up warm-up
+  (:func:`tutoring.app.warm.start_warming`, a background process tutoring a throwaway
+  agent on other images) has run to its end; its duration is printed;
+- ``warm``: the app restarted over the memo the ``cold`` run left (the same dialogues
+  again: every realisation is in the memo, checked by parsing before use);
+- ``new word``: after the warm run, the agent is taught new colour words ("X is a
+  colour") one per dialogue; the turn that teaches the word and the first turn after it
+  ("this is a X square" in the next dialogue) are timed separately;
+- the study loop (:func:`tutoring.dialogue.tutoring_dialogue`, simulated tutor, same
+  images, memo warm), per tutor turn; and a few turns through the HTTP API (the ASGI
+  test client) to show the server's own overhead.
+
+    python bench/app.py [--dialogues 60] [--condition L+UC+CD] [--words 6]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
-
-def reply(acts: list[str], truth: dict[str, str]) -> str:
-    """What a truthful person says to a learner turn with ``acts``."""
-    from ds_grammar.dialogue.speech_acts import SpeechAct
-    from tutoring.moves import read_act
-
-    c, s = truth["color"], truth["shape"]
-    for act in acts:
-        name, slots = read_act(SpeechAct.from_text(act))
-        if name == "ask":
-            if set(slots) == {"color"}:
-                return c
-            if set(slots) == {"shape"}:
-                return f"a {s}"
-            return f"this is a {c} {s}"
-        if name in ("polar", "info"):
-            wrong = {a: v for a, v in slots.items() if v is not None and truth.get(a) != v}
-            if not wrong:
-                return "yes"
-            if "color" in wrong:
-                return f"no, it's {c}"
-            return f"no, it's a {s}"
-        if name == "dontknow":
-            return f"this is a {c} {s}"
-    return f"this is a {c} {s}"
+NEW_WORDS = ("magenta", "teal", "mauve", "ochre", "beige", "khaki", "cyan", "lilac")
 
 
 def pct(xs: list[float], q: float) -> float:
@@ -58,36 +47,74 @@ def pct(xs: list[float], q: float) -> float:
     return xs[min(len(xs) - 1, int(round(q * (len(xs) - 1))))]
 
 
-def run_app(n: int, condition: str, cold: bool) -> tuple[list[float], int]:
+def _app(work: Path) -> Any:
+    """The app as ``dsttr tutor`` starts it: its in-process warm-up in a background thread."""
+    import threading
+
     from tutoring.app.images import builtin_source
     from tutoring.app.service import Tutoring
     from tutoring.app.store import Store
 
-    src = builtin_source()
-    work = Path(tempfile.mkdtemp(prefix="bench-app-"))
-    app = Tutoring(Store(work / "tutor.db"), src, work, condition=condition)
-    agent = app.create_agent(condition)
+    app = Tutoring(Store(work / "tutor.db"), builtin_source(), work)
+    threading.Thread(target=app.warm_up, daemon=True).start()
+    return app
+
+
+def _dialogues(app: Any, agent: str, n: int, opened: list[float] | None = None) -> list[float]:
+    """The tutor turns' latencies of ``n`` scripted dialogues (and of each dialogue's
+    start, the learner's opening turn, in ``opened``)."""
+    from tutoring.app.warm import truthful_reply
+
     times: list[float] = []
-    for i in range(n):
+    for _ in range(n):
+        t0 = time.perf_counter()
         d = app.new_dialogue(agent)
-        truth = src.train[i][1]
-        assert truth is not None
+        if opened is not None:
+            opened.append(time.perf_counter() - t0)
+        truth = app.source.train[(app.agent(agent).next_image - 1) % len(app.source.train)][1]
         last = d["turns"][-1]["acts"] if d["turns"] else []
         for _ in range(8):
-            text = reply(last, truth)
             t0 = time.perf_counter()
-            r = app.turn(d["dialogue"], text)
+            r = app.turn(d["dialogue"], truthful_reply(last, truth))
             times.append(time.perf_counter() - t0)
             if r["done"]:
                 break
             learner = [t for t in r["turns"] if t["speaker"] == "L"]
             last = learner[-1]["acts"] if learner else []
-    return times, n
+    return times
 
 
-def run_study(n: int, condition: str) -> list[float]:
+def run_app(n: int, condition: str, work: Path) -> dict[str, list[float]]:
+    """The scripted dialogues with a fresh agent (database under ``work``)."""
+    app = _app(work)
+    opened: list[float] = []
+    turns = _dialogues(app, app.create_agent(condition), n, opened)
+    return {"turns": turns, "opened": opened}
+
+
+def run_new_words(n: int, condition: str, work: Path, words: int) -> dict[str, list[float]]:
+    """A fresh agent tutored ``n`` dialogues, then taught ``words`` new colour words."""
+    app = _app(work)
+    agent = app.create_agent(condition)
+    _dialogues(app, agent, n)
+    teach: list[float] = []
+    after: list[float] = []
+    for w in NEW_WORDS[:words]:
+        d = app.new_dialogue(agent)
+        t0 = time.perf_counter()
+        app.turn(d["dialogue"], f"{w} is a colour")
+        teach.append(time.perf_counter() - t0)
+        d = app.new_dialogue(agent)
+        t0 = time.perf_counter()
+        app.turn(d["dialogue"], f"this is a {w} square")
+        after.append(time.perf_counter() - t0)
+    return {"teach": teach, "after": after}
+
+
+def run_study(n: int, condition: str) -> dict[str, list[float]]:
     import numpy as np
 
+    from grounding.features import FeatureExtractor
     from tutoring.app.images import builtin_source
     from tutoring.conditions import Condition
     from tutoring.dialogue import tutoring_dialogue
@@ -95,10 +122,8 @@ def run_study(n: int, condition: str) -> list[float]:
     from tutoring.tutor import Tutor
 
     src = builtin_source()
-    from grounding.features import FeatureExtractor
-
-    fe = FeatureExtractor(n_jobs=1)
-    X = np.asarray(fe.features([p for p, _ in src.train[:n]]), dtype=np.float64)
+    X = np.asarray(FeatureExtractor(n_jobs=1).features([p for p, _ in src.train[:n]]),
+                   dtype=np.float64)
     learner = Learner(Condition.parse(condition))
     per_turn: list[float] = []
     for i in range(n):
@@ -109,85 +134,121 @@ def run_study(n: int, condition: str) -> list[float]:
         tutor_turns = sum(1 for t in rec.turns if t.speaker == "T")
         if tutor_turns:  # a dialogue the learner ends at once ("next") has no tutor turn
             per_turn += [(time.perf_counter() - t0) / tutor_turns] * tutor_turns
-    return per_turn
+    return {"turns": per_turn}
 
 
-def run_http(condition: str) -> list[float]:
+def run_http(condition: str, work: Path) -> dict[str, list[float]]:
     import warnings
 
     warnings.simplefilter("ignore")  # starlette's note about its test client's HTTP library
     from starlette.testclient import TestClient
 
-    from tutoring.app.images import builtin_source
     from tutoring.app.server import make_app
-    from tutoring.app.service import Tutoring
-    from tutoring.app.store import Store
+    from tutoring.app.warm import truthful_reply
 
-    src = builtin_source()
-    work = Path(tempfile.mkdtemp(prefix="bench-app-http-"))
-    client = TestClient(make_app(Tutoring(Store(work / "tutor.db"), src, work)))
+    app = _app(work)
+    client = TestClient(make_app(app))
     agent = client.post("/api/agents", json={"condition": condition}).json()["agent"]
     times: list[float] = []
-    for i in range(5):
+    for i in range(8):
         d = client.post(f"/api/agents/{agent}/dialogues", json={}).json()
-        truth = src.train[i][1]
-        assert truth is not None
+        truth = app.source.train[i][1]
         last = d["turns"][-1]["acts"] if d["turns"] else []
         for _ in range(6):
             t0 = time.perf_counter()
             r = client.post(f"/api/dialogues/{d['dialogue']}/turns",
-                            json={"text": reply(last, truth)}).json()
+                            json={"text": truthful_reply(last, truth)}).json()
             times.append(time.perf_counter() - t0)
             if r["done"]:
                 break
             learner = [t for t in r["turns"] if t["speaker"] == "L"]
             last = learner[-1]["acts"] if learner else []
-    return times
+    return {"turns": times}
 
 
-def _part(part: str, args: Any) -> list[float]:
-    """One measurement in a process of its own (so no cache of one warms the other)."""
-    import json
-    import os
-    import subprocess
+def _cache_without_memo() -> Path:
+    """A cache folder with the real cache's rendered images, features and dictionaries
+    linked in, and no realiser memo."""
+    from grounding.dataset import default_cache_dir
 
-    env = dict(os.environ, DSTTR_LANGUAGE_DISK="0") if args.cold else None
+    real = default_cache_dir()
+    tmp = Path(tempfile.mkdtemp(prefix="bench-app-cache-"))
+    for name in ("images", "features", "dictionary"):
+        if (real / name).is_dir():
+            (tmp / name).symlink_to(real / name, target_is_directory=True)
+    return tmp
+
+
+def _part(part: str, args: Any, cache: Path, work: Path) -> dict[str, list[float]]:
+    """One measurement in a process of its own (so no in-memory cache of one serves another)."""
+    env = dict(os.environ, DSTTR_CACHE=str(cache), DSTTR_LANGUAGE_DISK="1")
     cmd = [sys.executable, __file__, "--part", part, "--dialogues", str(args.dialogues),
-           "--condition", args.condition] + (["--cold"] if args.cold else [])
+           "--condition", args.condition, "--words", str(args.words), "--work", str(work)]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=env).stdout
-    return [float(x) for x in json.loads(out.strip().splitlines()[-1])]
+    return {k: [1000 * t for t in v] for k, v in json.loads(out.strip().splitlines()[-1]).items()}
+
+
+def _warm_up(condition: str, cache: Path) -> float:
+    """Run the app's start-up warm-up to its end in ``cache``; its duration in seconds."""
+    env = dict(os.environ, DSTTR_CACHE=str(cache), DSTTR_LANGUAGE_DISK="1")
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "tutoring.app.warm", "--condition", condition],
+                   check=True, capture_output=True, env=env)
+    return time.perf_counter() - t0
+
+
+def _line(name: str, ms: list[float]) -> str:
+    if not ms:
+        return f"  {name:34} (no turns)"
+    return (f"  {name:34} {len(ms):4} turns  p50 {statistics.median(ms):7.1f} ms  "
+            f"p95 {pct(ms, 0.95):7.1f} ms  max {max(ms):7.0f} ms")
+
+
+def _load() -> str:
+    return "load average " + " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--dialogues", type=int, default=40)
+    ap.add_argument("--dialogues", type=int, default=60)
     ap.add_argument("--condition", default="L+UC+CD")
-    ap.add_argument("--cold", action="store_true", help="the realisers start empty")
-    ap.add_argument("--part", choices=["app", "study", "http"], help=argparse.SUPPRESS)
+    ap.add_argument("--words", type=int, default=6, help="new words taught (at most 8)")
+    ap.add_argument("--part", choices=["app", "words", "study", "http"], help=argparse.SUPPRESS)
+    ap.add_argument("--work", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.part is not None:
-        import json
-
-        got = {"app": lambda: run_app(args.dialogues, args.condition, args.cold)[0],
+        work = Path(args.work or tempfile.mkdtemp(prefix="bench-app-"))
+        got = {"app": lambda: run_app(args.dialogues, args.condition, work),
+               "words": lambda: run_new_words(args.dialogues, args.condition, work, args.words),
                "study": lambda: run_study(args.dialogues, args.condition),
-               "http": lambda: run_http(args.condition)}[args.part]()
+               "http": lambda: run_http(args.condition, work)}[args.part]()
         print(json.dumps(got))
         return 0
-    ms = [1000 * t for t in _part("app", args)]
-    sm = [1000 * t for t in _part("study", args)]
-    hm = [1000 * t for t in _part("http", args)]
-    first, rest = ms[: len(ms) // 4], ms[len(ms) // 4:]
-    print(f"app, {args.condition}, {args.dialogues} dialogues, {len(ms)} tutor turns "
-          f"({'empty realiser memo' if args.cold else 'the study realiser memo on disk'}):")
-    print(f"  turn latency p50 {statistics.median(ms):.1f} ms, p95 {pct(ms, 0.95):.1f} ms, "
-          f"max {max(ms):.0f} ms (target p95 <= 200 ms)")
-    print(f"  first quarter p95 {pct(first, 0.95):.1f} ms, the rest p95 {pct(rest, 0.95):.1f} ms")
-    print(f"study loop (simulated tutor, same images), {len(sm)} tutor turns, per tutor turn: "
-          f"p50 {statistics.median(sm):.1f} ms, p95 {pct(sm, 0.95):.1f} ms")
-    print(f"  ratio app / study: p50 {statistics.median(ms) / max(1e-9, statistics.median(sm)):.2f}, "
-          f"p95 {pct(ms, 0.95) / max(1e-9, pct(sm, 0.95)):.2f}")
-    print(f"HTTP API (ASGI test client), {len(hm)} turns: p50 {statistics.median(hm):.1f} ms, "
-          f"p95 {pct(hm, 0.95):.1f} ms")
+    print(f"app, {args.condition}, {args.dialogues} scripted dialogues per run; target: "
+          "p95 <= 200 ms per tutor turn")
+    print(f"[{_load()}]")
+    cold_cache, warmed_cache = _cache_without_memo(), _cache_without_memo()
+    fresh = lambda: Path(tempfile.mkdtemp(prefix="bench-app-"))  # noqa: E731
+    cold = _part("app", args, cold_cache, fresh())
+    print(_line("cold (empty memo)", cold["turns"]), f"[{_load()}]")
+    print(_line("  its dialogue starts", cold["opened"]))
+    took = _warm_up(args.condition, warmed_cache)
+    warmed = _part("app", args, warmed_cache, fresh())
+    print(_line(f"cold, after the warm-up ({took:.0f} s)", warmed["turns"]), f"[{_load()}]")
+    print(_line("  its dialogue starts", warmed["opened"]))
+    again = _part("app", args, cold_cache, fresh())
+    warm = again["turns"]
+    print(_line("warm (restart over the memo)", warm), f"[{_load()}]")
+    print(_line("  its dialogue starts", again["opened"]))
+    words = _part("words", args, cold_cache, fresh())
+    print(_line("teaching a new word (X is a colour)", words["teach"]), f"[{_load()}]")
+    print(_line("first turn after a new word", words["after"]), f"[{_load()}]")
+    study = _part("study", args, cold_cache, fresh())["turns"]
+    print(_line("study loop, per tutor turn", study), f"[{_load()}]")
+    http = _part("http", args, cold_cache, fresh())["turns"]
+    print(_line("HTTP API (ASGI test client)", http), f"[{_load()}]")
+    print(f"ratio app warm / study loop: p50 "
+          f"{statistics.median(warm) / max(1e-9, statistics.median(study)):.2f}")
     return 0
 
 

@@ -79,14 +79,14 @@ __all__ = [
 # ---------------------------------------------------------------------------------- terms
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Const:
     """An individual constant: ``john``, ``o1``, ``eq``."""
 
     name: str
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Path:
     """A path to a field: ``x`` is ``Path(("x",))``, ``R.head`` is ``Path(("R", "head"))``.
 
@@ -106,7 +106,7 @@ class Path:
         return self.labels[0]
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Apply:
     """A functor applied to terms, as a manifest value: ``shape(x11)``."""
 
@@ -119,14 +119,14 @@ Term: TypeAlias = Const | Path | Apply
 # ---------------------------------------------------------------------------------- types
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class BasicType:
     """A declared basic type: ``e`` (entities), ``t`` (propositions), ``es`` (events)..."""
 
     name: str
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class PType:
     """A predicate type ``pred(a1, ..., an)``; its arguments are terms, usually paths.
 
@@ -137,7 +137,7 @@ class PType:
     args: tuple[Term, ...]
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Singleton:
     """The singleton type ``base_value``: only ``value`` (of type ``base``) witnesses it.
 
@@ -149,7 +149,7 @@ class Singleton:
     value: Term
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Field:
     """One field ``label : type`` of a record type."""
 
@@ -166,7 +166,7 @@ def _index(fields: tuple[Field, ...]) -> Mapping[str, Type]:
     return index
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class RecordType:
     """A record type: fields with distinct labels, kept in order, equal by meaning.
 
@@ -219,7 +219,7 @@ class RecordType:
         return RecordType(self.fields + fields)
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class FunctionType:
     """``(domain -> codomain)``: contravariant in the domain, covariant in the codomain."""
 
@@ -227,14 +227,14 @@ class FunctionType:
     codomain: Type
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Var:
     """A variable over record types, bound by a :class:`Lambda` (DyLan's ``R``, ``R1``)."""
 
     name: str
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Lambda:
     """A lambda abstract over record types: DyLan ``R^(R ++ [p==red(R.head):t])``.
 
@@ -248,7 +248,7 @@ class Lambda:
     body: Type
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class MergeType:
     """The asymmetric merge ``left ++ right`` left unevaluated (a side is still a variable)."""
 
@@ -256,7 +256,7 @@ class MergeType:
     right: Type
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Application:
     """``functor`` applied to ``argument`` at the type level, left unevaluated: a
     :class:`Lambda` applied to a record type (``ttr.substitute.beta_reduce`` reduces it)."""
@@ -265,14 +265,14 @@ class Application:
     argument: Type
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class ListType:
     """``list(element)``: lists all of whose members are of type ``element``."""
 
     element: Type
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class MeetType:
     """``(left && right)``: witnessed by what witnesses both (type conjunction)."""
 
@@ -280,7 +280,7 @@ class MeetType:
     right: Type
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class JoinType:
     """``(left || right)``: witnessed by what witnesses either (DyLan's disjunction)."""
 
@@ -288,12 +288,12 @@ class JoinType:
     right: Type
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Top:
     """The type everything witnesses; every type is a subtype of it."""
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Bottom:
     """The inconsistent type: nothing witnesses it; it is a subtype of every type."""
 

@@ -13,6 +13,10 @@ a particular grammar is written here.
   template ("a square": worded as the shape is, ``pred==square(x) : cn|shape(pred)``),
   else **adjective-like** ("red", "a red square": worded as the colour is).
 
+Law (``test_a_category_is_worded_as_its_template``): a category whose words copy another
+category's lines (the way an agent adds a category in dialogue) is worded as that one,
+whatever the names.
+
 >>> lines = [("red", "concept", ("red", "color")), ("red", "attr_adj", ("red", "color")),
 ...          ("square", "noun", ("square", "shape")), ("color", "noun", ("color", "attr")),
 ...          ("shape", "noun", ("shape", "attr")), ("wooden", "concept", ("wooden", "material")),

@@ -97,7 +97,10 @@ class LearnerAgent(Protocol):
                  excluded: Mapping[str, Collection[str]], talked: bool) -> Any:
         """Learner initiative: its next move about the attributes not in ``agreed``
         (``excluded``: values the tutor rejected in this dialogue; ``talked``: whether
-        the dialogue has started), or ``None`` when it needs nothing from the tutor."""
+        the dialogue has started), or ``None`` when it needs nothing from the tutor. The
+        study calls it so; a learner that also takes ``attributes=`` (the categories to
+        discuss, as :class:`tutoring.learner.Learner` does) can be tutored about any
+        category (:func:`tutoring.dialogue.learner_turn`)."""
         ...
 
     def respond(self, x: np.ndarray, asked: Sequence[str],

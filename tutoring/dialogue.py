@@ -49,6 +49,7 @@ from tutoring.moves import (
     Ask,
     Check,
     Correct,
+    DontKnow,
     History,
     LanguageError,
     Move,
@@ -214,8 +215,8 @@ def learner_turn(learner: Learner, x: np.ndarray, asked: Move | None, agreed: Ma
                  attributes: Sequence[str] = ATTRIBUTES) -> Move | None:
     """The learner's next move about the object ``x``, by its condition's policy: asked a
     question (``asked`` an :class:`Ask`, or a polar question as a :class:`Check`), its
-    answer about each attribute asked (:meth:`Learner.respond`; the answers joined when
-    all are statements); else, under learner initiative, :meth:`Learner.initiate` about
+    answer about each attribute asked (:meth:`Learner.respond`; about several, the answers
+    joined: the known values stated, or hedged as a whole when it is unsure of any); else, under learner initiative, :meth:`Learner.initiate` about
     the ``attributes`` not agreed yet; ``None`` when it has nothing to say (tutor
     initiative unasked, the next object asked for, or everything agreed)."""
     if isinstance(asked, (Ask, Check)):
@@ -223,10 +224,7 @@ def learner_turn(learner: Learner, x: np.ndarray, asked: Move | None, agreed: Ma
         if len(named) == 1:
             return learner.respond(x, named, excluded)
         open_ = [a for a in named if a in attributes] or list(attributes)
-        answers = [learner.respond(x, (a,), excluded) for a in open_]
-        if len(answers) > 1 and all(isinstance(m, Tell) for m in answers):
-            return Tell(tuple(p for m in answers for p in m.values))
-        return answers[0]
+        return _joined([learner.respond(x, (a,), excluded) for a in open_])
     if learner.condition.initiative != "learner" or isinstance(asked, Next):
         return None
     if all(a in agreed for a in attributes):
@@ -234,6 +232,18 @@ def learner_turn(learner: Learner, x: np.ndarray, asked: Move | None, agreed: Ma
     if tuple(attributes) == ATTRIBUTES:  # the study's protocol (tutoring.components)
         return learner.initiate(x, agreed, excluded, talked=talked)
     return learner.initiate(x, agreed, excluded, talked=talked, attributes=attributes)
+
+
+def _joined(answers: Sequence[Move]) -> Move:
+    """One answer about several attributes from the answers about each: what it knows
+    stated ("a red square"), hedged as a whole when unsure of any part ("a red square ?"),
+    what it does not know left out; "i don't know" when it knows none."""
+    known = [m for m in answers if isinstance(m, (Tell, Check))]
+    if len(answers) == 1 or not known:
+        return answers[0] if len(answers) == 1 else DontKnow(
+            tuple(a for m in answers if isinstance(m, DontKnow) for a in m.attributes))
+    values = tuple(p for m in known for p in m.values)
+    return Tell(values) if all(isinstance(m, Tell) for m in known) else Check(values)
 
 
 class Steps:

@@ -380,11 +380,11 @@ class Language:
             budget = FALLBACK_STATES if goal.fresh is not None or not last else IN_CONTEXT_STATES
             if not skip:
                 attempts.append(("in context", functools.partial(
-                    generate, goal.type, ctx, speaker=speaker, judge=_judge(ctx, goal, speaker),
-                    max_states=budget)))
+                    generate, goal.type, ctx, grammar=self.grammar, speaker=speaker,
+                    judge=_judge(ctx, goal, speaker), max_states=budget)))
             if goal.fresh is not None:
                 attempts.append(("out of context", functools.partial(
-                    generate, goal.fresh, None, speaker=speaker,
+                    generate, goal.fresh, None, grammar=self.grammar, speaker=speaker,
                     full_sentences=goal.mode == "agreed")))
             problems: list[str] = []
             for how, attempt in attempts:

@@ -128,8 +128,11 @@ def command(name: str) -> Callable[[Command], Command]:
 
 def input_lines(source: str) -> Iterator[str]:
     """The lines of ``source`` (``-``: standard input, read as it comes; else a file),
-    without their line ends."""
+    without their line ends. Both are read as UTF-8, strictly: bytes that are not UTF-8
+    raise :class:`UnicodeDecodeError` (:func:`command` words it), whatever the locale."""
     if source == "-":
+        if callable(getattr(sys.stdin, "reconfigure", None)):
+            sys.stdin.reconfigure(encoding="utf-8", errors="strict")  # type: ignore[union-attr]
         for line in sys.stdin:
             yield line.rstrip("\r\n")
         return

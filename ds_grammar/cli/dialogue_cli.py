@@ -203,6 +203,8 @@ def run_dialogue(args: argparse.Namespace) -> int:
                                     args.context):
             print(json.dumps(rec), flush=True)
             status = max(status, 0 if rec["ok"] else 1)
+    except UnicodeDecodeError:
+        raise  # worded by the command wrapper, as for every command
     except ValueError as e:  # a line that is not a turn: bad input, not a usage error
         return fail("dialogue", str(e))
     return status

@@ -135,7 +135,7 @@ Effect: TypeAlias = (
 # ------------------------------------------------------------------ environment
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Env:
     """What actions may read beyond the tree: the dialogue context.
 

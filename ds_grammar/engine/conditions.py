@@ -12,7 +12,7 @@ from ds_grammar.engine.actions import Bindings, Env
 from ds_grammar.engine.modality import Modality, path_to, reach
 from ds_grammar.engine.modality import go as modal_go
 from ds_grammar.engine.tree import Node, Tree
-from ttr.memo import Memo, memoised
+from ttr.memo import IdentityMemo, Memo, memoised
 
 __all__ = ["ATOMIC_LABELS", "Test", "bind", "check", "check_all", "check_at", "has_meta", "has_metavariables",
            "instantiate", "is_requirement", "match_type", "test_of"]
@@ -388,13 +388,23 @@ def _label_key(x: Any) -> tuple[str, str]:
 
 
 _KEYS: Memo[Any, tuple[str, str]] = Memo(100_000)
+_ORDERED: IdentityMemo[tuple[Any, ...]] = IdentityMemo(50_000)
 
 
-def ordered_labels(node: Node) -> list[Any]:
-    """The node's decorations in a fixed order (independent of hash seeds)."""
+def ordered_labels(node: Node) -> tuple[Any, ...]:
+    """The node's decorations in a fixed order (independent of hash seeds); memoised by
+    the identity of the set of labels (nodes share it from tree to tree; two formulas
+    keep the set's own order, so an equal set is not the same key)."""
     labels = node.labels
     if len(labels) < 2:
-        return list(labels)
+        return tuple(labels)
+    hit = _ORDERED.get((labels,))
+    if hit is None:
+        hit = _ORDERED.put((labels,), _ordered(labels))
+    return hit
+
+
+def _ordered(labels: frozenset[Any]) -> tuple[Any, ...]:
     keys = _KEYS
     out = []
     for x in labels:
@@ -406,7 +416,7 @@ def ordered_labels(node: Node) -> list[Any]:
             k = keys.put(x, _label_key(x))
         out.append((k, x))
     out.sort(key=lambda kx: kx[0])
-    return [x for _, x in out]
+    return tuple(x for _, x in out)
 
 
 def _address_subsumes(unfixed: str, fixed: str) -> bool:

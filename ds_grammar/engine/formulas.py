@@ -232,12 +232,22 @@ def merge(left: RecordType, right: RecordType) -> RecordType:
 
 def evaluate(t: Type) -> Type:
     """Evaluate every merge whose two sides are (now) record types, bottom-up, with
-    :func:`merge`; a merge with a disjunctive side distributes over it.
+    :func:`merge`; a merge with a disjunctive side distributes over it. A record type is
+    memoised by its identity (an argument is evaluated again in every application).
 
     >>> from ttr.parse import parse
     >>> print(evaluate(parse("R^([x:e|head==x:e] ++ ([y:e] || [z:e]))")))
     R^([x : e|head==x : e|y : e] || [x : e|head==x : e|z : e])
     """
+    if type(t) is RecordType:
+        hit = _CALLS.get((t,), 3)
+        if hit is not None:
+            return hit
+        return _CALLS.put((t,), _evaluate(t), 3)
+    return _evaluate(t)
+
+
+def _evaluate(t: Type) -> Type:
     match t:
         case MergeType(left, right):
             el, er = evaluate(left), evaluate(right)

@@ -256,22 +256,39 @@ def run_effects(effects: Sequence[Effect], tree: Tree, bindings: Bindings, env: 
     return _seq(effects, tree, bindings, env)
 
 
-_Plan: TypeAlias = tuple[tuple[L.Label, Test | None], ...]
-_PLANS: IdentityMemo[tuple[_Plan, bool]] = IdentityMemo(50_000)
+_Conds: TypeAlias = tuple[tuple[L.Label, Test | None], ...]
 
 
-def _plan(ite: IfThenElse) -> tuple[_Plan, bool]:
-    """The conditions of ``ite`` with their :func:`~ds_grammar.engine.conditions.test_of`,
-    and whether every one has a test (then no binding search is needed). By identity:
-    actions are grammar values that live as long as the grammar."""
+class _Plan:
+    """How to run an ``IF``: its conditions with their
+    :func:`~ds_grammar.engine.conditions.test_of`, whether every one has a test (then no
+    binding search is needed: ``decided``) and, when the ELSE branch is ``abort`` and the
+    first condition needs a search, that condition (``screen``: :func:`_may_hold` rules
+    most runs out before the search)."""
+
+    __slots__ = ("conds", "decided", "screen")
+
+    def __init__(self, ite: IfThenElse) -> None:
+        self.conds: _Conds = tuple((c, test_of(c)) for c in ite.conditions)
+        self.decided = all(t is not None for _, t in self.conds)
+        first = self.conds[0] if self.conds else None
+        self.screen: L.Label | None = first[0] if first is not None and first[1] is None \
+            and ite.else_ == (Abort(),) else None
+
+
+_PLANS: IdentityMemo[_Plan] = IdentityMemo(50_000)
+
+
+def _plan(ite: IfThenElse) -> _Plan:
+    """The :class:`_Plan` of ``ite``, by identity (actions are grammar values that live as
+    long as the grammar)."""
     hit = _PLANS.get((ite,))
     if hit is None:
-        plan = tuple((c, test_of(c)) for c in ite.conditions)
-        hit = _PLANS.put((ite,), (plan, all(t is not None for _, t in plan)))
+        hit = _PLANS.put((ite,), _Plan(ite))
     return hit
 
 
-def _leaves(conds: _Plan, i: int, tree: Tree, b: Bindings, env: Env) -> Iterator[tuple[bool, Bindings]]:
+def _leaves(conds: _Conds, i: int, tree: Tree, b: Bindings, env: Env) -> Iterator[tuple[bool, Bindings]]:
     """DyLan's search order: every binding path from condition ``i`` on; a failing
     condition yields (False, b). A condition that binds nothing is decided by its test."""
     addr = tree.pointer
@@ -295,17 +312,19 @@ def _leaves(conds: _Plan, i: int, tree: Tree, b: Bindings, env: Env) -> Iterator
         yield False, b
 
 
-def _ite(ite: IfThenElse, tree: Tree, b: Bindings, env: Env) -> _Result:
+def _ite(ite: IfThenElse, tree: Tree, b: Bindings, env: Env, plan: _Plan | None = None) -> _Result:
     # DyLan's IfThenElse.exec: the result starts as null and is the last effect's, so a
     # branch with no effects (an IF without ELSE whose condition fails) fails.
-    plan, decided = _plan(ite)
-    if decided:  # no bindings to search: one path, THEN or ELSE
+    if plan is None:
+        plan = _plan(ite)
+    if plan.decided:  # no bindings to search: one path, THEN or ELSE
         addr = tree.pointer
-        if all(test(tree, addr, b, env) for _, test in plan):  # type: ignore[misc]
-            return _seq(ite.then, tree, b, env) if ite.then else None
-        return _seq(ite.else_, tree, b, env) if ite.else_ else None
+        for _, test in plan.conds:
+            if not test(tree, addr, b, env):  # type: ignore[misc]
+                return _seq(ite.else_, tree, b, env) if ite.else_ else None
+        return _seq(ite.then, tree, b, env) if ite.then else None
     tried_else = False
-    for ok, nb in _leaves(plan, 0, tree, b, env):
+    for ok, nb in _leaves(plan.conds, 0, tree, b, env):
         if ok:
             r = _seq(ite.then, tree, nb, env) if ite.then else None
         else:
@@ -356,16 +375,11 @@ def _may_hold(label: L.Label, tree: Tree, addr: str) -> bool:
             return True
 
 
-def _quick_fail(action: IfThenElse, tree: Tree) -> bool:
-    """True when the first condition cannot hold and the ELSE branch is ``abort`` (most
-    actions, most of the time): no search needed."""
-    if not action.conditions or action.else_ != (Abort(),):
-        return False
-    return not _may_hold(action.conditions[0], tree, tree.pointer)
-
-
 def execute(action: IfThenElse, tree: Tree, env: Env) -> Tree | None:
-    """Run an action on a tree: the new tree, or None when it aborts."""
-    if _quick_fail(action, tree):
+    """Run an action on a tree: the new tree, or None when it aborts. When the ELSE
+    branch is ``abort`` and the first condition cannot hold (:func:`_may_hold`; most
+    actions, most of the time) no search is made."""
+    plan = _plan(action)
+    if plan.screen is not None and not _may_hold(plan.screen, tree, tree.pointer):
         return None
-    return _ite(action, tree, {}, env)
+    return _ite(action, tree, {}, env, plan)

@@ -38,6 +38,7 @@ asked to skip it (``unknown="fail"``, as DyLan does: the word fails and parsing 
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Iterable, Iterator, Sequence
 from functools import cached_property
 from typing import Any, Literal
@@ -50,6 +51,14 @@ from ds_grammar.engine.chain import Chain
 from ds_grammar.engine.compiled import EngineGrammar, LexAction, Order, in_order
 from ds_grammar.engine.interpreter import execute, wants_new_clause
 from ds_grammar.engine.java_order import java_lexical_order
+from ds_grammar.engine.repair import (
+    FORCED_REPAIR,
+    REPAIRANDA,
+    RESTARTERS,
+    Edge,
+    local_repairs,
+    restarts,
+)
 from ds_grammar.engine.computational import (
     CompAction,
     adjust,
@@ -123,6 +132,9 @@ class Hypothesis:
     tree: Tree
     context: Clauses = attrs.field(default=NO_CLAUSES, converter=_as_clauses)
     ctx: Tree | None = attrs.field(default=None, eq=False)
+    edge: Edge | None = attrs.field(default=None, eq=False, repr=False)
+    """DyLan's order: the word edge this parse was reached by (:mod:`~ds_grammar.engine.repair`
+    walks back over them); None at the start."""
 
 
 @attrs.frozen
@@ -227,6 +239,12 @@ class ParseState:
     edge_ids: _EdgeIds = attrs.field(factory=_EdgeIds, repr=False)
     edges_made: int = 0
     """DyLan's edge count when this state was made (where a new pool starts from it)."""
+    repairing: bool = False
+    """DyLan's order: repair processing is on (:mod:`~ds_grammar.engine.repair`)."""
+    pending: Literal["repair", "restart"] | None = None
+    """DyLan's order: the next word is parsed only as a repair or a restart."""
+    exhausted: bool = False
+    """DyLan's order: a forced repair failed, so the next word's plain parse fails."""
 
     @property
     def first(self) -> Hypothesis:
@@ -315,10 +333,12 @@ class Parser:
 
     - ``"dylan"``: DyLan's. Computational actions in DyLan's Java ``HashMap`` order, a
       word's lexical entries in the order of DyLan's ``HashSet`` of them
-      (:func:`~ds_grammar.engine.java_order.java_lexical_order`); the word edges out of one tuple sorted as DyLan's DAG traverses them
-      (:func:`dylan_edge_key`): the edge to the least incomplete tree first, ties in
-      creation order, an edge whose closure started a new clause (``trp``) after its
-      equals. ``bench/parity.py`` measures its agreement with DyLan's golden files.
+      (:func:`~ds_grammar.engine.java_order.java_lexical_order`); the word edges out of
+      one tuple sorted as DyLan's DAG traverses them (:func:`dylan_edge_key`): the edge
+      to the least incomplete tree first, ties in creation order, an edge whose closure
+      started a new clause (``trp``) after its equals; and DyLan's repair processing
+      (:mod:`ds_grammar.engine.repair`). ``bench/parity.py`` measures its agreement with
+      DyLan's golden files.
     - ``"oldest-first"`` (default, what ``lexicon/english`` is written against): a
       16-bucket ``HashMap`` order, the oldest edge first, lazily (fastest).
     """
@@ -340,6 +360,9 @@ class Parser:
 
     def knows(self, word: str) -> bool:
         """Is ``word`` in the lexicon (or one the parser handles itself, like ``uh``)?"""
+        if self.order == "dylan":
+            return word in self.grammar.lexicon or word in REPAIRANDA or word in FORCED_REPAIR \
+                or word in RESTARTERS
         return word in self.grammar.lexicon or word in PASS_THROUGH_WORDS
 
     def start(self, context_window: int | None = None) -> ParseState:
@@ -367,7 +390,11 @@ class Parser:
         if ids.head != len(state.words):  # another word was tried from this state
             ids = _EdgeIds(state.edges_made, len(state.words))
         ids.head = len(words)
-        if word in PASS_THROUGH_WORDS:
+        dylan = self.order == "dylan"
+        if dylan and (word in REPAIRANDA or word in FORCED_REPAIR or state.pending is not None
+                      or (word in RESTARTERS and state.repairing)):
+            return self._repair_word(state, word, speaker, words, ids, unknown)
+        if not dylan and word in PASS_THROUGH_WORDS:
             return attrs.evolve(state, words=words, last_ok=True, prev_speaker=speaker,
                                 edge_ids=ids, edges_made=ids.count)
         actions = self.grammar.lexicon.get(word)
@@ -386,14 +413,73 @@ class Parser:
                     return
                 yield from self._children(hyp, actions, env, ids)
 
-        level = _Lazy(children_of_all(), parent=parents)
-        if level.get(0) is None:
+        level: _Lazy | None = None if state.exhausted else _Lazy(children_of_all(), parent=parents)
+        if (level is None or level.get(0) is None) and state.repairing:
+            level = self._repairs(parents, actions, env, ids, restart=False)
+        if level is None or level.get(0) is None:
             return attrs.evolve(state, words=words, last_ok=False, edge_ids=ids,
-                                edges_made=ids.count)
+                                edges_made=ids.count, exhausted=False)
+        return self._moved(level, words, speaker, ids)
+
+    def _moved(self, level: _Lazy, words: Chain[str], speaker: str, ids: _EdgeIds) -> ParseState:
+        """The state after a word parsed into ``level`` (DyLan's repair flags cleared)."""
         far = level.back(MAX_BACKTRACK)
         if far is not None:
             far.freeze()
         return ParseState(self, level, words, speaker, True, ids, ids.count)
+
+    def _repair_word(self, state: ParseState, word: str, speaker: str, words: Chain[str],
+                     ids: _EdgeIds, unknown: Literal["error", "fail"]) -> ParseState:
+        """DyLan's order: a disfluency, a repair marker, a restarter, or the word after a
+        marker (parsed only as a repair or restart), as DyLan's ``parseWord`` reads them
+        (:mod:`~ds_grammar.engine.repair`)."""
+        if state.pending is None:
+            same = attrs.evolve(state, words=words, last_ok=True, prev_speaker=speaker,
+                                edge_ids=ids, edges_made=ids.count)
+            if word in REPAIRANDA:
+                return attrs.evolve(same, repairing=True)
+            if word in FORCED_REPAIR:
+                return attrs.evolve(same, repairing=True, pending="repair")
+            return attrs.evolve(same, pending="restart")  # a restarter, repair processing on
+        actions = self.grammar.lexicon.get(word)
+        if not actions and unknown == "error":
+            raise UnknownWord(word)
+        env = Env(speaker=speaker, prev_speaker=state.prev_speaker,
+                  addressee=self._addressee(speaker))
+        level = self._repairs(state.level, actions, env, ids,
+                              restart=state.pending == "restart") if actions else None
+        if level is None:  # DyLan leaves its parse graph exhausted
+            return attrs.evolve(state, words=words, last_ok=False, edge_ids=ids,
+                                edges_made=ids.count, pending=None, exhausted=True)
+        return self._moved(level, words, speaker, ids)
+
+    def _repairs(self, parents: _Lazy, actions: Sequence[LexAction], env: Env, ids: _EdgeIds,
+                 restart: bool) -> _Lazy | None:
+        """The hypotheses a word makes as a local repair (or a restart) of the parses in
+        ``parents``, in DyLan's order: the repairs from the first parse first (the shortest
+        walk back first); None when there are none."""
+
+        def repaired() -> Iterator[Hypothesis]:
+            for n, hyp in enumerate(parents):
+                if n >= MAX_PARENTS:
+                    return
+
+                def run(cur: Hypothesis, edge: Edge, la: LexAction,
+                        hyp: Hypothesis = hyp) -> Hypothesis | None:
+                    # DyLan re-runs the edge's actions with no context (DAG.applyActions)
+                    nh = self._child(cur, edge.src, la, env, edge.via)
+                    if nh is None:
+                        return None
+                    return attrs.evolve(nh, edge=Edge(weakref.ref(hyp), None, la.name, la.word,
+                                                      env.speaker))
+
+                found = list(restarts(hyp, actions, env.speaker, run) if restart
+                             else local_repairs(hyp, actions, run))
+                ids.take(2 * len(found))  # a backtracking edge and a repairing word edge each
+                yield from found
+
+        level = _Lazy(repaired(), parent=parents)
+        return level if level.get(0) is not None else None
 
     def _addressee(self, speaker: str) -> str | None:
         others = [p for p in self.participants if p != speaker]
@@ -479,7 +565,7 @@ class Parser:
         """
         seen: set[Hypothesis] = set()
         if self.order == "dylan":
-            made = list(self._edges(hyp, actions, env))
+            made = _from_clause_root(list(self._edges(hyp, actions, env)))
             # DyLan's ids: a completion edge takes one before its word edge takes another
             first = (ids or _EdgeIds()).take(sum(2 if c is not None else 1 for c, _ in made))
             own: list[int] = []
@@ -549,11 +635,22 @@ class Parser:
             ctx = tree
         else:
             ctx = hyp.ctx
-        return Hypothesis(tree, context, ctx)
+        return Hypothesis(tree, context, ctx,
+                          Edge(weakref.ref(hyp), src, la.name, la.word, env.speaker, via))
 
 
 def _is_req(label: object) -> bool:
     return isinstance(label, L.Req)
+
+
+def _from_clause_root(made: list[tuple[Tree | None, Hypothesis]]) -> list[tuple[Tree | None, Hypothesis]]:
+    """The edges made from one hypothesis, each noting whether one of them starts a new
+    clause with ``trp`` (DyLan's ``isClauseRoot`` of their source)."""
+    if not any(nh.edge is not None and nh.edge.via is not None and nh.edge.via[1]
+               for _, nh in made):
+        return made
+    return [(c, attrs.evolve(nh, edge=attrs.evolve(nh.edge, source_clause_root=True))
+             if nh.edge is not None else nh) for c, nh in made]
 
 
 def _recent_complete(context: Clauses) -> tuple[Tree, ...]:

@@ -170,18 +170,20 @@ def check_unused(r: Reader, templates: dict[str, LexicalTemplate], entries: tupl
             r.warnings.append(err)
         r.errors = kept
     mfile = r.file(LEXICAL_MACROS_FILE)
-    for macro in r.macros.values():
-        if macro.name in r.called:
-            continue
-        note = f"in macro '{macro.name}', which nothing calls"
-        for mln in instantiate(macro.lines, (), ()):
-            if keyword(mln.text)[0] is not None:
-                r.error(
-                    "IF/THEN/ELSE cannot be used in a macro (each macro line is one action)",
-                    mln, mfile, note=note,
-                )
-                continue
-            action(r, mln, mfile, note)
+    r.lenient = True  # placeholders stay unfilled: a call with one is checked by its name
+    try:
+        for macro in [m for m in r.macros.values() if m.name not in r.called]:
+            note = f"in macro '{macro.name}', which nothing calls"
+            for mln in instantiate(macro.lines, (), ()):
+                if keyword(mln.text)[0] is not None:
+                    r.error(
+                        "IF/THEN/ELSE cannot be used in a macro (each macro line is one "
+                        "action)", mln, mfile, note=note,
+                    )
+                    continue
+                action(r, mln, mfile, note)
+    finally:
+        r.lenient = False
 
 
 def read_computational(r: Reader, name: str, required: bool) -> tuple[ComputationalAction, ...]:

@@ -37,7 +37,7 @@ def expand(r: Reader, ref: MacroRef, ln: Line, file: str, note: str | None) -> A
         or ref.name in r.macros
         or any(k.startswith(ref.name + "(") for k in r.macros)
     ):
-        # an unused template: placeholders are not filled, so only the name is checked
+        # an unused template or macro: placeholders are not filled, so only the name is checked
         return MacroCall(ref.name, (), (), location=ln.at(file))
     macro = r.macros.get(text)
     args: tuple[str, ...] = ()

@@ -61,6 +61,11 @@ class Reader:
                     GrammarError(f"not UTF-8 text: {exc.reason}", file=self.file(name))
                 )
                 return []
+            except OSError as exc:  # a folder where the file should be, no permission...
+                self.errors.append(GrammarError(
+                    f"cannot read the file: {exc.strerror or exc.__class__.__name__}",
+                    file=self.file(name)))
+                return []
         return read_lines(content, self.file(name), self.errors, comments)
 
     def problem(self, err: GrammarError) -> None:

@@ -143,6 +143,29 @@ SENTENCES = [
     ("ok", "[e1==ok : es|head==e1 : es]"),
     ("good job", "[e1==good : es|head==e1 : es]"),
     ("next", "[e1==next : es|head==e1 : es]"),
+    # case: an accusative pronoun is an object
+    ("john likes me.",
+     ("[x2==T : e|x1==john : e|e1==like : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|"
+     "p3==obj(e1, x2) : t]")),
+    # plural nouns: the plural marker on the noun phrase's variable
+    ("these are red squares.",
+     ("[x2 : e|pred1==square(x2) : cn|p6==shape(pred1) : t|p7==plural(x2) : t|p4==red(x2) : t|"
+     "p5==color(p4) : t|x1==these : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|"
+     "p3==obj(e1, x2) : t]")),
+    ("the squares are red.",
+     ("[x2==red : e|p7==color(x2) : t|x1 : e|pred1==square(x1) : cn|p2==shape(pred1) : t|"
+     "p3==plural(x1) : t|p1==def(x1) : t|e1==eq : es|head==e1 : es|p4==pres(e1) : t|"
+     "p5==subj(e1, x1) : t|p6==obj(e1, x2) : t]")),
+    ("are these circles?",
+     ("[p6==question(e1) : t|x2 : e|pred1==circle(x2) : cn|p4==shape(pred1) : t|p5==plural(x2) : t|"
+     "x1==these : e|e1==eq : es|head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")),
+    # an auxiliary's tense is the clause's tense
+    ("did john like mary?",
+     ("[p4==question(e1) : t|x2==mary : e|x1==john : e|e1==like : es|head==e1 : es|p1==past(e1) : t|"
+     "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")),
+    ("does john like mary?",
+     ("[p4==question(e1) : t|x2==mary : e|x1==john : e|e1==like : es|head==e1 : es|p1==pres(e1) : t|"
+     "p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")),
 ]
 
 
@@ -185,6 +208,73 @@ CONTAINS = [
 def test_fragment_semantics_contains(parser: Any, text: str, pattern: str) -> None:
     got = _semantics(parser, ("T", text))
     assert is_subtype(got, rt(pattern), relabel=True), str(got)
+
+
+# Agreement, case and number: each utterance fails at the word named (counting from 1),
+# the words before it parsing.
+REJECTED = [
+    ("john like mary .", 2), ("i likes it .", 2), ("this are red .", 2),
+    ("me like it .", 2), ("me likes it .", 2), ("john likes i .", 3), ("them like it .", 2),
+    ("does us like it ?", 2), ("these is red .", 2), ("this are squares .", 2),
+    ("a squares .", 2), ("these square is red .", 2), ("the squares is red .", 3),
+    ("are the square red ?", 3), ("did john liked mary ?", 3),
+]
+
+
+@pytest.mark.parametrize(("text", "at"), REJECTED, ids=[s for s, _ in REJECTED])
+def test_agreement_case_and_number_reject_at_the_word(parser: Any, text: str, at: int) -> None:
+    st = parser.start()
+    words = _tokens(text)
+    for i, w in enumerate(words, start=1):
+        st = st.advance(w, speaker="T", unknown="fail")
+        if not st.last_ok:
+            break
+    assert (i, st.last_ok) == (at, False), f"{text!r}: word {i} {words[i - 1]!r} ok={st.last_ok}"
+
+
+def _final(parser: Any, text: str) -> Any:
+    return _semantics(parser, ("T", text))
+
+
+@pytest.mark.parametrize(("simple", "with_aux"), [
+    ("john liked mary .", "did john like mary ?"),
+    ("john likes mary .", "does john like mary ?"),
+    ("you liked it .", "did you like it ?"),
+    ("i knew it .", "did i know it ?"),
+])
+def test_an_auxiliary_gives_the_tense_of_the_simple_form(parser: Any, simple: str,
+                                                         with_aux: str) -> None:
+    """The question is the statement with ``question(e)``: the same tense field."""
+    question = _final(parser, with_aux)
+    statement = _final(parser, simple)
+    asked = [f for f in question.fields if "question" not in str(f.type)]
+    assert alpha_equivalent(type(question)(tuple(asked)), statement), (str(question), str(statement))
+
+
+@pytest.mark.parametrize(("nominative", "accusative", "referent", "verb"), [
+    ("i", "me", "T", "like"), ("we", "us", "we", "like"), ("they", "them", "they", "like"),
+    ("he", "him", "he", "likes"), ("she", "her", "she", "likes"),
+])
+def test_case_pairs_denote_the_same_and_differ_in_position(
+        parser: Any, nominative: str, accusative: str, referent: str, verb: str) -> None:
+    """The nominative is the subject, the accusative the object, of the same referent (the
+    speaker T for "i" / "me"); swapped, neither parses."""
+    subject = _final(parser, f"{nominative} {verb} it .")
+    obj = _final(parser, f"it likes {accusative} .")
+    role = "[x=={r} : e|e==like : es|p=={role}(e, x) : t]"
+    assert is_subtype(subject, rt(role.format(r=referent, role="subj")), relabel=True), str(subject)
+    assert is_subtype(obj, rt(role.format(r=referent, role="obj")), relabel=True), str(obj)
+    for text in (f"it likes {nominative} .", f"{accusative} {verb} it ."):
+        assert not parser.parse(_tokens(text), speaker="T").ok, text
+
+
+def test_every_shape_has_a_plural_with_its_predicate_and_class() -> None:
+    rows = _lexicon()
+    plurals = {(r[2], r[3]) for r in rows if r[1] == "noun_pl"}
+    for s in SHAPES:
+        assert (s, "shape") in plurals, s
+    singular = {(r[2], r[3]) for r in rows if r[1] == "noun"}
+    assert plurals <= singular
 
 
 def test_self_repair_replaces_the_noun(parser: Any) -> None:

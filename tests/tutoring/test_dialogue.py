@@ -287,3 +287,28 @@ def _lesson(concept: str):  # type: ignore[no-untyped-def]
     from tutoring.grounded import Lesson
 
     return Lesson((concept,), (), ())
+
+
+def test_answers_about_several_attributes_are_joined() -> None:
+    from tutoring.dialogue import learner_turn
+    from tutoring.moves import Ask, Check, DontKnow, Tell
+
+    red, square = (("color", "red"),), (("shape", "square"),)
+
+    class Says:  # a learner whose answers per attribute are given
+        condition = Condition.parse("T+UC+CD")
+
+        def __init__(self, **answers: object) -> None:
+            self.answers = answers
+
+        def respond(self, x: object, asked: tuple[str, ...], excluded: object) -> object:
+            return self.answers[asked[0]]
+
+    def joined(color: object, shape: object) -> object:
+        return learner_turn(Says(color=color, shape=shape), np.zeros(2),  # type: ignore[arg-type]
+                            Ask(("color", "shape")), {}, {}, talked=True)
+
+    assert joined(Tell(red), Tell(square)) == Tell(red + square)
+    assert joined(Check(red), Tell(square)) == Check(red + square)  # unsure of a part
+    assert joined(DontKnow(("color",)), Tell(square)) == Tell(square)
+    assert joined(DontKnow(("color",)), DontKnow(("shape",))) == DontKnow(("color", "shape"))

@@ -275,3 +275,25 @@ def test_a_hedge_is_the_answer_asked(fresh) -> None:
     wrong = fresh.say(n.history, "T", Correct((("shape", "circle"),)), cd=True)
     assert wrong.lessons == (Lesson((), ("square",), (("square", "shape"),)),
                              Lesson(("circle",), (), (("circle", "shape"),)))
+
+
+def test_books_withdraw_a_rejected_turn_under_minus_cd() -> None:
+    from tutoring.goals import established
+    from tutoring.realiser import Language, books
+
+    lang = Language()
+    said = lang.root(False).turn("L", "this is red")
+    first = established(said)
+    assert len(first) == 1
+    turn, so_far = books(False, said.turns[-1].acts, said)
+    assert turn == first and so_far == first
+    rejected = lang.root(False).turn("T", "this is not red")
+    acts = rejected.turns[-1].acts
+    assert "reject" in {a.name for a in acts}
+    turn2, so_far2 = books(False, acts, rejected, turn, so_far)
+    assert so_far2 == turn2  # the rejected statement withdrawn
+    kept = lang.root(False).turn("T", "this is a square")
+    _, so_far3 = books(False, kept.turns[-1].acts, kept, turn, so_far)
+    assert so_far3[: len(first)] == first  # nothing rejected: kept
+    plus = lang.root(True).turn("L", "this is red")
+    assert books(True, plus.turns[-1].acts, plus) == ((), established(plus))

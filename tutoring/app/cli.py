@@ -34,6 +34,8 @@ def register(subparsers: Any) -> None:
                    "address other than loopback)")
     p.add_argument("--terminal", action="store_true", help="the same loop in this terminal")
     p.add_argument("--agent", default=None, help="--terminal: continue this agent")
+    p.add_argument("--no-warm", action="store_true",
+                   help="do not warm the realiser's memo in the background at start")
     p.set_defaults(func=run_tutor)
 
     a = subparsers.add_parser("agent", help="export, import, evaluate or list tutored agents")
@@ -101,6 +103,26 @@ def run_tutor(args: Any) -> int:
         tutoring, db = _tutoring(args, args.images, args.condition, args.policy)
     except (TutoringError, OSError, ValueError) as exc:
         return _fail(f"{exc} (check --db, --images, --condition and --policy)")
+    warming = None
+    if not args.no_warm:
+        import threading
+
+        from tutoring.app.warm import start_warming
+
+        warming = start_warming(tutoring.condition)
+        threading.Thread(target=tutoring.warm_up, name="dsttr-warm-up", daemon=True).start()
+    try:
+        return _serve(args, tutoring, db)
+    finally:
+        if warming is not None and warming.poll() is None:
+            warming.terminate()
+            warming.wait(timeout=10)
+        from tutoring.app.service import save_languages
+
+        save_languages()
+
+
+def _serve(args: Any, tutoring: Any, db: Path) -> int:
     if args.terminal:
         from tutoring.app.terminal import run_terminal
 
@@ -163,7 +185,7 @@ def run_import(args: Any) -> int:
 
     try:
         text = sys.stdin.read() if args.file == "-" else Path(args.file).read_text(encoding="utf-8")
-        tutoring, _ = _store_only(args)
+        tutoring, _ = _store_only(args, create=True)
         print(tutoring.import_jsonl(text))
     except (TutoringError, OSError, UnicodeDecodeError) as exc:
         return _fail(f"{args.file}: {exc}")
@@ -197,13 +219,15 @@ def run_list(args: Any) -> int:
     return 0
 
 
-def _store_only(args: Any) -> Any:
+def _store_only(args: Any, create: bool = False) -> Any:
+    """The app over the database only (no images); ``create``: a new database is made
+    when there is none (an import onto a fresh machine)."""
     from tutoring.app.images import ImageSource
     from tutoring.app.service import Tutoring
     from tutoring.app.store import Store, default_db_path
 
     db = Path(args.db) if args.db else default_db_path()
-    if not db.is_file():
+    if not create and not db.is_file():
         from tutoring.app.store import StoreError
 
         raise StoreError(f"{db}: no such database")

@@ -13,8 +13,9 @@ __all__ = ["AppError"]
 
 
 class AppError(TutoringError):
-    """A request the app refuses (``status``: 400 bad input, 404 unknown id, 409 not now,
-    413 too large, 501 not available)."""
+    """A request the app refuses (``status``: 400 bad input, 403 cross-origin, 404 unknown
+    id, 409 not now, 413 too large, 415 not JSON, 422 a turn the agent cannot go on from,
+    501 not available)."""
 
     def __init__(self, status: int, message: str) -> None:
         super().__init__(message)

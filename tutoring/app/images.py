@@ -50,7 +50,12 @@ _GROUP_OF_COLUMN = {"colour": "color"}
 
 
 class UploadError(TutoringError, ValueError):
-    """An uploaded file that is not an acceptable image (too large, not decodable)."""
+    """An uploaded file that is not an acceptable image (too large, not decodable);
+    ``too_large`` for one over the byte or pixel limits."""
+
+    def __init__(self, message: str, *, too_large: bool = False) -> None:
+        super().__init__(message)
+        self.too_large = too_large
 
 
 @attrs.frozen
@@ -165,14 +170,15 @@ def decode_upload(data: bytes) -> np.ndarray:
     if not data:
         raise UploadError("the upload is empty")
     if len(data) > MAX_UPLOAD_BYTES:
-        raise UploadError(f"the upload has {len(data)} bytes; at most {MAX_UPLOAD_BYTES} allowed")
+        raise UploadError(f"the upload has {len(data)} bytes; at most {MAX_UPLOAD_BYTES} allowed",
+                          too_large=True)
     size = image_size(data)
     if size is None:
         raise UploadError("the upload is not a PNG, JPEG or BMP image")
     w, h = size
     if w < 8 or h < 8 or w * h > MAX_PIXELS:
         raise UploadError(f"the image is {w}x{h} pixels; between 8x8 and {MAX_PIXELS} "
-                          "pixels allowed")
+                          "pixels allowed", too_large=w * h > MAX_PIXELS)
     try:
         img = cv2.imdecode(np.frombuffer(data, dtype=np.uint8), cv2.IMREAD_COLOR)
     except cv2.error:

@@ -15,9 +15,10 @@ API (every error is ``{"error": message, "status": code}`` with that HTTP status
 - ``GET /api/images/ID`` -> an image shown to an agent.
 
 Safety: request bodies are bounded (:data:`MAX_JSON_BYTES`, uploads
-:data:`MAX_BODY_BYTES`); with a ``token`` every request must carry it (header
-``Authorization: Bearer TOKEN``, or the cookie the page gets from ``/?token=TOKEN``); no
-traceback is ever sent.
+:data:`MAX_BODY_BYTES`); a JSON body must be sent as ``application/json`` and a request
+whose ``Origin`` is another site is refused (so a page elsewhere cannot drive the API);
+with a ``token`` every request must carry it (header ``Authorization: Bearer TOKEN``, or
+the cookie the page gets from ``/?token=TOKEN``); no traceback is ever sent.
 """
 
 from __future__ import annotations
@@ -55,6 +56,17 @@ def _error(status: int, message: str) -> JSONResponse:
     return JSONResponse({"error": message, "status": status}, status_code=status)
 
 
+def _same_origin(scope: Scope) -> bool:
+    """No ``Origin`` header (not a browser's cross-site request), or one naming this
+    server's own host and port: a page of another site cannot drive the API."""
+    headers = {k.decode("latin-1").lower(): v.decode("latin-1") for k, v in scope["headers"]}
+    origin = headers.get("origin")
+    if origin is None:
+        return True
+    host = headers.get("host", "")
+    return origin.partition("://")[2].rstrip("/") == host
+
+
 class _Guard:
     """Bounds request bodies and checks the token (pure ASGI, before any route)."""
 
@@ -89,6 +101,10 @@ class _Guard:
             await _error(401, "this server needs its token (see the URL it printed)")(
                 scope, receive, send)
             return
+        if not _same_origin(scope):
+            await _error(403, "requests from another site's page are refused")(
+                scope, receive, send)
+            return
         multipart = any(k == b"content-type" and v.startswith(b"multipart/")
                         for k, v in scope["headers"])
         limit = MAX_BODY_BYTES if multipart else MAX_JSON_BYTES
@@ -114,9 +130,12 @@ async def _json_body(request: Request) -> dict[str, Any]:
     raw = await request.body()
     if not raw.strip():
         return {}
+    kind = request.headers.get("content-type", "").split(";")[0].strip().lower()
+    if kind != "application/json":
+        raise AppError(415, "the request body must be JSON, sent as application/json")
     try:
         body = json.loads(raw)
-    except (json.JSONDecodeError, UnicodeDecodeError):
+    except (json.JSONDecodeError, UnicodeDecodeError, RecursionError):
         raise AppError(400, "the request body is not JSON") from None
     if not isinstance(body, dict):
         raise AppError(400, "the request body must be a JSON object")

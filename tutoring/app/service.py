@@ -24,14 +24,16 @@ from typing import Any
 import numpy as np
 
 from ds_grammar import DEFAULT_GRAMMAR
+from ds_grammar.dialogue.context import parser_for
+from ds_grammar.generation.generator import generator_for
 from tutoring.app.errors import AppError
-from tutoring.app.images import ImageSource, save_upload
+from tutoring.app.images import ImageSource, UploadError, save_upload
 from tutoring.app.importing import export_agent, import_agent
 from tutoring.app.overlay import overlay_folder
 from tutoring.app.session import DialogueRun, Turn
 from tutoring.app.state import dump_classifiers, load_classifiers
 from tutoring.app.store import Store
-from tutoring.app.study import Language, Learner, Lesson, default_language
+from tutoring.app.study import Language, LanguageError, Learner, Lesson, default_language
 from tutoring.app.vocabulary import Vocabulary
 from tutoring.conditions import Condition, ConstantThreshold, StepObservation, Thresholds
 
@@ -208,6 +210,23 @@ class Tutoring:
         acc = group_accuracy(learner.classifiers, X, labels, groups, range(len(labels)))
         return float(np.mean([acc[g] for g in groups]))
 
+    def warm_up(self) -> None:
+        """Build what the first turns need (the grammar's parser and generators, the
+        realiser's root contexts, the feature extractor and the held-out images'
+        features) so that a person's first turn does not wait for it; ``dsttr tutor``
+        runs it in a background thread at start. Each part is built under the app's lock,
+        as a turn would build it."""
+        lang = default_language()
+        with self.lock:
+            _ = self.features
+        with self.lock:
+            generator_for(lang.root(True).parser)
+            lang.root(False)
+        with self.lock:
+            generator_for(parser_for(self.grammar, ("usr", "sys")), grammar=self.grammar)
+        with self.lock:
+            self._test_set()
+
     # ------------------------------------------------------------ agents
     def create_agent(self, condition: str | None = None) -> str:
         cond = Condition.parse(condition or self.condition).name
@@ -267,15 +286,20 @@ class Tutoring:
         image); an open dialogue of the agent ends first (and is learned from)."""
         with self.lock:
             a = self.agent(agent)
+            if upload is None and not self.source.train:
+                raise AppError(409, "no images to show: upload a photo")
+            if upload is not None:  # checked before anything changes
+                try:
+                    path = save_upload(upload, self.work / "uploads")
+                except UploadError as exc:
+                    raise AppError(413 if exc.too_large else 400, str(exc)) from None
             open_ = self.store.open_dialogue(agent)
             if open_ is not None:
                 self._finish(self.dialogue(open_))
             image = secrets.token_hex(8)
             if upload is not None:
-                path, labels, kind = save_upload(upload, self.work / "uploads"), None, "upload"
+                labels, kind = None, "upload"
             else:
-                if not self.source.train:
-                    raise AppError(409, "no images to show: upload a photo")
                 path, labels = self.source.train[a.next_image % len(self.source.train)]
                 kind = "source"
                 a.next_image += 1
@@ -314,6 +338,10 @@ class Tutoring:
                 turns, error = run.tutor(text)
             except AppError:
                 raise
+            except LanguageError as exc:
+                self._dialogues.pop(dialogue, None)  # rebuilt from the store next time
+                raise AppError(422, f"the agent cannot go on from this turn ({str(exc)[:300]}); "
+                               "the dialogue is as it was: say it another way") from None
             except Exception:
                 self._dialogues.pop(dialogue, None)  # rebuilt from the store next time
                 raise

@@ -237,6 +237,9 @@ class DialogueRun:
             out += self._say(reply)
             if isinstance(self.last, Next):
                 self.done = True
+        elif move is None and not out[0]["note"]:
+            out[0]["note"] = ("no move about the object: the turn asks, tells, confirms or "
+                              "corrects nothing the agent can take up")
         if self.steps.settled:
             self.done = True
         return out
@@ -328,7 +331,6 @@ class DialogueRun:
         p = self.pending
         assert p is not None
         before = self.ctx
-        out = [self._commit("T", text, after)]
         word, asking = p["word"], p.get("asking")
         old = {id(c.tree) for c in before.clauses()}
         vocab: Vocabulary = self.agent.vocabulary
@@ -341,6 +343,18 @@ class DialogueRun:
         acts = act_names(after.turns[-1].acts)
         if not found and asking and acts & {"accept", "ack"} and "reject" not in acts:
             found = [(word, asking)]
+        if not found and word not in after.turns[-1].tokens and \
+                not acts & {"accept", "ack", "reject"} and tutor_move(
+                after.turns[-1].acts, self.last, self._about_focus(before, after),
+                self.categories) is not None:
+            # the tutor has moved on to the object itself: the word is left unlearned
+            self.pending = None
+            self._replay()
+            again, _ = self.tutor(text)
+            again[0]["note"] = (again[0]["note"] + "; " if again[0]["note"] else "") + \
+                f"the agent leaves the word {word!r} unlearned"
+            return again
+        out = [self._commit("T", text, after)]
         if not found:
             if asking:
                 p["tried"].append(asking)

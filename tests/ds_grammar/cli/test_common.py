@@ -93,3 +93,11 @@ def test_summary_stays_short_for_a_megabyte_of_words() -> None:
     assert len(summary([f"w{i}" for i in range(100_000)])) < 200
     assert len(summary(["x" * 1_000_000])) < 100
     assert summary([]) == ""
+
+
+def test_standard_input_is_strict_utf8(monkeypatch: pytest.MonkeyPatch) -> None:
+    stdin = io.TextIOWrapper(io.BytesIO(b"ok\nis this \xff red\n"), encoding="latin-1",
+                             errors="surrogateescape")
+    monkeypatch.setattr(sys, "stdin", stdin)
+    with pytest.raises(UnicodeDecodeError):
+        list(input_lines("-"))  # not read as latin-1, nor with its bytes escaped

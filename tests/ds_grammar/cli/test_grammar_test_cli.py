@@ -1,4 +1,4 @@
-"""``dsttr grammar test FILE [--grammar DIR]``: output, exit codes 0 / 1 / 2."""
+"""``dsttr grammar test FILE [--grammar DIR] [--order ...]``: output, exit codes 0 / 1 / 2."""
 
 from __future__ import annotations
 
@@ -75,7 +75,8 @@ def test_order_dylan(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None
 
     (tmp_path / "lexicon.txt").write_text("w open w\nw done w\n", encoding="utf-8")
     (tmp_path / "lexical-actions.txt").write_text(
-        "open(PRED)\nIF ?ty(t)\nTHEN make(\\/0)\ngo(\\/0)\nput(?ty(e))\ngo(/\\0)\nELSE abort\n\n"
+        "open(PRED)\nIF ?ty(t)\nTHEN make(\\/0)\ngo(\\/0)\nput(?ty(e))\ngo(/\\0)\n"
+        "make(\\/1)\ngo(\\/1)\nput(?ty(e>t))\ngo(/\\1)\nELSE abort\n\n"
         "done(PRED)\nIF ?ty(t)\nTHEN put(ty(t))\ndelete(?ty(t))\n"
         "ttrput([e==PRED:es|head==e:es])\nELSE abort\n", encoding="utf-8")
     (tmp_path / "computational-actions.txt").write_text(COMPUTATIONAL, encoding="utf-8")
@@ -88,3 +89,21 @@ def test_order_dylan(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None
     assert main(["grammar", "test", str(path)]) == 1
     out = capsys.readouterr().out
     assert f"{path}:2:3: complete:" in out and f"{path}:5:5: semantics:" in out
+
+
+def _block_after(page: str, lead: str) -> str:
+    """The first fenced code block after the sentence ``lead`` on the page."""
+    rest = page[page.index(lead):]
+    start = rest.index("```") + len("```")
+    start = rest.index("\n", start) + 1
+    return rest[start:rest.index("```", start)]
+
+
+def test_the_example_of_the_format_page_prints_what_the_page_shows(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    page = (Path(__file__).parents[3] / "docs" / "grammar-tests.md").read_text(encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    Path("my-tests.txt").write_text(_block_after(page, "With this `my-tests.txt`"),
+                                    encoding="utf-8")
+    assert main(["grammar", "test", "my-tests.txt"]) == 1
+    assert capsys.readouterr().out == _block_after(page, "prints, and exits 1:")

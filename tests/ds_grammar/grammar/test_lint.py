@@ -129,7 +129,7 @@ def test_misspelt_template_is_an_error_with_a_suggestion(english: Path) -> None:
 
 
 def test_misspelt_macro_and_action_get_suggestions(english: Path) -> None:
-    change(english, "lexical-actions.txt", "open_cn(s3)", "open_cm(s3)")
+    change(english, "lexical-actions.txt", "open_cn(", "open_cm(")
     change(english, "lexical-actions.txt", "delete(?ty(e))", "delet(?ty(e))")
     hints = {p.message.split(" '")[0]: p.hint for p in lint(english) if p.severity == "error"}
     assert hints["unknown action or macro"] == "did you mean 'open_cn'?"
@@ -180,9 +180,10 @@ def test_macro_hiding_the_calls_of_another(tmp_path: Path) -> None:
 
 def test_deleted_go_line_that_crashed_the_parser_is_found(english: Path) -> None:
     # be_functor without its go(\/0): the complement's ?ty(e) lands on the predicate
-    change(english, "lexical-macros.txt", "\tmake(\\/0)\n\tgo(\\/0)\n\tput(?ty(e))\n\n"
-           "// From the pointed ?ty(e>t) node: a transitive", "\tmake(\\/0)\n\tput(?ty(e))\n\n"
-           "// From the pointed ?ty(e>t) node: a transitive")
+    path = english / "lexical-macros.txt"
+    text = path.read_text(encoding="utf-8")
+    at = text.index("\tgo(\\/0)\n\tput(?ty(e))\n", text.index("\nbe_functor("))
+    path.write_text(text[:at] + text[at + len("\tgo(\\/0)\n"):], encoding="utf-8")
     messages = errors(lint(english))
     assert "this node would carry both ?ty(e>t) and ?ty(e): a node has one DS type" in messages
 
@@ -222,3 +223,27 @@ def test_ds_commands_are_registered() -> None:
 
     actions = [a for a in build_parser()._actions if a.dest == "command"]
     assert {"lint", "parse", "grammar"} <= set(actions[0].choices)
+
+
+def test_an_empty_lexicon_is_one_error(english: Path) -> None:
+    """The macros nothing calls then (open_cn(PERSON) calling agreement(PERSON)) are not
+    errors: their placeholders would be filled by a call."""
+    (english / "lexicon.txt").write_text("// nothing yet\n", encoding="utf-8")
+    assert errors(lint(english)) == ["lexicon.txt has no entries: no word can be parsed"]
+
+
+def test_an_uncalled_macro_is_checked_by_the_names_it_calls(english: Path) -> None:
+    with (english / "lexical-macros.txt").open("a", encoding="utf-8") as f:
+        f.write("\nnew_np(PERSON)\n\tagreement(PERSON)\n\tput(?ty(e))\n"
+                "\ntypo_np(PERSON)\n\tagreemnt(PERSON)\n")
+    problems = [p for p in lint(english) if p.severity == "error"]
+    assert [(p.message, p.note) for p in problems] == [
+        ("unknown action or macro 'agreemnt(PERSON)'", "in macro 'typo_np', which nothing calls")]
+
+
+def test_a_folder_where_a_grammar_file_should_be_is_one_problem(english: Path) -> None:
+    (english / "lexical-macros.txt").unlink()
+    (english / "lexical-macros.txt").mkdir()
+    problems = lint(english)
+    assert problems[0].message == "cannot read the file: Is a directory"
+    assert problems[0].file.endswith("lexical-macros.txt") and has_errors(problems)

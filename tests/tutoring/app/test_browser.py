@@ -4,10 +4,11 @@ A person opens the page, sees the object's image (checked to be the image whose 
 test answers from), teaches two objects in free text, asks the agent a question and sees its
 reply, sees the confidences about the object change as it learns, sees a turn that does not
 parse marked with the word that failed, uploads a photo and teaches a colour word the
-lexicon lacks, reloads the page and finds the dialogue and the agent's mind still there, and
-draws the DS tree of the last utterance (``ds_grammar.tree_svg``). The screenshot is saved
-under the test's temporary folder, and as ``docs/img/app.png`` when ``DSTTR_SCREENSHOT``
-names that path.
+lexicon lacks, reloads the page and finds the dialogue and the agent's mind still there,
+draws the DS tree of the last utterance (``ds_grammar.tree_svg``), and opens the agent by
+its id (``/?agent=ID``) in a browser that never saw it. The screenshot is saved under the
+test's temporary folder, and as ``docs/img/app.png`` when ``DSTTR_SCREENSHOT`` names that
+path.
 
 Every wait is explicit (Selenium's ``WebDriverWait`` on a condition of the page), with
 timeouts generous enough for a loaded two-core machine; a wait that runs out says what the
@@ -53,23 +54,36 @@ def _free_port() -> int:
 
 
 @pytest.fixture
-def server(make_app):  # type: ignore[no-untyped-def]
+def serve(make_app):  # type: ignore[no-untyped-def]
+    """Start the server on a free localhost port (``token``: required on every request)."""
     import uvicorn
 
     from tutoring.app.server import make_app as asgi_app
 
-    port = _free_port()
-    srv = uvicorn.Server(uvicorn.Config(asgi_app(make_app()), host="127.0.0.1", port=port,
-                                        log_level="warning"))
-    thread = threading.Thread(target=srv.run, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + WAIT
-    while not srv.started:  # uvicorn offers no event to wait on; poll with a deadline
-        assert thread.is_alive() and time.monotonic() < deadline, "the server did not start"
-        time.sleep(0.05)
-    yield f"http://127.0.0.1:{port}/"
-    srv.should_exit = True
-    thread.join(10)
+    running: list[tuple[Any, threading.Thread]] = []
+
+    def start(token: str | None = None) -> str:
+        port = _free_port()
+        srv = uvicorn.Server(uvicorn.Config(asgi_app(make_app(), token=token), host="127.0.0.1",
+                                            port=port, log_level="warning"))
+        thread = threading.Thread(target=srv.run, daemon=True)
+        thread.start()
+        running.append((srv, thread))
+        deadline = time.monotonic() + WAIT
+        while not srv.started:  # uvicorn offers no event to wait on; poll with a deadline
+            assert thread.is_alive() and time.monotonic() < deadline, "the server did not start"
+            time.sleep(0.05)
+        return f"http://127.0.0.1:{port}/"
+
+    yield start
+    for srv, thread in running:
+        srv.should_exit = True
+        thread.join(10)
+
+
+@pytest.fixture
+def server(serve):  # type: ignore[no-untyped-def]
+    return serve()
 
 
 @pytest.fixture
@@ -296,3 +310,32 @@ def test_teach_in_the_browser(server, browser, source, tmp_path) -> None:  # typ
     if target:
         Path(target).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(shot, target)
+
+    agent = _text(browser, "agent-label").split()[1]  # "agent ID · L+UC+CD"
+    browser.execute_script("localStorage.clear()")  # as a browser that never saw it
+    browser.get(f"{server}?agent={agent}")
+    _shown_image(browser, other_than=image[0])  # its dialogue is over: the next object
+    _open(browser)
+    assert _text(browser, "agent-label").split()[1] == agent
+    assert _text(browser, "objects-seen") == "3"
+    assert f"{NEW_COLOUR} (1)" in _text(browser, "concepts-known")
+
+
+def test_the_page_behind_a_token(serve, browser) -> None:  # type: ignore[no-untyped-def]
+    """On an address other than loopback the server needs its token: the page without it
+    gets a JSON 401; the URL the server prints (``/?token=...``) sets the cookie the page's
+    own requests then carry."""
+    import json
+
+    url = serve(token="s3cret-token")
+    browser.get(url)
+    body = browser.execute_script("return document.body.innerText")
+    assert json.loads(body)["status"] == 401, body
+    browser.get(f"{url}?token=s3cret-token")
+    _wait(browser, _image_src, "the object's image, loaded with the cookie")
+    _open(browser)
+    assert _text(browser, "agent-label").startswith("agent ") and _text(browser, "status") == ""
+    _say(browser, "what is this?")
+    browser.get(url)  # the cookie, not the address, carries the token now
+    _open(browser)
+    assert any(t[1] == "what is this?" for t in _turns(browser))

@@ -12,7 +12,7 @@ from tutoring.cli import main
 def test_the_terminal_loop_teaches_and_saves(tmp_path: Path, monkeypatch, capsys) -> None:  # type: ignore[no-untyped-def]
     db = tmp_path / "t.db"
     monkeypatch.setattr(sys, "stdin", io.StringIO("this is a red square\n:agent\n:quit\n"))
-    assert main(["tutor", "--terminal", "--db", str(db)]) == 0
+    assert main(["tutor", "--terminal", "--no-warm", "--db", str(db)]) == 0
     out = capsys.readouterr().out
     assert "Object: " in out and "info(colour=red, shape=square)" in out and "█" in out
     assert main(["agent", "list", "--db", str(db)]) == 0
@@ -21,6 +21,18 @@ def test_the_terminal_loop_teaches_and_saves(tmp_path: Path, monkeypatch, capsys
     assert main(["agent", "export", agent, "--db", str(db), "--out", str(export)]) == 0
     assert main(["agent", "import", str(export), "--db", str(db)]) == 0
     assert capsys.readouterr().out.strip() != agent
+    # onto a fresh machine: a database of its own, made by the import
+    other = tmp_path / "elsewhere" / "t.db"
+    assert main(["agent", "import", str(export), "--db", str(other)]) == 0
+    copy = capsys.readouterr().out.strip()
+    assert main(["agent", "list", "--db", str(other)]) == 0
+    assert capsys.readouterr().out.split()[0] == copy
+    # a damaged bundle: one line naming the file and the entry
+    lines = export.read_text().splitlines(keepends=True)
+    (tmp_path / "cut.jsonl").write_text("".join(lines[:-1]))
+    assert main(["agent", "import", str(tmp_path / "cut.jsonl"), "--db", str(other)]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "cut.jsonl" in err and "no end record" in err
 
 
 def test_eval_reports_accuracy_on_a_labelled_folder(tmp_path: Path, source, capsys) -> None:  # type: ignore[no-untyped-def]
@@ -37,7 +49,7 @@ def test_eval_reports_accuracy_on_a_labelled_folder(tmp_path: Path, source, caps
     sys_stdin = io.StringIO("this is a red square\n:quit\n")
     old, sys.stdin = sys.stdin, sys_stdin
     try:
-        assert main(["tutor", "--terminal", "--db", str(db)]) == 0
+        assert main(["tutor", "--terminal", "--no-warm", "--db", str(db)]) == 0
     finally:
         sys.stdin = old
     capsys.readouterr()

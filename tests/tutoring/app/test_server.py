@@ -46,7 +46,7 @@ def test_the_api_as_the_issue_lists_it(client, source) -> None:  # type: ignore[
     whole = client.get(f"/api/dialogues/{d['dialogue']}").json()
     assert [x["speaker"] for x in whole["turns"]] == ["L", "T"]
     lines = client.get(f"/api/agents/{agent}/export").text.splitlines()
-    assert json.loads(lines[0])["type"] == "agent" and len(lines) == 2
+    assert [json.loads(x)["type"] for x in lines] == ["agent", "image", "dialogue", "end"]
     assert client.get(f"/api/agents/{agent}").json()["objects_seen"] == 1
 
 
@@ -96,3 +96,115 @@ def test_the_page_and_its_files_are_served(client) -> None:  # type: ignore[no-u
     assert "<title>" in client.get("/").text
     assert client.get("/static/app.js").status_code == 200
     assert client.get("/static/..%2fservice.py").status_code == 404
+
+
+def _png_claiming(width: int, height: int) -> bytes:
+    """A PNG whose header names ``width`` x ``height`` pixels, with almost no data (the
+    shape of a decompression bomb)."""
+    import struct
+    import zlib
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return (struct.pack(">I", len(data)) + kind + data
+                + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+    ihdr = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(b"\0" * 64))
+            + chunk(b"IEND", b""))
+
+
+def test_a_hostile_client_gets_json_errors_and_breaks_nothing(client) -> None:  # type: ignore[no-untyped-def]
+    agent = client.post("/api/agents", json={}).json()["agent"]
+    d = client.post(f"/api/agents/{agent}/dialogues", json={}).json()
+    turns = f"/api/dialogues/{d['dialogue']}/turns"
+    before = client.get(f"/api/dialogues/{d['dialogue']}").json()["turns"]
+
+    def chunks():  # type: ignore[no-untyped-def]
+        for _ in range(100):
+            yield b" " * 1024
+
+    upload = f"/api/agents/{agent}/dialogues"
+    cases = {
+        "deeply nested JSON": (client.post(turns, content=b"[" * 30_000 + b"]" * 30_000,
+                                           headers={"content-type": "application/json"}), 400),
+        "JSON sent as text/plain": (client.post(turns, content=b'{"text": "red"}',
+                                                headers={"content-type": "text/plain"}), 415),
+        "a form post": (client.post("/api/agents", data={"condition": "L+UC+CD"}), 415),
+        "a body without a length": (client.post(turns, content=chunks(),
+                                                headers={"content-type": "application/json"}), 413),
+        "another site's page": (client.post("/api/agents", json={},
+                                            headers={"origin": "http://evil.example"}), 403),
+        "a turn that is not text": (client.post(turns, json={"text": {"a": 1}}), 400),
+        "an unknown image": (client.get("/api/images/0123"), 404),
+        "the tree of an unknown dialogue": (client.get("/api/dialogues/zz/tree"), 404),
+        "an upload that is no image": (client.post(upload, files={"image": ("x.png", b"hello", "text/plain")}), 400),
+        "a decompression bomb": (client.post(upload, files={"image": ("x.png", _png_claiming(30_000, 30_000), "image/png")}), 413),
+        "an image whose data is missing": (client.post(upload, files={"image": ("x.png", _png_claiming(400, 400), "image/png")}), 400),
+        "an upload too large": (client.post(upload, files={"image": ("x.png", b"\x89PNG" + b"0" * (9 << 20), "image/png")}), 413),
+        "two files": (client.post(upload, files=[("image", ("a.png", _png(), "image/png")),
+                                                 ("image", ("b.png", _png(), "image/png"))]), 400),
+        "a broken multipart body": (client.post(upload, content=b"--xx\r\nbroken",
+                                                headers={"content-type": "multipart/form-data; boundary=xx"}), 400),
+    }
+    for name, (r, status) in cases.items():
+        assert r.status_code == status, (name, r.status_code, r.text[:200])
+        body = r.json()
+        assert body["status"] == status and body["error"] and "Traceback" not in r.text, name
+    assert client.get("/api/agents", headers={"origin": "http://testserver"}).status_code == 200
+    # nothing of it reached the dialogue, which goes on
+    assert client.get(f"/api/dialogues/{d['dialogue']}").json()["turns"] == before
+    assert client.post(turns, json={"text": "what is this ?"}).status_code == 200
+
+
+def test_a_turn_the_agent_cannot_go_on_from_leaves_the_dialogue_as_it_was(client) -> None:  # type: ignore[no-untyped-def]
+    agent = client.post("/api/agents", json={}).json()["agent"]
+    d = client.post(f"/api/agents/{agent}/dialogues", json={}).json()
+    before = client.get(f"/api/dialogues/{d['dialogue']}").json()["turns"]
+    r = client.post(f"/api/dialogues/{d['dialogue']}/turns", json={"text": "this is a"})
+    if r.status_code == 422:
+        assert "the dialogue is as it was" in r.json()["error"]
+        assert client.get(f"/api/dialogues/{d['dialogue']}").json()["turns"] == before
+    else:
+        assert r.status_code == 200
+    assert client.post(f"/api/dialogues/{d['dialogue']}/turns",
+                       json={"text": "this is a red square"}).status_code == 200
+
+
+def test_concurrent_turns_on_one_dialogue_are_answered_one_at_a_time(client) -> None:  # type: ignore[no-untyped-def]
+    import threading
+
+    agent = client.post("/api/agents", json={}).json()["agent"]
+    d = client.post(f"/api/agents/{agent}/dialogues", json={}).json()
+    answers: list[tuple[int, dict]] = []
+
+    def say(text: str) -> None:
+        r = client.post(f"/api/dialogues/{d['dialogue']}/turns", json={"text": text})
+        answers.append((r.status_code, r.json()))
+
+    threads = [threading.Thread(target=say, args=(t,)) for t in
+               ("what colour is this ?", "what shape is this ?", "what is this ?", "is this red ?")]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert all(code in (200, 409) for code, _ in answers) and any(c == 200 for c, _ in answers)
+    stored = client.get(f"/api/dialogues/{d['dialogue']}").json()["turns"]
+    said = [t for code, body in answers if code == 200 for t in body["turns"]]
+    assert len(stored) == len(d["turns"]) + len(said)  # every answered turn is stored, once
+    assert sorted(map(json.dumps, stored[len(d["turns"]):])) == sorted(map(json.dumps, said))
+
+
+def test_a_restart_between_turns_loses_nothing(make_app, source) -> None:  # type: ignore[no-untyped-def]
+    first = TestClient(asgi_app(make_app()), raise_server_exceptions=False)
+    agent = first.post("/api/agents", json={}).json()["agent"]
+    d = first.post(f"/api/agents/{agent}/dialogues", json={}).json()
+    first.post(f"/api/dialogues/{d['dialogue']}/turns", json={"text": "what is this ?"})
+    seen = first.get(f"/api/dialogues/{d['dialogue']}").json()
+    second = TestClient(asgi_app(make_app()), raise_server_exceptions=False)  # the same database
+    again = second.get(f"/api/dialogues/{d['dialogue']}").json()
+    assert again["turns"] == seen["turns"] and again["agreed"] == seen["agreed"]
+    truth = source.train[0][1]
+    r = second.post(f"/api/dialogues/{d['dialogue']}/turns",
+                    json={"text": f"this is a {truth['color']} {truth['shape']}"})
+    assert r.status_code == 200
+    assert len(second.get(f"/api/dialogues/{d['dialogue']}").json()["turns"]) > len(seen["turns"])

@@ -165,3 +165,71 @@ def test_export_and_import_give_the_same_agent(make_app, source) -> None:  # typ
     assert a["concepts"] == b["concepts"] and a["lexicon"] == b["lexicon"] and copy != agent
     with pytest.raises(AppError):
         app.import_jsonl(text.replace('attr_adj', 'evil_template'))
+
+
+def test_a_taught_category_is_asked_about_stated_and_learned(make_app) -> None:  # type: ignore[no-untyped-def]
+    from tutoring.conditions import Thresholds
+
+    app = make_app()
+    agent = app.create_agent("L+UC+CD")
+    d = app.new_dialogue(agent)
+    assert d["turns"][0]["acts"] == ["ask"]
+    r = app.turn(d["dialogue"], "this is a red square")
+    assert r["done"]
+    d = app.new_dialogue(agent)
+    r = app.turn(d["dialogue"], "wooden is a material")
+    assert "wooden is a material" in r["turns"][0]["note"]
+    # the agent knows colour and shape here, the new category not at all: it asks about it
+    asked = r["turns"][-1]
+    assert asked["speaker"] == "L" and asked["acts"] == ["ask(material)"]
+    assert "material" in asked["text"].split()
+    r = app.turn(d["dialogue"], "this is wooden")
+    assert r["turns"][0]["acts"] == ["info(material=wooden)"] and r["done"]
+    assert app.agent_info(agent)["concepts"]["wooden"] == {"category": "material", "examples": 1}
+    # asked, it answers by its thresholds: confident, unsure (a hedge), below base
+    run = app.agent(agent)
+    for thresholds, act in ((Thresholds(0.0, 0.0), "info(material=wooden)"),
+                            (Thresholds(0.0, 1.0), "polar(material=wooden)"),
+                            (Thresholds(1.0, 1.0), "dontknow")):
+        run.learner.thresholds = thresholds
+        d = app.new_dialogue(agent)
+        r = app.turn(d["dialogue"], "what material is this?")
+        assert r["turns"][0]["acts"] == ["ask(material)"]
+        assert r["turns"][-1]["speaker"] == "L" and act in r["turns"][-1]["acts"], r["turns"]
+
+
+def test_a_polar_question_is_answered_by_the_learners_policy(make_app) -> None:  # type: ignore[no-untyped-def]
+    from tutoring.conditions import Thresholds
+
+    app = make_app()
+    agent = app.create_agent("T+UC+CD")
+    d = app.new_dialogue(agent)
+    r = app.turn(d["dialogue"], "is this red?")
+    assert "dontknow" in r["turns"][-1]["acts"]  # below base, as for "what colour is this?"
+    app.turn(d["dialogue"], "it is red")
+    app.next_object(d["dialogue"])
+    run = app.agent(agent)
+    run.learner.thresholds = Thresholds(0.0, 0.0)
+    d = app.new_dialogue(agent)
+    r = app.turn(d["dialogue"], "is this blue?")
+    # confident, the policy states its own belief (it knows only red)
+    assert r["turns"][-1]["acts"] == ["info(colour=red)"]
+
+
+def test_a_word_left_unexplained_does_not_trap_the_dialogue(make_app) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("L+UC+CD")
+    d = app.new_dialogue(agent)
+    r = app.turn(d["dialogue"], "blarg frobnicate")
+    assert r["pending_word"] == "blarg"
+    r = app.turn(d["dialogue"], "this is a blue triangle")
+    assert r["pending_word"] is None and "unlearned" in r["turns"][0]["note"]
+    assert r["turns"][0]["acts"] == ["info(colour=blue, shape=triangle)"] and r["done"]
+
+
+def test_a_turn_with_no_move_says_so(make_app) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("T+UC+CD")
+    d = app.new_dialogue(agent)
+    r = app.turn(d["dialogue"], "red red is")
+    assert r["turns"][0]["ok"] and "no move" in r["turns"][0]["note"]

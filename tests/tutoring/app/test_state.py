@@ -57,3 +57,20 @@ def test_state_holds_no_pickle() -> None:
     cs.learn("red", np.array([[1.0, 0.0]]), [True])
     with np.load(io.BytesIO(dump_classifiers(cs)), allow_pickle=False) as z:
         assert all(z[k].dtype != object for k in z.files)
+
+
+def test_a_version_one_archive_is_still_read() -> None:
+    cs = ClassifierSet()
+    cs.learn("red", np.array([[1.0, 0.0], [0.0, 1.0]]), [True, False])
+    cs.set_category("red", "color")
+    cs.set_category("pink", "color")
+    a = cs.to_arrays()
+    meta = {"format": "dsttr-classifiers", "version": 1, "concepts": ["red"],
+            "categories": {"red": "color", "pink": "color"},
+            "settings": json.loads(str(a["settings"])), "optimal_init": 0.0}
+    buf = io.BytesIO()
+    np.savez(buf, meta=np.array(json.dumps(meta)), **{k: a[k] for k in ("W", "b", "t", "pos", "neg")})
+    back = load_classifiers(buf.getvalue())
+    assert back.concepts == ("red",) and back.in_category("color") == ("red", "pink")
+    assert back.counts("red") == (1, 1)
+    assert back.degree("red", np.array([1.0, 0.0])) == cs.degree("red", np.array([1.0, 0.0]))

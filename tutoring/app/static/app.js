@@ -92,6 +92,8 @@ async function refreshAgent() {
   state.concepts = a.concepts;
   state.thresholds = a.thresholds;
   $("agent-label").textContent = `agent ${a.agent} · ${a.condition}${a.adaptive ? " (adaptive)" : ""}`;
+  $("condition").value = a.condition;
+  $("thresholds").textContent = `thin mark: base threshold ${a.thresholds.base}; thick mark: positive threshold ${a.thresholds.positive}`;
   $("objects-seen").textContent = a.objects_seen;
   const known = Object.entries(a.concepts).map(([w, c]) => `${w} (${c.examples})`);
   $("concepts-known").textContent = known.length ? known.join(", ") : "–";
@@ -102,6 +104,7 @@ async function refreshAgent() {
 }
 
 function showDialogue(d) {
+  if (d.dialogue) { state.dialogue = d.dialogue; localStorage.setItem("dsttr.dialogue", d.dialogue); }
   $("object-image").src = d.image;
   $("turns").replaceChildren();
   for (const t of d.turns) addTurn(t);
@@ -113,8 +116,11 @@ function showState(r) {
   showConfidences(r.confidences || {});
   $("text").disabled = r.done; $("send").disabled = r.done;
   $("tree").replaceChildren(); $("tree-link").hidden = true;
+  const last = [...$("turns").children].pop();
+  const asksNext = last && last.classList.contains("L") && [...last.querySelectorAll(".act")].some((a) => a.textContent === "next");
   if (r.done) status("This object is done: press \"next object\".");
   else if (r.pending_word) status(`The agent is learning the word "${r.pending_word}".`);
+  else if (asksNext) status("The agent is sure of this object and asks for the next one: press \"next object\", or tell it what this is.");
   else status("");
 }
 
@@ -148,11 +154,15 @@ async function say(event) {
 }
 
 async function start() {
+  const asked = new URLSearchParams(location.search).get("agent");  // /?agent=ID continues that agent
+  if (asked && asked !== state.agent) { state.agent = asked; state.dialogue = null; }
   try {
+    let agent = null;
     if (state.agent) {
-      try { await refreshAgent(); } catch (e) { state.agent = null; }
+      try { agent = await refreshAgent(); localStorage.setItem("dsttr.agent", state.agent); } catch (e) { state.agent = null; }
     }
     if (!state.agent) return await newAgent();
+    state.dialogue = state.dialogue || agent.dialogue;  // the agent's open dialogue, if any
     if (state.dialogue) {
       try { const d = await api("GET", `/api/dialogues/${state.dialogue}`); if (d.agent === state.agent) return showDialogue(d); }
       catch (e) { /* gone: start a new one */ }
