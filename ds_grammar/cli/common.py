@@ -33,7 +33,6 @@ import errno
 import functools
 import os
 import sys
-import tempfile
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 
@@ -173,15 +172,14 @@ def write_file(path: str, text: str) -> None:
     ...     print(e.filename == os.path.join(path, "b.svg"), e.strerror)
     True Not a directory
     """
-    folder = os.path.dirname(path) or "."
-    tmp = None
+    # beside the file (a rename within one folder is atomic), made as open() makes files
+    # (the permissions the umask allows, unlike a mkstemp file's 0600)
+    tmp = os.path.join(os.path.dirname(path), f".{os.path.basename(path)}.{os.getpid()}.tmp")
     try:
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix=".", suffix=".tmp")
-        with open(fd, "w", encoding="utf-8") as fh:
+        with open(tmp, "w", encoding="utf-8") as fh:
             fh.write(text)
         os.replace(tmp, path)
     except OSError as exc:
-        if tmp is not None:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
         raise OSError(exc.errno, exc.strerror, path) from exc

@@ -38,7 +38,6 @@ asked to skip it (``unknown="fail"``, as DyLan does: the word fails and parsing 
 
 from __future__ import annotations
 
-import weakref
 from collections.abc import Iterable, Iterator, Sequence
 from functools import cached_property
 from typing import Any, Literal
@@ -53,6 +52,7 @@ from ds_grammar.engine.interpreter import execute, wants_new_clause
 from ds_grammar.engine.java_order import java_lexical_order
 from ds_grammar.engine.repair import (
     FORCED_REPAIR,
+    MAX_WALK,
     REPAIRANDA,
     RESTARTERS,
     Edge,
@@ -470,8 +470,7 @@ class Parser:
                     nh = self._child(cur, edge.src, la, env, edge.via)
                     if nh is None:
                         return None
-                    return attrs.evolve(nh, edge=Edge(weakref.ref(hyp), None, la.name, la.word,
-                                                      env.speaker))
+                    return attrs.evolve(nh, edge=_edge_from(hyp, None, la, env.speaker, None))
 
                 found = list(restarts(hyp, actions, env.speaker, run) if restart
                              else local_repairs(hyp, actions, run))
@@ -636,20 +635,36 @@ class Parser:
         else:
             ctx = hyp.ctx
         return Hypothesis(tree, context, ctx,
-                          Edge(weakref.ref(hyp), src, la.name, la.word, env.speaker, via))
+                          _edge_from(hyp, src, la, env.speaker, via))
 
 
 def _is_req(label: object) -> bool:
     return isinstance(label, L.Req)
 
 
+def _edge_from(hyp: Hypothesis, src: Hypothesis | None, la: LexAction, speaker: str | None,
+               via: tuple[Tree, bool] | None) -> Edge:
+    """The edge from ``hyp`` by which ``la`` (run on ``src``) made a hypothesis: its source
+    keeps its own edge only while a repair walk can go on past it."""
+    back = hyp.edge
+    if back is None or via is not None or back.length >= MAX_WALK:
+        return Edge(_detached(hyp), src, la.name, la.word, speaker, via)
+    return Edge(hyp, src, la.name, la.word, speaker, via, length=back.length + 1)
+
+
+def _detached(hyp: Hypothesis) -> Hypothesis:
+    return hyp if hyp.edge is None else attrs.evolve(hyp, edge=None)
+
+
 def _from_clause_root(made: list[tuple[Tree | None, Hypothesis]]) -> list[tuple[Tree | None, Hypothesis]]:
     """The edges made from one hypothesis, each noting whether one of them starts a new
-    clause with ``trp`` (DyLan's ``isClauseRoot`` of their source)."""
+    clause with ``trp`` (DyLan's ``isClauseRoot`` of their source, where a walk stops)."""
     if not any(nh.edge is not None and nh.edge.via is not None and nh.edge.via[1]
                for _, nh in made):
         return made
-    return [(c, attrs.evolve(nh, edge=attrs.evolve(nh.edge, source_clause_root=True))
+    source = _detached(made[0][1].edge.source) if made[0][1].edge is not None else None
+    return [(c, attrs.evolve(nh, edge=attrs.evolve(nh.edge, source_clause_root=True,
+                                                   source=source, length=1))
              if nh.edge is not None else nh) for c, nh in made]
 
 

@@ -34,7 +34,6 @@ its ``isBranching`` test (a walk here never stops at a tuple with two edges in c
 
 from __future__ import annotations
 
-import weakref
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
@@ -43,7 +42,7 @@ import attrs
 from ds_grammar.engine.compiled import LexAction
 from ds_grammar.engine.tree import Tree
 
-__all__ = ["FORCED_REPAIR", "NON_REPAIRING", "REPAIRANDA", "RESTARTERS", "Edge",
+__all__ = ["FORCED_REPAIR", "MAX_WALK", "NON_REPAIRING", "REPAIRANDA", "RESTARTERS", "Edge",
            "local_repairs", "restarts"]
 
 REPAIRANDA = frozenset({"uhh", "errm", "err", "er", "uh", "erm", "uhm", "um", "oh"})
@@ -60,21 +59,24 @@ NON_REPAIRING = frozenset({"accept", "reject", "assert", "question"})
 class Edge:
     """The word edge a hypothesis was reached by (DyLan's order only).
 
-    ``source`` is the hypothesis it left (held weakly: a hypothesis the search can no
-    longer go back to is let go), ``src`` the item of the source's closure the word's
+    ``source`` is the hypothesis it left (with its own edge only while a walk can go on
+    past it: not past a clause root, nor more than :data:`MAX_WALK` edges back), ``src``
+    the item of the source's closure the word's
     ``entry`` ran on (None for an edge made by a repair: DyLan would re-run the repair's
     actions on another tree, which is not modelled, so it is not repaired again), ``via``
     the closure's ``trp`` (the tree it was applied to, and whether it was the first
     action), ``source_clause_root`` whether some edge made from the source started a new
     clause with ``trp``."""
 
-    source: weakref.ref[Any]
+    source: Any
     src: Any | None
     entry: str
     word: str
     speaker: str | None
     via: tuple[Tree, bool] | None = None
     source_clause_root: bool = False
+    length: int = 1
+    """The edges a walk can go back from here (this one included)."""
 
     @property
     def repairable(self) -> bool:
@@ -88,6 +90,9 @@ class Edge:
         ``trp`` was applied to, itself a clause root)."""
         return self.source_clause_root or self.via is not None
 
+
+MAX_WALK = 64
+"""Edges a repair walk may go back over (a walk stops at the clause root long before)."""
 
 Run = Callable[[Any, Edge, LexAction], Any]
 """Run an entry on an edge's ``src`` in place of the edge's word, from the edge's source
@@ -112,9 +117,7 @@ def local_repairs(hyp: Any, entries: Sequence[LexAction], run: Run) -> Iterator[
             return
         edge = _edge(hyp)
         while edge is not None:
-            cur = edge.source()
-            if cur is None:
-                break
+            cur = edge.source
             if edge.repairable:
                 nh = run(cur, edge, la)
                 if nh is not None:
@@ -135,9 +138,7 @@ def restarts(hyp: Any, entries: Sequence[LexAction], speaker: str | None,
             return
         edge = _edge(hyp)
         while edge is not None:
-            cur = edge.source()
-            if cur is None:
-                break
+            cur = edge.source
             if edge.repairable and edge.speaker == speaker and _same_word(edge, la):
                 nh = run(cur, edge, la)
                 if nh is not None:

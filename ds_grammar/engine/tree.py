@@ -194,11 +194,16 @@ class Tree:
         return self._with(d)
 
     def replace_node(self, node: Node) -> Tree:
-        if self._by_address.get(node.address) is node:
+        old = self._by_address.get(node.address)
+        if old is node:
             return self
-        d = dict(self._by_address)
-        d[node.address] = node
-        return self._with(d)
+        if old is None:
+            d = dict(self._by_address)
+            d[node.address] = node
+            return self._with(d)
+        nodes = self.nodes  # the same addresses: the order stays, no sort needed
+        i = next(k for k, (a, _) in enumerate(nodes) if a == node.address)
+        return Tree(nodes[:i] + ((node.address, node),) + nodes[i + 1:], self.pointer, self.counters)
 
     def put(self, label: Any) -> Tree:
         n = self.pointed

@@ -18,7 +18,8 @@ rest of the path is not checked. It reports, at the line responsible:
 - a node made here that never gets a type or a type requirement;
 - a node that ends a lexical action with one fixed daughter (``\/0`` or ``\/1``) but not
   the other: a DS node has both or none, and the meaning of such a tree cannot be
-  computed;
+  computed (also when the node was there before the action: unless a condition or a
+  ``go`` says the sister exists, the action must test for it or make it);
 - a ``go`` to a daughter that certainly does not exist (nothing made it and a condition
   said it is absent, or its mother was made here without it): that branch never succeeds;
 - a function formula (``R^(..)``) on a node of basic type (``ty(e)``).
@@ -107,7 +108,8 @@ class _Report:
     def __init__(self) -> None:
         self.problems: dict[tuple[str, int, int, str], GrammarError] = {}
 
-    def add(self, at: _At | None, message: str, hint: str | None = None) -> None:
+    def add(self, at: _At | None, message: str, hint: str | None = None,
+            severity: str = "error") -> None:
         if at is None or at.where is None:
             return
         w = at.where
@@ -117,7 +119,7 @@ class _Report:
         if key not in self.problems:
             self.problems[key] = GrammarError(
                 message, file=w.file, line=w.line, column=w.column + offset, text=w.text,
-                hint=hint, note=at.note,
+                hint=hint, note=at.note, severity=severity,
             )
 
 
@@ -331,6 +333,8 @@ def _go(state: _State, modality: S.ModalityTerm, at: _At, report: _Report) -> bo
                        f"\\/{op.path} daughter (nothing made it)",
                        hint=f"make(\\/{op.path}) first")
             return False
+        if nxt is not None and not op.up:
+            state.node(here).present.add(op.path)  # the go succeeded: the daughter is there
         here = nxt
     state.pointer = here
     return True
@@ -468,12 +472,18 @@ def _one_daughter(state: _State, address: Address, node: _Node, report: _Report)
     if len(made) != 1:
         return
     other = "1" if made[0] == "0" else "0"
+    daughter = state.nodes.get(address + ((False, made[0]),))
     if node.fresh or other in node.absent:
-        daughter = state.nodes.get(address + ((False, made[0]),))
         report.add(daughter.made_at if daughter else None,
                    f"this makes a \\/{made[0]} daughter and nothing makes its \\/{other} "
                    "sister: a DS node has both fixed daughters or none, and the meaning of "
                    "such a tree cannot be computed")
+    elif daughter is not None and daughter.made_at is not None:
+        report.add(daughter.made_at,
+                   f"this makes a \\/{made[0]} daughter of a node this action did not make, "
+                   f"and nothing here says its \\/{other} sister exists: where it does not, "
+                   "the tree's meaning cannot be computed",
+                   hint=f"test for the sister first (<\\/{other}>Ex.x), or make it too")
 
 
 def _first_type(node: _Node | None) -> Any:

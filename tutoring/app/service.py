@@ -122,6 +122,14 @@ class AgentRun:
             lines += readings
         return overlay_folder(self.base_grammar, self.extension + lines, self.work)
 
+    def folder_with(self, word: str, category: str) -> Path:
+        """The grammar folder the agent would have after :meth:`add_word`."""
+        if self.vocabulary.category_of(word) == category:
+            return self.grammar
+        return overlay_folder(self.base_grammar,
+                              self.extension + list(self.vocabulary.lines_for(word, category)),
+                              self.work)
+
     def add_word(self, word: str, category: str) -> None:
         """Add ``word`` as a value of ``category`` to the agent's lexicon (and a new
         category's own word), stored at once; start its classifier."""
@@ -350,10 +358,31 @@ class Tutoring:
                 self._finish(run, new)
             else:
                 self._save(run, new)
+                self._prepare(run)
             out = {"turns": turns, **self._status(run)}
             if error is not None:
                 out["error"] = error
             return out
+
+    def _prepare(self, run: DialogueRun) -> None:
+        """While the person answers the agent's question about a new word ("is pink a
+        colour ?"), build in a background thread what each answer it expects would need:
+        the grammar the agent would then have and its generators (the costly part of the
+        turn that adds a word). Only work is saved: the answer's turn builds the same
+        folder and finds them memoised by its stamp."""
+        p = run.pending
+        if p is None or not p.get("asking"):
+            return
+        folders = [str(run.agent.folder_with(p["word"], c)) for c in p["hypotheses"]]
+        folders = [f for f in folders if f != str(run.agent.grammar)]
+
+        def build() -> None:
+            for f in folders:
+                generator_for(parser_for(f, ("T", "L")), grammar=f)
+                generator_for(parser_for(f, ("usr", "sys")), grammar=f)
+
+        if folders:
+            threading.Thread(target=build, name="dsttr-new-word", daemon=True).start()
 
     def next_object(self, dialogue: str) -> None:
         with self.lock:

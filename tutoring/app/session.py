@@ -132,10 +132,10 @@ class DialogueRun:
         self.contexts = []
         for t in self.turns:
             if t["ok"]:
-                after = ctx.turn(t["speaker"], t["text"])
-                if after.turns[-1].ok:
-                    ctx = after
-                    self.contexts.append(ctx)
+                chain = _parsed(ctx, t["speaker"], t["text"])
+                if chain[-1].turns[-1].ok:
+                    ctx = chain[-1]
+                    self.contexts += chain
         self.ctx = ctx
 
     @property
@@ -160,17 +160,20 @@ class DialogueRun:
         self.steps.learner_said(made.move)
         return [self._commit("L", " ".join(made.words), after, made.note)]
 
-    def _commit(self, speaker: str, text: str, after: DialogueContext, note: str = "",
-                cost: float | None = None) -> Turn:
-        tu = after.turns[-1]
+    def _commit(self, speaker: str, text: str, after: DialogueContext | list[DialogueContext],
+                note: str = "", cost: float | None = None) -> Turn:
+        chain = after if isinstance(after, list) else [after]
+        acts = _acts(chain)
+        tokens = tuple(w for c in chain for w in c.turns[-1].tokens)
         if cost is None:
-            cost = turn_cost(speaker, tu.acts, tu.tokens,
+            cost = turn_cost(speaker, acts, tokens,
                              answering=self.learner_acts if speaker == "T" else ())
         if speaker == "L":
-            self.learner_acts = tuple(tu.acts)
-        self.ctx = after
-        self.contexts.append(after)
-        t = _turn(speaker, text, True, tu.acts, str(tu.semantics), cost, note)
+            self.learner_acts = acts
+        self.ctx = chain[-1]
+        self.contexts += chain
+        semantics = " ".join(str(c.turns[-1].semantics) for c in chain)
+        t = _turn(speaker, text, True, acts, semantics, cost, note)
         self.turns.append(t)
         return t
 
@@ -189,12 +192,12 @@ class DialogueRun:
             self.done = True
         if self.done:
             raise DialogueOver(self.id)
-        after = self.ctx.turn("T", text)
-        tu = after.turns[-1]
+        chain = _parsed(self.ctx, "T", text)
+        tu = chain[-1].turns[-1]
         if tu.ok:
             if self.pending is not None:
-                return self._answer_about_word(text, after), None
-            return self._tutor_turn(text, after), None
+                return self._answer_about_word(text, chain), None
+            return self._tutor_turn(text, chain), None
         failed = [w for w, ok in zip(tu.tokens, tu.word_ok, strict=False) if not ok]
         unknown = [w for w in dict.fromkeys(failed) if w.lower() not in self.agent.vocabulary.words]
         if not tu.accepted and all(tu.word_ok):
@@ -208,9 +211,15 @@ class DialogueRun:
         self.turns.append(t)
         return [t], why
 
+    def _old_clauses(self, before: DialogueContext) -> set[int]:
+        """The clauses of ``before`` a turn after it does not add (their trees): +CD its
+        clauses; -CD none, as every turn is parsed afresh (a restated sentence is the very
+        same parse, not an old clause)."""
+        return {id(c.tree) for c in before.clauses()} if self.cd else set()
+
     def _about_focus(self, before: DialogueContext, after: DialogueContext) -> set[str]:
         """The concepts the turn's new clauses predicate of the object in focus."""
-        old = {id(c.tree) for c in before.clauses()}
+        old = self._old_clauses(before)
         out: set[str] = set()
         for c in after.clauses():
             if id(c.tree) in old or c.question or not isinstance(c.semantics, RecordType):
@@ -220,12 +229,12 @@ class DialogueRun:
             out.update(les.negatives)
         return out
 
-    def _tutor_turn(self, text: str, after: DialogueContext) -> list[Turn]:
+    def _tutor_turn(self, text: str, chain: list[DialogueContext]) -> list[Turn]:
         before = self.ctx
-        tu = after.turns[-1]
         self.steps.attributes = self.categories
-        move = tutor_move(tu.acts, self.last, self._about_focus(before, after), self.categories)
-        out = [self._commit("T", text, after)]
+        move = tutor_move(_acts(chain), self.last, self._about_focus(before, chain[-1]),
+                          self.categories)
+        out = [self._commit("T", text, chain)]
         if move is not None:
             self.history = self.history + (("T", move),)
         self.steps.tutor_said(move)
@@ -290,7 +299,7 @@ class DialogueRun:
         ctx = self._fresh(grammar)
         for t in self.turns:
             if t["ok"]:
-                after = ctx.turn(t["speaker"], t["text"])
+                after = _parsed(ctx, t["speaker"], t["text"])[-1]
                 if after.turns[-1].ok:
                     ctx = after
         return ctx
@@ -326,13 +335,14 @@ class DialogueRun:
             raise LanguageError(f"the agent's question about {word!r} does not parse: {words}")
         return [self._commit("L", " ".join(words), after, note=f"asking about the new word {word!r}")]
 
-    def _answer_about_word(self, text: str, after: DialogueContext) -> list[Turn]:
+    def _answer_about_word(self, text: str, chain: list[DialogueContext]) -> list[Turn]:
         """The tutor's answer to the agent's question about a new word."""
         p = self.pending
         assert p is not None
         before = self.ctx
+        after = chain[-1]
         word, asking = p["word"], p.get("asking")
-        old = {id(c.tree) for c in before.clauses()}
+        old = self._old_clauses(before)
         vocab: Vocabulary = self.agent.vocabulary
         found: list[tuple[str, str]] = []
         for c in after.clauses():
@@ -354,7 +364,7 @@ class DialogueRun:
             again[0]["note"] = (again[0]["note"] + "; " if again[0]["note"] else "") + \
                 f"the agent leaves the word {word!r} unlearned"
             return again
-        out = [self._commit("T", text, after)]
+        out = [self._commit("T", text, chain)]
         if not found:
             if asking:
                 p["tried"].append(asking)
@@ -376,12 +386,12 @@ class DialogueRun:
     def _after_words(self, text: str, claims: list[tuple[str, str]]) -> tuple[list[Turn], str | None]:
         """The turn that taught the words, read again now that they are known."""
         learned = ", ".join(f"{w} is a {c}" for w, c in claims)
-        after = self.ctx.turn("T", text)
-        if not after.turns[-1].ok:
+        chain = _parsed(self.ctx, "T", text)
+        if not chain[-1].turns[-1].ok:
             t = _turn("T", text, False, note=f"learned {learned}; the turn still does not parse")
             self.turns.append(t)
             return [t], t["note"]
-        out = self._tutor_turn(text, after)
+        out = self._tutor_turn(text, chain)
         out[0]["note"] = f"new word: {learned} (added to the agent's lexicon)"
         return out, None
 
@@ -395,6 +405,29 @@ class DialogueRun:
         self.done = True
         self.updates = learn(self.x, lessons_of(self.contexts, self.cd))
         return self.updates
+
+
+def _parsed(ctx: DialogueContext, speaker: str, text: str) -> list[DialogueContext]:
+    """The contexts after ``speaker`` says ``text``: one turn; or, when the whole does not
+    parse but its words up to the one that fails do, two sentences said one after the
+    other, the second from that word on ("this is not blue this is orange", as the
+    study's -CD tutor says a correction); else the failed parse alone."""
+    after = ctx.turn(speaker, text)
+    tu = after.turns[-1]
+    if tu.ok:
+        return [after]
+    i = next((k for k, ok in enumerate(tu.word_ok) if not ok), len(tu.tokens))
+    if 0 < i < len(tu.tokens):
+        first = ctx.turn(speaker, " ".join(tu.tokens[:i]))
+        if first.turns[-1].ok:
+            second = first.turn(speaker, " ".join(tu.tokens[i:]))
+            if second.turns[-1].ok:
+                return [first, second]
+    return [after]
+
+
+def _acts(chain: Sequence[DialogueContext]) -> tuple[SpeechAct, ...]:
+    return tuple(a for c in chain for a in c.turns[-1].acts)
 
 
 class DialogueOver(AppError):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import errno
 import io
+import os
 import sys
 
 import pytest
@@ -64,7 +65,7 @@ def test_write_file_on_a_full_disk_leaves_nothing_and_names_the_file(
             raise OSError(errno.ENOSPC, "No space left on device")
 
     def full_open(file, mode="r", **kwargs):  # type: ignore[no-untyped-def]
-        if isinstance(file, int):  # the temporary file's descriptor
+        if "w" in mode:  # the temporary file is made, then its writing fails
             real_open(file, mode, **kwargs).close()
             return Full()
         return real_open(file, mode, **kwargs)
@@ -82,8 +83,12 @@ def test_write_file_replaces_whole(tmp_path) -> None:  # type: ignore[no-untyped
 
     target = tmp_path / "a.txt"
     target.write_text("old and longer", encoding="utf-8")
+    target.chmod(0o600)
     write_file(str(target), "new")
     assert target.read_text(encoding="utf-8") == "new" and len(list(tmp_path.iterdir())) == 1
+    mask = os.umask(0)
+    os.umask(mask)
+    assert target.stat().st_mode & 0o777 == 0o666 & ~mask  # as open() makes a new file
 
 
 def test_summary_stays_short_for_a_megabyte_of_words() -> None:

@@ -62,6 +62,52 @@ CASES = {
             ('sys', 'black', True,
              '[e25 : es|x20 : e|head==e25 : es|p38==black(x20) : t|p39==color(p38) : t]'),
         ]),
+    'own-r1': (
+        "a repair marker: the word after 'sorry' replaces the last repairable word ('blue' for 'red'; InteractiveContextParser.parseWord forcedRepair, backtrackAndParse)",
+        [
+            ('sys', 'this is a red sorry blue square', True,
+             '[x7 : e|e7==eq : es|x2==this : e|p14==blue(x7) : t|p15==color(p14) : t|pred1==square(x7) : cn|p17==shape(pred1) : t|head==e7 : es|p9==pres(e7) : t|p11==subj(e7, x2) : t|p10==obj(e7, x7) : t]'),
+            ('usr', 'yes .', False,
+             '[x7 : e|e7==eq : es|x2==this : e|p14==blue(x7) : t|p15==color(p14) : t|pred1==square(x7) : cn|p17==shape(pred1) : t|head==e7 : es|p9==pres(e7) : t|p11==subj(e7, x2) : t|p10==obj(e7, x7) : t]'),
+        ]),
+    'own-r2': (
+        "a disfluency switches repair processing on: a word that then fails is read as a local repair ('blue' replaces 'red' after 'uh')",
+        [
+            ('usr', 'it is red uh blue', True,
+             '[x10 : e|e5==eq : es|x1==this : e|p15==blue(x10) : t|p16==color(p15) : t|head==e5 : es|p3==pres(e5) : t|p5==subj(e5, x1) : t|p4==obj(e5, x10) : t]'),
+            ('sys', 'ok .', False,
+             '[x11==blue : e|e5==eq : es|x1==this : e|p17==color(x11) : t|head==e5 : es|p3==pres(e5) : t|p5==subj(e5, x1) : t|p4==obj(e5, x11) : t]'),
+        ]),
+    'own-r3': (
+        "after 'um' a word that fails ('a' after 'a red') repairs the words before it back to the last repairable edge",
+        [
+            ('usr', 'what is this ?', True,
+             '[x6 : e|e11==eq : es|x16==this : e|p30==question(x6) : t|head==e11 : es|p11==pres(e11) : t|p13==subj(e11, x16) : t|p12==obj(e11, x6) : t]'),
+            ('sys', 'a red um a green circle .', True,
+             '[x23 : e|e11==eq : es|x16==this : e|p39==green(x23) : t|p40==color(p39) : t|pred1==circle(x23) : cn|p41==shape(pred1) : t|head==e11 : es|p11==pres(e11) : t|p13==subj(e11, x16) : t|p12==obj(e11, x23) : t]'),
+        ]),
+    'own-r4': (
+        "a restarter ('yeah' while repair processing is on) makes the next word restart at its own earlier occurrence (InteractiveContextParser.restart)",
+        [
+            ('usr', 'the red uh yeah the blue square', True,
+             '[e11 : es|x3 : e|head==e11 : es|p6==def(x3) : t|pred1==square(x3) : cn|p9==shape(pred1) : t|p7==blue(x3) : t|p8==color(p7) : t]'),
+        ]),
+    'own-r5': (
+        "'sorry' after an answer: the repair walk goes back over the non-repairing '.' into the clause the fragment answer continued, to the first edge the new word can replace",
+        [
+            ('usr', 'what color is this ?', True,
+             '[x5 : e|e13==eq : es|x16==this : e|p33==question(x5) : t|pred1==color(x5) : cn|p11==attr(pred1) : t|head==e13 : es|p14==pres(e13) : t|p16==subj(e13, x16) : t|p15==obj(e13, x5) : t]'),
+            ('sys', 'red .', True,
+             '[x24==red : e|e13==eq : es|x16==this : e|p42==color(x24) : t|pred1==color(x24) : cn|p11==attr(pred1) : t|head==e13 : es|p14==pres(e13) : t|p16==subj(e13, x16) : t|p15==obj(e13, x24) : t]'),
+            ('usr', 'sorry what shape is it ?', True,
+             '[x26 : e|e22==eq : es|x34==this : e|p61==question(x26) : t|pred2==shape(x26) : cn|p46==attr(pred2) : t|head==e22 : es|p49==pres(e22) : t|p51==subj(e22, x34) : t|p50==obj(e22, x26) : t]'),
+        ]),
+    'own-r6': (
+        "repair processing stays on after a word that fails as a repair; an entry of a non-repairing type ('ok': accept) repairs nothing",
+        [
+            ('sys', 'oh ok what is it ?', False,
+             '[x6 : e|e12==eq : es|x13==this : e|p23==question(x6) : t|head==e12 : es|p11==pres(e12) : t|p13==subj(e12, x13) : t|p12==obj(e12, x6) : t]'),
+        ]),
 }
 
 

@@ -38,14 +38,16 @@ def test_alpha_equivalence_is_used_for_comparison(shared_dir: Path) -> None:
     assert not golden.same_semantics(parse_formula("[x1:e|head==x1:e]"), "[e9 : es|head==e9 : es]")
 
 
-def test_deliberate_difference_word_after_repair_marker(shared_dir: Path) -> None:
-    """Java DyLan rejects ``i`` and ``do`` right after the repair marker ``sorry``
-    (golden utt-256-0: "sorry i don't know this"), then accepts ``n't`` with a subject it
-    never saw. We treat ``sorry`` as leaving the state unchanged, so ``i do n't know this``
-    parses as it would without it. Pinned: we differ on purpose."""
+def test_word_after_repair_marker_at_the_start_is_dylans(shared_dir: Path) -> None:
+    """Golden utt-256-0, "sorry i do n't know this": after the marker ``sorry`` DyLan parses
+    ``i`` only as a repair, and there is nothing before it to repair, so ``i`` fails and
+    leaves DyLan's parse graph exhausted: ``do`` fails too (its repair finds nothing
+    either); ``n't`` then parses with a subject never seen, ``know`` fails, ``this``
+    parses."""
     parser = Parser(golden.grammar_dir(str(shared_dir), "2017"), order="dylan")
-    s = parser.start().advance("sorry", speaker="sys")
-    assert s.last_ok
-    s = s.advance("i", speaker="sys")
-    assert s.last_ok  # DyLan: False
-    assert "sys" in str(s.semantics())
+    rec = next(r for r in golden.load_golden(str(shared_dir), "2017") if r["id"] == "utt-256-0")
+    s = parser.start()
+    for w in rec["words"]:
+        s = s.advance(w["word"], speaker="sys", unknown="fail")
+        assert s.last_ok == w["ok"], w["word"]
+        assert golden.same_semantics(s.semantics(), w["semantics"]), w["word"]

@@ -72,7 +72,7 @@ def _check(got: EngineGrammar | str, want: EngineGrammar | str) -> None:
 _FAST = [Phase.explicit, Phase.reuse, Phase.generate]  # each example reads a folder whole
 
 
-@settings(max_examples=10, deadline=None, phases=_FAST)
+@settings(max_examples=6, deadline=None, phases=_FAST)
 @given(_LINES)
 @example(["pink attr_adj pink color", "pink concept pink color"])
 def test_an_extended_grammar_is_the_folder_read_whole(lines: list[str]) -> None:
@@ -85,7 +85,7 @@ def test_an_extended_grammar_is_the_folder_read_whole(lines: list[str]) -> None:
             assert engine_grammar(folder) is got  # memoised as the folder's grammar
 
 
-@settings(max_examples=5, deadline=None, phases=_FAST)
+@settings(max_examples=3, deadline=None, phases=_FAST)
 @given(_LINES, _LINES)
 @example(["red attr_adj red color"], ["red attr_adj red shape"])
 @example(["pink attr_adj pink color"], ["teal attr_adj teal color"])

@@ -3,12 +3,13 @@
 A person opens the page, sees the object's image (checked to be the image whose labels the
 test answers from), teaches two objects in free text, asks the agent a question and sees its
 reply, sees the confidences about the object change as it learns, sees a turn that does not
-parse marked with the word that failed, uploads a photo and teaches a colour word the
-lexicon lacks, reloads the page and finds the dialogue and the agent's mind still there,
-draws the DS tree of the last utterance (``ds_grammar.tree_svg``), and opens the agent by
-its id (``/?agent=ID``) in a browser that never saw it. The screenshot is saved under the
-test's temporary folder, and as ``docs/img/app.png`` when ``DSTTR_SCREENSHOT`` names that
-path.
+parse marked with the word that failed, has a broken photo refused in the middle of a
+dialogue, uploads a photo and teaches a colour word the lexicon lacks, reloads the page and
+finds the dialogue and the agent's mind still there, draws the DS tree of the last
+utterance (``ds_grammar.tree_svg``), and opens the agent by its id (``/?agent=ID``) in a
+browser that never saw it. The screenshot is saved under the test's temporary folder, and
+as ``docs/img/app.png`` when ``DSTTR_SCREENSHOT`` names that path. A second test uses the
+page behind the access token.
 
 Every wait is explicit (Selenium's ``WebDriverWait`` on a condition of the page), with
 timeouts generous enough for a loaded two-core machine; a wait that runs out says what the
@@ -139,7 +140,7 @@ def _wait(driver: Any, check: Callable[[Any], Any], what: str) -> Any:
     from selenium.webdriver.support.ui import WebDriverWait
 
     try:
-        return WebDriverWait(driver, WAIT).until(check)
+        return WebDriverWait(driver, WAIT, poll_frequency=0.05).until(check)
     except TimeoutException:
         raise AssertionError(f"waited {WAIT:.0f} s for {what}; status "
                              f"{_text(driver, 'status')!r}, turns {_turns(driver)}") from None
@@ -229,18 +230,32 @@ def _first_object(driver: Any, truth: dict[str, str]) -> None:
     assert f"{truth['color']} (1)" in known and f"{truth['shape']} (1)" in known, known
 
 
-def _second_object(driver: Any, truth: dict[str, str], known: str) -> None:
-    """Tutor initiative, a turn that does not parse, then teaching; its confidences move."""
+def _refused_upload(driver: Any, broken: Path) -> None:
+    """A broken photo is refused, and the open dialogue goes on as it was."""
+    from selenium.webdriver.common.by import By
+
+    turns, shown = _turns(driver), _image_src(driver)
+    driver.find_element(By.ID, "upload").send_keys(str(broken))
+    _wait(driver, lambda d: "image" in _text(d, "status"), "the page to refuse a broken upload")
+    assert _turns(driver) == turns and _image_src(driver) == shown
+    assert driver.find_element(By.ID, "text").is_enabled()
+
+
+def _second_object(driver: Any, truth: dict[str, str], known: str, broken: Path) -> None:
+    """Tutor initiative, a turn that does not parse, a refused upload, then teaching; its
+    confidences move."""
     opening = _confidences(driver)
     reply = _say(driver, "what colour is this?")
     assert len(reply) >= 2 and reply[1][0] == "L", reply  # the learner answers at once
     answer = reply[1]
-    assert any(a.startswith(("info(colour=", "polar(colour=", "dontknow")) for a in answer[2]), reply
+    kinds = ("info(colour=", "polar(colour=", "dontknow")
+    assert any(a.startswith(kinds) for a in answer[2]), reply
     if not any(a.startswith("dontknow") for a in answer[2]):
         assert known in answer[1], (known, reply)  # from its classifier of the colour it knows
     bad = _say(driver, "the the")
     assert len(bad) == 1 and bad[0][3] and "'the'" in bad[0][4], bad
     assert "'the'" in _text(driver, "status")
+    _refused_upload(driver, broken)
     _teach(driver, truth)
     taught = _confidences(driver)
     assert taught.get(truth["color"]) not in (None, opening.get(truth["color"])), (opening, taught)
@@ -271,29 +286,49 @@ def _new_colour_word(driver: Any, photo: Path) -> None:
     assert f"{NEW_COLOUR} (1)" in _text(driver, "concepts-known")
 
 
-def test_teach_in_the_browser(server, browser, source, tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_teach_in_the_browser(server, browser, source,  # type: ignore[no-untyped-def]
+                              tmp_path) -> None:
     from selenium.webdriver.common.by import By
+    T0 = time.monotonic()
 
     (first, truth1), (second, truth2) = source.train[0], source.train[1]
+    print('T', round(time.monotonic() - T0, 2), '(first, truth1), (second, truth2) = sour')
     browser.get(server)
+    print('T', round(time.monotonic() - T0, 2), 'browser.get(server)')
     shown, data = _shown_image(browser)
+    print('T', round(time.monotonic() - T0, 2), 'shown, data = _shown_image(browser)')
     assert data == Path(first).read_bytes()  # the labels answered from
     _open(browser)
+    print('T', round(time.monotonic() - T0, 2), '_open(browser)')
     _first_object(browser, truth1)
+    print('T', round(time.monotonic() - T0, 2), '_first_object(browser, truth1)')
 
     browser.find_element(By.ID, "next-object").click()
+    print('T', round(time.monotonic() - T0, 2), 'browser.find_element(By.ID, "next-object')
     _, data = _shown_image(browser, other_than=shown)
+    print('T', round(time.monotonic() - T0, 2), '_, data = _shown_image(browser, other_th')
     assert data == Path(second).read_bytes()
+    print('T', round(time.monotonic() - T0, 2), 'assert data == Path(second).read_bytes()')
     _open(browser)
-    _second_object(browser, truth2, truth1["color"])
+    print('T', round(time.monotonic() - T0, 2), '_open(browser)')
+    broken = tmp_path / "broken.png"
+    broken.write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(range(256)) * 4)
+    print('T', round(time.monotonic() - T0, 2), 'broken.write_bytes(b"\\x89PNG\\r\\n\\x1a\\n" ')
+    _second_object(browser, truth2, truth1["color"], broken)
+    print('T', round(time.monotonic() - T0, 2), '_second_object(browser, truth2, truth1["')
 
     _new_colour_word(browser, _photo(tmp_path / "pink-square.png"))
+    print('T', round(time.monotonic() - T0, 2), '_new_colour_word(browser, _photo(tmp_pat')
     assert _text(browser, "objects-seen") == "3"
 
     before, mind = _turns(browser), _confidences(browser)
+    print('T', round(time.monotonic() - T0, 2), 'before, mind = _turns(browser), _confide')
     image = _shown_image(browser)
+    print('T', round(time.monotonic() - T0, 2), 'image = _shown_image(browser)')
     browser.refresh()
+    print('T', round(time.monotonic() - T0, 2), 'browser.refresh()')
     _wait(browser, lambda d: len(_turns(d)) == len(before), "the dialogue after a reload")
+    print('T', round(time.monotonic() - T0, 2), '_wait(browser, lambda d: len(_turns(d)) ')
     assert _turns(browser) == before
     assert _confidences(browser) == mind
     assert _shown_image(browser) == image
@@ -305,8 +340,10 @@ def test_teach_in_the_browser(server, browser, source, tmp_path) -> None:  # typ
         "the DS tree")
     shot = tmp_path / "app.png"
     shot.write_bytes(_page_screenshot(browser))
+    print('T', round(time.monotonic() - T0, 2), 'shot.write_bytes(_page_screenshot(browse')
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 10_000
     target = os.environ.get("DSTTR_SCREENSHOT")
+    print('T', round(time.monotonic() - T0, 2), 'target = os.environ.get("DSTTR_SCREENSHO')
     if target:
         Path(target).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(shot, target)
@@ -314,11 +351,14 @@ def test_teach_in_the_browser(server, browser, source, tmp_path) -> None:  # typ
     agent = _text(browser, "agent-label").split()[1]  # "agent ID · L+UC+CD"
     browser.execute_script("localStorage.clear()")  # as a browser that never saw it
     browser.get(f"{server}?agent={agent}")
+    print('T', round(time.monotonic() - T0, 2), 'browser.get(f"{server}?agent={agent}")')
     _shown_image(browser, other_than=image[0])  # its dialogue is over: the next object
     _open(browser)
+    print('T', round(time.monotonic() - T0, 2), '_open(browser)')
     assert _text(browser, "agent-label").split()[1] == agent
     assert _text(browser, "objects-seen") == "3"
     assert f"{NEW_COLOUR} (1)" in _text(browser, "concepts-known")
+    print('T', round(time.monotonic() - T0, 2), 'assert f"{NEW_COLOUR} (1)" in _text(brow')
 
 
 def test_the_page_behind_a_token(serve, browser) -> None:  # type: ignore[no-untyped-def]
@@ -339,3 +379,30 @@ def test_the_page_behind_a_token(serve, browser) -> None:  # type: ignore[no-unt
     browser.get(url)  # the cookie, not the address, carries the token now
     _open(browser)
     assert any(t[1] == "what is this?" for t in _turns(browser))
+
+
+def test_the_learning_panel_plots_held_out_accuracy(server, browser,  # type: ignore[no-untyped-def]
+                                                    source) -> None:
+    """After 10 objects the page shows the held-out accuracy and plots it."""
+    from selenium.webdriver.common.by import By
+
+    browser.get(server)
+    assert _text(browser, "accuracy") in ("–", "after 10 objects")
+    shown = None
+    for i in range(10):
+        if i:
+            browser.find_element(By.ID, "next-object").click()
+        shown, data = _shown_image(browser, other_than=shown)
+        assert data == Path(source.train[i][0]).read_bytes()
+        _open(browser)
+        truth = source.train[i][1]
+        _say(browser, f"this is a {truth['color']} {truth['shape']}")
+    browser.find_element(By.ID, "next-object").click()  # the tenth is learned from when it ends
+    _wait(browser, lambda d: _text(d, "objects-seen") == "10", "ten objects seen")
+    accuracy = float(_text(browser, "accuracy"))
+    assert 0.0 <= accuracy <= 1.0
+    points = browser.execute_script(
+        "return document.querySelector('#curve polyline').getAttribute('points')").split()
+    assert len(points) == 2, points  # the origin and the accuracy after 10 objects
+    assert f"{accuracy:.2f}" in browser.execute_script(
+        "return document.querySelector('#curve text').textContent")

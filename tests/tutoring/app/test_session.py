@@ -233,3 +233,34 @@ def test_a_turn_with_no_move_says_so(make_app) -> None:  # type: ignore[no-untyp
     d = app.new_dialogue(agent)
     r = app.turn(d["dialogue"], "red red is")
     assert r["turns"][0]["ok"] and "no move" in r["turns"][0]["note"]
+
+
+def test_the_studys_two_sentence_correction_is_read_as_one_turn(make_app) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("T-UC-CD")
+    d = app.new_dialogue(agent)
+    app.turn(d["dialogue"], "what color is this ?")
+    app.turn(d["dialogue"], "this is blue")
+    app.next_object(d["dialogue"])
+    d = app.new_dialogue(agent)
+    r = app.turn(d["dialogue"], "what color is this ?")
+    assert r["turns"][-1]["acts"] == ["info(colour=blue)"]  # -UC: it states its guess
+    r = app.turn(d["dialogue"], "this is not blue this is orange")
+    assert r["turns"][0]["ok"] and r["turns"][0]["acts"] == ["reject", "info(colour=orange)"]
+    assert r["turns"][0]["cost"] > 0
+    # rebuilt from the store after a restart, the turn is read the same way
+    before = app.dialogue(d["dialogue"])
+    after = make_app().dialogue(d["dialogue"])
+    assert len(after.contexts) == len(before.contexts)
+    assert str(after.agreed_type) == str(before.agreed_type)
+
+
+def test_minus_cd_a_statement_restated_confirms_it(make_app) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("L-UC-CD")
+    d = app.new_dialogue(agent)
+    app.turn(d["dialogue"], "this is a red square")
+    d = app.new_dialogue(agent)
+    assert d["turns"][0]["text"] == "this is a red square"  # -UC: it states its guess
+    r = app.turn(d["dialogue"], "this is a red square")  # the study's -CD confirmation
+    assert r["done"] and [t["speaker"] for t in r["turns"]] == ["T"]
