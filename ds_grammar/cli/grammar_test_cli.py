@@ -6,7 +6,8 @@ wrong (the words that failed, or the record type's difference: missing, extra an
 different fields), then a summary line. Without ``--grammar`` the grammar is the folder
 the test file is in when it is a grammar folder, else ``lexicon/english``. Exit 0 when
 every check holds, 1 when one does not or the test file or the grammar has a problem
-(printed on standard error with its place), 2 on usage errors.
+(printed on standard error with its place), 2 on usage errors (a ``--grammar`` that is no
+folder among them, as for ``dsttr parse``).
 
 Registered by ``tutoring/cli.py`` (``register(subparsers)``).
 """
@@ -14,6 +15,7 @@ Registered by ``tutoring/cli.py`` (``register(subparsers)``).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from typing import Any
 
@@ -65,6 +67,10 @@ def _test(args: argparse.Namespace) -> int:
             print(problem, file=sys.stderr)
         return 1
     grammar = args.grammar or grammar_of(args.file)
+    if not os.path.isdir(grammar):  # as for every command that takes --grammar: usage
+        print(f"dsttr grammar test: no grammar folder {grammar!r} (use --grammar DIR)",
+              file=sys.stderr)
+        return 2
     try:
         report = run_tests(tests, grammar, args.order)
     except GrammarErrors as problems:

@@ -15,7 +15,7 @@ from ds_grammar.engine.tree import Node, Tree
 from ttr.memo import IdentityMemo, Memo, memoised
 
 __all__ = ["ATOMIC_LABELS", "Test", "bind", "check", "check_all", "check_at", "has_meta", "has_metavariables",
-           "instantiate", "is_requirement", "match_type", "test_of"]
+           "instantiate", "is_requirement", "match_type", "search_at", "test_of"]
 
 
 def type_key(name: str) -> str:
@@ -134,9 +134,14 @@ def check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> It
     many nodes it holds at: the same bindings again would only repeat the same work."""
     test = test_of(label)
     if test is not None:
-        if test(tree, addr, b, env):
-            yield b
-        return
+        return iter((b,) if test(tree, addr, b, env) else ())
+    return search_at(label, tree, addr, b, env)
+
+
+def search_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> Iterator[Bindings]:
+    """The bindings :func:`check_at` yields, by search alone (every label, :func:`test_of`
+    not consulted at this level): for a label that binds nothing, ``b`` once for each way
+    it holds."""
     match label:
         case L.Not() | L.Modal() | L.MetaModal() | L.Or() | L.And():
             yield from _check_compound(label, tree, addr, b, env)

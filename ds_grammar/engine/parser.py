@@ -38,6 +38,7 @@ asked to skip it (``unknown="fail"``, as DyLan does: the word fails and parsing 
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Iterable, Iterator, Sequence
 from functools import cached_property
 from typing import Any, Literal
@@ -47,6 +48,7 @@ import attrs
 from ds_grammar.engine import labels as L
 from ds_grammar.engine.actions import Env, IfThenElse
 from ds_grammar.engine.chain import Chain
+from ds_grammar.engine.barrier import Root, barrier, grounds, within
 from ds_grammar.engine.compiled import EngineGrammar, LexAction, Order, in_order
 from ds_grammar.engine.interpreter import execute, wants_new_clause
 from ds_grammar.engine.java_order import java_lexical_order
@@ -135,6 +137,9 @@ class Hypothesis:
     edge: Edge | None = attrs.field(default=None, eq=False, repr=False)
     """DyLan's order: the word edge this parse was reached by (:mod:`~ds_grammar.engine.repair`
     walks back over them); None at the start."""
+    roots: Root | None = attrs.field(default=None, eq=False, repr=False)
+    """DyLan's order: the clause roots on this parse's path, newest first
+    (:mod:`~ds_grammar.engine.barrier`)."""
 
 
 @attrs.frozen
@@ -214,11 +219,14 @@ class _EdgeIds:
     ``head`` is the number of words of the last state made with it: advancing an earlier
     state (trying another word from it) starts a new pool there."""
 
-    __slots__ = ("count", "head")
+    __slots__ = ("count", "head", "search")
 
     def __init__(self, count: int = 0, head: int = 0) -> None:
         self.count = count
         self.head = head
+        self.search: Hypothesis | None = None
+        """The parse the latest word's search started from: its grounded clause root is
+        the barrier every level's search of this line stops at (DyLan's order)."""
 
     def take(self, n: int) -> int:
         """The first of ``n`` new ids (they are ``first .. first + n - 1``)."""
@@ -354,6 +362,8 @@ class Parser:
         self.order: Order = order
         self._closures = _Recent(2_000)  # (hypothesis, its counters, env) -> its closure
         self._runs = _Recent(20_000)  # (action, tree, its counters, env) -> the result
+        self._grounding: dict[int, tuple[LexAction, bool]] = {}  # by the entry's identity
+        self._roots = _Recent(20_000)  # id of a hypothesis -> (it, weakly; its clause root)
         self.grammar = in_order(grammar, order)
         if order == "dylan":
             self.grammar = java_lexical_order(self.grammar)
@@ -406,14 +416,18 @@ class Parser:
         env = Env(speaker=speaker, prev_speaker=state.prev_speaker,
                   addressee=self._addressee(speaker))
         parents = state.level
+        ids.search = state.first
 
         def children_of_all() -> Iterator[Hypothesis]:
             for n, hyp in enumerate(parents):
                 if n >= MAX_PARENTS:  # bounded search: a word that needs more fails
                     return
+                if n and not _reachable(ids, hyp):
+                    return
                 yield from self._children(hyp, actions, env, ids)
 
-        level: _Lazy | None = None if state.exhausted else _Lazy(children_of_all(), parent=parents)
+        level: _Lazy | None = None if state.exhausted else \
+            _Lazy(children_of_all(), parent=parents, dedup=not dylan)
         if (level is None or level.get(0) is None) and state.repairing:
             level = self._repairs(parents, actions, env, ids, restart=False)
         if level is None or level.get(0) is None:
@@ -459,9 +473,11 @@ class Parser:
         ``parents``, in DyLan's order: the repairs from the first parse first (the shortest
         walk back first); None when there are none."""
 
+        ids.search = parents.get(0)
+
         def repaired() -> Iterator[Hypothesis]:
             for n, hyp in enumerate(parents):
-                if n >= MAX_PARENTS:
+                if n >= MAX_PARENTS or n and not _reachable(ids, hyp):
                     return
 
                 def run(cur: Hypothesis, edge: Edge, la: LexAction,
@@ -477,7 +493,7 @@ class Parser:
                 ids.take(2 * len(found))  # a backtracking edge and a repairing word edge each
                 yield from found
 
-        level = _Lazy(repaired(), parent=parents)
+        level = _Lazy(repaired(), parent=parents, dedup=False)
         return level if level.get(0) is not None else None
 
     def _addressee(self, speaker: str) -> str | None:
@@ -574,10 +590,10 @@ class Parser:
             by_id = {e: i for i, e in enumerate(own)}
             hashed = [by_id[e] for e in java_hashset_order(own)]
             order = sorted(hashed, key=lambda i: dylan_edge_key(made[i][1].tree, made[i][0], 0))
-            edges: Iterator[Hypothesis] = (made[i][1] for i in order)
-        else:
-            edges = (nh for _, nh in self._edges(hyp, actions, env))
-        for nh in edges:
+            # every edge, equal trees too: DyLan's graph keeps each as its own tuple
+            yield from (made[i][1] for i in order)
+            return
+        for _, nh in self._edges(hyp, actions, env):
             if nh not in seen:
                 seen.add(nh)
                 yield nh
@@ -634,12 +650,51 @@ class Parser:
             ctx = tree
         else:
             ctx = hyp.ctx
-        return Hypothesis(tree, context, ctx,
-                          _edge_from(hyp, src, la, env.speaker, via))
+        if self._grounds(la) and hyp.roots is not None:
+            hyp.roots.ground()  # DyLan grounds the clause the parse extended
+        roots = self._root_of(hyp) if via is not None else hyp.roots
+        return Hypothesis(tree, context, ctx, _edge_from(hyp, src, la, env.speaker, via), roots)
+
+    def _root_of(self, hyp: Hypothesis) -> Root:
+        """The clause root ``hyp`` is when an edge from it starts a new clause: one for all
+        such edges (DyLan: the one tuple they leave)."""
+        hit = self._roots.get(id(hyp))
+        if hit is _MISSING or hit[0]() is not hyp:
+            hit = (weakref.ref(hyp), Root(weakref.ref(hyp), hyp.roots))
+            self._roots.put(id(hyp), hit)
+        return hit[1]  # type: ignore[no-any-return]
+
+    def _grounds(self, la: LexAction) -> bool:
+        """The entry runs ``ground`` whenever it succeeds (memoised)."""
+        hit = self._grounding.get(id(la))
+        if hit is None or hit[0] is not la:
+            hit = self._grounding[id(la)] = (la, grounds((la.action,)))
+        return hit[1]
 
 
 def _is_req(label: object) -> bool:
     return isinstance(label, L.Req)
+
+
+def _reachable(ids: _EdgeIds, hyp: Hypothesis) -> bool:
+    """DyLan's search, started from ``ids.search``, can reach ``hyp`` without backtracking
+    above its grounded clause root."""
+    start = ids.search
+    if start is None:
+        return True
+    bar = barrier(start.roots)
+    if bar is None or within(bar, hyp, hyp.roots):
+        return True
+    # an edge out of the root that goes on with the root's clause
+    root = bar.source()
+    e = hyp.edge
+    while e is not None and root is not None:
+        if e.source is root or e.source == root:
+            return True
+        if e.from_clause_root:
+            return False
+        e = e.source.edge
+    return False
 
 
 def _edge_from(hyp: Hypothesis, src: Hypothesis | None, la: LexAction, speaker: str | None,

@@ -62,7 +62,8 @@ def register(subparsers: Any) -> None:
 
 def _store_options(p: Any) -> None:
     p.add_argument("--db", metavar="FILE", default=None,
-                   help="the database (default: tutor.db in the user data directory)")
+                   help="the database (default: tutor.db in the user data directory; "
+                   "`tutor` and `agent import` create it, the others need it)")
 
 
 def _fail(message: str) -> int:
@@ -122,11 +123,37 @@ def run_tutor(args: Any) -> int:
         save_languages()
 
 
+def _port_taken(host: str, port: int) -> str | None:
+    """Why ``host:port`` cannot be served (None: it can), found by binding it once."""
+    import socket
+
+    if port == 0:
+        return None
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    with socket.socket(family, socket.SOCK_STREAM) as s:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            s.bind((host, port))
+        except OSError as exc:
+            return exc.strerror or str(exc)
+    return None
+
+
 def _serve(args: Any, tutoring: Any, db: Path) -> int:
+    from tutoring.app.errors import AppError
+
+    if args.agent is not None:
+        try:
+            tutoring.agent(args.agent)
+        except AppError as exc:
+            return _fail(f"{exc} (check --agent and --db; `dsttr agent list` shows the agents)")
     if args.terminal:
         from tutoring.app.terminal import run_terminal
 
         return run_terminal(tutoring, args.agent, sys.stdin, sys.stdout, args.condition)
+    why = _port_taken(args.host, args.port)
+    if why is not None:
+        return _fail(f"cannot serve on {args.host}:{args.port}: {why} (try another --port)")
     try:
         import uvicorn
 
@@ -160,7 +187,7 @@ def _serve(args: Any, tutoring: Any, db: Path) -> int:
     server.startup = startup  # type: ignore[method-assign]
     try:
         server.run()
-    except OSError as exc:
+    except (OSError, SystemExit) as exc:  # uvicorn exits when it cannot bind
         return _fail(f"cannot serve on {args.host}:{args.port}: {exc} (try another --port)")
     return 0
 

@@ -30,7 +30,7 @@ from tutoring.app.errors import AppError
 from tutoring.app.images import ImageSource, UploadError, save_upload
 from tutoring.app.importing import export_agent, import_agent
 from tutoring.app.overlay import overlay_folder
-from tutoring.app.session import DialogueRun, Turn
+from tutoring.app.session import DialogueOver, DialogueRun, Turn
 from tutoring.app.state import dump_classifiers, load_classifiers
 from tutoring.app.store import Store
 from tutoring.app.study import Language, LanguageError, Learner, Lesson, default_language
@@ -219,21 +219,18 @@ class Tutoring:
         return float(np.mean([acc[g] for g in groups]))
 
     def warm_up(self) -> None:
-        """Build what the first turns need (the grammar's parser and generators, the
-        realiser's root contexts, the feature extractor and the held-out images'
-        features) so that a person's first turn does not wait for it; ``dsttr tutor``
-        runs it in a background thread at start. Each part is built under the app's lock,
-        as a turn would build it."""
+        """Build what the first turns need (the feature extractor, the grammar's parser
+        and generators, the realiser's root contexts) so that a person's first turn does
+        not wait for it; ``dsttr tutor`` runs it in a background thread at start. Each
+        part is built under the app's lock, as a turn would build it."""
         lang = default_language()
         with self.lock:
             _ = self.features
         with self.lock:
-            generator_for(lang.root(True).parser)
+            generator_for(lang.root(True).parser, grammar=lang.grammar)
             lang.root(False)
         with self.lock:
             generator_for(parser_for(self.grammar, ("usr", "sys")), grammar=self.grammar)
-        with self.lock:
-            self._test_set()
 
     # ------------------------------------------------------------ agents
     def create_agent(self, condition: str | None = None) -> str:
@@ -296,32 +293,42 @@ class Tutoring:
             a = self.agent(agent)
             if upload is None and not self.source.train:
                 raise AppError(409, "no images to show: upload a photo")
+            path: Path | None = None
             if upload is not None:  # checked before anything changes
                 try:
                     path = save_upload(upload, self.work / "uploads")
                 except UploadError as exc:
                     raise AppError(413 if exc.too_large else 400, str(exc)) from None
-            open_ = self.store.open_dialogue(agent)
-            if open_ is not None:
-                self._finish(self.dialogue(open_))
-            image = secrets.token_hex(8)
-            if upload is not None:
-                labels, kind = None, "upload"
-            else:
-                path, labels = self.source.train[a.next_image % len(self.source.train)]
-                kind = "source"
-                a.next_image += 1
-                self.store.set_next_image(agent, a.next_image)
-            self.store.add_image(image, agent, kind, str(path), labels)
-            x = self.vector(path)
-            ident = secrets.token_hex(8)
-            run = DialogueRun(ident, a, x, {}, [])
-            self.store.add_dialogue(ident, agent, image, run.state())
-            self._dialogues[ident] = run
-            turns = run.opening()
-            self._save(run, turns)
-            return {"dialogue": ident, "image": f"/api/images/{image}", "turns": turns,
-                    **self._status(run)}
+            try:
+                return self._next_dialogue(a, path)
+            except BaseException:
+                self._forget(a)
+                raise
+
+    def _next_dialogue(self, a: AgentRun, path: Path | None) -> dict[str, Any]:
+        """End ``a``'s open dialogue, then start one about the uploaded image stored at
+        ``path``, else the source's next image."""
+        open_ = self.store.open_dialogue(a.id)
+        if open_ is not None:
+            self._finish(self.dialogue(open_))
+        image = secrets.token_hex(8)
+        labels: dict[str, str] | None = None
+        kind = "upload"
+        if path is None:
+            path, labels = self.source.train[a.next_image % len(self.source.train)]
+            kind = "source"
+            a.next_image += 1
+            self.store.set_next_image(a.id, a.next_image)
+        self.store.add_image(image, a.id, kind, str(path), labels)
+        x = self.vector(path)
+        ident = secrets.token_hex(8)
+        run = DialogueRun(ident, a, x, {}, [])
+        self.store.add_dialogue(ident, a.id, image, run.state())
+        self._dialogues[ident] = run
+        turns = run.opening()
+        self._save(run, turns)
+        return {"dialogue": ident, "image": f"/api/images/{image}", "turns": turns,
+                **self._status(run)}
 
     def _save(self, run: DialogueRun, turns: list[Turn]) -> None:
         self.store.add_turns(run.id, turns, run.state(), cost=run.cost, done=run.done,
@@ -341,28 +348,37 @@ class Tutoring:
             raise AppError(400, "the turn is empty")
         with self.lock:
             run = self.dialogue(dialogue)
+            if run.done:
+                raise DialogueOver(dialogue)
             stored = len(run.turns)
             try:
                 turns, error = run.tutor(text)
-            except AppError:
+                new = run.turns[stored:]
+                if run.done:
+                    self._finish(run, new)
+                else:
+                    self._save(run, new)
+            except BaseException as exc:
+                self._forget(run.agent)
+                if isinstance(exc, LanguageError):
+                    raise AppError(422, f"the agent cannot go on from this turn "
+                                   f"({str(exc)[:300]}); the dialogue is as it was: say it "
+                                   "another way") from None
                 raise
-            except LanguageError as exc:
-                self._dialogues.pop(dialogue, None)  # rebuilt from the store next time
-                raise AppError(422, f"the agent cannot go on from this turn ({str(exc)[:300]}); "
-                               "the dialogue is as it was: say it another way") from None
-            except Exception:
-                self._dialogues.pop(dialogue, None)  # rebuilt from the store next time
-                raise
-            new = run.turns[stored:]
-            if run.done:
-                self._finish(run, new)
-            else:
-                self._save(run, new)
+            if not run.done:
                 self._prepare(run)
             out = {"turns": turns, **self._status(run)}
             if error is not None:
                 out["error"] = error
             return out
+
+    def _forget(self, agent: AgentRun) -> None:
+        """Drop ``agent`` and its dialogues from memory after a failed call (whatever it
+        changed in memory may not be in the store): they are rebuilt from the store."""
+        self._agents.pop(agent.id, None)
+        for ident, run in list(self._dialogues.items()):
+            if run.agent is agent:
+                del self._dialogues[ident]
 
     def _prepare(self, run: DialogueRun) -> None:
         """While the person answers the agent's question about a new word ("is pink a

@@ -75,6 +75,16 @@ def _start(out: TextIO, tutoring: Tutoring, agent: str) -> dict[str, Any]:
     return d
 
 
+def _resume(out: TextIO, tutoring: Tutoring, agent: str, dialogue: str) -> dict[str, Any]:
+    """The agent's open dialogue, shown again as it was left."""
+    d = tutoring.dialogue_info(dialogue)
+    print(f"\nObject: {tutoring.image_path(d['image'].rsplit('/', 1)[-1])} (the dialogue "
+          "left open)", file=out)
+    _turns(out, d["turns"])
+    _mind(out, tutoring, agent, d)
+    return d
+
+
 def run_terminal(tutoring: Tutoring, agent: str | None, lines: Iterable[str], out: TextIO,
                  condition: str | None = None) -> int:
     """Run the loop reading the tutor's turns from ``lines``; returns the exit code."""
@@ -82,7 +92,8 @@ def run_terminal(tutoring: Tutoring, agent: str | None, lines: Iterable[str], ou
     info = tutoring.agent_info(agent)
     print(f"Agent {agent} ({info['condition']}), {info['objects_seen']} objects seen. "
           f"{HELP}", file=out)
-    d = _start(out, tutoring, agent)
+    d = _resume(out, tutoring, agent, info["dialogue"]) if info["dialogue"] else \
+        _start(out, tutoring, agent)
     for raw in lines:
         line = raw.strip()
         if not line:

@@ -56,11 +56,17 @@ def test_a_grammar_that_does_not_load(tmp_path: Path, capsys: pytest.CaptureFixt
     assert "missing file lexical-macros.txt" in err and f"dsttr lint {grammar}" in err
 
 
-def test_usage_errors(capsys: pytest.CaptureFixture[str]) -> None:
+def test_usage_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["grammar"]) == 2
     with pytest.raises(SystemExit) as info:
         main(["grammar", "test"])
     assert info.value.code == 2
+    path = tmp_path / "t.txt"
+    path.write_text("fail: blorf\n", encoding="utf-8")
+    capsys.readouterr()
+    assert main(["grammar", "test", str(path), "--grammar", str(tmp_path / "nope")]) == 2
+    assert capsys.readouterr().err == (
+        f"dsttr grammar test: no grammar folder {str(tmp_path / 'nope')!r} (use --grammar DIR)\n")
 
 
 def test_the_english_test_file_from_the_command_line(capsys: pytest.CaptureFixture[str]) -> None:

@@ -289,46 +289,29 @@ def _new_colour_word(driver: Any, photo: Path) -> None:
 def test_teach_in_the_browser(server, browser, source,  # type: ignore[no-untyped-def]
                               tmp_path) -> None:
     from selenium.webdriver.common.by import By
-    T0 = time.monotonic()
 
     (first, truth1), (second, truth2) = source.train[0], source.train[1]
-    print('T', round(time.monotonic() - T0, 2), '(first, truth1), (second, truth2) = sour')
     browser.get(server)
-    print('T', round(time.monotonic() - T0, 2), 'browser.get(server)')
     shown, data = _shown_image(browser)
-    print('T', round(time.monotonic() - T0, 2), 'shown, data = _shown_image(browser)')
     assert data == Path(first).read_bytes()  # the labels answered from
     _open(browser)
-    print('T', round(time.monotonic() - T0, 2), '_open(browser)')
     _first_object(browser, truth1)
-    print('T', round(time.monotonic() - T0, 2), '_first_object(browser, truth1)')
 
     browser.find_element(By.ID, "next-object").click()
-    print('T', round(time.monotonic() - T0, 2), 'browser.find_element(By.ID, "next-object')
     _, data = _shown_image(browser, other_than=shown)
-    print('T', round(time.monotonic() - T0, 2), '_, data = _shown_image(browser, other_th')
     assert data == Path(second).read_bytes()
-    print('T', round(time.monotonic() - T0, 2), 'assert data == Path(second).read_bytes()')
     _open(browser)
-    print('T', round(time.monotonic() - T0, 2), '_open(browser)')
     broken = tmp_path / "broken.png"
     broken.write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(range(256)) * 4)
-    print('T', round(time.monotonic() - T0, 2), 'broken.write_bytes(b"\\x89PNG\\r\\n\\x1a\\n" ')
     _second_object(browser, truth2, truth1["color"], broken)
-    print('T', round(time.monotonic() - T0, 2), '_second_object(browser, truth2, truth1["')
 
     _new_colour_word(browser, _photo(tmp_path / "pink-square.png"))
-    print('T', round(time.monotonic() - T0, 2), '_new_colour_word(browser, _photo(tmp_pat')
     assert _text(browser, "objects-seen") == "3"
 
     before, mind = _turns(browser), _confidences(browser)
-    print('T', round(time.monotonic() - T0, 2), 'before, mind = _turns(browser), _confide')
     image = _shown_image(browser)
-    print('T', round(time.monotonic() - T0, 2), 'image = _shown_image(browser)')
     browser.refresh()
-    print('T', round(time.monotonic() - T0, 2), 'browser.refresh()')
     _wait(browser, lambda d: len(_turns(d)) == len(before), "the dialogue after a reload")
-    print('T', round(time.monotonic() - T0, 2), '_wait(browser, lambda d: len(_turns(d)) ')
     assert _turns(browser) == before
     assert _confidences(browser) == mind
     assert _shown_image(browser) == image
@@ -340,10 +323,8 @@ def test_teach_in_the_browser(server, browser, source,  # type: ignore[no-untype
         "the DS tree")
     shot = tmp_path / "app.png"
     shot.write_bytes(_page_screenshot(browser))
-    print('T', round(time.monotonic() - T0, 2), 'shot.write_bytes(_page_screenshot(browse')
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and shot.stat().st_size > 10_000
     target = os.environ.get("DSTTR_SCREENSHOT")
-    print('T', round(time.monotonic() - T0, 2), 'target = os.environ.get("DSTTR_SCREENSHO')
     if target:
         Path(target).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(shot, target)
@@ -351,14 +332,11 @@ def test_teach_in_the_browser(server, browser, source,  # type: ignore[no-untype
     agent = _text(browser, "agent-label").split()[1]  # "agent ID · L+UC+CD"
     browser.execute_script("localStorage.clear()")  # as a browser that never saw it
     browser.get(f"{server}?agent={agent}")
-    print('T', round(time.monotonic() - T0, 2), 'browser.get(f"{server}?agent={agent}")')
     _shown_image(browser, other_than=image[0])  # its dialogue is over: the next object
     _open(browser)
-    print('T', round(time.monotonic() - T0, 2), '_open(browser)')
     assert _text(browser, "agent-label").split()[1] == agent
     assert _text(browser, "objects-seen") == "3"
     assert f"{NEW_COLOUR} (1)" in _text(browser, "concepts-known")
-    print('T', round(time.monotonic() - T0, 2), 'assert f"{NEW_COLOUR} (1)" in _text(brow')
 
 
 def test_the_page_behind_a_token(serve, browser) -> None:  # type: ignore[no-untyped-def]

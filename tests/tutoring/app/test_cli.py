@@ -67,3 +67,33 @@ def test_input_errors_are_one_line_and_exit_1(tmp_path: Path, capsys) -> None:  
     with pytest.raises(SystemExit) as exc:
         main(["tutor", "--port", "notanumber"])
     assert exc.value.code == 2
+
+
+def test_an_unknown_agent_or_a_port_in_use_is_one_line_and_exit_1(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    import socket
+
+    db = str(tmp_path / "t.db")
+    assert main(["tutor", "--terminal", "--no-warm", "--db", db, "--agent", "nosuch"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "nosuch" in err and "Traceback" not in err
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        port = s.getsockname()[1]
+        assert main(["tutor", "--no-warm", "--db", db, "--port", str(port)]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f":{port}" in err and "--port" in err
+
+
+def test_the_terminal_resumes_the_dialogue_left_open(tmp_path: Path, monkeypatch, capsys) -> None:  # type: ignore[no-untyped-def]
+    db = str(tmp_path / "t.db")
+    monkeypatch.setattr(sys, "stdin", io.StringIO("what colour is this ?\n:quit\n"))
+    assert main(["tutor", "--terminal", "--no-warm", "--db", db, "--condition", "T+UC+CD"]) == 0
+    first = capsys.readouterr().out
+    agent = first.split()[1]
+    monkeypatch.setattr(sys, "stdin", io.StringIO(":quit\n"))
+    assert main(["tutor", "--terminal", "--no-warm", "--db", db, "--agent", agent]) == 0
+    again = capsys.readouterr().out
+    assert "the dialogue left open" in again and "what colour is this ?" in again
+    object_first = [x for x in first.splitlines() if x.startswith("Object: ")][0]
+    assert object_first.split()[1] in again

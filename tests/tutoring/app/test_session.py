@@ -264,3 +264,24 @@ def test_minus_cd_a_statement_restated_confirms_it(make_app) -> None:  # type: i
     assert d["turns"][0]["text"] == "this is a red square"  # -UC: it states its guess
     r = app.turn(d["dialogue"], "this is a red square")  # the study's -CD confirmation
     assert r["done"] and [t["speaker"] for t in r["turns"]] == ["T"]
+
+
+def test_a_failure_while_storing_a_turn_leaves_the_dialogue_as_stored(make_app, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    import sqlite3
+
+    app = make_app()
+    agent = app.create_agent("L+UC+CD")
+    d = app.new_dialogue(agent)
+    before = app.dialogue_info(d["dialogue"])
+
+    def fail(*args, **kwargs):  # type: ignore[no-untyped-def]
+        raise sqlite3.OperationalError("disk I/O error")
+
+    with monkeypatch.context() as m:
+        m.setattr(app.store, "add_turns", fail)
+        with pytest.raises(sqlite3.OperationalError):
+            app.turn(d["dialogue"], "this is a red square")
+    after = app.dialogue_info(d["dialogue"])
+    assert after["turns"] == before["turns"] and after["done"] is False
+    assert app.agent_info(agent)["objects_seen"] == 0
+    assert app.turn(d["dialogue"], "this is a red square")["turns"][0]["ok"]

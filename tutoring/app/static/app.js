@@ -119,12 +119,13 @@ function showState(r) {
   const last = [...$("turns").children].pop();
   const asksNext = last && last.classList.contains("L") && [...last.querySelectorAll(".act")].some((a) => a.textContent === "next");
   if (r.done) status("This object is done: press \"next object\".");
-  else if (r.pending_word) status(`The agent is learning the word "${r.pending_word}".`);
+  else if (r.pending_word) status(`The agent is learning the word "${r.pending_word}": answer its question, or tell it ("${r.pending_word} is a colour", "${r.pending_word} is a shape").`);
   else if (asksNext) status("The agent is sure of this object and asks for the next one: press \"next object\", or tell it what this is.");
   else status("");
 }
 
 async function newDialogue(form) {
+  status(form ? "Looking at your photo…" : "Fetching the next object…");
   const d = await api("POST", `/api/agents/${state.agent}/dialogues`, form || {});
   state.dialogue = d.dialogue; localStorage.setItem("dsttr.dialogue", d.dialogue);
   await refreshAgent();
@@ -143,6 +144,7 @@ async function say(event) {
   const text = $("text").value.trim();
   if (!text) return;
   $("send").disabled = true;
+  status("The agent is thinking…");
   try {
     const r = await api("POST", `/api/dialogues/${state.dialogue}/turns`, { text });
     $("text").value = "";
