@@ -44,7 +44,7 @@ NEW_WORDS = ("magenta", "teal", "mauve", "ochre", "beige", "khaki", "cyan", "lil
 
 def pct(xs: list[float], q: float) -> float:
     xs = sorted(xs)
-    return xs[min(len(xs) - 1, int(round(q * (len(xs) - 1))))]
+    return xs[min(len(xs) - 1, round(q * (len(xs) - 1)))]
 
 
 def _app(work: Path) -> Any:
@@ -228,24 +228,23 @@ def main(argv: list[str] | None = None) -> int:
           "p95 <= 200 ms per tutor turn")
     print(f"[{_load()}]")
     cold_cache, warmed_cache = _cache_without_memo(), _cache_without_memo()
-    fresh = lambda: Path(tempfile.mkdtemp(prefix="bench-app-"))  # noqa: E731
-    cold = _part("app", args, cold_cache, fresh())
+    cold = _part("app", args, cold_cache, Path(tempfile.mkdtemp(prefix="bench-app-")))
     print(_line("cold (empty memo)", cold["turns"]), f"[{_load()}]")
     print(_line("  its dialogue starts", cold["opened"]))
     took = _warm_up(args.condition, warmed_cache)
-    warmed = _part("app", args, warmed_cache, fresh())
+    warmed = _part("app", args, warmed_cache, Path(tempfile.mkdtemp(prefix="bench-app-")))
     print(_line(f"cold, after the warm-up ({took:.0f} s)", warmed["turns"]), f"[{_load()}]")
     print(_line("  its dialogue starts", warmed["opened"]))
-    again = _part("app", args, cold_cache, fresh())
+    again = _part("app", args, cold_cache, Path(tempfile.mkdtemp(prefix="bench-app-")))
     warm = again["turns"]
     print(_line("warm (restart over the memo)", warm), f"[{_load()}]")
     print(_line("  its dialogue starts", again["opened"]))
-    words = _part("words", args, cold_cache, fresh())
+    words = _part("words", args, cold_cache, Path(tempfile.mkdtemp(prefix="bench-app-")))
     print(_line("teaching a new word (X is a colour)", words["teach"]), f"[{_load()}]")
     print(_line("first turn after a new word", words["after"]), f"[{_load()}]")
-    study = _part("study", args, cold_cache, fresh())["turns"]
+    study = _part("study", args, cold_cache, Path(tempfile.mkdtemp(prefix="bench-app-")))["turns"]
     print(_line("study loop, per tutor turn", study), f"[{_load()}]")
-    http = _part("http", args, cold_cache, fresh())["turns"]
+    http = _part("http", args, cold_cache, Path(tempfile.mkdtemp(prefix="bench-app-")))["turns"]
     print(_line("HTTP API (ASGI test client)", http), f"[{_load()}]")
     print(f"ratio app warm / study loop: p50 "
           f"{statistics.median(warm) / max(1e-9, statistics.median(study)):.2f}")

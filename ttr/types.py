@@ -177,12 +177,22 @@ class RecordType:
     """
 
     fields: tuple[Field, ...] = attrs.field(eq=frozenset)
-    _by_label: Mapping[str, Type] = attrs.field(init=False, eq=False, repr=False)
+    _by_label: Mapping[str, Type] | None = attrs.field(init=False, default=None, eq=False, repr=False)
+    """Label -> type, built when first asked for (many record types are only read whole)."""
 
     EMPTY: ClassVar[RecordType]
 
     def __attrs_post_init__(self) -> None:
-        object.__setattr__(self, "_by_label", _index(self.fields))
+        fields = self.fields
+        if len(fields) > 1 and len({f.label for f in fields}) != len(fields):
+            _index(fields)  # raises: a label is repeated
+
+    def _built(self) -> Mapping[str, Type]:
+        index = self._by_label
+        if index is None:
+            index = _index(self.fields)
+            object.__setattr__(self, "_by_label", index)
+        return index
 
     @classmethod
     def of(cls, *pairs: tuple[str, Type]) -> RecordType:
@@ -200,13 +210,16 @@ class RecordType:
     @property
     def index(self) -> Mapping[str, Type]:
         """Label -> type, for O(1) lookups."""
-        return self._by_label
+        index = self._by_label
+        return index if index is not None else self._built()
 
     def get(self, label: str) -> Type | None:
-        return self._by_label.get(label)
+        index = self._by_label
+        return (index if index is not None else self._built()).get(label)
 
     def __contains__(self, label: object) -> bool:
-        return label in self._by_label
+        index = self._by_label
+        return label in (index if index is not None else self._built())
 
     def __iter__(self) -> Iterator[Field]:
         return iter(self.fields)

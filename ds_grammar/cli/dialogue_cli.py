@@ -14,8 +14,8 @@ writes one object per turn as soon as its line is read: ``{"dialogue", "speaker"
 "ok", "failed", "semantics", "acts", "added", "retracted"}`` (``failed``: the words that
 did not parse, each ``{"word", "position", "unknown"}``; ``added``, ``retracted``: what the
 turn established and withdrew, in labels that stay the same from turn to turn), with
-``--context`` also ``"context"``,
-the whole agreed record type; without, turns are shown for people, turn by turn, and at a
+``--context`` also ``"context"``, the whole agreed record type, and with ``--words``
+``"words"``, each word's semantics; without, turns are shown for people, turn by turn, and at a
 terminal it is an interactive loop with ``:undo``, ``:reset``, ``:tree``, ``:agreed`` and
 ``:help`` (:mod:`~ds_grammar.cli.dialogue_loop`). The participants of a dialogue are its
 first two speakers (``T``/``L`` until they are known). Exit 1 when some turn did not parse
@@ -75,7 +75,8 @@ def register(subparsers: Any) -> None:
                    help="with --json: each record also carries the whole agreed record type")
     shown.add_argument("--pretty", action="store_true",
                        help="record types as boxes (for people)")
-    d.add_argument("--words", action="store_true", help="show each word's semantics")
+    d.add_argument("--words", action="store_true",
+                   help="show each word's semantics (with --json: a \"words\" list)")
     d.add_argument("--pretokenized", action="store_true",
                    help="utterances are whitespace-separated tokens, fed as they are")
     d.add_argument("--minus-cd", action="store_true",
@@ -132,13 +133,15 @@ def run_generate(args: argparse.Namespace) -> int:
 
 def dialogue_records(lines: Iterable[str], grammar: str, pretokenized: bool = False,
                      cd: bool = True, release: bool = True, order: Order = "oldest-first",
-                     context: bool = False) -> Iterator[dict[str, Any]]:
+                     context: bool = False, words: bool = False) -> Iterator[dict[str, Any]]:
     """The ``--json`` records of ``dsttr dialogue`` for the input lines, each yielded as soon
     as its line is read (a client may wait for the answer to each turn). A record carries
     what the turn changed in the agreed record type (``added``, ``retracted``: record types
     in the labels :meth:`~ds_grammar.dialogue.context.DialogueContext.agreed` uses, which
     stay the same from turn to turn); with ``context`` also the whole agreed record type
-    (``"context"``, which grows with the dialogue). Until a dialogue's second speaker has
+    (``"context"``, which grows with the dialogue); with ``words`` also ``"words"``, each
+    word's ``{"word", "ok", "semantics"}`` (as ``dsttr parse --json``). Until a dialogue's
+    second speaker has
     spoken the other participant is ``T`` or ``L``; when the second speaker first speaks
     the turns so far are read again with the real participants."""
     from ds_grammar.dialogue.context import DialogueContext
@@ -175,6 +178,9 @@ def dialogue_records(lines: Iterable[str], grammar: str, pretokenized: bool = Fa
                                "retracted": [str(r) for r in last.retracted]}
         if context:
             rec["context"] = str(ctx.agreed())
+        if words:
+            rec["words"] = [{"word": w, "ok": ok, "semantics": str(sem)} for w, ok, sem
+                            in zip(last.tokens, last.word_ok, last.word_semantics())]
         yield rec
 
 
@@ -200,7 +206,7 @@ def run_dialogue(args: argparse.Namespace) -> int:
     try:
         for rec in dialogue_records(input_lines(args.input), folder, args.pretokenized,
                                     not args.minus_cd, not args.no_release, args.order,
-                                    args.context):
+                                    args.context, args.words):
             print(json.dumps(rec), flush=True)
             status = max(status, 0 if rec["ok"] else 1)
     except UnicodeDecodeError:

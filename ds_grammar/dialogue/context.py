@@ -193,7 +193,7 @@ class Turn:
 
 # a clause by its tree (with the counters, which decide the fresh labels of its semantics)
 # and the rules that read its acts
-_CLAUSES: Memo[tuple[Tree, tuple[tuple[str, int], ...], SpeechActs], Clause] = Memo(50_000)
+_CLAUSES: Memo[tuple[Tree, tuple[tuple[str, int], ...], SpeechActs], Clause] = Memo(1024, lru=True)
 
 
 @attrs.frozen(eq=False)
@@ -329,10 +329,18 @@ class DialogueContext:
         """The clauses of the dialogue so far (first hypothesis), oldest first."""
         return [self._clause(t) for t in self.trees(self.state)]
 
-    def established(self) -> list[Clause]:
-        """The clauses whose content is jointly established so far, oldest first (see the
-        module docstring): what :meth:`agreed` combines."""
-        return [p.source for p in self._current().established()]
+    def established(self) -> list[Established]:
+        """The parts jointly established so far, oldest first (see the module docstring):
+        what :meth:`agreed` combines, each with its content as shown. The clause a part
+        came from is kept while the part is recent (:meth:`clause_of`): an old part costs
+        its content only."""
+        return self._current().established()
+
+    def clause_of(self, part: Established) -> Clause | None:
+        """The clause ``part`` (one of :meth:`established`) came from, while it is one of
+        the :data:`~ds_grammar.dialogue.ledger.SOURCES` parts established last; else None."""
+        src = self._current().source(part)
+        return src if isinstance(src, Clause) else None
 
     def agreed(self) -> RecordType:
         """The record type jointly established so far (see the module docstring), each
@@ -458,7 +466,7 @@ def _since(start: ParseState, state: ParseState) -> list[Tree]:
     return out
 
 
-_STEPS: IdentityMemo[Ledger] = IdentityMemo(20_000)
+_STEPS: IdentityMemo[Ledger] = IdentityMemo(1024)
 
 
 def _step(ledger: Ledger, clause: Clause) -> Ledger:

@@ -17,7 +17,7 @@ the older parts without it), :meth:`Ledger.since` what changed between two ledge
 
 Law (a Hypothesis test of the same name): ``stepped_ledger_is_combined``: the record type
 of the ledger stepped through a dialogue's clauses is, up to relabelling, what
-:func:`~ds_grammar.dialogue.context.combine` makes of the clauses
+:func:`~ds_grammar.dialogue.context.combine` makes of the parts
 :meth:`~ds_grammar.dialogue.context.DialogueContext.established` lists.
 
 >>> from ttr.parse import parse
@@ -40,9 +40,13 @@ from ds_grammar.engine.chain import Chain
 from ttr.relabel import prefix_of, relabel
 from ttr.types import Field, Path, RecordType, Type
 
-__all__ = ["Established", "Ledger", "replay"]
+__all__ = ["SOURCES", "Established", "Ledger", "replay"]
 
 HEAD = "head"
+
+
+SOURCES = 32
+"""How many of the parts pushed last keep what they came from (:meth:`Ledger.source`)."""
 
 
 @attrs.frozen(eq=False)
@@ -53,18 +57,34 @@ class Established:
     semantics: Type
     content: Type | None = None
     source: Any = None
-    """What the part came from (the dialogue's clause), for the caller."""
+    """What the part came from (the dialogue's clause), for the caller. A ledger keeps
+    it apart (:meth:`Ledger.source`): the parts in a ledger have none."""
+
+
+_RECENT: Chain[tuple[Established, Any]] = Chain(window=SOURCES)
 
 
 @attrs.frozen(eq=False)
 class Ledger:
-    """The parts established so far (newest last) and the label counters."""
+    """The parts established so far (newest last), the label counters, and what the
+    parts pushed last came from (``recent``: at least :data:`SOURCES` of them; an older
+    part keeps its content only, so a ledger costs its contents, not their clauses)."""
 
     parts: Chain[Established] = Chain()
     counters: tuple[tuple[str, int], ...] = ()
+    recent: Chain[tuple[Established, Any]] = _RECENT
+
+    def source(self, part: Established) -> Any:
+        """What ``part`` (one of :attr:`parts`) came from, while it is one of the parts
+        pushed last; None for an older one."""
+        for p, src in reversed(self.recent):
+            if p is part:
+                return src
+        return None
 
     def push(self, part: Established) -> Ledger:
-        """``part`` established: its labels renamed to fresh ones (``head`` kept)."""
+        """``part`` established: its labels renamed to fresh ones (``head`` kept); what it
+        came from is kept apart (:meth:`source`)."""
         counters = dict(self.counters)
         sem = part.semantics
         content: Type = sem
@@ -76,15 +96,16 @@ class Ledger:
                     counters[prefix] = counters.get(prefix, 0) + 1
                     mapping[f.label] = f"{prefix}{counters[prefix]}"
             content = relabel(sem, mapping)
-        shown = attrs.evolve(part, content=content)
-        return Ledger(self.parts + (shown,), tuple(sorted(counters.items())))
+        shown = Established(sem, content)
+        recent = self.recent + ((shown, part.source),) if part.source is not None else self.recent
+        return Ledger(self.parts + (shown,), tuple(sorted(counters.items())), recent)
 
     def pop(self) -> Ledger:
         """The part established last withdrawn (labels are not reused)."""
         if not self.parts:
             return self
         rest = self.parts.rest if self.parts.rest is not None else Chain()
-        return Ledger(rest, self.counters)
+        return Ledger(rest, self.counters, self.recent)
 
     def established(self) -> list[Established]:
         """The parts, oldest first."""
@@ -118,13 +139,19 @@ class Ledger:
             gone.append(b.last)
             b = b.rest
         while a is not None and b is not None and a is not b and len(a):
-            if a.last is b.last:
+            if a.last is b.last or _same(a.last, b.last):
                 a, b = a.rest, b.rest
                 continue
             added.append(a.last)
             gone.append(b.last)
             a, b = a.rest, b.rest
         return tuple(reversed(added)), tuple(reversed(gone))
+
+
+def _same(a: Established, b: Established) -> bool:
+    """The same part established again (its clause read once more from the same ledger:
+    the same content, labels included), whether or not a memo gave the same object."""
+    return a.content is not None and a.content == b.content and str(a.content) == str(b.content)
 
 
 def _mentions_head(t: Any) -> bool:

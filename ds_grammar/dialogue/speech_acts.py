@@ -198,6 +198,24 @@ def _type(p: Type, w: Type, lab: dict[str, str], meta: Binds) -> bool:
             return bool(p == w)
 
 
+def _may_match(p: Type, w: Type) -> bool:
+    """False only when :func:`_type` of ``p`` and ``w`` is False under any bindings (the
+    classes, bases, predicates and arities it compares first)."""
+    cp, cw = type(p), type(w)
+    if cp is BasicType:
+        if cw is BasicType:
+            return p.name == w.name  # type: ignore[attr-defined, no-any-return]
+        if cw is Singleton:
+            return isinstance(w.base, BasicType) and w.base.name == p.name  # type: ignore[attr-defined]
+        return cw is PType and p.name == "t"  # type: ignore[attr-defined]
+    if cp is Singleton:
+        return isinstance(w, Singleton) and w.base == p.base  # type: ignore[attr-defined]
+    if cp is PType:
+        return isinstance(w, PType) and len(w.args) == len(p.args) \
+            and (_is_meta(p.pred) or p.pred == w.pred)  # type: ignore[attr-defined]
+    return True
+
+
 def _fields(t: Type) -> tuple[Field, ...]:
     match t:
         case RecordType(fields=fs):
@@ -220,13 +238,15 @@ def match_pattern(pattern: RecordType, w: Type, meta: Binds) -> Iterator[Binds]:
     """
     wf = _fields(w)
     pf = pattern.fields
+    # the fields each pattern field can match at all, in order (tried with bindings below)
+    cands = [[g for g in wf if _may_match(f.type, g.type)] for f in pf]
 
     def go(i: int, lab: dict[str, str], m: Binds) -> Iterator[Binds]:
         if i == len(pf):
             yield m
             return
         f = pf[i]
-        for g in wf:
+        for g in cands[i]:
             if f.label in lab and lab[f.label] != g.label:
                 continue
             lab2, m2 = dict(lab), dict(m)
@@ -273,8 +293,17 @@ class SpeechActs:
 
     # ------------------------------------------------------------ public
     def of_tree(self, tree: Tree, env: Env | None = None) -> list[SpeechAct]:
-        """The acts every rule puts when run at ``tree``'s pointed node."""
+        """The acts every rule puts when run at ``tree``'s pointed node. Memoised by these
+        rules and the tree, its counters (they decide the labels of its semantics) and
+        ``env``: a study's dialogues read the same clauses again and again."""
         env = env or Env()
+        key = (tree, tree.counters, env)
+        hit = _OF_TREE.get((self,), key)
+        if hit is None:
+            hit = _OF_TREE.put((self,), tuple(self._of_tree(tree, env)), key)
+        return list(hit)
+
+    def _of_tree(self, tree: Tree, env: Env) -> list[SpeechAct]:
         site = _Site(tree, env, site_semantics(tree))
         out: list[SpeechAct] = []
         for rule in self.rules:
@@ -436,3 +465,4 @@ def acts_of_state(state: Any) -> list[SpeechAct]:
 
 
 _BY_RULES: IdentityMemo[SpeechActs] = IdentityMemo(64)
+_OF_TREE: IdentityMemo[tuple[SpeechAct, ...]] = IdentityMemo(4096)

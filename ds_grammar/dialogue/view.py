@@ -67,10 +67,11 @@ def _fields(t: Type) -> RecordType:
 
 @attrs.frozen
 class AgreedView:
-    """How each established clause is shown (by its tree, and its occurrence among equal
-    trees) and every label shown so far in the dialogue."""
+    """How each established part is shown (by the part, one of
+    :meth:`~ds_grammar.dialogue.context.DialogueContext.established`) and every label
+    shown so far in the dialogue."""
 
-    shown: tuple[tuple[tuple[object, int], Type], ...] = ()
+    shown: tuple[tuple[object, Type], ...] = ()
     used: frozenset[str] = frozenset()
 
     def after(self, ctx: DialogueContext) -> tuple[AgreedView, AgreedDiff]:
@@ -80,15 +81,11 @@ class AgreedView:
         parse of a later turn can re-read an earlier clause) keeps the labels it was shown
         with."""
         before = dict(self.shown)
-        keyed: list[tuple[tuple[object, int], Type]] = []
-        seen: dict[object, int] = {}
-        for clause in ctx.established():
-            n = seen[clause.tree] = seen.get(clause.tree, -1) + 1
-            keyed.append(((clause.tree, n), clause.semantics))
+        keyed: list[tuple[object, Type]] = [(part, part.semantics) for part in ctx.established()]
         keys = {k for k, _ in keyed}
         unclaimed = [(k, t) for k, t in self.shown if k not in keys]
         used = self.used
-        now: list[tuple[tuple[object, int], Type]] = []
+        now: list[tuple[object, Type]] = []
         added: list[RecordType] = []
         for key, semantics in keyed:
             shown = before.get(key)

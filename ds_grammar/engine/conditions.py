@@ -393,7 +393,7 @@ def _label_key(x: Any) -> tuple[str, str]:
 
 
 _KEYS: Memo[Any, tuple[str, str]] = Memo(100_000)
-_ORDERED: IdentityMemo[tuple[Any, ...]] = IdentityMemo(50_000)
+_ORDERED: IdentityMemo[tuple[Any, ...]] = IdentityMemo(4096)
 
 
 def ordered_labels(node: Node) -> tuple[Any, ...]:

@@ -9,6 +9,10 @@ under the computational actions, :func:`traced_closure`, and each entry of the w
 :func:`attempts`, in the parser's order and environments). So tracing costs nothing when it
 is not asked for, and a derivation is a real path: replayed, it gives the reported tree.
 
+In DyLan's order a word read as a repair (:mod:`~ds_grammar.engine.repair`) is one step
+with ``repair`` set: its entry ran where the words it replaced were read, and the steps
+before it are those of the parse it repaired (a disfluency or marker is passed through).
+
 Law (a Hypothesis test of the same name): ``derivation_reaches_the_parse``: the tree of a
 derivation's last step is the tree of the parse state it explains.
 
@@ -57,6 +61,7 @@ from ds_grammar.engine.parser import (
     Parser,
     ParseState,
 )
+from ds_grammar.engine.repair import FORCED_REPAIR, REPAIRANDA, RESTARTERS
 from ds_grammar.engine.tree import Tree
 
 __all__ = ["Attempt", "Derivation", "Fired", "Reached", "Step", "Where", "attempts",
@@ -95,6 +100,8 @@ class Step:
     fired: tuple[Fired, ...]
     tree: Tree
     new_clause: bool = False
+    repair: bool = False
+    """DyLan's order: the word was read as a repair of the words before it."""
 
 
 @attrs.frozen
@@ -260,8 +267,14 @@ def derive(parser: Parser, words: Sequence[str], speaker: str = "usr") -> Deriva
     steps: list[Step] = []
     for i in range(len(words) - 1, -1, -1):
         word, before, after = words[i], states[i], states[i + 1]
-        if word in PASS_THROUGH_WORDS or not after.last_ok:
-            steps.append(Step(word, word in PASS_THROUGH_WORDS, None, None, (), target.tree))
+        passed = _passed(parser, word, before)
+        if passed or not after.last_ok:
+            steps.append(Step(word, passed, None, None, (), target.tree))
+            continue
+        repaired = _repair_step(parser, word, target)
+        if repaired is not None:
+            target, step = repaired
+            steps.append(step)
             continue
         found = _step_to(parser, before, word, speaker, target)
         if found is None:  # the parse is not reachable by a replayed edge: say so, do not guess
@@ -269,6 +282,29 @@ def derive(parser: Parser, words: Sequence[str], speaker: str = "usr") -> Deriva
         target, step = found
         steps.append(step)
     return Derivation(tuple(reversed(steps)), states[-1])
+
+
+def _passed(parser: Parser, word: str, before: ParseState) -> bool:
+    """The parser passes ``word`` through (a disfluency or repair marker)."""
+    if parser.order == "dylan":
+        return word in REPAIRANDA or word in FORCED_REPAIR or before.pending is None and \
+            word in RESTARTERS and before.repairing
+    return word in PASS_THROUGH_WORDS
+
+
+def _repair_step(parser: Parser, word: str,
+                 target: Hypothesis) -> tuple[Hypothesis, Step] | None:
+    """DyLan's order: the step of a word read as a repair (the parse it repaired, and the
+    step), when ``target`` was made by one."""
+    edge = target.edge
+    if edge is None or edge.src is not None or edge.word != word:
+        return None
+    entries = parser.grammar.lexicon.get(word, ())
+    index = next((i for i, la in enumerate(entries) if la.name == edge.entry), None)
+    if index is None:
+        return None
+    step = Step(word, True, entries[index], index, (), target.tree, repair=True)
+    return edge.source, step
 
 
 class Where(Protocol):
@@ -296,6 +332,8 @@ def derivation_lines(d: Derivation, where: Where | None = None) -> list[str]:
         if step.entry is None:
             out.append("      " + ("(passed through)" if step.ok else "FAIL: skipped"))
             continue
+        if step.repair:
+            out.append("      a repair of the words before it")
         out.append(f"      actions  {fired_text(step.fired)}")
         place = where.entry(step.word, step.index or 0) if where is not None else None
         out.append(f"      entry    {step.entry.name}" + (f": {place}" if place else "")

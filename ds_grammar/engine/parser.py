@@ -29,9 +29,13 @@ state). The hypotheses of a state are kept in DyLan's search order (its DAG expl
 them depth first), so the first one is the parse DyLan reports; ``state.semantics()`` is
 its maximal semantics (:mod:`ds_grammar.engine.semantics`).
 
-Words DyLan's own parser treats specially are handled the same way: ``sorry``, ``oops``,
-``wait``, ``erm`` (repair markers) and ``uh``, ``um``, ``er``, ``oh`` (disfluencies) leave
-the state as it is; ``uhu`` (acknowledgement) too. A word the lexicon does not know raises
+Words DyLan's own parser treats specially: in DyLan's order (``order="dylan"``) repair
+markers (``sorry``...), disfluencies (``uh``, ``oh``...) and restarts are read as DyLan reads
+them, a word after them possibly replacing earlier words (:mod:`~ds_grammar.engine.repair`),
+and a search never backtracks above a grounded clause root
+(:mod:`~ds_grammar.engine.barrier`); in the other order ``sorry``, ``oops``, ``wait``,
+``erm``, ``uh``, ``um``, ``er``, ``oh`` and ``uhu`` leave the state as it is. A word the
+lexicon does not know raises
 :class:`UnknownWord` (a :class:`~ds_grammar.errors.GrammarError`), unless the parse was
 asked to skip it (``unknown="fail"``, as DyLan does: the word fails and parsing goes on).
 """
@@ -344,8 +348,10 @@ class Parser:
       (:func:`~ds_grammar.engine.java_order.java_lexical_order`); the word edges out of
       one tuple sorted as DyLan's DAG traverses them (:func:`dylan_edge_key`): the edge
       to the least incomplete tree first, ties in creation order, an edge whose closure
-      started a new clause (``trp``) after its equals; and DyLan's repair processing
-      (:mod:`ds_grammar.engine.repair`). ``bench/parity.py`` measures its agreement with
+      started a new clause (``trp``) after its equals; every edge kept, equal trees too,
+      as DyLan's graph keeps them; DyLan's repair processing
+      (:mod:`ds_grammar.engine.repair`) and grounding barrier
+      (:mod:`ds_grammar.engine.barrier`). ``bench/parity.py`` measures its agreement with
       DyLan's golden files.
     - ``"oldest-first"`` (default, what ``lexicon/english`` is written against): a
       16-bucket ``HashMap`` order, the oldest edge first, lazily (fastest).
@@ -711,7 +717,10 @@ def _detached(hyp: Hypothesis) -> Hypothesis:
     return hyp if hyp.edge is None else attrs.evolve(hyp, edge=None)
 
 
-def _from_clause_root(made: list[tuple[Tree | None, Hypothesis]]) -> list[tuple[Tree | None, Hypothesis]]:
+_Made = list[tuple[Tree | None, Hypothesis]]
+
+
+def _from_clause_root(made: _Made) -> _Made:
     """The edges made from one hypothesis, each noting whether one of them starts a new
     clause with ``trp`` (DyLan's ``isClauseRoot`` of their source, where a walk stops)."""
     if not any(nh.edge is not None and nh.edge.via is not None and nh.edge.via[1]

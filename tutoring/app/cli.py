@@ -6,7 +6,6 @@ Exit codes: 0 done; 1 input rejected (one line on stderr); 2 usage.
 
 from __future__ import annotations
 
-import argparse
 import ipaddress
 import secrets
 import sys

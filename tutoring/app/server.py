@@ -64,7 +64,7 @@ def _same_origin(scope: Scope) -> bool:
     if origin is None:
         return True
     host = headers.get("host", "")
-    return origin.partition("://")[2].rstrip("/") == host
+    return bool(origin.partition("://")[2].rstrip("/") == host)
 
 
 class _Guard:
@@ -210,8 +210,10 @@ def _agent_routes(tutoring: Tutoring) -> list[Route]:
         return JSONResponse(out, status_code=201)
 
     async def export(request: Request) -> Response:
-        text = await run_in_threadpool(tutoring.export, request.path_params["agent"])
-        return Response(text, media_type="application/x-ndjson")
+        agent = request.path_params["agent"]
+        text = await run_in_threadpool(tutoring.export, agent)
+        return Response(text, media_type="application/x-ndjson", headers={
+            "content-disposition": f'attachment; filename="agent-{agent}.jsonl"'})
 
     return [Route("/api/agents", create_agent, methods=["POST"]),
             Route("/api/agents", list_agents, methods=["GET"]),

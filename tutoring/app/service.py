@@ -153,7 +153,7 @@ class AgentRun:
         cs = self.learner.classifiers
         groups = list(dict.fromkeys([*self.vocabulary.categories,
                                      *(cs.category(c) for c in cs.concepts if cs.category(c))]))
-        declared = [c for g in groups for c in cs.in_category(g)]
+        declared = [c for g in groups if g is not None for c in cs.in_category(g)]
         names = list(dict.fromkeys([*cs.concepts, *declared]))
         return {c: {"category": cs.category(c), "examples": sum(cs.counts(c))} for c in names}
 
@@ -476,7 +476,6 @@ def evaluate(tutoring: Tutoring, agent: str, folder: str | Path) -> dict[str, An
     category the share whose most probable concept is the label, and their mean."""
     from grounding.dataset import load_dataset
     from grounding.evaluate import group_accuracy
-
     from tutoring.app.images import category_name
 
     ds = load_dataset(folder)

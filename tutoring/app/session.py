@@ -202,6 +202,9 @@ class DialogueRun:
         unknown = [w for w in dict.fromkeys(failed) if w.lower() not in self.agent.vocabulary.words]
         if not tu.accepted and all(tu.word_ok):
             why = "under -CD the tutor speaks in full sentences: say it as a whole sentence"
+        elif unknown and self.pending is not None:
+            why = (f"another new word ({', '.join(map(repr, unknown))}) while the agent asks about "
+                   f"{self.pending['word']!r}: answer its question first")
         elif unknown:
             return self._new_words(text, unknown)
         else:

@@ -156,3 +156,14 @@ def test_dialogue_records_participants() -> None:
     recs = list(dialogue_records(["usr: show me another one", "sys: ok."], DEFAULT_GRAMMAR,
                                  context=True))
     assert "==sys" in recs[1]["context"] and "==usr" in recs[1]["context"]
+
+
+def test_dialogue_json_words(monkeypatch: pytest.MonkeyPatch,
+                             capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = _run(monkeypatch, capsys, ["dialogue", "--json", "--words", "-"],
+                        "T: what is this?\nL: a blorf.\n")
+    recs = [json.loads(line) for line in out.splitlines()]
+    assert code == 1 and [set(r) for r in recs] == [KEYS | {"words"}] * 2
+    assert [(w["word"], w["ok"]) for w in recs[1]["words"]] == [
+        ("a", True), ("blorf", False), (".", False)]
+    assert recs[1]["words"][0]["semantics"].startswith("[")

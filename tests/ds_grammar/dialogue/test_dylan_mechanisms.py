@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from ds_grammar.dialogue.context import DialogueContext
 from ds_grammar.dialogue.golden import compare_dialogue
 
 CASES = {
@@ -120,3 +121,29 @@ def test_turns_agree_with_dylan(name: str, shared_dir: Path) -> None:
     got = compare_dialogue(rec, shared_dir / "dylan-grammars" / "2017-english-ttr")
     bad = [(g["turn"], g["ours"]) for g in got if not g["agree"]]
     assert not bad, (mechanism, bad)
+
+
+# DyLan's edge count after each word of a dialogue of our own (WordLevelContextDAG's
+# idPoolEdges, printed by Java DyLan at the golden files' commit). "is" in "what is the
+# color ?" cannot be parsed: DyLan's search goes back over every parse of "the shape is
+# called circle . red circle what", the clause grounded by "." (and the words after it),
+# and stops at its root, after "yeah": it makes 45 edges (every one, equal trees too) and
+# none before that root.
+BARRIER_TURNS = [
+    ("usr", "this color is called red . you got that ?"),
+    ("sys", "yeah"),
+    ("usr", "the shape is called circle . red circle"),
+    ("sys", "what is the color ?"),
+    ("usr", "red ."),
+]
+BARRIER_EDGES = [4, 5, 6, 7, 9, 10, 12, 13, 15, 16, 18, 20, 21, 22, 24, 25, 26, 30, 31, 35, 80, 81, 82, 88, 88, 88]
+
+
+def test_search_stops_at_the_grounded_clause_root(shared_dir: Path) -> None:
+    ctx = DialogueContext.new(shared_dir / "dylan-grammars" / "2017-english-ttr",
+                              ("usr", "sys"), release_turns=False, order="dylan")
+    made = []
+    for speaker, text in BARRIER_TURNS:
+        ctx = ctx.turn(speaker, text.split())
+        made += [s.edges_made for s in ctx.turns[-1].states]
+    assert made == BARRIER_EDGES

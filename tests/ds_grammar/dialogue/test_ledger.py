@@ -7,7 +7,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from ds_grammar.dialogue import context as C
-from ds_grammar.dialogue.ledger import Established, Ledger, replay
+from ds_grammar.dialogue.ledger import SOURCES, Established, Ledger, replay
 from ttr.alpha import alpha_equivalent
 from ttr.parse import parse
 
@@ -51,3 +51,26 @@ def test_context_stays_bounded(monkeypatch: pytest.MonkeyPatch) -> None:
     assert str(ctx.turns[0].semantics) == str(ctx.turns[0].semantics)
     # what the first turns established is still agreed, though their clauses are gone
     assert len(ctx.established()) >= 6
+
+
+def test_since_sees_a_part_established_again() -> None:
+    """The same clause read again after the same ledger (a memo may or may not give the
+    same object) is no change."""
+    base = Ledger().push(Established(_PARTS[0]))
+    one, two = base.push(Established(_PARTS[1])), base.push(Established(_PARTS[1]))
+    assert one.parts.last is not two.parts.last
+    assert two.since(one) == ((), ())
+    other = base.push(Established(_PARTS[2]))
+    added, gone = other.since(one)
+    assert len(added) == 1 and len(gone) == 1
+
+
+def test_only_recent_parts_keep_their_source() -> None:
+    ledger = Ledger()
+    for n in range(3 * SOURCES):
+        ledger = ledger.push(Established(_PARTS[n % 3], source=n))
+    parts = ledger.established()
+    assert ledger.source(parts[-1]) == 3 * SOURCES - 1
+    assert ledger.source(parts[0]) is None
+    assert all(p.source is None for p in parts)
+    assert sum(ledger.source(p) is not None for p in parts) >= SOURCES

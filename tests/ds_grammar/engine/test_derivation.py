@@ -104,3 +104,22 @@ def test_failed_and_passed_through_words_are_steps_without_an_entry() -> None:
     assert [(s.word, s.ok, s.entry) for s in d.steps if s.entry is None] == [
         ("uh", True, None), ("blorf", False, None)]
     assert "FAIL: skipped" in "\n".join(derivation_lines(d))
+
+
+@cache
+def dylan_parser() -> Parser:
+    return Parser(DEFAULT_GRAMMAR, order="dylan")
+
+
+@given(st.sampled_from(COLOURS), st.sampled_from(COLOURS), st.sampled_from(SHAPES))
+def test_derivation_reaches_the_parse_through_a_repair(first: str, second: str,
+                                                        shape: str) -> None:
+    """DyLan's order: "this is a C1 sorry C2 S ." reads C2 as a repair of C1; the
+    derivation still reaches the parse, with one repair step."""
+    words = f"this is a {first} sorry {second} {shape} .".split()
+    d = derive(dylan_parser(), words)
+    state = dylan_parser().parse(words, unknown="fail").state
+    assert [s.word for s in d.steps] == words
+    assert d.steps[-1].tree == state.tree
+    assert [s.word for s in d.steps if s.repair] == [second]
+    assert "a repair of the words before it" in "\n".join(derivation_lines(d))

@@ -6,12 +6,12 @@ from pathlib import Path
 
 import pytest
 
-from ds_grammar.engine import actions as A
-from ds_grammar.grammar.compile import compile_action, compile_grammar
-from ds_grammar.engine.computational import dylan_order
-from ds_grammar.grammar.loader import load_grammar, parse_actions
 from ds_grammar import Parser
 from ds_grammar.dialogue import golden
+from ds_grammar.engine import actions as A
+from ds_grammar.engine.computational import dylan_order
+from ds_grammar.grammar.compile import compile_action, compile_grammar
+from ds_grammar.grammar.loader import load_grammar, parse_actions
 
 G2016 = "2016-english-ttr-attribute-learning"
 

@@ -182,10 +182,10 @@ def test_unmutated_copies_are_clean_and_parse(grammars: dict[str, tuple[Path, di
 @pytest.mark.parametrize("old, new", [
     # each once crashed the parser of a grammar lint passed (now lint finds it)
     # be_functor without its go(\\/0): the complement's ?ty(e) lands on the predicate
-    ("obj(e1, R1.head):t])))\n\tput(!)\n\tgo(/\\1)\n\tmake(\\/0)\n\tgo(\\/0)\n\tput(?ty(e))\n\n"
-     "// The pointed",
-     "obj(e1, R1.head):t])))\n\tput(!)\n\tgo(/\\1)\n\tmake(\\/0)\n\tput(?ty(e))\n\n"
-     "// The pointed"),
+    (("obj(e1, R1.head):t])))\n\tput(!)\n\tgo(/\\1)\n\tmake(\\/0)\n\tgo(\\/0)\n\tput(?ty(e))\n\n"
+      "// The pointed"),
+     ("obj(e1, R1.head):t])))\n\tput(!)\n\tgo(/\\1)\n\tmake(\\/0)\n\tput(?ty(e))\n\n"
+      "// The pointed")),
     (("\tgo(\\/0)\n\tput(?ty(cn))\n\tmake(\\/0)\n\tgo(\\/0)\n\tput(ty(e))\n\tttrput([x:e|head==x:e])\n"
       "\tgo(/\\0)\n\tmake(\\/1)\n\tgo(\\/1)\n\tput(?ty(e>cn))\n\tgo(/\\1)\n\n// The same for a wh"),
      ("\tgo(\\/0)\n\tput(?ty(cn))\n\tmake(\\/0)\n\tgo(\\/0)\n\tput(ty(e))\n\tttrput([x:e|head==x:e])\n"

@@ -16,8 +16,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ds_grammar.grammar.loader import parse_action, parse_actions, parse_label
 from ds_grammar.engine.modality import Modality
+from ds_grammar.grammar.loader import parse_action, parse_actions, parse_label
 from ds_grammar.grammar.syntax import (
     Abort,
     AddAxiom,

@@ -91,8 +91,8 @@ def test_one_fixed_daughter_of_a_node_that_was_there() -> None:
     fixed daughter unless something made the sister before (the parser could not compute
     its meaning); a condition or a ``go`` that says the sister is there is enough."""
     assert problems("t(X)\nIF ?ty(t)\nTHEN make(\\/1)\ngo(\\/1)\nput(?ty(e>t))\nELSE abort") == [
-        "3: this makes a \\/1 daughter of a node this action did not make, and nothing here "
-        "says its \\/0 sister exists: where it does not, the tree's meaning cannot be computed"]
+        ("3: this makes a \\/1 daughter of a node this action did not make, and nothing here "
+         "says its \\/0 sister exists: where it does not, the tree's meaning cannot be computed")]
     assert problems("t(X)\nIF ?ty(t)\n<\\/0>Ex.x\nTHEN make(\\/1)\ngo(\\/1)\nput(?ty(e>t))\n"
                     "ELSE abort") == []
     assert problems("t(X)\nIF ?ty(t)\nTHEN go(\\/0)\ngo(/\\0)\nmake(\\/1)\ngo(\\/1)\n"

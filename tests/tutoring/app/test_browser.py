@@ -8,8 +8,9 @@ dialogue, uploads a photo and teaches a colour word the lexicon lacks, reloads t
 finds the dialogue and the agent's mind still there, draws the DS tree of the last
 utterance (``ds_grammar.tree_svg``), and opens the agent by its id (``/?agent=ID``) in a
 browser that never saw it. The screenshot is saved under the test's temporary folder, and
-as ``docs/img/app.png`` when ``DSTTR_SCREENSHOT`` names that path. A second test uses the
-page behind the access token.
+as ``docs/img/app.png`` when ``DSTTR_SCREENSHOT`` names that path. Smaller tests: the page
+behind the access token, the learning curve after 10 objects, and a new agent of another
+condition made from the page.
 
 Every wait is explicit (Selenium's ``WebDriverWait`` on a condition of the page), with
 timeouts generous enough for a loaded two-core machine; a wait that runs out says what the
@@ -348,7 +349,8 @@ def test_the_page_behind_a_token(serve, browser) -> None:  # type: ignore[no-unt
     url = serve(token="s3cret-token")
     browser.get(url)
     body = browser.execute_script("return document.body.innerText")
-    assert json.loads(body)["status"] == 401, body
+    answer = json.loads(body[body.index("{"):body.rindex("}") + 1])  # past a JSON viewer
+    assert answer["status"] == 401 and "token" in answer["error"], body
     browser.get(f"{url}?token=s3cret-token")
     _wait(browser, _image_src, "the object's image, loaded with the cookie")
     _open(browser)
@@ -384,3 +386,22 @@ def test_the_learning_panel_plots_held_out_accuracy(server, browser,  # type: ig
     assert len(points) == 2, points  # the origin and the accuracy after 10 objects
     assert f"{accuracy:.2f}" in browser.execute_script(
         "return document.querySelector('#curve text').textContent")
+
+
+def test_a_new_agent_under_tutor_initiative(server,  # type: ignore[no-untyped-def]
+                                            browser) -> None:
+    """The condition chosen on the page makes the new agent: under tutor initiative the
+    learner waits for the person's question and answers it."""
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import Select
+
+    browser.get(server)
+    _open(browser)
+    first = _text(browser, "agent-label")
+    Select(browser.find_element(By.ID, "condition")).select_by_visible_text("T-UC+CD")
+    browser.find_element(By.ID, "new-agent").click()
+    _wait(browser, lambda d: _text(d, "agent-label").endswith("T-UC+CD") and _image_src(d)
+          and d.find_element(By.ID, "text").is_enabled(), "a T-UC+CD agent with its first object")
+    assert _text(browser, "agent-label") != first and _turns(browser) == []
+    reply = _say(browser, "what is this?")
+    assert [t[0] for t in reply] == ["T", "L"] and reply[1][2] == ["dontknow"], reply

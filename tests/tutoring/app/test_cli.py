@@ -95,5 +95,5 @@ def test_the_terminal_resumes_the_dialogue_left_open(tmp_path: Path, monkeypatch
     assert main(["tutor", "--terminal", "--no-warm", "--db", db, "--agent", agent]) == 0
     again = capsys.readouterr().out
     assert "the dialogue left open" in again and "what colour is this ?" in again
-    object_first = [x for x in first.splitlines() if x.startswith("Object: ")][0]
+    object_first = next(x for x in first.splitlines() if x.startswith("Object: "))
     assert object_first.split()[1] in again

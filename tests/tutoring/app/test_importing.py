@@ -8,6 +8,7 @@ import json
 import re
 import shutil
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
@@ -29,7 +30,7 @@ def _png(colour: tuple[int, int, int], side: int = 32) -> bytes:
     return enc.tobytes()
 
 
-def _teach(app: Tutoring, dialogue: dict, truth: dict[str, str]) -> None:
+def _teach(app: Tutoring, dialogue: dict[str, Any], truth: dict[str, str]) -> None:
     last = dialogue["turns"][-1]["acts"] if dialogue["turns"] else []
     for _ in range(6):
         r = app.turn(dialogue["dialogue"], truthful(last, truth))
@@ -104,14 +105,14 @@ def test_an_import_elsewhere_has_the_images_and_the_same_agent(tmp_path: Path, t
 def test_an_image_file_gone_at_export_is_marked_missing(tmp_path: Path, taught) -> None:  # type: ignore[no-untyped-def]
     app, agent = taught
     d = app.store.dialogues(agent)[1]
-    assert app.store.image(d["image"])["kind"] == "upload"  # type: ignore[index]
+    assert app.store.image(d["image"])["kind"] == "upload"
     app.image_path(d["image"]).unlink()
     text = app.export(agent)
     images = [json.loads(x) for x in text.splitlines() if '"type":"image"' in x]
     assert [i.get("missing", False) for i in images] == [False, True, False]
     copy = app.import_jsonl(text)
     row = app.store.dialogues(copy)[1]
-    assert app.store.image(row["image"])["path"] == ""  # type: ignore[index]
+    assert app.store.image(row["image"])["path"] == ""
 
 
 @pytest.mark.parametrize(("edit", "named"), [

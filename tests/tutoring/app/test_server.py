@@ -45,7 +45,9 @@ def test_the_api_as_the_issue_lists_it(client, source) -> None:  # type: ignore[
     assert {"speaker", "text", "acts", "semantics"} <= set(t["turns"][0]) and t["done"]
     whole = client.get(f"/api/dialogues/{d['dialogue']}").json()
     assert [x["speaker"] for x in whole["turns"]] == ["L", "T"]
-    lines = client.get(f"/api/agents/{agent}/export").text.splitlines()
+    export = client.get(f"/api/agents/{agent}/export")
+    assert f"agent-{agent}.jsonl" in export.headers["content-disposition"]
+    lines = export.text.splitlines()
     assert [json.loads(x)["type"] for x in lines] == ["agent", "image", "dialogue", "end"]
     assert client.get(f"/api/agents/{agent}").json()["objects_seen"] == 1
 

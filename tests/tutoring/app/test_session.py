@@ -272,7 +272,7 @@ def test_a_failure_while_storing_a_turn_leaves_the_dialogue_as_stored(make_app, 
     app = make_app()
     agent = app.create_agent("L+UC+CD")
     d = app.new_dialogue(agent)
-    before = app.dialogue_info(d["dialogue"])
+    before = json.loads(json.dumps(app.dialogue_info(d["dialogue"])))
 
     def fail(*args, **kwargs):  # type: ignore[no-untyped-def]
         raise sqlite3.OperationalError("disk I/O error")
@@ -285,3 +285,16 @@ def test_a_failure_while_storing_a_turn_leaves_the_dialogue_as_stored(make_app, 
     assert after["turns"] == before["turns"] and after["done"] is False
     assert app.agent_info(agent)["objects_seen"] == 0
     assert app.turn(d["dialogue"], "this is a red square")["turns"][0]["ok"]
+
+
+def test_a_second_new_word_waits_for_the_first(make_app) -> None:  # type: ignore[no-untyped-def]
+    app = make_app()
+    agent = app.create_agent("L+UC+CD")
+    d = app.new_dialogue(agent)
+    r = app.turn(d["dialogue"], "this is a pink square")
+    assert r["pending_word"] == "pink"
+    r = app.turn(d["dialogue"], "no, it's magenta")
+    assert r["turns"][0]["ok"] is False and "'pink'" in r["turns"][0]["note"]
+    assert r["pending_word"] == "pink"
+    r = app.turn(d["dialogue"], "yes")
+    assert app.agent_info(agent)["concepts"]["pink"]["category"] == "color"

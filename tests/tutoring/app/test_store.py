@@ -37,11 +37,10 @@ def test_a_file_that_is_no_database_is_refused(tmp_path: Path) -> None:
 
 def test_a_transaction_inside_a_transaction_is_part_of_it(tmp_path: Path) -> None:
     s = Store(tmp_path / "t.db")
-    with pytest.raises(RuntimeError):
-        with s.transaction():
-            s.add_agent("a", "L+UC+CD", None)  # its own transaction, nested
-            s.add_lexicon("a", "pink", "color", ["pink concept pink color"])
-            raise RuntimeError("the outer one fails")
+    with pytest.raises(RuntimeError), s.transaction():
+        s.add_agent("a", "L+UC+CD", None)  # its own transaction, nested
+        s.add_lexicon("a", "pink", "color", ["pink concept pink color"])
+        raise RuntimeError("the outer one fails")
     assert s.agent("a") is None and s.lexicon("a") == []
     with s.transaction():
         s.add_agent("b", "L+UC+CD", None)
