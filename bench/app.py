@@ -21,7 +21,11 @@ linked in, the realiser's memo files not):
   ("this is a X square" in the next dialogue) are timed separately;
 - the study loop (:func:`tutoring.dialogue.tutoring_dialogue`, simulated tutor, same
   images, memo warm), per tutor turn; and a few turns through the HTTP API (the ASGI
-  test client) to show the server's own overhead.
+  test client) from the start of a process, its warm-up thread still running.
+
+The learner's opening turn is made when a dialogue starts, so each app run also prints the
+latency of the dialogue starts ("next object"), the first of which waits for the app's
+feature extractor.
 
     python bench/app.py [--dialogues 60] [--condition L+UC+CD] [--words 6]
 """
@@ -245,7 +249,7 @@ def main(argv: list[str] | None = None) -> int:
     study = _part("study", args, cold_cache, Path(tempfile.mkdtemp(prefix="bench-app-")))["turns"]
     print(_line("study loop, per tutor turn", study), f"[{_load()}]")
     http = _part("http", args, cold_cache, Path(tempfile.mkdtemp(prefix="bench-app-")))["turns"]
-    print(_line("HTTP API (ASGI test client)", http), f"[{_load()}]")
+    print(_line("HTTP API, from the process start", http), f"[{_load()}]")
     print(f"ratio app warm / study loop: p50 "
           f"{statistics.median(warm) / max(1e-9, statistics.median(study)):.2f}")
     return 0

@@ -5,9 +5,9 @@ One long tutoring session with our grammar (``lexicon/english``, the default ord
 answer, correction, acknowledgement) over and over. Prints, around each of the turns 5,
 500 and 5000, the CPU ms per turn (a turn, its acts, and the ``dsttr dialogue --json``
 record: semantics, acts, what it added and withdrew), the resident memory, the size of a
-JSON record, and the ratio of the cost at the late turns to the cost at turn 5 (the peer:
-the same session measured in the same run). A session that costs the same per turn at any
-length gives ratios near 1.
+JSON record, the resident memory kept per turn between the last two points, and the ratio
+of the cost at the late turns to the cost at turn 5 (the peer: the same session measured in
+the same run). A session that costs the same per turn at any length gives ratios near 1.
 
 Run: ``.venv/bin/python bench/dialogue_scaling.py [--turns 5000] [--window 10]``.
 """
@@ -68,6 +68,9 @@ def main(argv: list[str] | None = None) -> int:
     base = sum(per[points[0]]) / len(per[points[0]]) if points else 0.0
     out = {"turns": args.turns, "total_cpu_s": round(total, 1),
            "agreed_fields": len(ctx.agreed().fields)}
+    if len(points) > 1:  # resident memory kept per turn between the last two points
+        a, b = points[-2], points[-1]
+        out[f"retained_kb_per_turn_{a}_to_{b}"] = round((mem[b] - mem[a]) * 1000 / (b - a), 1)
     for p in points:
         avg = sum(per[p]) / len(per[p])
         out[f"turn_{p}_cpu_ms"] = round(avg, 2)

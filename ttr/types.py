@@ -79,14 +79,14 @@ __all__ = [
 # ---------------------------------------------------------------------------------- terms
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class Const:
     """An individual constant: ``john``, ``o1``, ``eq``."""
 
     name: str
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class Path:
     """A path to a field: ``x`` is ``Path(("x",))``, ``R.head`` is ``Path(("R", "head"))``.
 
@@ -106,7 +106,7 @@ class Path:
         return self.labels[0]
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class Apply:
     """A functor applied to terms, as a manifest value: ``shape(x11)``."""
 
@@ -119,14 +119,14 @@ Term: TypeAlias = Const | Path | Apply
 # ---------------------------------------------------------------------------------- types
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class BasicType:
     """A declared basic type: ``e`` (entities), ``t`` (propositions), ``es`` (events)..."""
 
     name: str
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class PType:
     """A predicate type ``pred(a1, ..., an)``; its arguments are terms, usually paths.
 
@@ -137,7 +137,7 @@ class PType:
     args: tuple[Term, ...]
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class Singleton:
     """The singleton type ``base_value``: only ``value`` (of type ``base``) witnesses it.
 
@@ -149,7 +149,7 @@ class Singleton:
     value: Term
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class Field:
     """One field ``label : type`` of a record type."""
 
@@ -232,7 +232,7 @@ class RecordType:
         return RecordType(self.fields + fields)
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class FunctionType:
     """``(domain -> codomain)``: contravariant in the domain, covariant in the codomain."""
 
@@ -240,14 +240,14 @@ class FunctionType:
     codomain: Type
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class Var:
     """A variable over record types, bound by a :class:`Lambda` (DyLan's ``R``, ``R1``)."""
 
     name: str
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class Lambda:
     """A lambda abstract over record types: DyLan ``R^(R ++ [p==red(R.head):t])``.
 
@@ -261,7 +261,7 @@ class Lambda:
     body: Type
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class MergeType:
     """The asymmetric merge ``left ++ right`` left unevaluated (a side is still a variable)."""
 
@@ -269,7 +269,7 @@ class MergeType:
     right: Type
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class Application:
     """``functor`` applied to ``argument`` at the type level, left unevaluated: a
     :class:`Lambda` applied to a record type (``ttr.substitute.beta_reduce`` reduces it)."""
@@ -278,14 +278,14 @@ class Application:
     argument: Type
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class ListType:
     """``list(element)``: lists all of whose members are of type ``element``."""
 
     element: Type
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class MeetType:
     """``(left && right)``: witnessed by what witnesses both (type conjunction)."""
 
@@ -293,7 +293,7 @@ class MeetType:
     right: Type
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class JoinType:
     """``(left || right)``: witnessed by what witnesses either (DyLan's disjunction)."""
 
@@ -301,12 +301,12 @@ class JoinType:
     right: Type
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class Top:
     """The type everything witnesses; every type is a subtype of it."""
 
 
-@attrs.frozen(cache_hash=True)
+@attrs.frozen
 class Bottom:
     """The inconsistent type: nothing witnesses it; it is a subtype of every type."""
 

@@ -250,7 +250,17 @@ class Steps:
     """One dialogue about one object taken a step at a time (mutable), as the study's
     loop and the tutoring app both take it: :meth:`learner_turn` (the learner's next
     move), :meth:`learner_said` (the move its words made), :meth:`tutor_said` (the
-    tutor's move, settled against the learner's last), :meth:`finish` (learning)."""
+    tutor's move, settled against the learner's last), :meth:`finish` (learning).
+
+    >>> from tutoring.conditions import Condition
+    >>> steps = Steps(Learner(Condition.parse("L+UC+CD")), np.ones(3))
+    >>> steps.learner_turn(talked=False)
+    Ask(attributes=('color', 'shape'))
+    >>> steps.learner_said(Ask(("color", "shape")))
+    >>> steps.tutor_said(Tell((("color", "red"), ("shape", "square"))))
+    >>> steps.agreed, steps.settled
+    ({'color': 'red', 'shape': 'square'}, True)
+    """
 
     def __init__(self, learner: Learner, x: np.ndarray, attributes: Sequence[str] = ATTRIBUTES,
                  agreed: Mapping[str, str] | None = None,

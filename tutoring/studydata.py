@@ -113,7 +113,8 @@ def vocabulary(grammar: str | Path | None = None) -> Vocabulary:
     """The attribute categories of the grammar folder ``grammar`` (default: ours), from
     its lexicon: an entry whose last argument is ``attr`` makes its word an attribute
     noun of the category named by its first argument; an entry whose last argument is a
-    category makes its word a value of it."""
+    category makes its first argument, the concept it predicates, a value of it (so a
+    plural "squares" names the value "square")."""
     folder = str(DEFAULT_GRAMMAR if grammar is None else grammar)
     try:
         entries = load_grammar(folder).entries
@@ -126,7 +127,7 @@ def vocabulary(grammar: str | Path | None = None) -> Vocabulary:
     values: dict[str, set[str]] = {c: set() for c in cats}
     for e in entries:
         if len(e.arguments) >= 2 and e.arguments[-1] in cats and e.word not in nouns:
-            values[e.arguments[-1]].add(e.word)
+            values[e.arguments[-1]].add(e.arguments[0])
     return Vocabulary(folder, {c: frozenset(v) for c, v in values.items()}, nouns)
 
 

@@ -193,7 +193,7 @@ class Turn:
 
 # a clause by its tree (with the counters, which decide the fresh labels of its semantics)
 # and the rules that read its acts
-_CLAUSES: Memo[tuple[Tree, tuple[tuple[str, int], ...], SpeechActs], Clause] = Memo(1024, lru=True)
+_CLAUSES: Memo[tuple[Tree, tuple[tuple[str, int], ...], SpeechActs], Clause] = Memo(512, lru=True)
 
 
 @attrs.frozen(eq=False)
@@ -466,7 +466,7 @@ def _since(start: ParseState, state: ParseState) -> list[Tree]:
     return out
 
 
-_STEPS: IdentityMemo[Ledger] = IdentityMemo(1024)
+_STEPS: IdentityMemo[Ledger] = IdentityMemo(512)
 
 
 def _step(ledger: Ledger, clause: Clause) -> Ledger:

@@ -465,4 +465,4 @@ def acts_of_state(state: Any) -> list[SpeechAct]:
 
 
 _BY_RULES: IdentityMemo[SpeechActs] = IdentityMemo(64)
-_OF_TREE: IdentityMemo[tuple[SpeechAct, ...]] = IdentityMemo(4096)
+_OF_TREE: IdentityMemo[tuple[SpeechAct, ...]] = IdentityMemo(512)

@@ -7,7 +7,7 @@ the parser (:mod:`ds_grammar.engine.parser`) runs it.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any, Literal
 
 import attrs
@@ -30,9 +30,14 @@ class LexAction:
     name: str
     action: IfThenElse
     left_adjust: bool = True
-    java_hash: int | None = attrs.field(default=None, eq=False)
-    """Java DyLan's ``hashCode`` of the entry, which decides where DyLan tries it among the
-    word's entries (:mod:`ds_grammar.engine.java_order`); None when unknown."""
+    java_hash_of: Callable[[], int] | None = attrs.field(default=None, eq=False, repr=False)
+    """Computes Java DyLan's ``hashCode`` of the entry (on demand: only DyLan's order asks)."""
+
+    @property
+    def java_hash(self) -> int | None:
+        """Java DyLan's ``hashCode`` of the entry, which decides where DyLan tries it among
+        the word's entries (:mod:`ds_grammar.engine.java_order`); None when unknown."""
+        return None if self.java_hash_of is None else self.java_hash_of()
 
 
 @attrs.frozen(eq=False)

@@ -77,7 +77,7 @@ def _labels_in_order(t: Type, out: list[str]) -> None:
             pass
 
 
-_MEMO_SIZE = 20_000
+_MEMO_SIZE = 4096
 # freshen is called again and again on the same grammar formulas with the same new labels
 # (one lexical entry or underspecified formula, the same tree counters): memoised by the
 # formula's identity.
@@ -232,22 +232,12 @@ def merge(left: RecordType, right: RecordType) -> RecordType:
 
 def evaluate(t: Type) -> Type:
     """Evaluate every merge whose two sides are (now) record types, bottom-up, with
-    :func:`merge`; a merge with a disjunctive side distributes over it. A record type is
-    memoised by its identity (an argument is evaluated again in every application).
+    :func:`merge`; a merge with a disjunctive side distributes over it.
 
     >>> from ttr.parse import parse
     >>> print(evaluate(parse("R^([x:e|head==x:e] ++ ([y:e] || [z:e]))")))
     R^([x : e|head==x : e|y : e] || [x : e|head==x : e|z : e])
     """
-    if type(t) is RecordType:
-        hit = _CALLS.get((t,), 3)
-        if hit is not None:
-            return hit
-        return _CALLS.put((t,), _evaluate(t), 3)
-    return _evaluate(t)
-
-
-def _evaluate(t: Type) -> Type:
     match t:
         case MergeType(left, right):
             el, er = evaluate(left), evaluate(right)

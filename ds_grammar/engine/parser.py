@@ -428,7 +428,7 @@ class Parser:
             for n, hyp in enumerate(parents):
                 if n >= MAX_PARENTS:  # bounded search: a word that needs more fails
                     return
-                if n and not _reachable(ids, hyp):
+                if n and dylan and not _reachable(ids, hyp):
                     return
                 yield from self._children(hyp, actions, env, ids)
 
@@ -489,6 +489,8 @@ class Parser:
                 def run(cur: Hypothesis, edge: Edge, la: LexAction,
                         hyp: Hypothesis = hyp) -> Hypothesis | None:
                     # DyLan re-runs the edge's actions with no context (DAG.applyActions)
+                    if edge.src is None:  # a repair edge: not repaired again
+                        return None
                     nh = self._child(cur, edge.src, la, env, edge.via)
                     if nh is None:
                         return None

@@ -179,7 +179,7 @@ def _sem(nodes: dict[str, Node], addr: str, fresh: Callable[[str], str]) -> Any:
 # tree as it was, a dialogue turn and its last parse state all ask for the same tree
 # object again. (Not by equality: trees are equal whatever their counters, which decide
 # the fresh labels.)
-_MEMO: IdentityMemo[Type] = IdentityMemo(1024)
+_MEMO: IdentityMemo[Type] = IdentityMemo(512)
 
 
 def maximal_semantics(tree: Tree, root: str = "0") -> Type:

@@ -23,6 +23,9 @@ comes from the AST.
 
 from __future__ import annotations
 
+from collections import Counter
+from functools import cache
+
 import re
 from typing import assert_never
 
@@ -45,12 +48,15 @@ def compile_grammar(grammar: S.Grammar) -> EngineGrammar:
     """The engine form of a loaded grammar (lexicon by word, computational actions)."""
     lexicon: dict[str, list[LexAction]] = {}
     templated = templated_macros(grammar)
+    several = {w for w, n in Counter(la.word for la in grammar.lexical_actions).items() if n > 1}
     for la in grammar.lexical_actions:
         action = _located(la.location, lambda la=la: compile_action(la.body))
+        # DyLan's order of a word's entries needs their Java hash (two or more, on demand)
+        jhash = cache(lambda la=la: java_hash(la, engine_label, engine_effect, templated)) \
+            if la.word in several else None
         lexicon.setdefault(la.word, []).append(
             LexAction(la.word, la.name, action, left_adjust=la.left_adjustment,
-                      java_hash=_located(la.location, lambda la=la: java_hash(
-                          la, engine_label, engine_effect, templated)))
+                      java_hash_of=jhash)
         )
     comp = {
         ca.name: CompAction(

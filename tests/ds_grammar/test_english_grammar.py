@@ -277,6 +277,30 @@ def test_every_shape_has_a_plural_with_its_predicate_and_class() -> None:
     assert plurals <= singular
 
 
+def test_two_adjectives_of_different_classes(tmp_path: Path) -> None:
+    """A second attribute class ("wooden", as a grammar author or the app adds it) stacks
+    with a colour in either order; a second colour is still a self-repair of the first."""
+    import shutil
+
+    folder = tmp_path / "english"
+    shutil.copytree(GRAMMAR, folder)
+    with (folder / "lexicon.txt").open("a", encoding="utf-8") as f:
+        f.write("wooden\tconcept\twooden\tmaterial\nwooden\tattr_adj\twooden\tmaterial\n")
+    p = Parser(str(folder))
+    both = rt("[x : e|pred==square(x) : cn|p==shape(pred) : t|p1==red(x) : t|p2==color(p1) : t|"
+              "p3==wooden(x) : t|p4==material(p3) : t]")
+    for text in ("this is a red wooden square .", "this is a wooden red square ."):
+        r = p.parse(_tokens(text), speaker="T")
+        assert r.ok and r.complete, text
+        assert is_subtype(r.state.semantics(), both, relabel=True), str(r.state.semantics())
+        assert "info(material=wooden)" in [str(a) for a in acts_of_state(r.state)]
+    # a second colour repairs the first, across the other class
+    repaired = p.parse(_tokens("this is a red wooden uh blue square ."), speaker="T").state.semantics()
+    assert is_subtype(repaired, rt("[x : e|p==blue(x) : t|p1==wooden(x) : t]"), relabel=True), \
+        str(repaired)
+    assert not is_subtype(repaired, rt("[x : e|p==red(x) : t]"), relabel=True), str(repaired)
+
+
 def test_self_repair_replaces_the_noun(parser: Any) -> None:
     got = _semantics(parser, ("L", "a square sorry circle"))
     assert is_subtype(got, rt("[x : e|pred==circle(x) : cn|p==shape(pred) : t]"), relabel=True), str(got)

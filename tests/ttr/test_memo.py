@@ -29,6 +29,22 @@ def test_identity_memo_hits_only_the_same_objects(picks: list[int], size: int) -
         assert len(memo) <= size
 
 
+@given(st.lists(st.tuples(st.integers(0, 3), st.integers(0, 3), st.integers(0, 1)), max_size=30))
+def test_identity_memo_hits_only_the_same_objects_and_extra(picks: list[tuple[int, int, int]]) -> None:
+    """One object or two, with an extra key: a hit needs the very objects and an equal extra."""
+    objects = [[i] for i in range(4)]
+    one: IdentityMemo[tuple[int, int]] = IdentityMemo(50)
+    two: IdentityMemo[tuple[int, int, int]] = IdentityMemo(50)
+    for i, j, extra in picks:
+        one.put((objects[i],), (i, extra), extra)
+        two.put((objects[i], objects[j]), (i, j, extra), extra)
+        assert one.get((objects[i],), extra) == (i, extra)
+        assert two.get((objects[i], objects[j]), extra) == (i, j, extra)
+        assert one.get(([i],), extra) is None and two.get((objects[i], [j]), extra) is None
+        got = one.get((objects[i],), 1 - extra)
+        assert got is None or got == (i, 1 - extra)
+
+
 def test_lru_memo_drops_the_least_recently_used() -> None:
     memo: Memo[str, int] = Memo(2, lru=True)
     memo.put("a", 1)

@@ -163,22 +163,25 @@ def image_size(data: bytes) -> tuple[int, int] | None:
     return png_size(data) or _jpeg_size(data) or _bmp_size(data)
 
 
-def decode_upload(data: bytes) -> np.ndarray:
-    """The BGR image of an uploaded file, checked (:class:`UploadError` otherwise)."""
+def decode_upload(data: bytes, max_bytes: int = MAX_UPLOAD_BYTES,
+                  max_pixels: int = MAX_PIXELS) -> np.ndarray:
+    """The BGR image of an uploaded file, checked against the limits (:data:`MAX_UPLOAD_BYTES`
+    and :data:`MAX_PIXELS` unless given) before it is decoded (:class:`UploadError`
+    otherwise)."""
     import cv2
 
     if not data:
         raise UploadError("the upload is empty")
-    if len(data) > MAX_UPLOAD_BYTES:
-        raise UploadError(f"the upload has {len(data)} bytes; at most {MAX_UPLOAD_BYTES} allowed",
+    if len(data) > max_bytes:
+        raise UploadError(f"the upload has {len(data)} bytes; at most {max_bytes} allowed",
                           too_large=True)
     size = image_size(data)
     if size is None:
         raise UploadError("the upload is not a PNG, JPEG or BMP image")
     w, h = size
-    if w < 8 or h < 8 or w * h > MAX_PIXELS:
-        raise UploadError(f"the image is {w}x{h} pixels; between 8x8 and {MAX_PIXELS} "
-                          "pixels allowed", too_large=w * h > MAX_PIXELS)
+    if w < 8 or h < 8 or w * h > max_pixels:
+        raise UploadError(f"the image is {w}x{h} pixels; between 8x8 and {max_pixels} "
+                          "pixels allowed", too_large=w * h > max_pixels)
     try:
         img = cv2.imdecode(np.frombuffer(data, dtype=np.uint8), cv2.IMREAD_COLOR)
     except cv2.error:

@@ -16,7 +16,9 @@
 
 :func:`import_agent` checks everything before it writes anything: the bundle's checksum,
 every record's shape, each image's checksum and that it decodes as an image within the
-upload limits (:func:`tutoring.app.images.decode_upload`), the classifier archive
+limits of its kind (:func:`tutoring.app.images.decode_upload`: an uploaded photo within
+the upload limits, an image of a folder within those of image folders,
+:mod:`grounding.images`), the classifier archive
 (:func:`tutoring.app.state.load_classifiers`), the condition, the policy and each lexicon
 line (a known template, plain word arguments, so an imported bundle cannot put arbitrary
 text into a grammar folder). The images are then written under generated names (no name
@@ -41,6 +43,8 @@ from pathlib import Path
 from typing import Any
 
 from ds_grammar import DEFAULT_GRAMMAR
+from grounding.images import MAX_FILE_BYTES as FOLDER_FILE_BYTES
+from grounding.images import MAX_PIXELS as FOLDER_PIXELS
 from tutoring.app.errors import AppError
 from tutoring.app.images import UploadError, decode_upload
 from tutoring.app.state import StateError, load_classifiers
@@ -248,8 +252,11 @@ def _image(rec: dict[str, Any]) -> dict[str, Any]:
         raise _Bad("the image data is not base64") from None
     if digest(data) != rec.get("sha256"):
         raise _Bad("the image's SHA-256 does not match its data")
-    try:
-        decode_upload(data)
+    try:  # a photo within the upload limits, an image of a folder within the folders' own
+        if kind == "upload":
+            decode_upload(data)
+        else:
+            decode_upload(data, FOLDER_FILE_BYTES, FOLDER_PIXELS)
     except UploadError as exc:
         raise _Bad(str(exc)) from None
     return {"kind": kind, "labels": labels, "data": data}

@@ -76,5 +76,9 @@ def test_record_type_fields_in_dylans_order() -> None:
 
 
 def test_compiled_entries_carry_the_hash(grammar_2017) -> None:  # type: ignore[no-untyped-def]
+    """Entries of a word with several carry DyLan's hash (the JVM's values for "yes"); a
+    word's only entry needs none."""
     eg = compile_grammar(grammar_2017)
-    assert {la.java_hash for la in eg.lexicon["'m"]} == {87360659}
+    assert {la.name: la.java_hash for la in eg.lexicon["yes"]} == {
+        "accept": -732502450, "yes": 1108472623}
+    assert [la.java_hash for la in eg.lexicon["'m"]] == [None]

@@ -267,6 +267,10 @@ def _new_colour_word(driver: Any, photo: Path) -> None:
     """An uploaded photo, and a colour word the agent's lexicon lacks taught in dialogue."""
     from selenium.webdriver.common.by import By
 
+    from ds_grammar import DEFAULT_GRAMMAR
+
+    lexicon = (Path(DEFAULT_GRAMMAR) / "lexicon.txt").read_text(encoding="utf-8").split()
+    assert NEW_COLOUR not in lexicon, f"the lexicon has {NEW_COLOUR!r} now: teach another word"
     shown, _ = _shown_image(driver)
     driver.find_element(By.ID, "upload").send_keys(str(photo))
     _, data = _shown_image(driver, other_than=shown)

@@ -160,3 +160,24 @@ def test_a_truncated_or_edited_bundle_is_refused(taught) -> None:  # type: ignor
         app.import_jsonl("{nope\n")
     with pytest.raises(AppError, match="empty"):
         app.import_jsonl("\n\n")
+
+
+def test_a_folder_image_larger_than_an_upload_may_be_is_carried(tmp_path: Path, taught) -> None:  # type: ignore[no-untyped-def]
+    from tutoring.app.images import MAX_UPLOAD_BYTES
+
+    app, agent = taught
+    big = np.random.default_rng(0).integers(0, 256, (1800, 1800, 3), dtype=np.uint8)
+    ok, enc = cv2.imencode(".png", big)
+    assert ok and len(enc) > MAX_UPLOAD_BYTES
+    data = enc.tobytes()
+
+    def grow(records):  # type: ignore[no-untyped-def]
+        first = next(r for r in records if r["type"] == "image" and r["kind"] == "source")
+        first.update(data=base64.b64encode(data).decode(), sha256=digest(data), bytes=len(data))
+
+    copy = app.import_jsonl(_rewrite(app.export(agent), grow))
+    paths = [app.image_path(d["image"]) for d in app.store.dialogues(copy)]
+    assert paths[0].read_bytes() == data
+    as_upload = _rewrite(app.export(agent), lambda rs: (grow(rs), rs[1].update(kind="upload")))
+    with pytest.raises(AppError, match="bytes; at most"):
+        app.import_jsonl(as_upload)
