@@ -149,7 +149,7 @@ class Singleton:
     value: Term
 
 
-@attrs.frozen
+@attrs.frozen(cache_hash=True)
 class Field:
     """One field ``label : type`` of a record type."""
 

@@ -32,6 +32,9 @@ class LexAction:
     left_adjust: bool = True
     java_hash_of: Callable[[], int] | None = attrs.field(default=None, eq=False, repr=False)
     """Computes Java DyLan's ``hashCode`` of the entry (on demand: only DyLan's order asks)."""
+    where: str | None = attrs.field(default=None, eq=False, repr=False)
+    """Where the entry is written (its lexicon line and template, ``file:line``), for error
+    messages; None when unknown."""
 
     @property
     def java_hash(self) -> int | None:

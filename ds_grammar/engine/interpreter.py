@@ -158,7 +158,14 @@ def _effect(e: Effect, tree: Tree, b: Bindings, env: Env) -> _Result:
 
 
 def _subst_metas(formula: Type, b: Bindings) -> Type:
-    """Replace constants named by bound metavariables (``[x==X:e]``) by their values."""
+    """Replace constants and predicate names named by bound metavariables (``[x==X:e]``,
+    ``[p==X(x):t]``) by their values, as DyLan instantiates its metavariables (a
+    ``MetaPredicate`` becomes the predicate it is bound to).
+
+    >>> from ttr.parse import parse
+    >>> print(_subst_metas(parse("[x==V:e|p==V(x):t|q==like(x):t]"), {"V": "past"}))
+    [x==past : e|p==past(x) : t|q==like(x) : t]
+    """
     consts = {k: v for k, v in b.items() if isinstance(v, str)}
     if not consts:
         return formula
@@ -180,7 +187,7 @@ def _map_consts(t: Any, m: Mapping[str, str]) -> Any:
     if isinstance(t, Singleton):
         return Singleton(t.base, _map_term(t.value, m))
     if isinstance(t, PType):
-        return PType(t.pred, tuple(_map_term(a, m) for a in t.args))
+        return PType(m.get(t.pred, t.pred), tuple(_map_term(a, m) for a in t.args))
     if isinstance(t, Lambda):
         return Lambda(t.var, t.domain, _map_consts(t.body, m))
     if isinstance(t, (MergeType, JoinType)):

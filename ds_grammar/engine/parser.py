@@ -74,12 +74,13 @@ from ds_grammar.engine.computational import (
 from ds_grammar.engine.display.jupyter import state_html
 from ds_grammar.engine.display.svg import tree_svg
 from ds_grammar.errors import GrammarError
-from ds_grammar.engine.semantics import maximal_semantics
+from ds_grammar.engine.semantics import lone_daughter, maximal_semantics
 from ds_grammar.engine.tokenize import tokenize
 from ds_grammar.engine.tree import Tree
 from ttr.types import Type
 
 __all__ = [
+    "LoneDaughter",
     "PASS_THROUGH_WORDS",
     "ParseResult",
     "ParseState",
@@ -122,6 +123,24 @@ class UnknownWord(GrammarError):
         self.word = word
 
 
+class LoneDaughter(GrammarError):
+    """The tree a lexical action left has a fixed daughter without its sister (a grammar
+    fault ``dsttr lint`` reports), so it has no semantics: raised when its semantics is
+    asked for. DyLan's parser stops with an exception there (its ``getMaximalSemantics``
+    finds "only one fixed daughter"); this names the entry (its lexicon line and template)."""
+
+    def __init__(self, la: LexAction | None, address: str) -> None:
+        sister = address[:-1] + ("1" if address[-1] == "0" else "0")
+        by = "the axiom" if la is None else f"the lexical action {la.name!r} of {la.word!r}"
+        super().__init__(
+            f"after {by}, node {address} has no sister {sister}, so the tree has no semantics",
+            file=(la.where or f"lexical action {la.name!r}") if la is not None else "<tree>",
+            hint="make the sister too, or test that it exists first (<\\/1>Ex.x)")
+        self.word = None if la is None else la.word
+        self.template = None if la is None else la.name
+        self.address = address
+
+
 # ------------------------------------------------------------------ hypotheses & states
 
 
@@ -144,6 +163,8 @@ class Hypothesis:
     roots: Root | None = attrs.field(default=None, eq=False, repr=False)
     """DyLan's order: the clause roots on this parse's path, newest first
     (:mod:`~ds_grammar.engine.barrier`)."""
+    made_by: LexAction | None = attrs.field(default=None, eq=False, repr=False)
+    """The lexical entry whose action made the tree (for error messages); None at the start."""
 
 
 @attrs.frozen
@@ -280,6 +301,9 @@ class ParseState:
 
     @cached_property
     def _semantics(self) -> Type:
+        lone = lone_daughter(self.tree)
+        if lone is not None:
+            raise LoneDaughter(self.first.made_by, lone)
         return maximal_semantics(self.tree)
 
     def semantics(self) -> Type:
@@ -651,7 +675,7 @@ class Parser:
         else:
             tree, context = r, src.context
         if self.order != "dylan":
-            return Hypothesis(tree, context)
+            return Hypothesis(tree, context, made_by=la)
         if via is not None:
             ctx: Tree | None = via[0]
         elif tree.is_complete(_is_req):
@@ -661,7 +685,8 @@ class Parser:
         if self._grounds(la) and hyp.roots is not None:
             hyp.roots.ground()  # DyLan grounds the clause the parse extended
         roots = self._root_of(hyp) if via is not None else hyp.roots
-        return Hypothesis(tree, context, ctx, _edge_from(hyp, src, la, env.speaker, via), roots)
+        return Hypothesis(tree, context, ctx, _edge_from(hyp, src, la, env.speaker, via), roots,
+                          made_by=la)
 
     def _root_of(self, hyp: Hypothesis) -> Root:
         """The clause root ``hyp`` is when an edge from it starts a new clause: one for all

@@ -26,13 +26,14 @@ from typing import Any
 from ds_grammar.engine import labels as L
 from ds_grammar.engine.formulas import apply, conjoin, freshen, remove_head
 from ds_grammar.engine.tree import Node, Tree
+from ds_grammar.errors import GrammarError
 from ttr.errors import TTRError
 from ttr.memo import IdentityMemo
 from ttr.parse import parse
 from ttr.subtype import is_subtype
 from ttr.types import JoinType, Lambda, RecordType, Type
 
-__all__ = ["UNDERSPECIFIED", "maximal_semantics", "reported_semantics"]
+__all__ = ["UNDERSPECIFIED", "lone_daughter", "maximal_semantics", "reported_semantics"]
 
 _P = parse
 
@@ -73,6 +74,24 @@ def _type(node: Node) -> L.DSType | None:
         elif isinstance(x, L.Ty):
             ty = x.type
     return req if req is not None else ty
+
+
+def lone_daughter(tree: Tree) -> str | None:
+    """The address of a fixed daughter (``...0`` or ``...1``) whose sister is not in
+    ``tree``, or None. A tree with one has no maximal semantics: DyLan's
+    ``getMaximalSemantics`` logs "node with only one fixed daughter" and returns no
+    formula, on which its parser fails with an exception.
+
+    >>> from ds_grammar.grammar.readers import read_label
+    >>> t = Tree.axiom(read_label("?ty(t)"))
+    >>> lone_daughter(t) is None, lone_daughter(t.make("0"))
+    (True, '00')
+    """
+    nodes = tree.by_address
+    for a in nodes:
+        if len(a) > 1 and a[-1] in "01" and a[:-1] + ("1" if a[-1] == "0" else "0") not in nodes:
+            return a
+    return None
 
 
 def _fixed_daughters(nodes: dict[str, Node], addr: str) -> int:
@@ -150,7 +169,8 @@ def _sem(nodes: dict[str, Node], addr: str, fresh: Callable[[str], str]) -> Any:
     root = nodes[addr]
     nfixed = _fixed_daughters(nodes, addr)
     if nfixed == 1:
-        raise ValueError(f"node {addr} has only one fixed daughter")
+        raise GrammarError(f"node {addr} has only one fixed daughter, so the tree has no "
+                           "semantics", file="<tree>")
     unfixed = None
     for suffix in ("*", "U"):
         if addr + suffix in nodes:
@@ -179,7 +199,7 @@ def _sem(nodes: dict[str, Node], addr: str, fresh: Callable[[str], str]) -> Any:
 # tree as it was, a dialogue turn and its last parse state all ask for the same tree
 # object again. (Not by equality: trees are equal whatever their counters, which decide
 # the fresh labels.)
-_MEMO: IdentityMemo[Type] = IdentityMemo(512)
+_MEMO: IdentityMemo[Type] = IdentityMemo(1024)
 
 
 def maximal_semantics(tree: Tree, root: str = "0") -> Type:

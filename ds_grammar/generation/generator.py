@@ -81,8 +81,9 @@ context state: the words and speakers of its turns, goal, speaker, options), bou
 Laws (Hypothesis tests of the same names): ``generate_round_trip``: the generated words
 parse back to a record type equivalent to the goal, and are no more than the words of the
 sentence the goal came from; ``estimate_is_admissible``: after every prefix of a sentence,
-:meth:`Generator.estimate` of the sentence's own semantics is at most the number of its
-words still to come.
+:meth:`Generator.estimate` of the sentence's own semantics, and the estimate the search
+goes by (:meth:`Generator.search`'s ``score``), is at most the number of its words still
+to come.
 
 >>> r = generate("[x1==this : e|x2==red : e|p4==color(x2) : t|e1==eq : es|head==e1 : es|"
 ...              "p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")
@@ -333,6 +334,23 @@ class Generator:
         lets particles into the vocabulary (see :meth:`candidates`). ``clauses``: does the
         content of earlier clauses count (default: only with a ``judge``; a state's own
         semantics is that of its last clause)."""
+        return self.search(goal, start, speaker, max_words, max_states, full_sentences,
+                           lookahead, judge, particles, clauses).run()
+
+    def search(self, goal: Type | str, start: ParseState | None = None, speaker: str = "usr",
+               max_words: int | None = None, max_states: int | None = None,
+               full_sentences: bool = False, lookahead: int = 3,
+               judge: Judge | None = None, particles: bool = False,
+               clauses: bool | None = None) -> Search:
+        """The search :meth:`generate` runs (same arguments), not yet run: its
+        :meth:`~ds_grammar.generation.search.Search.score` is the estimate it goes by.
+
+        >>> g = generator_for(parser_for(DEFAULT_GRAMMAR, ("usr", "sys")))
+        >>> s = g.search("[x1==this : e|x2==red : e|p4==color(x2) : t|e1==eq : es|"
+        ...              "head==e1 : es|p1==pres(e1) : t|p2==subj(e1, x1) : t|p3==obj(e1, x2) : t]")
+        >>> s.score(g.parser.start())[1], s.run().text
+        (3, 'this is red')
+        """
         g = parse_rt(goal) if isinstance(goal, str) else goal
         state0 = start if start is not None else self.parser.start()
         # content shapes only: a bare ``x : e`` / ``e : es`` is structure the maximal
@@ -355,7 +373,7 @@ class Generator:
                 return self.semantics(st)
         return Search(self, g, gshapes, allowed, state0, words, gives, covers, speaker,
                       limit, MAX_STATES if max_states is None else max_states, lookahead,
-                      judge, clauses, max_states is None).run()
+                      judge, clauses, max_states is None)
 
 
 # ------------------------------------------------------------------ one generator each

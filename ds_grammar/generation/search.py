@@ -115,7 +115,7 @@ class Search:
         parses, None if none is clean; what that one lacks; and, in a context, the goal
         shapes neither agreed nor on the trees this utterance made). The reading reported
         first is not always the one the next words settle on ("this" as a determiner or
-        a pronoun)."""
+        a pronoun; "see" intransitive before its object)."""
         first: frozenset[Shape] | None = None
         best: int | None = None
         best_missing: frozenset[Shape] = frozenset()
@@ -132,8 +132,6 @@ class Search:
             h = self.lb(missing)
             if h is not None and (best is None or h < best):
                 best, best_missing, best_i = h, missing, i
-            if i == 0:
-                break  # the reported reading is clean: no need to look further
         if best is None or not self.clauses:
             return first, best, best_missing, best_missing
         hyp = st.level.get(best_i)

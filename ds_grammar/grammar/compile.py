@@ -37,6 +37,7 @@ from ds_grammar.engine.modality import Modality
 from ds_grammar.errors import GrammarError
 from ds_grammar.grammar import syntax as S
 from ds_grammar.grammar.java_text import java_hash, templated_macros
+from ds_grammar.grammar.sources import Sources
 from ttr.errors import TTRError
 from ttr.parse import parse as parse_formula
 from ttr.types import Type
@@ -49,6 +50,7 @@ def compile_grammar(grammar: S.Grammar) -> EngineGrammar:
     lexicon: dict[str, list[LexAction]] = {}
     templated = templated_macros(grammar)
     several = {w for w, n in Counter(la.word for la in grammar.lexical_actions).items() if n > 1}
+    sources = Sources.of(grammar)
     for la in grammar.lexical_actions:
         action = _located(la.location, lambda la=la: compile_action(la.body))
         # DyLan's order of a word's entries needs their Java hash (two or more, on demand)
@@ -56,7 +58,8 @@ def compile_grammar(grammar: S.Grammar) -> EngineGrammar:
             if la.word in several else None
         lexicon.setdefault(la.word, []).append(
             LexAction(la.word, la.name, action, left_adjust=la.left_adjustment,
-                      java_hash_of=jhash)
+                      java_hash_of=jhash,
+                      where=sources.entry(la.word, len(lexicon.get(la.word, ()))))
         )
     comp = {
         ca.name: CompAction(

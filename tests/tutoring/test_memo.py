@@ -132,3 +132,20 @@ def test_a_damaged_entry_is_a_miss(position: int, byte: int) -> None:
 
 def test_checksum_separates_its_parts() -> None:
     assert checksum("ab", "c", "d") != checksum("a", "bc", "d")
+
+
+def test_a_memo_used_from_another_thread_keeps_its_file(tmp_path: Path) -> None:
+    """The server answers requests from a pool of threads: a memo opened in one and read
+    in another is no damaged file."""
+    import threading
+
+    path = tmp_path / "memo.sqlite"
+    memo = DiskMemo(path, producer="p")
+    memo.put("k", [1, 2])
+    memo.flush()  # opened in this thread
+    got: list[object] = []
+    t = threading.Thread(target=lambda: got.append(memo.get("k")))
+    t.start()
+    t.join()
+    assert got == [[1, 2]] and memo.damaged == 0 and path.exists()
+    assert not path.with_name(path.name + ".damaged").exists()

@@ -219,18 +219,19 @@ class Tutoring:
         return float(np.mean([acc[g] for g in groups]))
 
     def warm_up(self) -> None:
-        """Build what the first turns need (the feature extractor, the grammar's parser
-        and generators, the realiser's root contexts) so that a person's first turn does
-        not wait for it; ``dsttr tutor`` runs it in a background thread at start. Each
-        part is built under the app's lock, as a turn would build it."""
-        lang = default_language()
+        """Build what the first turns need (the feature extractor, the realiser's root
+        contexts, the grammar's parsers and generators) so that a person's first turn does
+        not wait for it; ``dsttr tutor`` runs it in a background thread at start. The
+        extractor and the contexts are made under the app's lock, as a turn makes them;
+        the generators, built from the grammar alone, outside it (a turn that needs one
+        first builds its own, the same)."""
         with self.lock:
             _ = self.features
-        with self.lock:
-            generator_for(lang.root(True).parser, grammar=lang.grammar)
-            lang.root(False)
-        with self.lock:
-            generator_for(parser_for(self.grammar, ("usr", "sys")), grammar=self.grammar)
+            lang = language_for(self.grammar)
+            parsers = [lang.root(True).parser, lang.root(False).parser,
+                       parser_for(self.grammar, ("usr", "sys"))]
+        for parser in dict.fromkeys(parsers):
+            generator_for(parser, grammar=self.grammar)
 
     # ------------------------------------------------------------ agents
     def create_agent(self, condition: str | None = None) -> str:

@@ -141,6 +141,20 @@ def test_ttrput_instantiates_bound_metavariables() -> None:
     assert "x1==sys" in str(next(x for x in t.root if isinstance(x, L.Fo)))
 
 
+def test_ttrput_instantiates_a_bound_metavariable_as_a_predicate_name() -> None:
+    """A value read off a label (``tense(V)``) names the predicate of a ptype field, as
+    DyLan instantiates a ``MetaPredicate``; unbound names and other predicates stay."""
+    t = axiom().put(read_label("tense(past)"))
+    act = read_action(["IF tense(V)",
+                       "THEN ttrput([e1:es|p==V(e1):t|q==W(e1):t|r==like(e1):t|head==e1:es])",
+                       "ELSE abort"])
+    out = execute(act, t, ENV)
+    assert out is not None
+    fo = next(x.formula for x in out.root if isinstance(x, L.Fo))
+    preds = sorted(f.type.pred for f in fo.fields if hasattr(f.type, "pred"))
+    assert preds == ["W", "like", "past"]
+
+
 def test_beta_reduce() -> None:
     t = axiom().make("0").make("1")
     t = t.go_to("00").put(L.Ty("e")).put(L.Fo(parse_formula("[x==john:e|head==x:e]")))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -12,7 +14,8 @@ from ds_grammar.grammar.compile import compile_grammar
 from ds_grammar.errors import GrammarError
 from ds_grammar.grammar.loader import load_grammar_texts
 from ds_grammar import Parser
-from ds_grammar.engine.parser import UnknownWord, dylan_edge_key, incompleteness
+from ds_grammar.engine.parser import LoneDaughter, UnknownWord, dylan_edge_key, incompleteness
+from ds_grammar.engine.semantics import maximal_semantics
 from ds_grammar.engine.tree import Node, Tree
 from ttr.parse import parse as parse_formula
 from ttr.alpha import alpha_equivalent
@@ -298,3 +301,33 @@ def test_less_incomplete_edges_first(a: Tree, b: Tree, completion: bool,
             assert dylan_edge_key(before, a, made_a) < dylan_edge_key(before, b, made_b)
     assert dylan_edge_key(a, None, made_a) < dylan_edge_key(b, before, made_b)
     assert 0.0 <= incompleteness(a) <= 1.0
+
+
+# ------------------------------------------------------------------ a grammar fault
+
+
+def test_a_node_left_with_one_fixed_daughter_is_a_grammar_error_naming_the_entry(
+        tmp_path: Path) -> None:
+    """An unlinted lexical action that makes ``\\/0`` and not ``\\/1`` leaves a tree with no
+    semantics (DyLan's parser stops with an exception): the parse raises a GrammarError
+    naming the entry's lexicon line and template, in both orders, never a ValueError; the
+    other word of the grammar still parses."""
+    folder = tmp_path
+    (folder / "lexicon.txt").write_text("w done w\nv half v\n", encoding="utf-8")
+    (folder / "lexical-actions.txt").write_text(
+        "done(PRED)\nIF ?ty(t)\nTHEN put(ty(t))\ndelete(?ty(t))\n"
+        "ttrput([e==PRED:es|head==e:es])\nELSE abort\n\n"
+        "half(PRED)\nIF ?ty(t)\nTHEN make(\\/0)\ngo(\\/0)\nput(?ty(e))\ngo(/\\0)\n"
+        "ELSE abort\n", encoding="utf-8")
+    (folder / "computational-actions.txt").write_text(COMPUTATIONAL, encoding="utf-8")
+    for order in ("oldest-first", "dylan"):
+        parser = Parser(folder, order=order)  # type: ignore[arg-type]
+        assert parser.parse("w").ok
+        with pytest.raises(LoneDaughter) as e:
+            parser.parse("v")
+        assert isinstance(e.value, GrammarError) and e.value.address == "00"
+        where = e.value.file
+        assert "lexicon.txt:2 (v half v)" in where and "lexical-actions.txt:8 half(PRED)" in where
+        assert "after the lexical action 'half' of 'v', node 00 has no sister 01" in str(e.value)
+    with pytest.raises(GrammarError):  # a tree built by hand: no entry to name
+        maximal_semantics(Tree.axiom(EL.Req(EL.Ty("t"))).make("0"))
