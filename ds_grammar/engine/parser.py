@@ -80,8 +80,8 @@ from ds_grammar.engine.tree import Tree
 from ttr.types import Type
 
 __all__ = [
-    "LoneDaughter",
     "PASS_THROUGH_WORDS",
+    "LoneDaughter",
     "ParseResult",
     "ParseState",
     "Parser",
