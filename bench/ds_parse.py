@@ -18,6 +18,7 @@ Run: ``.venv/bin/python bench/ds_parse.py [--grammar 2017] [--n 60] [--peer-n 20
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import os
 import statistics
@@ -86,6 +87,7 @@ def ours(folder: str, sents: list[list[str]]) -> tuple[dict[Key, float], dict[Ke
     cpu: dict[Key, float] = {}
     for rep in range(2):
         parser = Parser(folder, order=ORDER)  # grammar cached after the first load
+        gc.freeze()  # as `dsttr parse` does once its grammar is loaded
         parser._closures.clear()
         parser._runs.clear()
         clear_memos()

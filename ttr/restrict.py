@@ -146,11 +146,13 @@ def remove(
     if on_dependents == "keep":
         return RecordType(tuple(f for f in rt.fields if f.label not in removed))
     values: dict[str, Term] = {}
-    if on_dependents == "inline":
-        values = _manifest_values(rt, removed)
     gone = set(removed)
     changed = True
     while changed:
+        # A dependent that goes may be the value an inlined path was to take, so the
+        # values are recomputed over everything gone until nothing more goes.
+        if on_dependents == "inline":
+            values = _manifest_values(rt, gone)
         changed = False
         for f in rt.fields:
             if f.label not in gone and (deps[f.label] & gone) - values.keys():

@@ -177,7 +177,8 @@ class RecordType:
     """
 
     fields: tuple[Field, ...] = attrs.field(eq=frozenset)
-    _by_label: Mapping[str, Type] | None = attrs.field(init=False, default=None, eq=False, repr=False)
+    _by_label: Mapping[str, Type] | None = attrs.field(
+        init=False, default=None, eq=False, repr=False)
     """Label -> type, built when first asked for (many record types are only read whole)."""
 
     EMPTY: ClassVar[RecordType]

@@ -25,6 +25,7 @@ Registered by ``tutoring/cli.py`` (``register(subparsers)``).
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import os
 import re
@@ -99,6 +100,9 @@ class _Run:
         grammar = load_grammar(folder) if wants_sources else None
         self.sources = Sources.of(grammar) if grammar is not None else None
         self.parser = Parser(grammar if grammar is not None else folder, order=args.order)
+        # The grammar lives as long as this process: freezing it keeps every full
+        # collection from walking it again while the utterances are parsed.
+        gc.freeze()
 
     def picture(self, tree: Any, name: str, caption: str) -> None:
         from ds_grammar.engine.display.svg import tree_svg

@@ -206,7 +206,8 @@ def _may_match(p: Type, w: Type) -> bool:
         if cw is BasicType:
             return p.name == w.name  # type: ignore[attr-defined, no-any-return]
         if cw is Singleton:
-            return isinstance(w.base, BasicType) and w.base.name == p.name  # type: ignore[attr-defined]
+            base = w.base  # type: ignore[attr-defined]
+            return isinstance(base, BasicType) and base.name == p.name  # type: ignore[attr-defined]
         return cw is PType and p.name == "t"  # type: ignore[attr-defined]
     if cp is Singleton:
         return isinstance(w, Singleton) and w.base == p.base  # type: ignore[attr-defined]

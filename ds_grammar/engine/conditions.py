@@ -14,8 +14,9 @@ from ds_grammar.engine.modality import go as modal_go
 from ds_grammar.engine.tree import Node, Tree
 from ttr.memo import IdentityMemo, Memo, memoised
 
-__all__ = ["ATOMIC_LABELS", "Test", "bind", "check", "check_all", "check_at", "has_meta", "has_metavariables",
-           "instantiate", "is_requirement", "match_type", "search_at", "test_of"]
+__all__ = ["ATOMIC_LABELS", "Predicate", "bind", "check", "check_all", "check_at", "has_meta",
+           "has_metavariables", "instantiate", "is_requirement", "match_type", "predicate_of",
+           "search_at"]
 
 
 def type_key(name: str) -> str:
@@ -130,18 +131,19 @@ _PARTICIPANTS = ("Speaker", "PrevSpeaker", "Addressee")
 def check_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> Iterator[Bindings]:
     """Every extension of the bindings ``b`` under which ``label`` holds at ``addr``.
 
-    A label that binds nothing (:func:`test_of`) yields ``b`` once when it holds, however
-    many nodes it holds at: the same bindings again would only repeat the same work."""
-    test = test_of(label)
+    A label that binds nothing (:func:`predicate_of`) yields ``b`` once when it holds,
+    however many nodes it holds at: the same bindings again would only repeat the same
+    work."""
+    test = predicate_of(label)
     if test is not None:
         return iter((b,) if test(tree, addr, b, env) else ())
     return search_at(label, tree, addr, b, env)
 
 
 def search_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> Iterator[Bindings]:
-    """The bindings :func:`check_at` yields, by search alone (every label, :func:`test_of`
-    not consulted at this level): for a label that binds nothing, ``b`` once for each way
-    it holds."""
+    """The bindings :func:`check_at` yields, by search alone (every label,
+    :func:`predicate_of` not consulted at this level): for a label that binds nothing,
+    ``b`` once for each way it holds."""
     match label:
         case L.Not() | L.Modal() | L.MetaModal() | L.Or() | L.And():
             yield from _check_compound(label, tree, addr, b, env)
@@ -159,25 +161,26 @@ def search_at(label: L.Label, tree: Tree, addr: str, b: Bindings, env: Env) -> I
                 yield from _check_on_node(label, node, addr, b)
 
 
-Test: TypeAlias = Callable[[Tree, str, Bindings, Env], bool]
-"""``test(tree, addr, bindings, env)``: does a label hold at ``addr`` (see :func:`test_of`)?"""
+Predicate: TypeAlias = Callable[[Tree, str, Bindings, Env], bool]
+"""``holds(tree, addr, bindings, env)``: does a label hold at ``addr``? (:func:`predicate_of`)"""
 
-_TESTS: Memo[L.Label, tuple[Test | None]] = Memo(50_000)
+_TESTS: Memo[L.Label, tuple[Predicate | None]] = Memo(50_000)
 
 
-def test_of(label: L.Label) -> Test | None:
+def predicate_of(label: L.Label) -> Predicate | None:
     """A predicate deciding ``label`` at a node, for a label whose check can only give
     back the bindings it was given (it binds no metavariable: ``¬L``, ``Ex.x``, ``?ty(t)``,
     ``<\\/1>Ex.?x``, ``X=Y``...); None for a label that may bind one (``ty(X)``, ``<Y>L``).
     Memoised by the label (the predicate is a function of it alone).
 
-    Law ``test_of_agrees_with_check_at``: ``test_of(label)(tree, addr, b, env)`` exactly
-    when :func:`check_at` yields something for the same arguments, and then everything it
-    yields is ``b``.
+    Law ``predicate_of_agrees_with_check_at``: ``predicate_of(label)(tree, addr, b, env)``
+    exactly when :func:`check_at` yields something for the same arguments, and then
+    everything it yields is ``b``.
 
     >>> from ds_grammar.grammar.readers import read_label
     >>> t = Tree.axiom(read_label("?ty(t)"))
-    >>> test_of(read_label("?ty(t)"))(t, "0", {}, Env()), test_of(read_label("ty(X)")) is None
+    >>> holds = predicate_of(read_label("?ty(t)"))
+    >>> holds(t, "0", {}, Env()), predicate_of(read_label("ty(X)")) is None
     (True, True)
     """
     hit = _TESTS.get(label)
@@ -186,11 +189,11 @@ def test_of(label: L.Label) -> Test | None:
     return hit[0]
 
 
-def _compile_test(label: L.Label) -> Test | None:
-    """:func:`test_of`, uncached: the cases of :func:`check_at`, in its order."""
+def _compile_test(label: L.Label) -> Predicate | None:
+    """:func:`predicate_of`, uncached: the cases of :func:`check_at`, in its order."""
     cls = type(label)
     if cls is L.Not:
-        inner = test_of(label.label)  # type: ignore[union-attr]
+        inner = predicate_of(label.label)  # type: ignore[union-attr]
         if inner is not None:
             return lambda tree, addr, b, env: not inner(tree, addr, b, env)
         lab = label.label  # type: ignore[union-attr]
@@ -201,27 +204,30 @@ def _compile_test(label: L.Label) -> Test | None:
         return None
     if cls is L.Or or cls is L.And:
         parts = label.options if cls is L.Or else label.parts  # type: ignore[union-attr]
-        tests = tuple(test_of(p) for p in parts)
+        tests = tuple(predicate_of(p) for p in parts)
         if any(t is None for t in tests):
             return None
         if cls is L.Or:
-            return lambda tree, addr, b, env: any(t(tree, addr, b, env) for t in tests)  # type: ignore[misc]
-        return lambda tree, addr, b, env: all(t(tree, addr, b, env) for t in tests)  # type: ignore[misc]
+            return lambda tree, addr, b, env: any(
+                t(tree, addr, b, env) for t in tests)  # type: ignore[misc]
+        return lambda tree, addr, b, env: all(
+            t(tree, addr, b, env) for t in tests)  # type: ignore[misc]
     if cls is L.Complete:
         return lambda tree, addr, b, env: tree.is_complete(is_requirement)
     if cls is L.Equals:
         left, right = label.left.name, label.right.name  # type: ignore[union-attr]
         return lambda tree, addr, b, env: (lv := b.get(left)) is not None and lv == b.get(right)
     if cls is L.Subsumes:
-        return lambda tree, addr, b, env: next(_check_relation(label, tree, addr, b), None) is not None
+        return lambda tree, addr, b, env: \
+            next(_check_relation(label, tree, addr, b), None) is not None
     if cls is L.Pred and label.functor in _PARTICIPANTS or cls is L.Meta \
             or cls is L.Pred and label.functor == "tn":  # type: ignore[union-attr]
         return None  # they may bind (or read a bound label)
     return _node_test(label)
 
 
-def _modal_test(label: L.Modal) -> Test | None:
-    mod, inner = label.modality, test_of(label.label)
+def _modal_test(label: L.Modal) -> Predicate | None:
+    mod, inner = label.modality, predicate_of(label.label)
     if inner is None:
         return None
     if mod.is_context:
@@ -234,14 +240,20 @@ def _modal_test(label: L.Modal) -> Test | None:
         op = ops[0]
         step = op.path
         if not op.up:
-            return lambda tree, addr, b, env: (addr + step) in tree and inner(tree, addr + step, b, env)
+            return lambda tree, addr, b, env: \
+                (addr + step) in tree and inner(tree, addr + step, b, env)
     return lambda tree, addr, b, env: any(inner(tree, a, b, env) for a in reach(tree, addr, mod))
 
 
-def _node_test(label: L.Label) -> Test | None:
+def _member(label: L.Label) -> Predicate:
+    """The node carries ``label``."""
+    return lambda tree, addr, b, env: (n := tree.get(addr)) is not None and label in n.labels
+
+
+def _node_test(label: L.Label) -> Predicate | None:
     """A decoration of the node itself (:func:`_check_on_node`) that binds nothing."""
     if type(label) in ATOMIC_LABELS and not has_metavariables(label):
-        return lambda tree, addr, b, env: (n := tree.get(addr)) is not None and label in n.labels
+        return _member(label)
     match label:
         case L.Exists("x"):
             return lambda tree, addr, b, env: (n := tree.get(addr)) is not None and bool(n.labels)
@@ -254,9 +266,9 @@ def _node_test(label: L.Label) -> Test | None:
             return lambda tree, addr, b, env: (n := tree.get(addr)) is not None \
                 and any(isinstance(x, L.Req) for x in n.labels)
         case L.Ty(t) if not isinstance(t, L.Meta) and not isinstance(t, L.Fn):
-            return lambda tree, addr, b, env: (n := tree.get(addr)) is not None and label in n.labels
+            return _member(label)
         case L.Feature(_):
-            return lambda tree, addr, b, env: (n := tree.get(addr)) is not None and label in n.labels
+            return _member(label)
         case _:
             return None
 

@@ -34,12 +34,12 @@ from ds_grammar.engine.actions import (
 )
 from ds_grammar.engine.conditions import (
     ATOMIC_LABELS,
-    Test,
+    Predicate,
     check_at,
     has_meta,
     has_metavariables,
     instantiate,
-    test_of,
+    predicate_of,
 )
 from ds_grammar.engine.formulas import apply, conjoin, freshen
 from ds_grammar.engine.modality import Modality
@@ -263,12 +263,12 @@ def run_effects(effects: Sequence[Effect], tree: Tree, bindings: Bindings, env: 
     return _seq(effects, tree, bindings, env)
 
 
-_Conds: TypeAlias = tuple[tuple[L.Label, Test | None], ...]
+_Conds: TypeAlias = tuple[tuple[L.Label, Predicate | None], ...]
 
 
 class _Plan:
     """How to run an ``IF``: its conditions with their
-    :func:`~ds_grammar.engine.conditions.test_of`, whether every one has a test (then no
+    :func:`~ds_grammar.engine.conditions.predicate_of`, whether every one has a test (then no
     binding search is needed: ``decided``) and, when the ELSE branch is ``abort`` and the
     first condition needs a search, that condition (``screen``: :func:`_may_hold` rules
     most runs out before the search)."""
@@ -276,7 +276,7 @@ class _Plan:
     __slots__ = ("conds", "decided", "screen")
 
     def __init__(self, ite: IfThenElse) -> None:
-        self.conds: _Conds = tuple((c, test_of(c)) for c in ite.conditions)
+        self.conds: _Conds = tuple((c, predicate_of(c)) for c in ite.conditions)
         self.decided = all(t is not None for _, t in self.conds)
         first = self.conds[0] if self.conds else None
         self.screen: L.Label | None = first[0] if first is not None and first[1] is None \
@@ -295,7 +295,8 @@ def _plan(ite: IfThenElse) -> _Plan:
     return hit
 
 
-def _leaves(conds: _Conds, i: int, tree: Tree, b: Bindings, env: Env) -> Iterator[tuple[bool, Bindings]]:
+def _leaves(conds: _Conds, i: int, tree: Tree, b: Bindings,
+            env: Env) -> Iterator[tuple[bool, Bindings]]:
     """DyLan's search order: every binding path from condition ``i`` on; a failing
     condition yields (False, b). A condition that binds nothing is decided by its test."""
     addr = tree.pointer

@@ -203,7 +203,8 @@ class Tree:
             return self._with(d)
         nodes = self.nodes  # the same addresses: the order stays, no sort needed
         i = next(k for k, (a, _) in enumerate(nodes) if a == node.address)
-        return Tree(nodes[:i] + ((node.address, node),) + nodes[i + 1:], self.pointer, self.counters)
+        return Tree(nodes[:i] + ((node.address, node),) + nodes[i + 1:], self.pointer,
+                    self.counters)
 
     def put(self, label: Any) -> Tree:
         n = self.pointed

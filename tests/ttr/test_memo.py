@@ -30,7 +30,8 @@ def test_identity_memo_hits_only_the_same_objects(picks: list[int], size: int) -
 
 
 @given(st.lists(st.tuples(st.integers(0, 3), st.integers(0, 3), st.integers(0, 1)), max_size=30))
-def test_identity_memo_hits_only_the_same_objects_and_extra(picks: list[tuple[int, int, int]]) -> None:
+def test_identity_memo_hits_only_the_same_objects_and_extra(
+        picks: list[tuple[int, int, int]]) -> None:
     """One object or two, with an extra key: a hit needs the very objects and an equal extra."""
     objects = [[i] for i in range(4)]
     one: IdentityMemo[tuple[int, int]] = IdentityMemo(50)

@@ -26,6 +26,7 @@ import numpy as np
 from ds_grammar import DEFAULT_GRAMMAR
 from ds_grammar.dialogue.context import parser_for
 from ds_grammar.generation.generator import generator_for
+from grounding.dataset import default_cache_dir
 from tutoring.app.errors import AppError
 from tutoring.app.images import ImageSource, UploadError, save_upload
 from tutoring.app.importing import export_agent, import_agent
@@ -33,7 +34,7 @@ from tutoring.app.overlay import overlay_folder
 from tutoring.app.session import DialogueOver, DialogueRun, Turn
 from tutoring.app.state import dump_classifiers, load_classifiers
 from tutoring.app.store import Store
-from tutoring.app.study import Language, LanguageError, Learner, Lesson, default_language
+from tutoring.app.study import Language, LanguageError, Learner, Lesson
 from tutoring.app.vocabulary import Vocabulary
 from tutoring.conditions import Condition, ConstantThreshold, StepObservation, Thresholds
 
@@ -45,19 +46,27 @@ _LANGUAGES: dict[str, Language] = {}
 _SAVING: list[object] = []  # the exit handler, once registered
 
 
-def language_for(folder: str) -> Language:
-    """One realiser per grammar folder (its memo serves every agent with that grammar):
-    the study's own shared one for the default grammar, one per extended grammar, kept on
-    disk as the study's is (its key, :meth:`Language.fingerprint`, covers the folder's
-    files, added lines included) unless ``$DSTTR_LANGUAGE_DISK`` is ``0``."""
-    if Path(folder) == Path(DEFAULT_GRAMMAR):
-        return default_language()
-    lang = _LANGUAGES.get(folder)
+def app_cache_dir() -> Path:
+    """Where the app keeps its realisers' memos: a folder of its own in the cache
+    (:func:`grounding.dataset.default_cache_dir`), apart from the study's memo."""
+    return default_cache_dir() / "app"
+
+
+def language_for(folder: str | os.PathLike[str]) -> Language:
+    """One realiser per grammar folder (its memo serves every agent with that grammar,
+    an agent's extended grammar having a memo of its own: its key,
+    :meth:`Language.fingerprint`, covers the folder's files, added lines included), kept on
+    disk under :func:`app_cache_dir` unless ``$DSTTR_LANGUAGE_DISK`` is ``0``. The app's
+    memo is apart from the study's: the app realises moves after the histories a person's
+    turns led to, and nothing it stores reaches a study."""
+    key = str(Path(folder))
+    lang = _LANGUAGES.get(key)
     if lang is None:
         if len(_LANGUAGES) >= 8:
             _LANGUAGES.pop(next(iter(_LANGUAGES))).save()
         disk = os.environ.get("DSTTR_LANGUAGE_DISK", "1") != "0"
-        lang = _LANGUAGES[folder] = Language.on_disk(folder) if disk else Language(folder)
+        lang = _LANGUAGES[key] = (Language.on_disk(key, cache_dir=app_cache_dir()) if disk
+                                  else Language(key))
         if disk and not _SAVING:
             _SAVING.append(atexit.register(save_languages))
     return lang

@@ -1,7 +1,7 @@
 """Warming the realiser's memo in the background while the app starts: a process of its
 own tutors a throwaway agent truthfully, so that the learner's usual moves are realised
-(and written to the on-disk memo, :meth:`tutoring.realiser.Language.on_disk`) before a
-person's turns need them.
+(and written to the app's on-disk memo, :func:`tutoring.app.service.language_for`) before
+a person's turns need them.
 
 The warm-up runs the app's own loop (:class:`tutoring.app.service.Tutoring`, an
 in-memory database) with :func:`truthful_reply` as the person, over the built-in images in
@@ -29,10 +29,9 @@ import numpy as np
 
 from ds_grammar.dialogue.speech_acts import SpeechAct
 from tutoring.app.images import ImageSource, builtin_source
-from tutoring.app.service import Tutoring
+from tutoring.app.service import Tutoring, language_for, save_languages
 from tutoring.app.store import Store
 from tutoring.moves import read_act
-from tutoring.realiser import default_language
 
 __all__ = ["WARM_DIALOGUES", "start_warming", "truthful_reply", "warm"]
 
@@ -81,8 +80,8 @@ def warm(condition: str, dialogues: int = WARM_DIALOGUES, seed: int = WARM_SEED)
                     break
                 learner = [t for t in r["turns"] if t["speaker"] == "L"]
                 last = learner[-1]["acts"] if learner else []
-            default_language().save()
-    return default_language().stored()
+            save_languages()
+    return language_for(app.grammar).stored()
 
 
 def start_warming(condition: str, dialogues: int = WARM_DIALOGUES) -> subprocess.Popen[bytes] | None:

@@ -1,4 +1,4 @@
-"""Tests of ds_grammar/engine/conditions.py: the tests of labels that bind nothing."""
+"""Tests of ds_grammar/engine/conditions.py: the predicates of labels that bind nothing."""
 
 from __future__ import annotations
 
@@ -38,19 +38,20 @@ def _bindings(draw: st.DrawFn) -> dict[str, object]:
 
 
 def _agree(label: object, tree: Tree, addr: str, b: dict[str, object], env: Env) -> None:
-    test = K.test_of(label)  # type: ignore[arg-type]
+    test = K.predicate_of(label)  # type: ignore[arg-type]
     found = list(K.search_at(label, tree, addr, b, env))  # type: ignore[arg-type]
     if test is None:
         return
     assert test(tree, addr, b, env) == bool(found)
     assert all(x is b or x == b for x in found)
-    assert list(K.check_at(label, tree, addr, b, env)) == ([b] if found else [])  # type: ignore[arg-type]
+    checked = list(K.check_at(label, tree, addr, b, env))  # type: ignore[arg-type]
+    assert checked == ([b] if found else [])
 
 
 @given(st.sampled_from(_CONDITIONS), _trees(), _trees(), st.data())
-def test_test_of_agrees_with_check_at(label: object, tree: Tree, context: Tree,
+def test_predicate_of_agrees_with_check_at(label: object, tree: Tree, context: Tree,
                                       data: st.DataObject) -> None:
-    """Law of :func:`ds_grammar.engine.conditions.test_of`: it holds exactly when the search
+    """Law of :func:`ds_grammar.engine.conditions.predicate_of`: it holds exactly when the search
     finds something, which is then the bindings given, on independent trees, at every node
     and on the same tree with one label more (related inputs)."""
     env = Env(context=(context.go_to("0"),))
@@ -63,9 +64,9 @@ def test_test_of_agrees_with_check_at(label: object, tree: Tree, context: Tree,
 
 def test_labels_that_bind_have_no_test() -> None:
     for text in ("ty(X)", "?X", "<Y>ty(e)", "Speaker(X)", "tn(X)", "fo(X)"):
-        assert K.test_of(read_label(text)) is None, text
+        assert K.predicate_of(read_label(text)) is None, text
     for text in ("¬ty(X)", "?ty(t)", "<\\/0>Ex.x", "complete", "X=Y"):
-        assert K.test_of(read_label(text)) is not None, text
+        assert K.predicate_of(read_label(text)) is not None, text
 
 
 def test_a_label_holding_at_several_nodes_is_checked_once() -> None:
