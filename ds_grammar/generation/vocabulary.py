@@ -34,6 +34,7 @@ from ds_grammar.generation.shapes import (
     is_content,
     wild,
 )
+from ttr.memo import IdentityMemo
 from ttr.types import BasicType, Const, RecordType, Singleton
 
 __all__ = ["STRUCTURAL_USES", "Entry", "Vocabulary", "grammar_tests", "particle_names",
@@ -66,6 +67,19 @@ def particle_names(action: Any) -> frozenset[str]:
 
     walk(action)
     return frozenset(inside - elsewhere)
+
+
+# Each reading below is a pure function of one action (and hashable extras), kept by the
+# action's identity: a grammar extended by a few lexicon lines shares the other actions
+# with the grammar it extends, so building its vocabulary reads only the new entries.
+_PER_ACTION: IdentityMemo[Any] = IdentityMemo(50_000)
+
+
+def _per_action(what: str, action: Any, extra: Any, compute: Callable[[], Any]) -> Any:
+    hit = _PER_ACTION.get((action,), (what, extra))
+    if hit is None:
+        hit = _PER_ACTION.put((action,), compute(), (what, extra))
+    return hit
 
 
 def _is_event(t: Any) -> bool:
@@ -108,6 +122,10 @@ def _way_reading(way: list[Any], drop: frozenset[str]) -> tuple[frozenset[str], 
 
 
 def _entry(la: LexAction, drop: frozenset[str]) -> Entry:
+    return _per_action("entry", la.action, drop, lambda: _read_entry(la, drop))  # type: ignore[no-any-return]
+
+
+def _read_entry(la: LexAction, drop: frozenset[str]) -> Entry:
     personal = puts_speaker(la.action)
     if personal:
         # the individual is whoever speaks / is addressed ("i", "you", imperatives): its
@@ -127,9 +145,13 @@ def _entry(la: LexAction, drop: frozenset[str]) -> Entry:
 def grammar_tests(g: EngineGrammar) -> frozenset[Test]:
     """The predicate labels some condition of the grammar reads (lexical, computational
     and speech-act rules)."""
-    return label_tests((*(la.action for las in g.lexicon.values() for la in las),
-                        *(c.action for c in (*g.optional, *g.nonoptional)),
-                        *(b for r in g.speech_act_rules for b in getattr(r, "body", ()))))
+    actions = (*(la.action for las in g.lexicon.values() for la in las),
+               *(c.action for c in (*g.optional, *g.nonoptional)),
+               *(b for r in g.speech_act_rules for b in getattr(r, "body", ())))
+    # label_tests reads each action on its own, so the union of the per-action readings
+    # is the same set
+    return frozenset().union(*(_per_action("tests", a, (), lambda a=a: label_tests((a,)))
+                               for a in actions))
 
 
 @attrs.frozen(eq=False)
@@ -160,7 +182,8 @@ def _grouped(words: list[str], key: Callable[[str], Any], cost: Callable[[str], 
 def word_vocabulary(g: EngineGrammar, cost: Callable[[str], float]) -> Vocabulary:
     """Read every lexical entry of ``g`` once (see :class:`Vocabulary`); ``cost(w)`` (the
     wording's cost of saying ``w`` on its own) picks a group's word."""
-    formula = {(w, i): formula_names(la.action)
+    formula = {(w, i): _per_action("formula", la.action, (),
+                                   lambda la=la: formula_names(la.action))
                for w, las in g.lexicon.items() for i, la in enumerate(las)}
     by_template: dict[str, list[frozenset[str]]] = {}
     for w, las in g.lexicon.items():
@@ -177,13 +200,16 @@ def word_vocabulary(g: EngineGrammar, cost: Callable[[str], float]) -> Vocabular
                for w, las in g.lexicon.items()}
     words = list(g.lexicon)
 
+    def masked(la: LexAction, own: frozenset[str]) -> Any:
+        return _per_action("mask", la.action, (own, tests),
+                           lambda: mask(la.action, own, tests))
+
     def actions(w: str) -> Any:
-        return tuple((mask(la.action, frozenset(), tests), la.left_adjust)
-                     for la in g.lexicon[w])
+        return tuple((masked(la, frozenset()), la.left_adjust) for la in g.lexicon[w])
 
     def particle_actions(w: str) -> Any:
         own = frozenset().union(*(e.particle for e in entries[w]))
-        return tuple((mask(la.action, own, tests), la.left_adjust) for la in g.lexicon[w])
+        return tuple((masked(la, own), la.left_adjust) for la in g.lexicon[w])
 
     return Vocabulary(entries, _grouped(words, actions, cost),
                       _grouped(words, particle_actions, cost), tests)
@@ -195,6 +221,7 @@ def template_names(lexicon: Mapping[str, tuple[LexAction, ...]]) -> dict[str, li
     out: dict[str, list[frozenset[str]]] = {}
     for las in lexicon.values():
         for la in las:
-            out.setdefault(la.name, []).append(names(la.action))
+            out.setdefault(la.name, []).append(
+                _per_action("names", la.action, (), lambda la=la: names(la.action)))
     return out
 

@@ -24,7 +24,7 @@ from ds_grammar.engine.tree import Tree
 from ttr.pretty import to_pretty
 
 if TYPE_CHECKING:
-    from ds_grammar.engine.parser import ParseState
+    from ds_grammar.engine.state import ParseState
 
 __all__ = ["install", "state_html", "tree_html"]
 
