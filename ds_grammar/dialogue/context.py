@@ -73,7 +73,8 @@ from ds_grammar.engine.actions import Env
 from ds_grammar.engine.chain import Chain
 from ds_grammar.engine.compiled import Order
 from ds_grammar.engine.parser import Parser, ParseState
-from ds_grammar.engine.semantics import reported_semantics
+from ds_grammar.engine.semantics import lone_daughter, reported_semantics
+from ds_grammar.engine.state import LoneDaughter
 from ds_grammar.engine.tokenize import tokenize
 from ds_grammar.engine.tree import Tree
 from ds_grammar.grammar.folder import Parser as FolderParser
@@ -287,6 +288,9 @@ class DialogueContext:
                 dropped = True
         if not states:
             states.append(state)
+        lone = lone_daughter(state.tree)
+        if lone is not None:  # no semantics: name the lexical entry that left the tree
+            raise LoneDaughter(state.first.made_by, lone)
         env = Env(speaker=speaker, addressee=self.addressee(speaker))
         new_trees = [t for t in _since(start, state) if t != before]
         # a clause the release-turn word could not close is unfinished (a split utterance

@@ -106,6 +106,8 @@ PASS_THROUGH_WORDS = REPAIR_MARKERS | DISFLUENCIES | ACKNOWLEDGEMENTS
 
 MAX_PARENTS = 5000  # earlier parses tried for one word before it is declared failed
 MAX_BACKTRACK = 256  # words a search may go back over (older words keep the parses found)
+RUNS_KEPT = 20_000  # action runs a parser memoises, in each of two generations
+CLOSURES_KEPT = 2_000  # closures a parser memoises, in each of two generations
 
 
 class UnknownWord(GrammarError):
@@ -151,8 +153,8 @@ class Parser:
                             "(ds_grammar.Parser reads a grammar folder)")
         self.participants = tuple(participants)
         self.order: Order = order
-        self._closures = Recent(2_000)  # (hypothesis, its counters, env) -> its closure
-        self._runs = Recent(20_000)  # (action, tree, its counters, env) -> the result
+        self._closures = Recent(CLOSURES_KEPT)  # (hypothesis, its counters, env) -> its closure
+        self._runs = Recent(RUNS_KEPT)  # (action, tree, its counters, env) -> the result
         self._grounding: dict[int, tuple[LexAction, bool]] = {}  # by the entry's identity
         self._roots = Recent(20_000)  # id of a hypothesis -> (it, weakly; its clause root)
         self.grammar = in_order(grammar, order)

@@ -4,12 +4,16 @@ on the record type the context establishes, not just "it parsed"."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from ds_grammar.dialogue.context import DialogueContext, combine, join_trail
 from ds_grammar.dialogue.speech_acts import match_pattern
+from ds_grammar.engine.state import LoneDaughter
+from ds_grammar.errors import GrammarError
 from ttr.parse import parse as rt
 from ttr.alpha import alpha_equivalent
 from ttr.subtype import is_subtype
@@ -426,3 +430,25 @@ def test_a_failed_word_keeps_the_clauses_its_turn_finished() -> None:
     assert turn.dropped and [str(a) for a in turn.acts] == ["info(colour=red)"]
     assert "red" in str(ctx.agreed())
     assert not DialogueContext.new().turn("T", "so this is ...").turns[-1].dropped
+
+
+def test_a_turn_leaving_a_lone_fixed_daughter_names_the_entry(tmp_path: Path) -> None:
+    """A turn whose word's lexical action makes ``\\/0`` and not ``\\/1`` has no semantics:
+    the turn raises the parser's LoneDaughter naming the entry's lexicon line and template
+    (not a bare "<tree>" error), in both orders; the grammar's other word still makes a turn."""
+    (tmp_path / "lexicon.txt").write_text("w done w\nv half v\n", encoding="utf-8")
+    (tmp_path / "lexical-actions.txt").write_text(
+        "done(PRED)\nIF ?ty(t)\nTHEN put(ty(t))\ndelete(?ty(t))\n"
+        "ttrput([e==PRED:es|head==e:es])\nELSE abort\n\n"
+        "half(PRED)\nIF ?ty(t)\nTHEN make(\\/0)\ngo(\\/0)\nput(?ty(e))\ngo(/\\0)\n"
+        "ELSE abort\n", encoding="utf-8")
+    (tmp_path / "computational-actions.txt").write_text(
+        "completion\nIF ty(X)\n</\\>Ex.x\nTHEN go(/\\)\nELSE abort\n", encoding="utf-8")
+    for order in ("oldest-first", "dylan"):
+        ctx = DialogueContext.new(tmp_path, ("usr", "sys"), order=order)  # type: ignore[arg-type]
+        assert ctx.turn("usr", "w").turns[-1].ok
+        with pytest.raises(LoneDaughter) as e:
+            ctx.turn("usr", "v")
+        assert isinstance(e.value, GrammarError) and e.value.address == "00"
+        assert "lexicon.txt:2 (v half v)" in e.value.file
+        assert "lexical-actions.txt:8 half(PRED)" in e.value.file
