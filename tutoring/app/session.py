@@ -322,8 +322,11 @@ class DialogueRun:
         self._replay()
         problems: list[str] = []
         for asking, goal in questions:  # the first question the grammar can put into words
+            # "is W a C ?" is worded in the grammar where W is a value of C: there W
+            # belongs to C's words' class, whose example utterances say "a C"
+            grammar = str(self.agent.folder_with(word, asking)) if asking else self._grammar()
             try:
-                gen = generate(goal, None, grammar=self._grammar(), speaker="L",
+                gen = generate(goal, None, grammar=grammar, speaker="L",
                                full_sentences=True)
             except GrammarError as exc:
                 problems.append(str(exc)[:200])
