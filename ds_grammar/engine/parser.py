@@ -118,8 +118,6 @@ class UnknownWord(GrammarError):
         self.word = word
 
 
-
-
 class Parser:
     """``Parser(grammar, participants=("usr", "sys"), order="oldest-first")``.
 
