@@ -18,7 +18,6 @@ Run: ``.venv/bin/python bench/ds_parse.py [--grammar 2017] [--n 60] [--peer-n 20
 from __future__ import annotations
 
 import argparse
-import gc
 import json
 import os
 import statistics
@@ -82,12 +81,13 @@ def clear_memos() -> None:
 def ours(folder: str, sents: list[list[str]]) -> tuple[dict[Key, float], dict[Key, float]]:
     """Wall and CPU ms per word of the timed pass."""
     from ds_grammar import Parser
+    from ds_grammar.cli.common import settle_heap
 
     wall: dict[Key, float] = {}
     cpu: dict[Key, float] = {}
     for rep in range(2):
         parser = Parser(folder, order=ORDER)  # grammar cached after the first load
-        gc.freeze()  # as `dsttr parse` does once its grammar is loaded
+        settle_heap()  # as `dsttr parse` does once its grammar is loaded
         parser._closures.clear()
         parser._runs.clear()
         clear_memos()

@@ -31,6 +31,7 @@ import argparse
 import contextlib
 import errno
 import functools
+import gc
 import os
 import sys
 from collections import Counter
@@ -40,7 +41,8 @@ from ds_grammar import DEFAULT_GRAMMAR
 from ds_grammar.errors import GrammarError
 from ttr.errors import clip
 
-__all__ = ["add_grammar_arguments", "command", "fail", "grammar_folder", "input_lines",
+__all__ = ["YOUNG_COLLECTION_THRESHOLD", "add_grammar_arguments", "command", "fail",
+           "grammar_folder", "input_lines", "settle_heap",
            "os_failure", "summary", "write_file"]
 
 Command = Callable[[argparse.Namespace], int]
@@ -183,3 +185,23 @@ def write_file(path: str, text: str) -> None:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise OSError(exc.errno, exc.strerror, path) from exc
+
+
+#: objects allocated between two young collections of the garbage collector, once a
+#: command's grammar is loaded (Python's default is 700)
+YOUNG_COLLECTION_THRESHOLD = 20_000
+
+
+def settle_heap() -> None:
+    """Tune the garbage collector for a command that has loaded its grammar: the grammar
+    lives as long as the process, so it is frozen out of every later collection, and
+    young collections run less often. A long parse keeps a growing state alive, and at
+    the default rate the collector's work per word grows with it; with this the time per
+    word stays about flat (``bench/ds_parse.py`` does the same). Once a process: what
+    is frozen is never collected, so it is collected first and frozen only once."""
+    if gc.get_freeze_count():
+        return
+    gc.collect()
+    gc.freeze()
+    _, older, oldest = gc.get_threshold()
+    gc.set_threshold(YOUNG_COLLECTION_THRESHOLD, older, oldest)

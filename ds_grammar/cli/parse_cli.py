@@ -25,7 +25,6 @@ Registered by ``tutoring/cli.py`` (``register(subparsers)``).
 from __future__ import annotations
 
 import argparse
-import gc
 import json
 import os
 import re
@@ -40,6 +39,7 @@ from ds_grammar.cli.common import (
     fail,
     grammar_folder,
     input_lines,
+    settle_heap,
     summary,
     write_file,
 )
@@ -100,9 +100,7 @@ class _Run:
         grammar = load_grammar(folder) if wants_sources else None
         self.sources = Sources.of(grammar) if grammar is not None else None
         self.parser = Parser(grammar if grammar is not None else folder, order=args.order)
-        # The grammar lives as long as this process: freezing it keeps every full
-        # collection from walking it again while the utterances are parsed.
-        gc.freeze()
+        settle_heap()
 
     def picture(self, tree: Any, name: str, caption: str) -> None:
         from ds_grammar.engine.display.svg import tree_svg

@@ -112,20 +112,7 @@ def local_repairs(hyp: Any, entries: Sequence[LexAction], run: Run) -> Iterator[
     Law ``a_repair_replaces_the_last_repairable_word``: on a walk with no clause root, the
     repair is the word run where the last repairable word ran.
     """
-    for la in entries:
-        if la.name in NON_REPAIRING or _edge(hyp) is None:
-            return
-        edge = _edge(hyp)
-        while edge is not None:
-            cur = edge.source
-            if edge.repairable:
-                nh = run(cur, edge, la)
-                if nh is not None:
-                    yield nh
-                    break
-            if edge.from_clause_root:
-                break
-            edge = _edge(cur)
+    return _walks(hyp, entries, run, lambda edge, la: edge.repairable)
 
 
 def restarts(hyp: Any, entries: Sequence[LexAction], speaker: str | None,
@@ -133,13 +120,21 @@ def restarts(hyp: Any, entries: Sequence[LexAction], speaker: str | None,
     """DyLan's ``restart``: for each entry of the word (in order, none after the first of a
     :data:`NON_REPAIRING` type), walking back from ``hyp`` to the clause root, the first
     edge of the same word by the same ``speaker`` that the entry can replace."""
+    return _walks(hyp, entries, run, lambda edge, la: edge.repairable
+                  and edge.speaker == speaker and _same_word(edge, la))
+
+
+def _walks(hyp: Any, entries: Sequence[LexAction], run: Run,
+           replaceable: Callable[[Edge, LexAction], bool]) -> Iterator[Any]:
+    """For each entry (none after the first of a :data:`NON_REPAIRING` type), walking back
+    from ``hyp`` to the clause root, the first ``replaceable`` edge the entry can replace."""
     for la in entries:
         if la.name in NON_REPAIRING or _edge(hyp) is None:
             return
         edge = _edge(hyp)
         while edge is not None:
             cur = edge.source
-            if edge.repairable and edge.speaker == speaker and _same_word(edge, la):
+            if replaceable(edge, la):
                 nh = run(cur, edge, la)
                 if nh is not None:
                     yield nh
