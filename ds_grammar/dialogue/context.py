@@ -66,7 +66,7 @@ from typing import Any
 import attrs
 
 from ds_grammar import DEFAULT_GRAMMAR
-from ds_grammar.dialogue.ledger import Established, Ledger
+from ds_grammar.dialogue.ledger import Established, Ledger, mentions_head
 from ds_grammar.dialogue.speech_acts import SpeechAct, SpeechActs, site_semantics
 from ds_grammar.engine import labels as EL
 from ds_grammar.engine.actions import Env
@@ -525,23 +525,8 @@ def combine(parts: Sequence[Type]) -> RecordType:
         if not isinstance(p, RecordType):
             continue
         kept = RecordType(tuple(f for f in p.fields if f.label != "head"
-                                and not _mentions_head(f.type)))
+                                and not mentions_head(f.type)))
         apart = relabel_apart(kept, acc)
         assert isinstance(apart, RecordType)
         acc = RecordType(acc.fields + tuple(f for f in apart.fields if f not in acc.fields))
     return acc
-
-
-def _mentions_head(t: Any) -> bool:
-    if isinstance(t, Path):
-        return t.labels[:1] == ("head",)
-    for name in ("value", "args", "base"):
-        v = getattr(t, name, None)
-        if v is None:
-            continue
-        if isinstance(v, tuple):
-            if any(_mentions_head(x) for x in v):
-                return True
-        elif _mentions_head(v):
-            return True
-    return False

@@ -40,7 +40,7 @@ from ds_grammar.engine.chain import Chain
 from ttr.relabel import prefix_of, relabel
 from ttr.types import Field, Path, RecordType, Type
 
-__all__ = ["SOURCES", "Established", "Ledger", "replay"]
+__all__ = ["SOURCES", "Established", "Ledger", "mentions_head", "replay"]
 
 HEAD = "head"
 
@@ -122,7 +122,7 @@ class Ledger:
                     fields.append(Field("content", content))
                 continue
             fields.extend(f for f in content.fields
-                          if k == 0 or (f.label != HEAD and not _mentions_head(f.type)))
+                          if k == 0 or (f.label != HEAD and not mentions_head(f.type)))
         return RecordType(tuple(fields))
 
     def since(self, before: Ledger) -> tuple[tuple[Established, ...], tuple[Established, ...]]:
@@ -154,7 +154,9 @@ def _same(a: Established, b: Established) -> bool:
     return a.content is not None and a.content == b.content and str(a.content) == str(b.content)
 
 
-def _mentions_head(t: Any) -> bool:
+def mentions_head(t: Any) -> bool:
+    """Does a type or term read a path starting at ``head`` (through singleton values,
+    predicate arguments and bases; a record type inside is not searched)?"""
     if isinstance(t, Path):
         return t.labels[:1] == (HEAD,)
     for name in ("value", "args", "base"):
@@ -162,9 +164,9 @@ def _mentions_head(t: Any) -> bool:
         if v is None:
             continue
         if isinstance(v, tuple):
-            if any(_mentions_head(x) for x in v):
+            if any(mentions_head(x) for x in v):
                 return True
-        elif _mentions_head(v):
+        elif mentions_head(v):
             return True
     return False
 
