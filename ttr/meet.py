@@ -83,7 +83,32 @@ def meet(s: Type, t: Type) -> Type:
         return t
     if isinstance(s, RecordType) and isinstance(t, RecordType):
         return _records(s, t)
+    if isinstance(s, RecordType) and isinstance(t, MeetType) or \
+            isinstance(t, RecordType) and isinstance(s, MeetType):
+        return _into_conjunction(s, t)
     return _other(s, t)
+
+
+def _conjuncts(t: Type) -> list[Type]:
+    return _conjuncts(t.left) + _conjuncts(t.right) if isinstance(t, MeetType) else [t]
+
+
+def _into_conjunction(s: Type, t: Type) -> Type:
+    """A record type met with a conjunction that holds one: the record types meet
+    label-wise, so a conjunction keeps at most one record type whichever way it was
+    built (associativity)."""
+    parts = _conjuncts(s) + _conjuncts(t)
+    records = [p for p in parts if isinstance(p, RecordType)]
+    if len(records) < 2:
+        return _other(s, t)
+    rec: Type = records[0]
+    for r in records[1:]:
+        rec = meet(rec, r)
+    out = rec
+    for p in parts:
+        if not isinstance(p, RecordType):
+            out = meet(out, p)
+    return out
 
 
 def _other(s: Type, t: Type) -> Type:

@@ -73,8 +73,7 @@ from ds_grammar.engine.actions import Env
 from ds_grammar.engine.chain import Chain
 from ds_grammar.engine.compiled import Order
 from ds_grammar.engine.parser import Parser, ParseState
-from ds_grammar.engine.semantics import lone_daughter, reported_semantics
-from ds_grammar.engine.state import LoneDaughter
+from ds_grammar.engine.semantics import reported_semantics
 from ds_grammar.engine.tokenize import tokenize
 from ds_grammar.engine.tree import Tree
 from ds_grammar.grammar.folder import Parser as FolderParser
@@ -82,7 +81,7 @@ from ds_grammar.grammar.folder import folder_stamp
 from ttr.memo import IdentityMemo, Memo
 from ttr.parse import parse as parse_type
 from ttr.relabel import relabel_apart
-from ttr.types import BasicType, Field, Path, RecordType, Singleton, Type
+from ttr.types import BasicType, Field, RecordType, Singleton, Type
 
 __all__ = ["CONTEXT_WINDOW", "DEFAULT_GRAMMAR", "Clause", "DialogueContext", "Turn", "join_trail",
            "parser_for"]
@@ -288,9 +287,7 @@ class DialogueContext:
                 dropped = True
         if not states:
             states.append(state)
-        lone = lone_daughter(state.tree)
-        if lone is not None:  # no semantics: name the lexical entry that left the tree
-            raise LoneDaughter(state.first.made_by, lone)
+        state.check_has_semantics()
         env = Env(speaker=speaker, addressee=self.addressee(speaker))
         new_trees = [t for t in _since(start, state) if t != before]
         # a clause the release-turn word could not close is unfinished (a split utterance

@@ -112,11 +112,16 @@ class ParseState:
     def complete(self) -> bool:
         return self.tree.is_complete(lambda x: isinstance(x, L.Req))
 
-    @cached_property
-    def _semantics(self) -> Type:
+    def check_has_semantics(self) -> None:
+        """Raise :class:`LoneDaughter` when the first hypothesis's tree has no maximal
+        semantics (a fixed daughter without its sister), naming the entry that made it."""
         lone = lone_daughter(self.tree)
         if lone is not None:
             raise LoneDaughter(self.first.made_by, lone)
+
+    @cached_property
+    def _semantics(self) -> Type:
+        self.check_has_semantics()
         return maximal_semantics(self.tree)
 
     def semantics(self) -> Type:

@@ -12,7 +12,7 @@ import numpy as np
 
 from grounding.classifiers import ClassifierSet, ClassifierSettings
 from grounding.learning import update
-from tutoring.conditions import Condition, Thresholds
+from tutoring.conditions import Condition, StepObservation, Thresholds
 from tutoring.fold import Agents
 from tutoring.studydata import StudyData
 
@@ -88,3 +88,17 @@ def synthetic(n: int = 120, seed: int = 0) -> StudyData:
         [np.concatenate([centre[c], centre[s]]) + rng.normal(0, 0.4, 16) for c, s in labels]
     )
     return StudyData(X.astype(np.float32), labels, source="synthetic")
+
+
+@attrs.define
+class Recording:
+    """A policy that lowers the threshold every step and remembers what it saw."""
+
+    seen: list[StepObservation] = attrs.field(factory=list)
+
+    def start(self) -> float:
+        return 0.95
+
+    def next(self, obs: StepObservation) -> float:
+        self.seen.append(obs)
+        return obs.threshold - 0.05

@@ -19,12 +19,18 @@ from hypothesis import strategies as st
 
 from grounding.classifiers import DEFAULT_SETTINGS, ClassifierSettings
 from grounding.dataset import split
-from tests.tutoring.fakes import FAKE, FakeCosts, FakeLearner, OtherFakeLearner, synthetic
+from tests.tutoring.fakes import (
+    FAKE,
+    FakeCosts,
+    FakeLearner,
+    OtherFakeLearner,
+    Recording,
+    synthetic,
+)
 from tutoring.conditions import (
     CONDITIONS,
     Condition,
     ConstantThreshold,
-    StepObservation,
     Thresholds,
 )
 from tutoring.experiment import (
@@ -44,20 +50,6 @@ from tutoring.experiment import (
 
 DATA = synthetic()
 L = Condition.parse("L+UC+CD")
-
-
-@attrs.define
-class Recording:
-    """A policy that lowers the threshold every step and remembers what it saw."""
-
-    seen: list[StepObservation] = attrs.field(factory=list)
-
-    def start(self) -> float:
-        return 0.95
-
-    def next(self, obs: StepObservation) -> float:
-        self.seen.append(obs)
-        return obs.threshold - 0.05
 
 
 def study(**kw: Any) -> StudyResult:

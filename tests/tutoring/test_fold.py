@@ -9,27 +9,13 @@ import pytest
 
 from grounding.classifiers import DEFAULT_SETTINGS, ClassifierSettings
 from grounding.dataset import split
-from tests.tutoring.fakes import FAKE, FakeCosts, FakeLearner, synthetic
-from tutoring.conditions import Condition, ConstantThreshold, StepObservation, Thresholds
+from tests.tutoring.fakes import FAKE, FakeCosts, FakeLearner, Recording, synthetic
+from tutoring.conditions import Condition, ConstantThreshold, Thresholds
 from tutoring.fold import Agents, fold_outcome, run_fold
 from tutoring.results import Curve, ExperimentError
 
 DATA = synthetic()
 L = Condition.parse("L+UC+CD")
-
-
-@attrs.define
-class Recording:
-    """A policy that lowers the threshold every step and remembers what it saw."""
-
-    seen: list[StepObservation] = attrs.field(factory=list)
-
-    def start(self) -> float:
-        return 0.95
-
-    def next(self, obs: StepObservation) -> float:
-        self.seen.append(obs)
-        return obs.threshold - 0.05
 
 
 def fold(condition: Condition = L, **kw: Any) -> Curve:

@@ -26,22 +26,3 @@ def make_app(tmp_path: Path, source: ImageSource):  # type: ignore[no-untyped-de
                         condition=condition)
 
     return make
-
-
-def truthful(acts: list[str], truth: dict[str, str]) -> str:
-    """What a truthful person answers to a learner turn with ``acts``."""
-    from ds_grammar.dialogue.speech_acts import SpeechAct
-    from tutoring.moves import read_act
-
-    c, s = truth["color"], truth["shape"]
-    for act in acts:
-        name, slots = read_act(SpeechAct.from_text(act))
-        if name == "ask":
-            return c if set(slots) == {"color"} else f"a {s}" if set(slots) == {"shape"} \
-                else f"this is a {c} {s}"
-        if name in ("polar", "info"):
-            wrong = {a for a, v in slots.items() if v is not None and truth.get(a) != v}
-            if not wrong:
-                return "yes"
-            return f"no, it's {c}" if "color" in wrong else f"no, it's a {s}"
-    return f"this is a {c} {s}"

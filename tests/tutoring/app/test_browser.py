@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from tests.tutoring.app.conftest import truthful
+from tutoring.app.warm import truthful_reply as truthful
 
 CHROMIUM, DRIVER = shutil.which("chromium"), shutil.which("chromedriver")
 if (CHROMIUM is None or DRIVER is None) and os.environ.get("CI"):

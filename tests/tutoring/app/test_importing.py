@@ -14,12 +14,12 @@ import cv2
 import numpy as np
 import pytest
 
-from tests.tutoring.app.conftest import truthful
 from tutoring.app.errors import AppError
 from tutoring.app.images import ImageSource, folder_source
 from tutoring.app.importing import digest
 from tutoring.app.service import Tutoring
 from tutoring.app.store import Store
+from tutoring.app.warm import truthful_reply as truthful
 
 
 def _png(colour: tuple[int, int, int], side: int = 32) -> bytes:

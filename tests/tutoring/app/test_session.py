@@ -7,8 +7,8 @@ import json
 
 import pytest
 
-from tests.tutoring.app.conftest import truthful
 from tutoring.app.errors import AppError
+from tutoring.app.warm import truthful_reply as truthful
 
 
 def _teach(app, agent: str, truth: dict[str, str], turns: int = 8,  # type: ignore[no-untyped-def]

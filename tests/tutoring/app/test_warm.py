@@ -8,15 +8,16 @@ from pathlib import Path
 
 import pytest
 
-from tests.tutoring.app.conftest import truthful
 from tutoring.app.warm import start_warming, truthful_reply, warm
 
 
-@pytest.mark.parametrize("acts", [["ask(colour)"], ["ask(shape)"], ["ask"], ["polar(colour=red)"],
-                                  ["polar(colour=blue)"], ["info(colour=red, shape=circle)"], []])
-def test_the_warm_up_answers_as_the_tests_truthful_person(acts: list[str]) -> None:
-    truth = {"color": "red", "shape": "square"}
-    assert truthful_reply(acts, truth) == truthful(acts, truth)
+@pytest.mark.parametrize(("acts", "said"), [
+    (["ask(colour)"], "red"), (["ask(shape)"], "a square"), (["ask"], "this is a red square"),
+    (["polar(colour=red)"], "yes"), (["polar(colour=blue)"], "no, it's red"),
+    (["polar(shape=circle)"], "no, it's a square"),
+    (["info(colour=red, shape=circle)"], "no, it's a square"), ([], "this is a red square")])
+def test_the_warm_up_answers_as_a_truthful_person(acts: list[str], said: str) -> None:
+    assert truthful_reply(acts, {"color": "red", "shape": "square"}) == said
 
 
 def test_no_warm_up_without_a_memo_on_disk(monkeypatch) -> None:  # type: ignore[no-untyped-def]
